@@ -1,0 +1,40 @@
+# fastsim: options and subdirectories in dependency order (sim <- apps, tests, bench).
+cmake_minimum_required(VERSION 3.18)
+project(fastsim VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FASTSIM_NATIVE "Compile with -march=native" OFF)
+option(FASTSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(FASTSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
+
+add_compile_options(-Wall -Wextra)
+add_compile_definitions(EIGEN_DONT_PARALLELIZE)
+if(FASTSIM_NATIVE)
+  add_compile_options(-march=native)
+endif()
+if(FASTSIM_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(OpenMP REQUIRED)
+find_package(pugixml REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Where the committed maps live; the apps take --maps-dir or FASTSIM_MAPS_DIR to override.
+set(FASTSIM_MAPS_DIR "${CMAKE_SOURCE_DIR}/maps")
+
+add_subdirectory(sim)
+add_subdirectory(examples)
+add_subdirectory(bench)
+if(FASTSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

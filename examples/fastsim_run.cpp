@@ -1,0 +1,165 @@
+// fastsim-run: simulate episodes of a map at a demand level and print the metrics of §8.
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <omp.h>
+
+#include <cstdio>
+#include <string>
+#include <vector>
+
+#include "examples/cli_common.hpp"
+#include "sim/episode.hpp"
+#include "sim/metrics.hpp"
+#include "sim/route_table.hpp"
+#include "sim/scenario.hpp"
+
+using namespace fastsim;
+
+namespace {
+
+struct RunOptions {
+  std::string map;
+  double demand_vph = -1.0;
+  uint64_t seed = 1;
+  int episodes = 1;
+  double duration_s = 1200.0;
+  double av_share = 0.0;
+  bool conservative_avs = false;
+  double step_length_s = 1.0;
+  std::string fcd_out;
+  bool json = false;
+  std::string maps_dir;
+  int threads = 0;
+};
+
+std::string fcd_path_for(const std::string& base, int episode, int episodes) {
+  if (base.empty() || episodes == 1) return base;
+  const auto dot = base.rfind('.');
+  const std::string suffix = "_ep" + std::to_string(episode);
+  return dot == std::string::npos ? base + suffix : base.substr(0, dot) + suffix + base.substr(dot);
+}
+
+nlohmann::json to_json(const RunOptions& o, const Metrics& m) {
+  nlohmann::json j;
+  j["version"] = "0.1.0";
+  j["map"] = o.map;
+  j["demand_vph"] = o.demand_vph;
+  j["episodes"] = o.episodes;
+  j["seed"] = o.seed;
+  j["duration_s"] = o.duration_s;
+  j["step_length_s"] = o.step_length_s;
+  j["av_share"] = o.av_share;
+  j["conservative_avs"] = o.conservative_avs;
+  j["car_follow_model"] = "idm";
+  j["demand_model"] = "constant-rate Poisson arrivals per second and route";
+  j["scheduled"] = m.scheduled;
+  j["released"] = m.released;
+  j["waiting_at_end"] = m.waiting_at_end;
+  j["on_road_at_end"] = m.on_road_at_end;
+  j["throughput_pct"] = m.throughput_pct;
+  j["outflow_vph"] = m.outflow_vph;
+  j["outflow_warmup_s"] = outflow_warmup_s(o.duration_s);
+  j["t_wait_s"] = m.t_wait_s;
+  j["travel_time_median_s"] = m.travel_time_s.median;
+  j["travel_time_q25_s"] = m.travel_time_s.q25;
+  j["travel_time_q75_s"] = m.travel_time_s.q75;
+  j["mean_speed_mps"] = m.mean_speed_mps;
+  j["mean_delay_s"] = m.mean_delay_s;
+  j["collisions"] = m.collisions;
+  j["teleports"] = m.teleports;
+  j["dead_end_overruns"] = m.dead_end_overruns;
+  nlohmann::json groups = nlohmann::json::object();
+  for (const auto& [g, q] : m.travel_time_by_group_s)
+    groups[g] = {{"released", q.count}, {"throughput_pct", m.throughput_by_group_pct.at(g)},
+                 {"travel_time_median_s", q.median}, {"travel_time_q25_s", q.q25}, {"travel_time_q75_s", q.q75}};
+  for (const auto& [g, t] : m.throughput_by_group_pct)
+    if (!groups.contains(g)) groups[g] = {{"released", 0}, {"throughput_pct", t}};
+  j["groups"] = groups;
+  return j;
+}
+
+void print_table(const RunOptions& o, const Metrics& m) {
+  std::printf("map %s, demand %.0f veh/h, %d episode(s) of %.0f s, seed %llu, AV share %.2f%s, dt %.2f s, IDM\n",
+              o.map.c_str(), o.demand_vph, o.episodes, o.duration_s, static_cast<unsigned long long>(o.seed),
+              o.av_share, o.conservative_avs ? " (conservative)" : "", o.step_length_s);
+  std::printf("  %-28s %10.1f %%  (%lld of %lld scheduled)\n", "throughput", m.throughput_pct, m.released, m.scheduled);
+  std::printf("  %-28s %10.0f veh/h (after %.0f s warm-up)\n", "outflow", m.outflow_vph, outflow_warmup_s(o.duration_s));
+  std::printf("  %-28s %10.1f s  (q25 %.1f, q75 %.1f)\n", "travel time median", m.travel_time_s.median,
+              m.travel_time_s.q25, m.travel_time_s.q75);
+  std::printf("  %-28s %10.1f s  (%lld not released: %lld waiting at entry, %lld on road)\n", "T_wait", m.t_wait_s,
+              m.waiting_at_end + m.on_road_at_end, m.waiting_at_end, m.on_road_at_end);
+  std::printf("  %-28s %10.2f m/s\n", "mean speed", m.mean_speed_mps);
+  std::printf("  %-28s %10.1f s\n", "mean delay", m.mean_delay_s);
+  std::printf("  %-28s %10lld / %lld\n", "collisions / teleports", m.collisions, m.teleports);
+  std::printf("  %-14s %9s %10s %8s %8s %8s\n", "group", "released", "through %", "q25 s", "median s", "q75 s");
+  for (const auto& [g, t] : m.throughput_by_group_pct) {
+    const auto it = m.travel_time_by_group_s.find(g);
+    const Quartiles q = it == m.travel_time_by_group_s.end() ? Quartiles{} : it->second;
+    std::printf("  %-14s %9d %10.1f %8.1f %8.1f %8.1f\n", g.c_str(), q.count, t, q.q25, q.median, q.q75);
+  }
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"Simulate episodes of a bottleneck map at a demand level and print the metrics\n"
+               "(throughput, outflow, travel times per group, T_wait, mean speed, collisions).",
+               "fastsim-run"};
+  RunOptions o;
+  app.add_option("--map", o.map, "Map name: a folder of the maps directory (lane_drop, on_ramp, ...)")->required();
+  app.add_option("--demand", o.demand_vph, "Total input flow over all entries, veh/h (>= 0)")
+      ->required()
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--seed", o.seed, "Random seed; episode k uses the stream (seed, k)")->capture_default_str();
+  app.add_option("--episodes", o.episodes, "Number of episodes, run in parallel")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--duration", o.duration_s, "Seconds of arrivals and of simulation per episode")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
+  app.add_option("--av-share", o.av_share, "Fraction of vehicles that are AVs, in [0, 1]")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  app.add_flag("--conservative-avs", o.conservative_avs,
+               "AVs are the conservative type (lcAssertive 0.1, lcSpeedGain 0, accel 2.0, decel 3.5)");
+  app.add_option("--step-length", o.step_length_s, "Simulation step in seconds: 1, 0.5, 0.25 or 0.1")
+      ->capture_default_str();
+  app.add_option("--fcd-out", o.fcd_out,
+                 "Write trajectories as SUMO FCD XML to this file (with several episodes: FILE_ep<k>.xml)");
+  app.add_flag("--json", o.json, "Print one JSON object instead of the table");
+  app.add_option("--maps-dir", o.maps_dir, "Directory holding the maps (default: $FASTSIM_MAPS_DIR or the source tree)");
+  app.add_option("--threads", o.threads, "OpenMP threads for the episodes (0 = all cores)")->check(CLI::NonNegativeNumber);
+
+  return run_cli(app, argc, argv, [&]() {
+    check_step_length(o.step_length_s);
+    const Map map = load_map(o.map, maps_dir(o.maps_dir));
+    const RouteTable routes = build_route_table(map.net, map.scenario);
+    SimConfig cfg;
+    cfg.step_length_s = o.step_length_s;
+    if (o.threads > 0) omp_set_num_threads(o.threads);
+    std::vector<World> worlds;
+    worlds.reserve(o.episodes);
+    for (int e = 0; e < o.episodes; ++e) worlds.emplace_back(map.net, map.scenario, routes, cfg);
+    std::vector<std::string> errors(o.episodes);
+#pragma omp parallel for schedule(dynamic)
+    for (int e = 0; e < o.episodes; ++e) {
+      try {
+        EpisodeSpec spec;
+        spec.demand = {o.demand_vph, o.duration_s, o.av_share, o.conservative_avs};
+        spec.seed = o.seed;
+        spec.episode = e;
+        run_episode(worlds[e], spec, fcd_path_for(o.fcd_out, e, o.episodes));
+      } catch (const std::exception& ex) {
+        errors[e] = ex.what();
+      }
+    }
+    for (const std::string& err : errors)
+      if (!err.empty()) throw InputError(err);
+    MetricsAccumulator acc;
+    for (const World& w : worlds) acc.add(w, o.duration_s);
+    const Metrics m = acc.result();
+    if (o.json) std::printf("%s\n", to_json(o, m).dump(2).c_str());
+    else print_table(o, m);
+    return 0;
+  });
+}

@@ -1,0 +1,27 @@
+// Euler-discretised braking (SUMO's MSCFModel::brakeGapEuler / maximumSafeStopSpeedEuler).
+// Shared by the car-following models for stops that must be reached exactly.
+#pragma once
+#include <algorithm>
+#include <cmath>
+
+namespace fastsim {
+
+// Distance covered while braking from v with decel b in steps of dt, plus the reaction distance v*tau.
+inline double brake_gap_euler(double v, double b, double tau, double dt) {
+  const double n = std::floor(v / (b * dt));
+  return dt * (n * v - b * dt * n * (n + 1.0) / 2.0) + v * tau;
+}
+
+// Largest speed v such that driving at v for one step, then braking by b*dt per step (reaction t),
+// stops within gap g.
+inline double safe_stop_speed_euler(double gap, double b, double t, double dt) {
+  constexpr double kNumericalEps = 0.001;  // SUMO reduces the gap by NUMERICAL_EPS
+  const double g = gap - kNumericalEps;
+  if (g <= 0.0) return 0.0;
+  const double B = b * dt, s = dt;
+  const double n = std::floor(0.5 - (t - 0.5 * std::sqrt(s * s + 4.0 * (s * (2.0 * g / B - t) + t * t))) / s);
+  const double h = 0.5 * n * (n - 1.0) * B * s + n * B * t;
+  return std::max(0.0, n * B + (g - h) / (n * s + t));
+}
+
+}  // namespace fastsim

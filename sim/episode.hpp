@@ -1,0 +1,27 @@
+// Running one episode of constant-rate demand on a map: the piece shared by fastsim-run and the
+// benchmark. The world is reset with the episode's trips and stepped to the duration.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "sim/demand.hpp"
+#include "sim/world.hpp"
+
+namespace fastsim {
+
+struct EpisodeSpec {
+  ConstantDemand demand;
+  uint64_t seed = 1;
+  int episode = 0;  // random stream of the episode: (seed, episode)
+};
+
+// Draws the episode's trips (deterministic in seed and episode) and resets the world with them.
+void start_episode(World& w, const EpisodeSpec& spec);
+
+// start_episode, then steps to demand.duration_s; writes FCD trajectories when fcd_path is non-empty.
+void run_episode(World& w, const EpisodeSpec& spec, const std::string& fcd_path = "");
+
+// Conservation check (scheduled so far = waiting + present + left); throws InvariantError if broken.
+void check_conservation(const World& w);
+
+}  // namespace fastsim

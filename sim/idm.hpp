@@ -1,0 +1,93 @@
+// The Intelligent Driver Model as SUMO 1.15 implements it (MSCFModel_IDM): pure scalar functions.
+// Gaps are bumper gaps (leader back - own front); s* adds minGap when respect_min_gap is set.
+#pragma once
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "sim/braking.hpp"
+#include "sim/vehicle_type.hpp"
+
+namespace fastsim {
+
+struct IdmParams {
+  double accel_mps2 = 2.6;
+  double decel_mps2 = 4.5;
+  double tau_s = 1.0;
+  double min_gap_m = 2.5;
+  double delta = 4.0;
+  double stepping_s = 0.25;  // SUMO integrates IDM in sub-steps of 0.25 s within a step
+};
+
+inline IdmParams idm_params(const VehicleType& t) {
+  IdmParams p;
+  p.accel_mps2 = t.accel_mps2;
+  p.decel_mps2 = t.decel_mps2;
+  p.tau_s = t.tau_s;
+  p.min_gap_m = t.min_gap_m;
+  return p;
+}
+
+constexpr double kIdmNumericalEps = 0.001;  // SUMO's NUMERICAL_EPS guarding the singularities
+constexpr double kFreeRoadGap = std::numeric_limits<double>::infinity();
+
+inline double pow_delta(double x, double delta) { return delta == 4.0 ? (x * x) * (x * x) : std::pow(x, delta); }
+
+// Desired gap s*(v, dv) = [s0] + max(0, v*T + v*dv / (2 sqrt(a b))).
+inline double idm_desired_gap(const IdmParams& p, double v, double v_lead, bool respect_min_gap = true) {
+  const double s = std::max(0.0, v * p.tau_s + v * (v - v_lead) / (2.0 * std::sqrt(p.accel_mps2 * p.decel_mps2)));
+  return respect_min_gap ? s + p.min_gap_m : s;
+}
+
+// One evaluation of the IDM acceleration a(1 - (v/v0)^delta - (s*/s)^2).
+inline double idm_accel(const IdmParams& p, double v, double v_lead, double gap_m, double v0, bool respect_min_gap = true) {
+  const double s_star = idm_desired_gap(p, v, v_lead, respect_min_gap);
+  const double gap = std::max(kIdmNumericalEps, gap_m);
+  const double interaction = std::isinf(gap) ? 0.0 : (s_star * s_star) / (gap * gap);
+  return p.accel_mps2 * (1.0 - pow_delta(v / std::max(kIdmNumericalEps, v0), p.delta) - interaction);
+}
+
+// SUMO's IDM _v: the speed after dt, integrated in sub-steps with the leader's speed held constant.
+inline double idm_next_speed(const IdmParams& p, double v, double v_lead, double gap_m, double v0, double dt,
+                             bool respect_min_gap = true) {
+  const int iterations = std::max(1, static_cast<int>(dt / p.stepping_s + 0.5));
+  const double h = dt / iterations;
+  double speed = v, gap = gap_m;
+  for (int i = 0; i < iterations; ++i) {
+    const double acc = idm_accel(p, speed, v_lead, gap, v0, respect_min_gap);
+    speed = std::max(0.0, speed + acc * h);
+    gap -= std::max(0.0, (speed - v_lead) * h);
+  }
+  return speed;
+}
+
+// Free road: accelerate towards v0 (or decelerate towards it when faster).
+inline double idm_free_speed(const IdmParams& p, double v, double v0, double dt) {
+  return idm_next_speed(p, v, v0, kFreeRoadGap, v0, dt, false);
+}
+
+// Stop at an obstacle `gap_m` ahead (lane end, stop line): leader speed 0 and no minGap. SUMO falls back
+// to the Euler safe stop speed when IDM would stay at rest short of the stop point.
+inline double idm_stop_speed(const IdmParams& p, double v, double gap_m, double v0, double dt) {
+  constexpr double kStopReachedGap = 0.01;  // SUMO: a gap below 1 cm counts as arrived
+  if (gap_m < kStopReachedGap) return 0.0;
+  const double vs = idm_next_speed(p, v, 0.0, gap_m, v0, dt, false);
+  constexpr double kAtRest = 0.01;
+  if (v < kAtRest && vs < kAtRest) return std::min(v0, safe_stop_speed_euler(gap_m, p.decel_mps2, dt, dt));
+  return vs;
+}
+
+// Net gap (beyond minGap) a follower at v needs behind a leader at v_lead (lane changes, insertion).
+inline double idm_secure_gap(const IdmParams& p, double v, double v_lead) {
+  return idm_desired_gap(p, v, v_lead, false);
+}
+
+// Largest speed whose secure gap fits in net_gap behind a leader at v_lead: v*T + v(v - vL)/(2 sqrt(ab)) = g.
+inline double idm_insertion_speed(const IdmParams& p, double net_gap, double v_lead) {
+  if (net_gap <= 0.0) return 0.0;
+  const double k = 1.0 / (2.0 * std::sqrt(p.accel_mps2 * p.decel_mps2));
+  const double bq = p.tau_s - k * v_lead;
+  return (-bq + std::sqrt(bq * bq + 4.0 * k * net_gap)) / (2.0 * k);
+}
+
+}  // namespace fastsim

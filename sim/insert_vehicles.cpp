@@ -1,0 +1,67 @@
+// Phase 5: insertion from the per-entry FIFO backlogs, as SUMO's departLane="best" departSpeed="max":
+// among the lanes with the longest continuation on the route, the one with most room ahead; the
+// highest speed (up to speed limit x speedFactor) that keeps the secure gap to the leader.
+#include <algorithm>
+#include <cmath>
+
+#include "sim/neighbours.hpp"
+#include "sim/phases.hpp"
+
+namespace fastsim {
+namespace {
+
+constexpr double kInsertionLookAhead_m = 250.0;  // far enough to see a queue reaching back to the entry
+
+// Tries to insert one trip now; false when no lane has room (the trip stays in the backlog).
+bool try_insert(World& w, int trip_id) {
+  const TripSpec& spec = w.trips.spec[trip_id];
+  const int route = spec.route;
+  const int edge = w.sc.routes[route].edges.front();
+  const VehicleType& type = w.types[static_cast<int>(spec.kind)];
+  const IdmParams& p = w.idm[static_cast<int>(spec.kind)];
+  constexpr double kSameContinuation_m = 0.5;
+  double best_cont = -1.0;
+  for (int l : w.net.edges[edge].lanes) best_cont = std::max(best_cont, w.routes.continuation(route, l));
+  int chosen = -1;
+  double chosen_room = -1.0;
+  Neighbour chosen_leader;
+  for (int l : w.net.edges[edge].lanes) {
+    if (w.routes.continuation(route, l) < best_cont - kSameContinuation_m) continue;
+    const double pos = std::min(type.length_m + 0.1, w.net.lanes[l].length_m);  // departPos="base"
+    const Neighbour lead = leader_ahead(w, route, l, 0.0, kInsertionLookAhead_m, -1);
+    const double room = lead.slot < 0 ? kInsertionLookAhead_m : lead.gap_m - pos;
+    if (room > chosen_room) {
+      chosen = l;
+      chosen_room = room;
+      chosen_leader = lead;
+    }
+  }
+  if (chosen < 0) return false;
+  const double pos = std::min(type.length_m + 0.1, w.net.lanes[chosen].length_m);
+  double v = w.net.lanes[chosen].speed_mps * spec.speed_factor;
+  if (chosen_leader.slot >= 0) {
+    const double net_gap = chosen_leader.gap_m - pos - type.min_gap_m;
+    if (net_gap < 0.0) return false;
+    v = std::min(v, idm_insertion_speed(p, net_gap, w.speed_mps[chosen_leader.slot]));
+  }
+  // Be able to stop before a dead end of the route ahead.
+  const double cont = w.routes.continuation(route, chosen);
+  if (cont < kExitContinuation_m) v = std::min(v, idm_insertion_speed(p, std::max(0.0, cont - pos), 0.0));
+  return w.add_vehicle(trip_id, chosen, pos, v) >= 0;
+}
+
+}  // namespace
+
+void insert_vehicles(World& w) {
+  for (size_t e = 0; e < w.entry_trips.size(); ++e) {
+    const std::vector<int>& queue = w.entry_trips[e];
+    int& cursor = w.entry_cursor[e];
+    while (cursor < static_cast<int>(queue.size()) && w.trips.spec[queue[cursor]].scheduled_s <= w.time_s + 1e-9) {
+      if (!try_insert(w, queue[cursor])) break;
+      ++cursor;
+      ++w.stats.inserted;
+    }
+  }
+}
+
+}  // namespace fastsim

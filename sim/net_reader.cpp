@@ -1,0 +1,296 @@
+// SUMO .net.xml import. Every rejection names the file and the offending element.
+#include "sim/net_reader.hpp"
+
+#include <pugixml.hpp>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <sstream>
+
+#include "sim/error.hpp"
+
+namespace fastsim {
+namespace {
+
+struct Reader {
+  std::string path;
+
+  [[noreturn]] void fail(const std::string& what) const { throw InputError(path + ": " + what); }
+
+  std::string attr(const pugi::xml_node& n, const char* name) const {
+    const pugi::xml_attribute a = n.attribute(name);
+    if (!a) fail(std::string("<") + n.name() + "> without attribute '" + name + "'" + where(n));
+    return a.value();
+  }
+
+  std::string where(const pugi::xml_node& n) const {
+    const char* id = n.attribute("id").value();
+    return *id ? std::string(" (id '") + id + "')" : std::string();
+  }
+
+  double number(const pugi::xml_node& n, const char* name) const {
+    const std::string s = attr(n, name);
+    char* end = nullptr;
+    errno = 0;
+    const double v = std::strtod(s.c_str(), &end);
+    if (s.empty() || *end != '\0' || errno != 0 || !std::isfinite(v))
+      fail(std::string("<") + n.name() + ">" + where(n) + ": attribute '" + name + "' is not a number: '" + s + "'");
+    return v;
+  }
+
+  int integer(const pugi::xml_node& n, const char* name) const {
+    const double v = number(n, name);
+    if (v != std::floor(v) || v < 0 || v > 1e6)
+      fail(std::string("<") + n.name() + ">" + where(n) + ": attribute '" + name + "' is not a lane index");
+    return static_cast<int>(v);
+  }
+
+  std::vector<Point> shape(const pugi::xml_node& n) const {
+    std::vector<Point> pts;
+    std::istringstream in(attr(n, "shape"));
+    std::string tok;
+    while (in >> tok) {
+      const auto comma = tok.find(',');
+      char* e1 = nullptr;
+      char* e2 = nullptr;
+      Point p;
+      if (comma != std::string::npos) {
+        const std::string xs = tok.substr(0, comma), ys = tok.substr(comma + 1);
+        p.x = std::strtod(xs.c_str(), &e1);
+        p.y = std::strtod(ys.c_str(), &e2);
+        // a third (z) component is allowed and ignored
+        if (*e2 == ',') e2 = const_cast<char*>("");
+      }
+      if (comma == std::string::npos || *e1 != '\0' || *e2 != '\0' || !std::isfinite(p.x) || !std::isfinite(p.y))
+        fail(std::string("<lane>") + where(n) + ": malformed shape point '" + tok + "'");
+      pts.push_back(p);
+    }
+    if (pts.size() < 2) fail(std::string("<lane>") + where(n) + ": shape needs at least two points");
+    return pts;
+  }
+};
+
+JunctionType junction_type(const Reader& r, const pugi::xml_node& j) {
+  const std::string t = r.attr(j, "type");
+  if (t == "dead_end") return JunctionType::DeadEnd;
+  if (t == "priority") return JunctionType::Priority;
+  if (t == "zipper") return JunctionType::Zipper;
+  if (t == "internal") return JunctionType::Internal;
+  if (t.rfind("traffic_light", 0) == 0)
+    r.fail("junction '" + std::string(j.attribute("id").value()) + "' is a traffic light (type '" + t +
+           "'), which fastsim does not model yet");
+  r.fail("junction '" + std::string(j.attribute("id").value()) + "' has unsupported type '" + t + "'");
+}
+
+LinkState link_state(const Reader& r, const pugi::xml_node& c) {
+  const std::string s = r.attr(c, "state");
+  if (s == "M") return LinkState::Major;
+  if (s == "Z") return LinkState::Zipper;
+  r.fail("<connection from='" + std::string(c.attribute("from").value()) + "' to='" + c.attribute("to").value() +
+         "'> has link state '" + s + "'; only major (M) and zipper (Z) links are modelled so far");
+}
+
+void finish_lane_geometry(Lane& lane) {
+  lane.shape_offset_m.assign(lane.shape.size(), 0.0);
+  for (size_t i = 1; i < lane.shape.size(); ++i) {
+    const double dx = lane.shape[i].x - lane.shape[i - 1].x, dy = lane.shape[i].y - lane.shape[i - 1].y;
+    lane.shape_offset_m[i] = lane.shape_offset_m[i - 1] + std::sqrt(dx * dx + dy * dy);
+  }
+}
+
+}  // namespace
+
+int Network::edge_index(const std::string& id) const {
+  const auto it = edge_by_id.find(id);
+  return it == edge_by_id.end() ? -1 : it->second;
+}
+
+Point Network::position_at(int lane_idx, double pos_m, double* heading_rad) const {
+  const Lane& lane = lanes[lane_idx];
+  // SUMO lane lengths may differ from the geometric shape length; positions scale onto the shape.
+  const double geo_len = lane.shape_offset_m.back();
+  const double s = std::clamp(pos_m * (geo_len > 0 ? geo_len / lane.length_m : 0.0), 0.0, geo_len);
+  size_t i = 1;
+  while (i + 1 < lane.shape.size() && lane.shape_offset_m[i] < s) ++i;
+  const Point a = lane.shape[i - 1], b = lane.shape[i];
+  const double seg = lane.shape_offset_m[i] - lane.shape_offset_m[i - 1];
+  const double f = seg > 0 ? (s - lane.shape_offset_m[i - 1]) / seg : 0.0;
+  if (heading_rad) *heading_rad = std::atan2(b.y - a.y, b.x - a.x);
+  return {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)};
+}
+
+Network read_net_xml(const std::string& path) {
+  Reader r{path};
+  pugi::xml_document doc;
+  const pugi::xml_parse_result res = doc.load_file(path.c_str());
+  if (!res) {
+    if (res.status == pugi::status_file_not_found || res.status == pugi::status_io_error)
+      throw InputError(path + ": cannot open network file");
+    throw InputError(path + ": malformed XML at byte " + std::to_string(res.offset) + ": " + res.description());
+  }
+  const pugi::xml_node net = doc.child("net");
+  if (!net) r.fail("no <net> root element (is this a SUMO .net.xml?)");
+  if (net.child("tlLogic")) r.fail("contains <tlLogic> (traffic lights), which fastsim does not model yet");
+
+  Network nw;
+  nw.source_file = path;
+  for (pugi::xml_node e : net.children("edge")) {
+    Edge edge;
+    edge.id = r.attr(e, "id");
+    const std::string function = e.attribute("function").value();
+    if (!function.empty() && function != "internal" && function != "normal")
+      r.fail("edge '" + edge.id + "' has unsupported function '" + function + "'");
+    edge.internal = function == "internal";
+    if (nw.edge_by_id.count(edge.id)) r.fail("duplicate edge id '" + edge.id + "'");
+    const int edge_idx = static_cast<int>(nw.edges.size());
+    for (pugi::xml_node l : e.children("lane")) {
+      Lane lane;
+      lane.id = r.attr(l, "id");
+      lane.edge = edge_idx;
+      lane.index = r.integer(l, "index");
+      lane.length_m = r.number(l, "length");
+      lane.speed_mps = r.number(l, "speed");
+      if (lane.length_m <= 0.0) r.fail("<lane id='" + lane.id + "'> has non-positive length");
+      if (lane.speed_mps <= 0.0) r.fail("<lane id='" + lane.id + "'> has non-positive speed");
+      lane.internal = edge.internal;
+      const std::string acc = l.attribute("acceleration").value();
+      lane.acceleration = acc == "1" || acc == "true";
+      lane.shape = r.shape(l);
+      finish_lane_geometry(lane);
+      if (nw.lane_by_id.count(lane.id)) r.fail("duplicate lane id '" + lane.id + "'");
+      nw.lane_by_id[lane.id] = static_cast<int>(nw.lanes.size());
+      edge.lanes.push_back(static_cast<int>(nw.lanes.size()));
+      nw.lanes.push_back(std::move(lane));
+    }
+    if (edge.lanes.empty()) r.fail("edge '" + edge.id + "' has no lanes");
+    std::sort(edge.lanes.begin(), edge.lanes.end(),
+              [&](int a, int b) { return nw.lanes[a].index < nw.lanes[b].index; });
+    for (size_t i = 0; i < edge.lanes.size(); ++i) {
+      if (nw.lanes[edge.lanes[i]].index != static_cast<int>(i))
+        r.fail("edge '" + edge.id + "' has non-contiguous lane indices");
+      if (i > 0) nw.lanes[edge.lanes[i]].right = edge.lanes[i - 1];
+      if (i + 1 < edge.lanes.size()) nw.lanes[edge.lanes[i]].left = edge.lanes[i + 1];
+    }
+    nw.edge_by_id[edge.id] = edge_idx;
+    nw.edges.push_back(std::move(edge));
+  }
+  if (nw.edges.empty()) r.fail("no <edge> elements");
+
+  // Junctions: request tables map request index -> internal lane; foes are read per index.
+  std::unordered_map<std::string, int> junction_by_id;
+  std::unordered_map<int, std::pair<int, int>> request_of_via;  // via lane -> (junction, request index)
+  std::vector<std::vector<std::string>> foes_of;                // per junction, per request: foes bitstring
+  for (pugi::xml_node j : net.children("junction")) {
+    Junction junc;
+    junc.id = r.attr(j, "id");
+    junc.type = junction_type(r, j);
+    junc.center = {r.number(j, "x"), r.number(j, "y")};
+    const int jidx = static_cast<int>(nw.junctions.size());
+    std::istringstream ints(j.attribute("intLanes").value());
+    std::vector<int> int_lanes;
+    for (std::string id; ints >> id;) {
+      const auto it = nw.lane_by_id.find(id);
+      if (it == nw.lane_by_id.end()) r.fail("junction '" + junc.id + "' lists unknown internal lane '" + id + "'");
+      int_lanes.push_back(it->second);
+    }
+    std::vector<std::string> foes(int_lanes.size());
+    for (pugi::xml_node q : j.children("request")) {
+      const int idx = r.integer(q, "index");
+      if (idx >= static_cast<int>(int_lanes.size()))
+        r.fail("junction '" + junc.id + "': request index " + std::to_string(idx) + " has no internal lane");
+      foes[idx] = r.attr(q, "foes");
+      if (foes[idx].size() != int_lanes.size())
+        r.fail("junction '" + junc.id + "': request " + std::to_string(idx) + " foes has the wrong length");
+    }
+    for (size_t i = 0; i < int_lanes.size(); ++i) request_of_via[int_lanes[i]] = {jidx, static_cast<int>(i)};
+    junc.request_links.assign(int_lanes.size(), -1);
+    junction_by_id[junc.id] = jidx;
+    foes_of.push_back(std::move(foes));
+    nw.junctions.push_back(std::move(junc));
+  }
+  for (pugi::xml_node e : net.children("edge")) {
+    const std::string from = e.attribute("from").value(), to = e.attribute("to").value();
+    Edge& edge = nw.edges[nw.edge_by_id.at(e.attribute("id").value())];
+    if (edge.internal) continue;
+    const auto jf = junction_by_id.find(from), jt = junction_by_id.find(to);
+    if (jf == junction_by_id.end() || jt == junction_by_id.end())
+      r.fail("edge '" + edge.id + "' refers to an unknown junction");
+    edge.from_junction = jf->second;
+    edge.to_junction = jt->second;
+  }
+
+  for (pugi::xml_node c : net.children("connection")) {
+    const std::string from = r.attr(c, "from"), to = r.attr(c, "to");
+    const int fe = nw.edge_index(from), te = nw.edge_index(to);
+    if (fe < 0 || te < 0) r.fail("<connection from='" + from + "' to='" + to + "'> refers to an unknown edge");
+    const int fl = r.integer(c, "fromLane"), tl = r.integer(c, "toLane");
+    if (fl >= static_cast<int>(nw.edges[fe].lanes.size()) || tl >= static_cast<int>(nw.edges[te].lanes.size()))
+      r.fail("<connection from='" + from + "' to='" + to + "'> refers to a lane index the edge does not have");
+    Link link;
+    link.from_lane = nw.edges[fe].lanes[fl];
+    link.to_edge = te;
+    link.state = link_state(r, c);
+    const std::string via = c.attribute("via").value();
+    if (!via.empty()) {
+      const auto it = nw.lane_by_id.find(via);
+      if (it == nw.lane_by_id.end()) r.fail("<connection from='" + from + "'> has unknown via lane '" + via + "'");
+      link.next_lane = it->second;
+    } else {
+      link.next_lane = nw.edges[te].lanes[tl];
+    }
+    if (nw.edges[te].internal) {
+      // an internal lane continuing into the next internal lane of a split left turn
+      link.to_edge = -1;
+    }
+    if (!nw.edges[fe].internal) {
+      if (via.empty())
+        r.fail("<connection from='" + from + "' to='" + to +
+               "'> has no internal lane; build the net with internal links (netconvert default)");
+      const auto req = request_of_via.find(link.next_lane);
+      if (req == request_of_via.end()) r.fail("via lane '" + via + "' is in no junction's intLanes");
+      link.junction = req->second.first;
+      link.request_index = req->second.second;
+    }
+    const int lidx = static_cast<int>(nw.links.size());
+    nw.lanes[link.from_lane].links.push_back(lidx);
+    nw.lanes[link.next_lane].incoming.push_back(link.from_lane);
+    if (nw.lanes[link.next_lane].internal) nw.lanes[link.next_lane].entered_by_link = lidx;
+    if (link.junction >= 0) nw.junctions[link.junction].request_links[link.request_index] = lidx;
+    nw.links.push_back(link);
+  }
+  // Links out of internal lanes towards further internal lanes take the final edge of their chain.
+  for (Link& link : nw.links)
+    if (link.to_edge < 0) {
+      int lane = link.next_lane;
+      for (int guard = 0; guard < 8 && nw.lanes[lane].internal && !nw.lanes[lane].links.empty(); ++guard)
+        lane = nw.links[nw.lanes[lane].links.front()].next_lane;
+      link.to_edge = nw.lanes[lane].edge;
+    }
+  // Foes from the request tables (bit i from the right is request index i).
+  for (size_t j = 0; j < nw.junctions.size(); ++j) {
+    const Junction& junc = nw.junctions[j];
+    for (size_t i = 0; i < junc.request_links.size(); ++i) {
+      const int li = junc.request_links[i];
+      if (li < 0) continue;
+      const std::string& bits = foes_of[j][i];
+      for (size_t k = 0; k < bits.size(); ++k)
+        if (bits[bits.size() - 1 - k] == '1' && junc.request_links[k] >= 0) nw.links[li].foes.push_back(junc.request_links[k]);
+      if (nw.links[li].state == LinkState::Zipper && nw.links[li].foes.size() != 1)
+        r.fail("junction '" + junc.id + "': a zipper link must have exactly one foe (two lanes merging into one)");
+    }
+  }
+  nw.min_x = nw.min_y = 1e300;
+  nw.max_x = nw.max_y = -1e300;
+  for (const Lane& lane : nw.lanes)
+    for (const Point& p : lane.shape) {
+      nw.min_x = std::min(nw.min_x, p.x);
+      nw.min_y = std::min(nw.min_y, p.y);
+      nw.max_x = std::max(nw.max_x, p.x);
+      nw.max_y = std::max(nw.max_y, p.y);
+    }
+  return nw;
+}
+
+}  // namespace fastsim

@@ -1,0 +1,12 @@
+// Reads a SUMO .net.xml (pugixml) into a Network. Rejects what the simulator does not model
+// (traffic lights, minor/yield links until priority junctions land, sublane nets) with an InputError.
+#pragma once
+#include <string>
+
+#include "sim/network.hpp"
+
+namespace fastsim {
+
+Network read_net_xml(const std::string& path);
+
+}  // namespace fastsim

@@ -1,0 +1,84 @@
+// The immutable road network: lanes, edges, links and junctions as read from a SUMO .net.xml.
+// Built once and shared const& by every environment; all cross references are integer indices.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+namespace fastsim {
+
+struct Point {
+  double x = 0.0, y = 0.0;
+};
+
+// Right-of-way class of a link, from the connection's `state` attribute.
+enum class LinkState : uint8_t {
+  Major,   // 'M': has priority, never yields to approaching vehicles
+  Zipper,  // 'Z': two merging lanes take turns
+};
+
+enum class JunctionType : uint8_t { DeadEnd, Priority, Zipper, Internal };
+
+struct Lane {
+  std::string id;
+  int edge = -1;          // owning edge
+  int index = 0;          // lane index within the edge, 0 = rightmost
+  double length_m = 0.0;
+  double speed_mps = 0.0;
+  bool internal = false;  // a junction-internal lane
+  bool acceleration = false;
+  std::vector<Point> shape;
+  std::vector<double> shape_offset_m;  // distance along the shape at each shape point
+  int left = -1, right = -1;           // neighbour lanes on the same edge
+  std::vector<int> links;              // outgoing links
+  std::vector<int> incoming;           // lanes that have a link into this lane
+  int entered_by_link = -1;            // for an internal lane: the link it belongs to
+};
+
+struct Edge {
+  std::string id;
+  bool internal = false;
+  std::vector<int> lanes;  // by lane index, rightmost first
+  int from_junction = -1, to_junction = -1;
+};
+
+struct Link {
+  int from_lane = -1;
+  int next_lane = -1;  // the lane entered next: the internal (via) lane, or the target lane
+  int to_edge = -1;    // the normal edge this link leads to (route matching)
+  int junction = -1;
+  int request_index = -1;  // index in the junction's request table, -1 for links out of internal lanes
+  LinkState state = LinkState::Major;
+  std::vector<int> foes;  // links whose vehicles conflict with this one (zipper: the other merging link)
+};
+
+struct Junction {
+  std::string id;
+  JunctionType type = JunctionType::DeadEnd;
+  Point center;
+  std::vector<int> request_links;  // link by request index
+};
+
+struct Network {
+  std::string source_file;
+  std::vector<Lane> lanes;
+  std::vector<Edge> edges;
+  std::vector<Link> links;
+  std::vector<Junction> junctions;
+  std::unordered_map<std::string, int> edge_by_id;
+  std::unordered_map<std::string, int> lane_by_id;
+  double min_x = 0, min_y = 0, max_x = 0, max_y = 0;  // bounding box of all lane shapes
+
+  int edge_index(const std::string& id) const;  // -1 when absent
+  // The link from `lane` to normal edge `to_edge`, -1 when the lane does not lead there.
+  int link_towards(int lane, int to_edge) const {
+    for (int l : lanes[lane].links)
+      if (links[l].to_edge == to_edge) return l;
+    return -1;
+  }
+  // Position and heading (radians, mathematical: 0 = +x, counter-clockwise) at `pos_m` along a lane.
+  Point position_at(int lane, double pos_m, double* heading_rad = nullptr) const;
+};
+
+}  // namespace fastsim

@@ -1,0 +1,25 @@
+// The phases of one simulation step, in SUMO's order. Each is a free function in its own file:
+//   plan_speeds -> decide_junctions -> move_vehicles -> change_lanes -> insert_vehicles -> remove_arrived
+#pragma once
+#include "sim/world.hpp"
+
+namespace fastsim {
+
+// Every vehicle plans its next speed from the previous state: car following (leaders across lane
+// ends), stops at dead ends and closed links, zipper merging, cooperation requests, commands.
+void plan_speeds(World& w);
+// Per vehicle approaching a closed link: the wait speed instead of the pass speed.
+void decide_junctions(World& w);
+// Euler update (the new speed holds for the whole step), lane transitions along the route.
+void move_vehicles(World& w);
+// LC2013-like lane changes on the moved state, most downstream first, right before left.
+void change_lanes(World& w);
+// Waiting vehicles enter from their entry's FIFO backlog: best lane, highest safe speed.
+void insert_vehicles(World& w);
+// Vehicles that passed their route's end leave; their exit time is recorded.
+void remove_arrived(World& w);
+
+// Counts overlapping pairs on every lane and across lane ends (into w.stats.collisions).
+long long count_overlaps(const World& w);
+
+}  // namespace fastsim

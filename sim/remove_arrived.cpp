@@ -1,0 +1,16 @@
+// Phase 6: vehicles that passed the end of their route leave the map.
+#include "sim/phases.hpp"
+
+namespace fastsim {
+
+void remove_arrived(World& w) {
+  for (int i = 0; i < w.capacity; ++i) {
+    if (!w.alive[i] || !w.arrived[i]) continue;
+    w.trips.exit_s[w.trip[i]] = w.time_s + w.cfg.step_length_s;
+    w.arrived[i] = 0;
+    w.remove_vehicle(i);
+    ++w.stats.left;
+  }
+}
+
+}  // namespace fastsim

@@ -1,0 +1,52 @@
+// A map's scenario file (maps/<name>/scenario.json): routes with their demand shares, the input rates
+// of the experiments, the normalisation box, activation zones and the RL sizes C and N.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "sim/network.hpp"
+
+namespace fastsim {
+
+struct Route {
+  std::string id;
+  std::string group;       // metric group, e.g. "freeway" or "ramp"
+  std::vector<int> edges;  // normal edges, first = entry, last = exit
+  double share = 0.0;      // fraction of the total input flow
+};
+
+struct ActivationZone {
+  int edge = -1;
+  double from_m = 0.0, to_m = 0.0;  // along the edge's lanes
+};
+
+struct Scenario {
+  std::string name;
+  std::string source_file;
+  std::vector<Route> routes;
+  std::vector<int> entry_edges;           // distinct first edges of the routes
+  std::vector<double> demand_levels_vph;  // the input rates of §3
+  double box_min_x = 0, box_min_y = 0, box_max_x = 1, box_max_y = 1;
+  std::vector<ActivationZone> activation_zones;
+  int max_vehicles_C = 0;
+  int max_avs_N = 0;
+
+  int entry_of_route(int route) const;  // index into entry_edges
+};
+
+// Reads and checks a scenario against its network: every edge exists, consecutive route edges are
+// connected, shares are positive and sum to 1.
+Scenario read_scenario(const std::string& path, const Network& net);
+
+// A map = its network and scenario, loaded from <maps_dir>/<name>/.
+struct Map {
+  Network net;
+  Scenario scenario;
+};
+
+// The maps directory: `override_dir` if non-empty, else $FASTSIM_MAPS_DIR, else the source tree's maps/.
+std::string maps_dir(const std::string& override_dir = "");
+std::vector<std::string> available_maps(const std::string& dir);
+Map load_map(const std::string& name, const std::string& dir);
+
+}  // namespace fastsim

@@ -1,0 +1,24 @@
+// The step as a fixed sequence of named phases.
+#include "sim/step.hpp"
+
+#include "sim/phases.hpp"
+
+namespace fastsim {
+
+void step(World& w) {
+  plan_speeds(w);
+  decide_junctions(w);
+  move_vehicles(w);
+  change_lanes(w);
+  insert_vehicles(w);
+  remove_arrived(w);
+  ++w.step_index;
+  // Time from the step count, so that 0.1 s steps do not accumulate rounding.
+  w.time_s = static_cast<double>(w.step_index) * w.cfg.step_length_s;
+}
+
+void run_until(World& w, double until_s) {
+  while (w.time_s < until_s - 1e-9) step(w);
+}
+
+}  // namespace fastsim

@@ -1,0 +1,12 @@
+// One simulation step = the phases of sim/phases.hpp in SUMO's order, then the clock advances.
+#pragma once
+#include "sim/world.hpp"
+
+namespace fastsim {
+
+void step(World& w);
+
+// Steps until the clock reaches `until_s`.
+void run_until(World& w, double until_s);
+
+}  // namespace fastsim

@@ -1,0 +1,179 @@
+// World construction, episode reset, slot management and the commands.
+#include "sim/world.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "sim/error.hpp"
+
+namespace fastsim {
+
+void check_step_length(double dt) {
+  for (double allowed : {1.0, 0.5, 0.25, 0.1})
+    if (std::fabs(dt - allowed) < 1e-9) return;
+  throw InputError("step length " + std::to_string(dt) + " s is not one of 1, 0.5, 0.25, 0.1");
+}
+
+World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig c)
+    : net(n), sc(s), routes(r), cfg(c) {
+  check_step_length(cfg.step_length_s);
+  types = {human_type(), av_type(), conservative_av_type()};
+  for (int k = 0; k < kNumVehicleKinds; ++k) idm[k] = idm_params(types[k]);
+  // Vehicles never overlap, so no lane holds more than length / (shortest vehicle) of them.
+  double min_length = types[0].length_m;
+  for (const VehicleType& t : types) min_length = std::min(min_length, t.length_m);
+  lane_vehicles.resize(net.lanes.size());
+  double total = 0.0;
+  for (size_t l = 0; l < net.lanes.size(); ++l) {
+    const int cap_lane = static_cast<int>(net.lanes[l].length_m / min_length) + 2;
+    lane_vehicles[l].reserve(cap_lane);
+    total += cap_lane;
+  }
+  capacity = std::max(sc.max_vehicles_C, static_cast<int>(total)) + 16;
+  auto size = [&](auto& col, auto value) { col.assign(capacity, value); };
+  size(alive, uint8_t{0});
+  size(trip, -1);
+  size(route, 0);
+  size(kind, uint8_t{0});
+  size(lane, -1);
+  size(pos_m, 0.0);
+  size(speed_mps, 0.0);
+  size(accel_mps2, 0.0);
+  size(length_m, 0.0);
+  size(speed_factor, 1.0);
+  size(lookahead_speed_mps, 0.0);
+  size(speed_gain_prob, 0.0);
+  size(keep_right_prob, 0.0);
+  size(turn_signal, int8_t{0});
+  size(policy_controlled, uint8_t{0});
+  size(arrived, uint8_t{0});
+  size(changed_lane, uint8_t{0});
+  size(v_pass_mps, 0.0);
+  size(v_wait_mps, 0.0);
+  size(wait_link, -1);
+  size(v_next_mps, 0.0);
+  size(coop_speed_mps, kNoCap);
+  size(merge_leader, -1);
+  size(speed_cap_mps, kNoCap);
+  size(lc_request_dir, int8_t{0});
+  size(lc_request_until_s, 0.0);
+  size(rank, -1);
+  free_slots.reserve(capacity);
+  scratch.reserve(capacity);
+  link_red.assign(net.links.size(), 0);
+  entry_trips.resize(sc.entry_edges.size());
+  entry_cursor.assign(sc.entry_edges.size(), 0);
+  reset({});
+}
+
+void World::reset(const std::vector<TripSpec>& new_trips) {
+  time_s = 0.0;
+  step_index = 0;
+  stats = StepStats{};
+  trips.spec = new_trips;
+  trips.inserted_s.assign(new_trips.size(), -1.0);
+  trips.exit_s.assign(new_trips.size(), -1.0);
+  std::fill(alive.begin(), alive.end(), 0);
+  free_slots.clear();
+  for (int s = capacity - 1; s >= 0; --s) free_slots.push_back(s);
+  for (auto& l : lane_vehicles) l.clear();
+  std::fill(link_red.begin(), link_red.end(), 0);
+  for (auto& e : entry_trips) e.clear();
+  std::fill(entry_cursor.begin(), entry_cursor.end(), 0);
+  for (size_t t = 0; t < new_trips.size(); ++t) {
+    if (t > 0 && new_trips[t].scheduled_s < new_trips[t - 1].scheduled_s)
+      throw InvariantError("World::reset: trips must be sorted by scheduled time");
+    if (new_trips[t].route < 0 || new_trips[t].route >= static_cast<int>(sc.routes.size()))
+      throw InvariantError("World::reset: trip with unknown route");
+    entry_trips[sc.entry_of_route(new_trips[t].route)].push_back(static_cast<int>(t));
+  }
+}
+
+int World::num_waiting() const {
+  int n = 0;
+  for (size_t e = 0; e < entry_trips.size(); ++e)
+    for (size_t k = entry_cursor[e]; k < entry_trips[e].size(); ++k) {
+      if (trips.spec[entry_trips[e][k]].scheduled_s > time_s + 1e-9) break;
+      ++n;
+    }
+  return n;
+}
+
+int World::add_vehicle(int trip_id, int lane_idx, double pos, double speed) {
+  if (free_slots.empty()) return -1;
+  const int s = free_slots.back();
+  free_slots.pop_back();
+  const TripSpec& spec = trips.spec[trip_id];
+  alive[s] = 1;
+  trip[s] = trip_id;
+  route[s] = spec.route;
+  kind[s] = static_cast<uint8_t>(spec.kind);
+  lane[s] = lane_idx;
+  pos_m[s] = pos;
+  speed_mps[s] = speed;
+  accel_mps2[s] = 0.0;
+  length_m[s] = types[kind[s]].length_m;
+  speed_factor[s] = spec.speed_factor;
+  lookahead_speed_mps[s] = speed;
+  speed_gain_prob[s] = 0.0;
+  keep_right_prob[s] = 0.0;
+  turn_signal[s] = 0;
+  policy_controlled[s] = 0;
+  arrived[s] = 0;
+  changed_lane[s] = 0;
+  coop_speed_mps[s] = kNoCap;
+  merge_leader[s] = -1;
+  speed_cap_mps[s] = kNoCap;
+  lc_request_dir[s] = 0;
+  wait_link[s] = -1;
+  std::vector<int>& lv = lane_vehicles[lane_idx];
+  const auto at = std::upper_bound(lv.begin(), lv.end(), pos, [&](double p, int o) { return p < pos_m[o]; });
+  lv.insert(at, s);
+  for (size_t k = 0; k < lv.size(); ++k) rank[lv[k]] = static_cast<int>(k);
+  trips.inserted_s[trip_id] = time_s;
+  return s;
+}
+
+void World::remove_vehicle(int s) {
+  std::vector<int>& lv = lane_vehicles[lane[s]];
+  lv.erase(lv.begin() + rank[s]);
+  for (size_t k = rank[s]; k < lv.size(); ++k) rank[lv[k]] = static_cast<int>(k);
+  alive[s] = 0;
+  rank[s] = -1;
+  lane[s] = -1;
+  free_slots.push_back(s);
+}
+
+void World::sort_lane(int l) {
+  std::vector<int>& lv = lane_vehicles[l];
+  // Insertion sort: the order is nearly always already right; ties keep their previous order.
+  for (size_t i = 1; i < lv.size(); ++i) {
+    const int v = lv[i];
+    size_t j = i;
+    while (j > 0 && pos_m[lv[j - 1]] > pos_m[v]) {
+      lv[j] = lv[j - 1];
+      --j;
+    }
+    lv[j] = v;
+  }
+  for (size_t k = 0; k < lv.size(); ++k) rank[lv[k]] = static_cast<int>(k);
+}
+
+void set_speed_cap(World& w, int slot, double cap_mps) {
+  if (!(cap_mps >= 0.0)) throw InputError("speed cap must be non-negative");
+  w.speed_cap_mps[slot] = cap_mps;
+}
+
+void request_lane_change(World& w, int slot, int dir, double duration_s) {
+  if (dir != -1 && dir != 1) throw InputError("lane-change direction must be -1 (right) or +1 (left)");
+  w.lc_request_dir[slot] = static_cast<int8_t>(dir);
+  w.lc_request_until_s[slot] = w.time_s + duration_s;
+}
+
+void set_link_signal(World& w, int link, bool red) {
+  if (link < 0 || link >= static_cast<int>(w.link_red.size())) throw InputError("unknown link index");
+  w.link_red[link] = red ? 1 : 0;
+}
+
+}  // namespace fastsim

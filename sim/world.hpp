@@ -1,0 +1,128 @@
+// The mutable simulation state of one environment: vehicle columns (structure of arrays, indexed by
+// slot), per-lane ordering, per-entry insertion backlogs and the trip records used for metrics.
+// The network, scenario and route table are shared const& by every world.
+#pragma once
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <vector>
+
+#include "sim/demand.hpp"
+#include "sim/idm.hpp"
+#include "sim/network.hpp"
+#include "sim/route_table.hpp"
+#include "sim/scenario.hpp"
+#include "sim/vehicle_type.hpp"
+
+namespace fastsim {
+
+constexpr double kNoCap = std::numeric_limits<double>::infinity();
+
+struct SimConfig {
+  double step_length_s = 1.0;          // 1, 0.5, 0.25 or 0.1
+  double zipper_visibility_m = 100.0;  // SUMO's visibility on zipper links
+  double lane_change_request_s = 5.0;  // default duration of a lane-change command
+};
+
+// Checks a step length against the allowed values; throws InputError otherwise.
+void check_step_length(double dt);
+
+struct StepStats {
+  long long inserted = 0;
+  long long left = 0;
+  long long collisions = 0;  // pairs overlapping on a lane after a phase (must stay 0)
+  long long teleports = 0;   // fastsim never teleports; kept to mirror SUMO's report
+  long long dead_end_overruns = 0;  // a vehicle driving past a dead end (must stay 0)
+  double speed_sum_mps = 0.0;       // over vehicle-steps, for the mean speed
+  long long vehicle_steps = 0;
+};
+
+// Per scheduled vehicle, for metrics; -1 marks "not yet".
+struct TripRecords {
+  std::vector<TripSpec> spec;
+  std::vector<double> inserted_s;
+  std::vector<double> exit_s;
+};
+
+struct World {
+  World(const Network& net, const Scenario& sc, const RouteTable& routes, SimConfig cfg = {});
+
+  // Starts a new episode with these trips (sorted by scheduled time); keeps all capacity.
+  void reset(const std::vector<TripSpec>& trips);
+
+  const Network& net;
+  const Scenario& sc;
+  const RouteTable& routes;
+  SimConfig cfg;
+  std::array<VehicleType, kNumVehicleKinds> types;
+  std::array<IdmParams, kNumVehicleKinds> idm;
+
+  double time_s = 0.0;
+  long long step_index = 0;
+  StepStats stats;
+  TripRecords trips;
+
+  // --- vehicle columns, indexed by slot ---
+  int capacity = 0;
+  std::vector<uint8_t> alive;
+  std::vector<int> trip;          // index into trips
+  std::vector<int> route;
+  std::vector<uint8_t> kind;      // VehicleKind
+  std::vector<int> lane;
+  std::vector<double> pos_m;      // front bumper along the lane
+  std::vector<double> speed_mps;
+  std::vector<double> accel_mps2;
+  std::vector<double> length_m;
+  std::vector<double> speed_factor;
+  std::vector<double> lookahead_speed_mps;  // slowly decaying maximum of the own speed (LC2013)
+  std::vector<double> speed_gain_prob;      // > 0: left is better, < 0: right is better
+  std::vector<double> keep_right_prob;
+  std::vector<int8_t> turn_signal;          // -1 right, 0 none, +1 left
+  std::vector<uint8_t> policy_controlled;   // speed-gain and keep-right replaced by a controller
+  std::vector<uint8_t> arrived;             // passed the end of its route this step
+  std::vector<uint8_t> changed_lane;        // changed lane this step (at most one change)
+  // planning results of the current step
+  std::vector<double> v_pass_mps;  // speed if every link ahead may be passed
+  std::vector<double> v_wait_mps;  // speed if the first closed link ahead must be respected
+  std::vector<int> wait_link;      // that link, -1 if none within look-ahead
+  std::vector<double> v_next_mps;
+  // requests between vehicles, consumed by the next plan
+  std::vector<double> coop_speed_mps;  // an urgent changer asks this follower to slow to this speed
+  std::vector<int> merge_leader;       // the target-lane leader an urgent changer must fall in behind
+  // commands (TraCI-like)
+  std::vector<double> speed_cap_mps;
+  std::vector<int8_t> lc_request_dir;
+  std::vector<double> lc_request_until_s;
+  std::vector<int> free_slots;
+
+  // --- per lane: slots ordered by position, back of the lane first ---
+  std::vector<std::vector<int>> lane_vehicles;
+  std::vector<int> rank;  // slot -> index in lane_vehicles[lane]
+
+  // --- per link: a signal command (red = closed for everybody) ---
+  std::vector<uint8_t> link_red;
+
+  // --- per entry: trips in scheduled order and the next one to insert ---
+  std::vector<std::vector<int>> entry_trips;
+  std::vector<int> entry_cursor;
+
+  // scratch for the lane-change phase (no allocation per step)
+  std::vector<int> scratch;
+
+  const VehicleType& type_of(int slot) const { return types[kind[slot]]; }
+  const IdmParams& idm_of(int slot) const { return idm[kind[slot]]; }
+  double max_speed(int slot) const { return net.lanes[lane[slot]].speed_mps * speed_factor[slot]; }
+  int num_present() const { return capacity - static_cast<int>(free_slots.size()); }
+  int num_waiting() const;  // scheduled so far and not yet inserted
+
+  int add_vehicle(int trip_id, int lane, double pos, double speed);  // returns the slot
+  void remove_vehicle(int slot);
+  void sort_lane(int lane);  // restores the position order of one lane and its ranks
+};
+
+// Commands, the only way controllers act on the world.
+void set_speed_cap(World& w, int slot, double cap_mps);  // kNoCap clears
+void request_lane_change(World& w, int slot, int dir, double duration_s);  // dir -1 right, +1 left
+void set_link_signal(World& w, int link, bool red);
+
+}  // namespace fastsim
