@@ -23,7 +23,8 @@ constexpr double kSpeedGainThreshold = 0.2;        // change left when the gain 
 constexpr double kSpeedGainRight = 0.1;            // lcSpeedGainRight: right threshold is (0.2 / 0.1) / lcSpeedGain
 constexpr double kKeepRightTime_s = 5.0;           // LC2013's KEEP_RIGHT_TIME
 constexpr double kOvertakeRightSpeed_mps = 60.0 / 3.6;  // no overtaking on the right above this speed
-constexpr double kSpeedGainMinAhead_s = 20.0;      // the target lane must continue this long at current speed
+constexpr double kSpeedGainMinAhead_s = 20.0;
+constexpr double kStandstill_mps = 0.1;            // SUMO's halting threshold      // the target lane must continue this long at current speed
 
 enum class Reason { None, Strategic, Command, SpeedGain, KeepRight };
 
@@ -147,9 +148,10 @@ Safety check_change(const World& w, int i, int target) {
   if (s.follow.slot >= 0) {
     const int f = s.follow.slot;
     const double net = s.follow.gap_m - w.type_of(f).min_gap_m;
-    const double need = idm_secure_gap(w.idm_of(f), w.speed_mps[f], v) * safety;
-    s.blocked_by_follow = net < 0.0 || net < need;
-    s.follow_deficit_m = std::max(0.0, need - net);
+    const double secure = idm_secure_gap(w.idm_of(f), w.speed_mps[f], v);
+    s.blocked_by_follow = net < 0.0 || net < secure * safety;
+    // A helping follower opens its own secure gap; a changer asking for more (lcAssertive < 1) waits.
+    s.follow_deficit_m = std::max(0.0, secure - net);
   }
   s.safe = !s.blocked_by_lead && !s.blocked_by_follow;
   return s;
@@ -198,13 +200,22 @@ void consider_vehicle(World& w, int i) {
   }
   if (!want.urgent) return;
   // Urgent and blocked: ask the follower to open the gap, fall in behind the leader.
-  if (s.blocked_by_follow) {
+  // A follower that cannot open the gap by braking (it is alongside, or we stand still so no braking
+  // of its can make room) is let past: we fall in behind it. Otherwise it is asked to slow down.
+  bool follower_passes = false;
+  if (s.blocked_by_follow && s.follow_deficit_m > 0.0) {
     const int f = s.follow.slot;
     const double vf = w.speed_mps[f];
-    const double help = std::max(vf - w.type_of(f).decel_mps2 * dt, v - s.follow_deficit_m / dt);
-    w.coop_speed_mps[f] = std::min(w.coop_speed_mps[f], std::max(0.0, std::min(vf, help)));
+    const double vf_braked = std::max(0.0, vf - w.type_of(f).decel_mps2 * dt);
+    follower_passes = s.follow.gap_m < 0.0 || v < kStandstill_mps;
+    if (follower_passes) {
+      w.merge_leader[i] = f;
+    } else {
+      const double help = std::max(vf_braked, v - s.follow_deficit_m / dt);
+      w.coop_speed_mps[f] = std::min(w.coop_speed_mps[f], std::min(vf, help));
+    }
   }
-  if (s.blocked_by_lead) w.merge_leader[i] = s.lead.slot;
+  if (s.blocked_by_lead && !follower_passes) w.merge_leader[i] = s.lead.slot;
 }
 
 }  // namespace

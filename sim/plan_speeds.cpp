@@ -7,47 +7,100 @@
 namespace fastsim {
 namespace {
 
-// The nearest vehicle on a zipper link's foe approach that is ahead of us in merge order (closer to
-// the merge point), projected onto our path. Ties go to the link with the lower request index.
-// Returns the bumper gap to it through `gap_out` and its speed through `speed_out`.
-bool zipper_virtual_leader(const World& w, int self, int link, double dist_to_merge, double* gap_out,
-                           double* speed_out) {
+constexpr double kZipperAdaptTime_s = 10.0;  // SUMO: foes are ignored beyond 10 s and 100 m of the link
+constexpr double kZipperLookahead_s = 4.0;   // SUMO: myLookaheadTimeZipper for time-window conflicts
+
+// Time to cover `dist` accelerating from v towards v_max (SUMO's estimate via the average speed).
+double arrival_time_s(double dist, double v, double v_max, double accel, double* v_end) {
+  *v_end = std::min(v_max, std::sqrt(v * v + 2.0 * accel * dist));
+  return dist / std::max(kIdmNumericalEps, 0.5 * (v + *v_end));
+}
+
+// SUMO's couldBrakeForLeader: the follower is behind and could brake for 1 s to stay behind.
+bool could_brake_for(double follow_dist, double leader_dist, double v_follow, double b_follow, double v_leader) {
+  return follow_dist > leader_dist && follow_dist - leader_dist > v_follow - b_follow - v_leader;
+}
+
+// Zipper merging (SUMO's MSLink::getZipperSpeed): adapt to every foe approaching the other merging link
+// that will arrive first, spreading the needed deceleration over the time to the link; follow vehicles
+// already on the foe's internal lane. `dist` is our distance to the link, `via_len` our internal lane.
+double zipper_speed(const World& w, int self, int link, double dist, double via_len, double v_safe) {
+  const double dt = w.cfg.step_length_s;
   const Link& lk = w.net.links[link];
-  const Link& foe = w.net.links[lk.foes.front()];
-  const int foe_from = foe.from_lane, foe_via = foe.next_lane;
-  const double via_len = w.net.lanes[foe_via].length_m, from_len = w.net.lanes[foe_from].length_m;
-  const bool foe_first_on_tie = foe.request_index < lk.request_index;
-  auto ahead = [&](double d) { return d < dist_to_merge || (d == dist_to_merge && foe_first_on_tie); };
-  int best = -1;
-  double best_d = -1.0;
-  // On the foe's approach lane: the vehicle with the largest distance that is still ahead of us.
-  const std::vector<int>& lf = w.lane_vehicles[foe_from];
-  for (int o : lf) {  // back of the lane first = largest distance first
-    if (o == self || w.arrived[o]) continue;
-    const double d = from_len - w.pos_m[o] + via_len;
-    if (d > dist_to_merge + w.cfg.zipper_visibility_m) continue;
-    if (w.routes.step(w.route[o], foe_from).link != lk.foes.front()) continue;
-    if (ahead(d)) {
-      best = o;
-      best_d = d;
-      break;
-    }
+  const int foe_link = lk.foes.front();
+  const Link& foe = w.net.links[foe_link];
+  const VehicleType& t = w.type_of(self);
+  const IdmParams& p = w.idm_of(self);
+  const double v = w.speed_mps[self];
+  const double v_max = w.max_speed(self);
+  const double v0 = std::min(v_max, w.speed_cap_mps[self]);
+  double v_end_ego = 0.0;
+  const double t_ego = arrival_time_s(dist, v, v_max, t.accel_mps2, &v_end_ego);
+  // Vehicles already inside the junction on the foe's internal lane: follow the rearmost if it merges first.
+  const std::vector<int>& on_via = w.lane_vehicles[foe.next_lane];
+  if (!on_via.empty()) {
+    const int f = on_via.front();
+    const double foe_merge = w.net.lanes[foe.next_lane].length_m - w.pos_m[f];
+    const double gap = dist + via_len - foe_merge - w.length_m[f];
+    v_safe = std::min(v_safe, idm_next_speed(p, v, w.speed_mps[f], gap, v0, dt, true));
   }
-  if (best < 0) {
-    const std::vector<int>& lv = w.lane_vehicles[foe_via];
-    for (int o : lv) {
-      const double d = via_len - w.pos_m[o];
-      if (ahead(d)) {
-        best = o;
-        best_d = d;
-        break;
-      }
-    }
+  if (t_ego > kZipperAdaptTime_s && dist > w.cfg.zipper_visibility_m) return v_safe;
+  const int foe_lane = foe.from_lane;
+  const double foe_lane_len = w.net.lanes[foe_lane].length_m;
+  const std::vector<int>& approaching = w.lane_vehicles[foe_lane];
+  for (auto it = approaching.rbegin(); it != approaching.rend(); ++it) {
+    const int f = *it;
+    if (w.arrived[f] || w.routes.step(w.route[f], foe_lane).link != foe_link) continue;
+    const double foe_dist = foe_lane_len - w.pos_m[f];
+    if (foe_dist > std::max(w.cfg.zipper_visibility_m, dist + w.cfg.zipper_visibility_m)) break;
+    const VehicleType& ft = w.type_of(f);
+    const double u = w.speed_mps[f];
+    const double u_max = w.max_speed(f);
+    double u_end = 0.0;
+    const double t_foe = arrival_time_s(foe_dist, u, u_max, ft.accel_mps2, &u_end);
+    // SUMO collects a foe only when the junction time windows come within the zipper look-ahead.
+    const double ego_leave = t_ego + (via_len + w.length_m[self]) / std::max(kIdmNumericalEps, v_end_ego);
+    const double foe_leave = t_foe + (w.net.lanes[foe.next_lane].length_m + w.length_m[f]) / std::max(kIdmNumericalEps, u_end);
+    const bool windows_close = foe_leave < t_ego ? t_ego - foe_leave < kZipperLookahead_s : t_foe <= ego_leave + kZipperLookahead_s;
+    if (!windows_close) continue;
+    const bool foe_later = t_foe > t_ego;
+    if ((foe_later && !could_brake_for(dist, foe_dist, v, t.decel_mps2, u)) ||
+        could_brake_for(foe_dist, dist, u, ft.decel_mps2, v) ||
+        (t_foe == t_ego && foe_dist == dist && w.net.lanes[w.lane[self]].index < w.net.lanes[foe_lane].index))
+      continue;
+    const double u_avg = 0.5 * (u + u_end);
+    const double tf = std::max(1.0, std::ceil(foe_dist / std::max(kIdmNumericalEps, u_avg) / dt) * dt);
+    const double v_end = std::min(v_end_ego, u_end);
+    const double v_avg = 0.5 * (v + v_end);
+    const double te = std::max(1.0, std::ceil(dist / std::max(kIdmNumericalEps, v_avg) / dt) * dt);
+    const double net_gap = dist - w.length_m[f] - t.min_gap_m - foe_dist;
+    const double safe_gap = idm_secure_gap(p, v_end, u_end);
+    const double delta_gap = net_gap + tf * u_avg - safe_gap - v_avg * tf;
+    const double v_safe_gap = v + 2.0 * delta_gap / (tf * tf) * dt;
+    const double v_follow = idm_next_speed(p, v, u, net_gap + t.min_gap_m, v0, dt, true);
+    const double wgt = std::min(1.0, te / 10.0);
+    const double max_decel = wgt * t.decel_mps2 + (1.0 - wgt) * t.emergency_decel_mps2;
+    const double v_zipper = std::max({v_follow, v - max_decel * dt, wgt * v_safe_gap + (1.0 - wgt) * v_follow});
+    v_safe = std::min(v_safe, v_zipper);
   }
-  if (best < 0) return false;
-  *gap_out = dist_to_merge - best_d - w.length_m[best];
-  *speed_out = w.speed_mps[best];
-  return true;
+  return v_safe;
+}
+
+// Already on a zipper's internal lane: follow the vehicle on the foe internal lane that is closest
+// behind the merge point among those that merge before us.
+double zipper_inside_speed(const World& w, int self, int link, double v_safe) {
+  const Link& foe = w.net.links[w.net.links[link].foes.front()];
+  const double my_merge = w.net.lanes[w.lane[self]].length_m - w.pos_m[self];
+  const double foe_len = w.net.lanes[foe.next_lane].length_m;
+  const bool foe_first_on_tie = foe.request_index < w.net.links[link].request_index;
+  for (int f : w.lane_vehicles[foe.next_lane]) {  // back first: largest distance to the merge first
+    const double d = foe_len - w.pos_m[f];
+    if (d > my_merge || (d == my_merge && !foe_first_on_tie)) continue;
+    const double v0 = std::min(w.max_speed(self), w.speed_cap_mps[self]);
+    return std::min(v_safe, idm_next_speed(w.idm_of(self), w.speed_mps[self], w.speed_mps[f],
+                                           my_merge - d - w.length_m[f], v0, w.cfg.step_length_s, true));
+  }
+  return v_safe;
 }
 
 }  // namespace
@@ -70,14 +123,13 @@ void plan_speeds(World& w) {
     int wait_link = -1;
     auto follow = [&](double gap, double v_lead) { return idm_next_speed(p, v, v_lead, gap, v0, dt, true); };
 
-    auto zipper = [&](int link, double dist_to_merge) {
-      double gap = 0.0, v_foe = 0.0;
-      if (zipper_virtual_leader(w, i, link, dist_to_merge, &gap, &v_foe)) v_pass = std::min(v_pass, follow(gap, v_foe));
+    auto zipper = [&](int link, double dist_to_link) {
+      v_pass = zipper_speed(w, i, link, dist_to_link, w.net.lanes[w.net.links[link].next_lane].length_m, v_pass);
     };
     // Already on a zipper's internal lane: keep the merge order up to the merge point.
     const int entered_by = w.net.lanes[lane].entered_by_link;
     if (entered_by >= 0 && w.net.links[entered_by].state == LinkState::Zipper)
-      zipper(entered_by, w.net.lanes[lane].length_m - w.pos_m[i]);
+      v_pass = zipper_inside_speed(w, i, entered_by, v_pass);
 
     const std::vector<int>& lv = w.lane_vehicles[lane];
     const int k = w.rank[i];
@@ -89,7 +141,7 @@ void plan_speeds(World& w) {
       const RouteStep& st = w.routes.step(w.route[i], lane);
       const double seen = w.net.lanes[lane].length_m - w.pos_m[i];
       if (st.link >= 0 && w.net.links[st.link].state == LinkState::Zipper && seen <= w.cfg.zipper_visibility_m)
-        zipper(st.link, seen + w.net.lanes[st.next_lane].length_m);
+        zipper(st.link, seen);
     } else {
       // Walk the route ahead: lane ends, links, the first vehicle on a later lane.
       const double look_ahead =
@@ -111,7 +163,7 @@ void plan_speeds(World& w) {
           v_stop_at_link = idm_stop_speed(p, v, seen - kStoplineGap_m, v0, dt);
         }
         if (link.state == LinkState::Zipper && seen <= w.cfg.zipper_visibility_m)
-          zipper(st.link, seen + w.net.lanes[next].length_m);
+          zipper(st.link, seen);
         // A slower lane ahead: arrive there at its limit (braking with decel over the distance seen).
         const double v_lim_next = w.net.lanes[next].speed_mps * w.speed_factor[i];
         if (v_lim_next < v) v_pass = std::min(v_pass, std::sqrt(v_lim_next * v_lim_next + 2.0 * type.decel_mps2 * seen));
