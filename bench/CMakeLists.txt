@@ -1,1 +1,3 @@
-
+# Speed benchmarks: a separate program, never a test.
+add_executable(fastsim-bench fastsim_bench.cpp)
+target_link_libraries(fastsim-bench PRIVATE fastsim_sim CLI11::CLI11)

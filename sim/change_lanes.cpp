@@ -209,13 +209,20 @@ void consider_vehicle(World& w, int i) {
     const double vf_braked = std::max(0.0, vf - w.type_of(f).decel_mps2 * dt);
     follower_passes = s.follow.gap_m < 0.0 || v < kStandstill_mps;
     if (follower_passes) {
-      w.merge_leader[i] = f;
+      if (vf > v) w.merge_leader[i] = f;  // it is overtaking: fall in behind it
     } else {
       const double help = std::max(vf_braked, v - s.follow_deficit_m / dt);
       w.coop_speed_mps[f] = std::min(w.coop_speed_mps[f], std::min(vf, help));
     }
   }
-  if (s.blocked_by_lead && !follower_passes) w.merge_leader[i] = s.lead.slot;
+  // Fall in behind a blocking leader only where the gap behind it could take us.
+  if (s.blocked_by_lead && !follower_passes) {
+    const VehicleType& t = w.type_of(i);
+    const double room = s.follow.slot < 0 ? kNeighbourLookAround_m
+                                          : s.lead.gap_m + s.follow.gap_m + w.length_m[i];  // leader back to follower front
+    if (room >= w.length_m[i] + t.min_gap_m + (s.follow.slot < 0 ? 0.0 : w.type_of(s.follow.slot).min_gap_m))
+      w.merge_leader[i] = s.lead.slot;
+  }
 }
 
 }  // namespace

@@ -73,8 +73,11 @@ inline double idm_stop_speed(const IdmParams& p, double v, double gap_m, double 
   if (gap_m < kStopReachedGap) return 0.0;
   const double vs = idm_next_speed(p, v, 0.0, gap_m, v0, dt, false);
   constexpr double kAtRest = 0.01;
-  if (v < kAtRest && vs < kAtRest) return std::min(v0, safe_stop_speed_euler(gap_m, p.decel_mps2, dt, dt));
-  return vs;
+  const double v_stop = (v < kAtRest && vs < kAtRest) ? std::min(v0, safe_stop_speed_euler(gap_m, p.decel_mps2, dt, dt)) : vs;
+  // IDM's sub-steps chatter near rest (the speed reaches 0, then s* = 0 lets it accelerate again), which
+  // could carry the Euler update past the stop point; SUMO then makes an emergency stop at the lane end.
+  // We bound the step's travel by the gap instead.
+  return std::min(v_stop, gap_m / dt);
 }
 
 // Net gap (beyond minGap) a follower at v needs behind a leader at v_lead (lane changes, insertion).

@@ -42,7 +42,13 @@ bool try_insert(World& w, int trip_id) {
   if (chosen_leader.slot >= 0) {
     const double net_gap = chosen_leader.gap_m - pos - type.min_gap_m;
     if (net_gap < 0.0) return false;
-    v = std::min(v, idm_insertion_speed(p, net_gap, w.speed_mps[chosen_leader.slot]));
+    const int leader = chosen_leader.slot;
+    v = std::min(v, idm_insertion_speed(p, net_gap, w.speed_mps[leader]));
+    // Also able to stop behind the leader should it brake at its own decel (Euler braking distances),
+    // so that an insertion into a queue that is still closing never needs an emergency stop.
+    const double dt = w.cfg.step_length_s;
+    const double leader_stop = brake_gap_euler(w.speed_mps[leader], w.type_of(leader).decel_mps2, 0.0, dt);
+    v = std::min(v, safe_stop_speed_euler(net_gap + leader_stop, type.decel_mps2, type.tau_s, dt));
   }
   // Be able to stop before a dead end of the route ahead.
   const double cont = w.routes.continuation(route, chosen);

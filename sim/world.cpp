@@ -135,6 +135,24 @@ int World::add_vehicle(int trip_id, int lane_idx, double pos, double speed) {
   return s;
 }
 
+int World::spawn_vehicle(int route_idx, VehicleKind k, int lane_idx, double pos, double speed, double sf) {
+  if (route_idx < 0 || route_idx >= static_cast<int>(sc.routes.size())) throw InputError("spawn_vehicle: unknown route");
+  if (lane_idx < 0 || lane_idx >= static_cast<int>(net.lanes.size())) throw InputError("spawn_vehicle: unknown lane");
+  if (routes.step(route_idx, lane_idx).next_lane == kOffRoute)
+    throw InputError("spawn_vehicle: lane '" + net.lanes[lane_idx].id + "' is not on route '" + sc.routes[route_idx].id + "'");
+  TripSpec spec;
+  spec.scheduled_s = time_s;
+  spec.route = route_idx;
+  spec.kind = k;
+  spec.speed_factor = sf;
+  trips.spec.push_back(spec);
+  trips.inserted_s.push_back(-1.0);
+  trips.exit_s.push_back(-1.0);
+  const int s = add_vehicle(static_cast<int>(trips.spec.size()) - 1, lane_idx, pos, speed);
+  if (s < 0) throw InputError("spawn_vehicle: the world is full");
+  return s;
+}
+
 void World::remove_vehicle(int s) {
   std::vector<int>& lv = lane_vehicles[lane[s]];
   lv.erase(lv.begin() + rank[s]);

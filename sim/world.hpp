@@ -115,7 +115,10 @@ struct World {
   int num_present() const { return capacity - static_cast<int>(free_slots.size()); }
   int num_waiting() const;  // scheduled so far and not yet inserted
 
-  int add_vehicle(int trip_id, int lane, double pos, double speed);  // returns the slot
+  int add_vehicle(int trip_id, int lane, double pos, double speed);  // returns the slot, -1 when full
+  // Places a vehicle directly (scripted scenarios, like TraCI's Vehicle.add + moveTo): a trip record is
+  // appended, scheduled and inserted now. Returns the slot; throws InputError when the world is full.
+  int spawn_vehicle(int route, VehicleKind kind, int lane, double pos, double speed, double speed_factor = 1.0);
   void remove_vehicle(int slot);
   void sort_lane(int lane);  // restores the position order of one lane and its ranks
 };

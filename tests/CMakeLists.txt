@@ -1,1 +1,29 @@
+# Catch2 unit / property / scenario tests (tags: [unit] [property] [scenario] [cli]) and CLI tests on
+# the built binaries. Benchmarks are not tests.
+find_package(Catch2 2 REQUIRED)
+include(Catch)
 
+add_executable(fastsim_tests
+  main.cpp
+  test_helpers.cpp
+  sim/test_idm.cpp
+  sim/test_net_reader.cpp
+  sim/test_lane_change.cpp
+  sim/test_zipper.cpp
+  sim/test_insertion.cpp
+  sim/test_invariants.cpp
+)
+target_link_libraries(fastsim_tests PRIVATE fastsim_sim Catch2::Catch2)
+target_compile_definitions(fastsim_tests PRIVATE FASTSIM_TEST_MAPS_DIR="${FASTSIM_MAPS_DIR}")
+catch_discover_tests(fastsim_tests)
+
+# Bad input to the built program: a one-line error and a non-zero exit.
+set(EXPECT_ERROR ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_error.sh)
+set(RUN $<TARGET_FILE:fastsim-run>)
+add_test(NAME cli.unknown_map COMMAND ${EXPECT_ERROR} "unknown map 'nowhere'" ${RUN} --map nowhere --demand 2000)
+add_test(NAME cli.negative_demand COMMAND ${EXPECT_ERROR} "--demand" ${RUN} --map lane_drop --demand -5)
+add_test(NAME cli.bad_step_length COMMAND ${EXPECT_ERROR} "step length" ${RUN} --map lane_drop --demand 100 --step-length 0.3)
+add_test(NAME cli.av_share_range COMMAND ${EXPECT_ERROR} "--av-share" ${RUN} --map lane_drop --demand 100 --av-share 1.5)
+add_test(NAME cli.malformed_net COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_maps.sh ${RUN} ${FASTSIM_MAPS_DIR})
+add_test(NAME cli.help COMMAND ${RUN} --help)
+set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "--demand")

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Installs the Debian packages fastsim builds with (run as root on a fresh Debian machine).
+# WITH_SUMO=1 also installs SUMO 1.15 (validation only; netconvert rebuilds the committed nets).
+set -euo pipefail
+pkgs=(build-essential cmake libeigen3-dev libcli11-dev catch2 libpugixml-dev nlohmann-json3-dev
+      python3-matplotlib python3-numpy)
+[ "${WITH_SUMO:-0}" = 1 ] && pkgs+=(sumo)
+missing=()
+for p in "${pkgs[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
+if [ ${#missing[@]} -gt 0 ]; then
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
+fi

@@ -1,0 +1,35 @@
+#!/usr/bin/env bash
+# usage: bad_maps.sh FASTSIM_RUN MAPS_DIR — damaged copies of a map must give one-line errors naming
+# the file, never a crash.
+set -u
+run=$1; maps=$2
+here=$(cd "$(dirname "$0")" && pwd)
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+fail=0
+make_map() { mkdir -p "$tmp/$1"; cp "$maps/lane_drop/scenario.json" "$maps/lane_drop/lane_drop.net.xml" "$tmp/$1/"; }
+expect() { "$here/expect_error.sh" "$2" "$run" --maps-dir "$tmp" --map "$1" --demand 1000 --duration 10 || fail=1; }
+
+make_map truncated_xml
+head -c 2000 "$maps/lane_drop/lane_drop.net.xml" > "$tmp/truncated_xml/lane_drop.net.xml"
+expect truncated_xml "lane_drop.net.xml: malformed XML"
+
+make_map traffic_light
+sed -i 's/type="zipper"/type="traffic_light"/' "$tmp/traffic_light/lane_drop.net.xml"
+expect traffic_light "is a traffic light"
+
+make_map bad_number
+sed -i 's/length="192.00"/length="abc"/' "$tmp/bad_number/lane_drop.net.xml"
+expect bad_number "is not a number"
+
+make_map bad_json
+printf '{"map": "x", "net_file": "lane_drop.net.xml", "routes": [' > "$tmp/bad_json/scenario.json"
+expect bad_json "scenario.json: malformed JSON"
+
+make_map unknown_edge
+sed -i 's/"e4", "e2", "e1"/"e4", "e9", "e1"/' "$tmp/unknown_edge/scenario.json"
+expect unknown_edge "unknown edge 'e9'"
+
+make_map missing_net
+rm "$tmp/missing_net/lane_drop.net.xml"
+expect missing_net "cannot open network file"
+exit $fail

@@ -1,0 +1,47 @@
+// Insertion: best lane, highest safe speed, FIFO backlog per entry.
+#include <catch2/catch.hpp>
+
+#include "sim/step.hpp"
+#include "tests/test_helpers.hpp"
+
+using namespace fastsim;
+
+TEST_CASE("insertion uses the freest lane at the highest safe speed", "[scenario][insertion]") {
+  auto w = test::empty_world("lane_drop");
+  const int route = test::route_index(*w, "through");
+  std::vector<TripSpec> trips(1);
+  trips[0].route = route;
+  trips[0].scheduled_s = 0.0;
+  trips[0].speed_factor = 1.0;
+  w->reset(trips);
+  // Lanes 0..2 of e4 hold a slow vehicle near the start; lane 3 is free.
+  for (int l = 0; l < 3; ++l)
+    w->spawn_vehicle(route, VehicleKind::Human, w->net.edges[w->net.edge_index("e4")].lanes[l], 30.0, 5.0);
+  step(*w);
+  REQUIRE(w->trips.inserted_s[0] == 0.0);
+  int slot = -1;
+  for (int i = 0; i < w->capacity; ++i)
+    if (w->alive[i] && w->trip[i] == 0) slot = i;
+  REQUIRE(slot >= 0);
+  CHECK(w->lane[slot] == test::lane_index(*w, "e4_3"));
+  CHECK(w->speed_mps[slot] == Approx(27.78));  // departSpeed="max": speed limit x speedFactor 1
+}
+
+TEST_CASE("a blocked entry keeps a FIFO backlog and counts the waiting in travel time", "[scenario][insertion]") {
+  auto w = test::empty_world("lane_drop");
+  const int route = test::route_index(*w, "through");
+  std::vector<TripSpec> trips(40);
+  for (size_t k = 0; k < trips.size(); ++k) {
+    trips[k].route = route;
+    trips[k].scheduled_s = 0.0;  // all at once: four lanes take at most four per step
+    trips[k].speed_factor = 1.0;
+  }
+  w->reset(trips);
+  step(*w);
+  CHECK(w->num_present() <= 4);
+  CHECK(w->num_waiting() == 40 - w->num_present());
+  run_until(*w, 120.0);
+  // FIFO: insertion times never decrease along the schedule order of one entry.
+  for (size_t k = 1; k < trips.size(); ++k) CHECK(w->trips.inserted_s[k] >= w->trips.inserted_s[k - 1]);
+  CHECK(w->trips.inserted_s.back() > 0.0);
+}

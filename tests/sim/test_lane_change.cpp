@@ -1,0 +1,103 @@
+// Lane changing on scripted scenes of the on_ramp map: assertiveness, speed gain, strategic changes
+// before the dead-end acceleration lane, and lane-change commands.
+#include <catch2/catch.hpp>
+
+#include "sim/step.hpp"
+#include "tests/test_helpers.hpp"
+
+using namespace fastsim;
+using test::lane_index;
+using test::route_index;
+
+TEST_CASE("a conservative AV rejects a merge gap an assertive driver takes", "[scenario][lane_change]") {
+  for (VehicleKind kind : {VehicleKind::Human, VehicleKind::ConservativeAv}) {
+    auto w = test::empty_world("on_ramp");
+    // Follower on the target lane 30 m (net of minGap) behind the merger's back, both at 20 m/s:
+    // more than the follower's secure gap (~22 m after one step), less than ten times it.
+    const int ego = w->spawn_vehicle(route_index(*w, "ramp"), kind, lane_index(*w, "merge_0"), 100.0, 20.0);
+    w->spawn_vehicle(route_index(*w, "freeway"), VehicleKind::Human, lane_index(*w, "merge_1"), 100.0 - 5.0 - 2.5 - 30.0, 20.0);
+    step(*w);
+    if (kind == VehicleKind::Human) CHECK(w->lane[ego] == lane_index(*w, "merge_1"));
+    else CHECK(w->lane[ego] == lane_index(*w, "merge_0"));
+  }
+}
+
+TEST_CASE("speed-gain changes vanish with lcSpeedGain 0", "[scenario][lane_change]") {
+  for (VehicleKind kind : {VehicleKind::Human, VehicleKind::ConservativeAv}) {
+    auto w = test::empty_world("on_ramp");
+    const int route = route_index(*w, "freeway");
+    const int slow = w->spawn_vehicle(route, VehicleKind::Human, lane_index(*w, "main_in_0"), 120.0, 5.0);
+    set_speed_cap(*w, slow, 5.0);
+    const int ego = w->spawn_vehicle(route, kind, lane_index(*w, "main_in_0"), 40.0, 15.0);
+    bool went_left = false;
+    for (int t = 0; t < 12 && w->alive[ego]; ++t) {
+      step(*w);
+      went_left |= w->lane[ego] == lane_index(*w, "main_in_1");
+    }
+    CHECK(went_left == (kind == VehicleKind::Human));
+    CHECK(w->stats.collisions == 0);
+  }
+}
+
+TEST_CASE("a ramp vehicle changes lane before the acceleration lane ends", "[scenario][lane_change]") {
+  auto w = test::empty_world("on_ramp");
+  const int acc = lane_index(*w, "merge_0");
+  const int merge_edge = w->net.edge_index("merge");
+  const int ego = w->spawn_vehicle(route_index(*w, "ramp"), VehicleKind::Human, lane_index(*w, "ramp_0"), 10.0, 15.0);
+  double first_pos_on_merge = -1.0, max_pos_on_acc = 0.0;
+  int lane_after = -1;
+  while (w->alive[ego] && w->time_s < 120.0) {
+    step(*w);
+    if (!w->alive[ego]) break;
+    if (w->net.lanes[w->lane[ego]].edge != merge_edge) continue;
+    if (first_pos_on_merge < 0.0) first_pos_on_merge = w->pos_m[ego];
+    if (w->lane[ego] == acc) max_pos_on_acc = std::max(max_pos_on_acc, w->pos_m[ego]);
+    lane_after = w->lane[ego];
+  }
+  // The change is urgent at once on a 266 m acceleration lane: made in the first steps on it.
+  CHECK(first_pos_on_merge >= 0.0);
+  CHECK(max_pos_on_acc < 0.5 * w->net.lanes[acc].length_m);
+  CHECK(lane_after != acc);
+  CHECK(w->trips.exit_s[0] > 0.0);
+  CHECK(w->stats.dead_end_overruns == 0);
+}
+
+TEST_CASE("a blocked merger stops at the dead end and waits", "[scenario][lane_change]") {
+  auto w = test::empty_world("on_ramp");
+  const int target = lane_index(*w, "merge_1");
+  const int route = route_index(*w, "freeway");
+  // A standing column on the target lane (vehicles 7.5 m apart, held by speed caps of 0).
+  for (double pos = 7.0; pos < w->net.lanes[target].length_m; pos += 7.5)
+    set_speed_cap(*w, w->spawn_vehicle(route, VehicleKind::Human, target, pos, 0.0), 0.0);
+  const int acc = lane_index(*w, "merge_0");
+  const int ego = w->spawn_vehicle(route_index(*w, "ramp"), VehicleKind::Human, acc, 150.0, 15.0);
+  for (int t = 0; t < 60; ++t) step(*w);
+  CHECK(w->lane[ego] == acc);
+  CHECK(w->speed_mps[ego] < 0.1);
+  CHECK(w->pos_m[ego] <= w->net.lanes[acc].length_m);
+  CHECK(w->pos_m[ego] > w->net.lanes[acc].length_m - 1.0);
+  CHECK(w->stats.dead_end_overruns == 0);
+  CHECK(w->stats.collisions == 0);
+}
+
+TEST_CASE("a lane-change command is executed when safe and expires otherwise", "[scenario][lane_change]") {
+  auto w = test::empty_world("on_ramp");
+  const int route = route_index(*w, "freeway");
+  const int l0 = lane_index(*w, "main_in_0"), l1 = lane_index(*w, "main_in_1");
+  const int free_ego = w->spawn_vehicle(route, VehicleKind::Av, l0, 50.0, 20.0);
+  request_lane_change(*w, free_ego, +1, 5.0);
+  // A second AV with a vehicle right beside it on the target lane, moving at the same speed.
+  const int boxed = w->spawn_vehicle(route, VehicleKind::Av, l0, 150.0, 20.0);
+  const int beside = w->spawn_vehicle(route, VehicleKind::Human, l1, 151.0, 20.0);
+  set_speed_cap(*w, beside, 20.0);
+  set_speed_cap(*w, boxed, 20.0);
+  w->policy_controlled[boxed] = 1;  // no speed gain or keep right of its own
+  request_lane_change(*w, boxed, +1, 3.0);
+  step(*w);
+  CHECK(w->lane[free_ego] == l1);
+  CHECK(w->lc_request_dir[free_ego] == 0);
+  CHECK(w->lane[boxed] == l0);
+  for (int t = 0; t < 4; ++t) step(*w);
+  CHECK(w->lane[boxed] == l0);
+  CHECK(w->lc_request_dir[boxed] == 0);  // expired after 3 s
+}
