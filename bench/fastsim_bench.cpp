@@ -1,14 +1,14 @@
 // fastsim-bench: speed of the simulator (SPEC §11). Vehicle-steps per second per map at the map's
 // highest (congested) input, with one thread and with all threads stepping many environments, after
 // checking that the timed run is correct (no collisions, no dead-end overruns, vehicles conserved).
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 #include <omp.h>
 
+#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <memory>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -71,10 +71,11 @@ BenchRow bench_map(const Map& map, const RouteTable& routes, int threads, int en
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Simulator speed: vehicle-steps per second per map at its highest input, with one thread and\n"
-               "with all threads (environments stepped in parallel with OpenMP). Each timed run is checked\n"
-               "for collisions, dead-end overruns and vehicle conservation first.",
-               "fastsim-bench"};
+  CLI::App app{
+      "Simulator speed: vehicle-steps per second per map at its highest input, with one thread and\n"
+      "with all threads (environments stepped in parallel with OpenMP). Each timed run is checked\n"
+      "for collisions, dead-end overruns and vehicle conservation first.",
+      "fastsim-bench"};
   std::vector<std::string> maps;
   int envs = 8;
   double duration_s = 1200.0;
@@ -83,7 +84,9 @@ int main(int argc, char** argv) {
   std::string dir;
   app.add_option("--maps", maps, "Maps to measure (default: every map in the maps directory)");
   app.add_option("--envs", envs, "Environments per measurement")->check(CLI::PositiveNumber)->capture_default_str();
-  app.add_option("--duration", duration_s, "Simulated seconds per environment")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--duration", duration_s, "Simulated seconds per environment")
+      ->check(CLI::PositiveNumber)
+      ->capture_default_str();
   app.add_option("--seed", seed, "Random seed of the episodes")->capture_default_str();
   app.add_flag("--json", json, "Print one JSON array of rows (keys: map, threads, vehicle_steps_per_s, ...)");
   app.add_option("--maps-dir", dir, "Directory holding the maps");
@@ -103,16 +106,23 @@ int main(int argc, char** argv) {
         if (!json) {
           const BenchRow& r = rows.back();
           std::printf("%-10s %6.0f veh/h  threads %d  envs %d  mean %.0f vehicles  %.3f s  %.2f M vehicle-steps/s\n",
-                      r.map.c_str(), r.demand_vph, r.threads, r.envs, r.mean_vehicles, r.wall_s, r.vehicle_steps_per_s / 1e6);
+                      r.map.c_str(), r.demand_vph, r.threads, r.envs, r.mean_vehicles, r.wall_s,
+                      r.vehicle_steps_per_s / 1e6);
         }
       }
     }
     if (json) {
       nlohmann::json out = nlohmann::json::array();
       for (const BenchRow& r : rows)
-        out.push_back({{"map", r.map}, {"demand_vph", r.demand_vph}, {"threads", r.threads}, {"envs", r.envs},
-                       {"vehicle_steps", r.vehicle_steps}, {"wall_s", r.wall_s}, {"mean_vehicles", r.mean_vehicles},
-                       {"vehicle_steps_per_s", r.vehicle_steps_per_s}, {"car_follow_model", "idm"}});
+        out.push_back({{"map", r.map},
+                       {"demand_vph", r.demand_vph},
+                       {"threads", r.threads},
+                       {"envs", r.envs},
+                       {"vehicle_steps", r.vehicle_steps},
+                       {"wall_s", r.wall_s},
+                       {"mean_vehicles", r.mean_vehicles},
+                       {"vehicle_steps_per_s", r.vehicle_steps_per_s},
+                       {"car_follow_model", "idm"}});
       std::printf("%s\n", out.dump(2).c_str());
     }
     return 0;

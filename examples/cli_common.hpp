@@ -1,7 +1,6 @@
 // Shared pieces of the command-line programs: one-line errors and exit codes.
 #pragma once
 #include <CLI/CLI.hpp>
-
 #include <cstdio>
 #include <exception>
 #include <functional>

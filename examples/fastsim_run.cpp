@@ -1,9 +1,9 @@
 // fastsim-run: simulate episodes of a map at a demand level and print the metrics of §8.
-#include <CLI/CLI.hpp>
-#include <nlohmann/json.hpp>
 #include <omp.h>
 
+#include <CLI/CLI.hpp>
 #include <cstdio>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -70,8 +70,11 @@ nlohmann::json to_json(const RunOptions& o, const Metrics& m) {
   j["dead_end_overruns"] = m.dead_end_overruns;
   nlohmann::json groups = nlohmann::json::object();
   for (const auto& [g, q] : m.travel_time_by_group_s)
-    groups[g] = {{"released", q.count}, {"throughput_pct", m.throughput_by_group_pct.at(g)},
-                 {"travel_time_median_s", q.median}, {"travel_time_q25_s", q.q25}, {"travel_time_q75_s", q.q75}};
+    groups[g] = {{"released", q.count},
+                 {"throughput_pct", m.throughput_by_group_pct.at(g)},
+                 {"travel_time_median_s", q.median},
+                 {"travel_time_q25_s", q.q25},
+                 {"travel_time_q75_s", q.q75}};
   for (const auto& [g, t] : m.throughput_by_group_pct)
     if (!groups.contains(g)) groups[g] = {{"released", 0}, {"throughput_pct", t}};
   j["groups"] = groups;
@@ -83,7 +86,8 @@ void print_table(const RunOptions& o, const Metrics& m) {
               o.map.c_str(), o.demand_vph, o.episodes, o.duration_s, static_cast<unsigned long long>(o.seed),
               o.av_share, o.conservative_avs ? " (conservative)" : "", o.step_length_s);
   std::printf("  %-28s %10.1f %%  (%lld of %lld scheduled)\n", "throughput", m.throughput_pct, m.released, m.scheduled);
-  std::printf("  %-28s %10.0f veh/h (after %.0f s warm-up)\n", "outflow", m.outflow_vph, outflow_warmup_s(o.duration_s));
+  std::printf("  %-28s %10.0f veh/h (after %.0f s warm-up)\n", "outflow", m.outflow_vph,
+              outflow_warmup_s(o.duration_s));
   std::printf("  %-28s %10.1f s  (q25 %.1f, q75 %.1f)\n", "travel time median", m.travel_time_s.median,
               m.travel_time_s.q25, m.travel_time_s.q75);
   std::printf("  %-28s %10.1f s  (%lld not released: %lld waiting at entry, %lld on road)\n", "T_wait", m.t_wait_s,
@@ -102,9 +106,10 @@ void print_table(const RunOptions& o, const Metrics& m) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Simulate episodes of a bottleneck map at a demand level and print the metrics\n"
-               "(throughput, outflow, travel times per group, T_wait, mean speed, collisions).",
-               "fastsim-run"};
+  CLI::App app{
+      "Simulate episodes of a bottleneck map at a demand level and print the metrics\n"
+      "(throughput, outflow, travel times per group, T_wait, mean speed, collisions).",
+      "fastsim-run"};
   RunOptions o;
   app.add_option("--map", o.map, "Map name: a folder of the maps directory (lane_drop, on_ramp, ...)")->required();
   app.add_option("--demand", o.demand_vph, "Total input flow over all entries, veh/h (>= 0)")
@@ -127,8 +132,10 @@ int main(int argc, char** argv) {
   app.add_option("--fcd-out", o.fcd_out,
                  "Write trajectories as SUMO FCD XML to this file (with several episodes: FILE_ep<k>.xml)");
   app.add_flag("--json", o.json, "Print one JSON object instead of the table");
-  app.add_option("--maps-dir", o.maps_dir, "Directory holding the maps (default: $FASTSIM_MAPS_DIR or the source tree)");
-  app.add_option("--threads", o.threads, "OpenMP threads for the episodes (0 = all cores)")->check(CLI::NonNegativeNumber);
+  app.add_option("--maps-dir", o.maps_dir,
+                 "Directory holding the maps (default: $FASTSIM_MAPS_DIR or the source tree)");
+  app.add_option("--threads", o.threads, "OpenMP threads for the episodes (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
 
   return run_cli(app, argc, argv, [&]() {
     check_step_length(o.step_length_s);
@@ -158,8 +165,10 @@ int main(int argc, char** argv) {
     MetricsAccumulator acc;
     for (const World& w : worlds) acc.add(w, o.duration_s);
     const Metrics m = acc.result();
-    if (o.json) std::printf("%s\n", to_json(o, m).dump(2).c_str());
-    else print_table(o, m);
+    if (o.json)
+      std::printf("%s\n", to_json(o, m).dump(2).c_str());
+    else
+      print_table(o, m);
     return 0;
   });
 }

@@ -8,6 +8,7 @@ add_library(fastsim_sim
   neighbours.cpp
   plan_speeds.cpp
   decide_junctions.cpp
+  zipper.cpp
   move_vehicles.cpp
   change_lanes.cpp
   insert_vehicles.cpp

@@ -1,8 +1,9 @@
 // Temp-file-and-rename writing.
 #include "sim/atomic_file.hpp"
 
-#include <cstdio>
 #include <unistd.h>
+
+#include <cstdio>
 
 #include "sim/error.hpp"
 

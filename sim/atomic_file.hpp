@@ -9,7 +9,7 @@ namespace fastsim {
 class AtomicFile {
  public:
   explicit AtomicFile(const std::string& path);  // throws InputError if the file cannot be created
-  ~AtomicFile();                                  // an uncommitted file is removed
+  ~AtomicFile();                                 // an uncommitted file is removed
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
   std::ofstream& stream() { return out_; }

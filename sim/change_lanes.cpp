@@ -15,16 +15,17 @@ namespace fastsim {
 namespace {
 
 constexpr double kNeighbourLookAround_m = 200.0;  // how far leaders / followers are searched on a target lane
-constexpr double kSameContinuation_m = 0.5;        // lanes continuing within this count as equally good
-constexpr double kLookAheadSpeedMemory = 0.9;      // LC2013's LOOK_AHEAD_SPEED_MEMORY
-constexpr double kStrategicLookAhead_s = 10.0;     // LC2013: laDist = lookAheadSpeed * 10 s * lcStrategic ...
-constexpr double kLookAheadLeft = 2.0;             // lcLookaheadLeft
-constexpr double kSpeedGainThreshold = 0.2;        // change left when the gain probability exceeds 0.2 / lcSpeedGain
-constexpr double kSpeedGainRight = 0.1;            // lcSpeedGainRight: right threshold is (0.2 / 0.1) / lcSpeedGain
-constexpr double kKeepRightTime_s = 5.0;           // LC2013's KEEP_RIGHT_TIME
+constexpr double kSameContinuation_m = 0.5;       // lanes continuing within this count as equally good
+constexpr double kLookAheadSpeedMemory = 0.9;     // LC2013's LOOK_AHEAD_SPEED_MEMORY
+constexpr double kStrategicLookAhead_s = 10.0;    // LC2013: laDist = lookAheadSpeed * 10 s * lcStrategic ...
+constexpr double kLookAheadLeft = 2.0;            // lcLookaheadLeft
+constexpr double kSpeedGainThreshold = 0.2;       // change left when the gain probability exceeds 0.2 / lcSpeedGain
+constexpr double kSpeedGainRight = 0.1;           // lcSpeedGainRight: right threshold is (0.2 / 0.1) / lcSpeedGain
+constexpr double kKeepRightTime_s = 5.0;          // LC2013's KEEP_RIGHT_TIME
 constexpr double kOvertakeRightSpeed_mps = 60.0 / 3.6;  // no overtaking on the right above this speed
 constexpr double kSpeedGainMinAhead_s = 20.0;
-constexpr double kStandstill_mps = 0.1;            // SUMO's halting threshold      // the target lane must continue this long at current speed
+constexpr double kStandstill_mps =
+    0.1;  // SUMO's halting threshold      // the target lane must continue this long at current speed
 
 enum class Reason { None, Strategic, Command, SpeedGain, KeepRight };
 
@@ -37,13 +38,27 @@ struct Want {
 int neighbour(const World& w, int lane, int dir) { return dir < 0 ? w.net.lanes[lane].right : w.net.lanes[lane].left; }
 
 // The speed the vehicle could drive next step on `lane` (its leader there, or a free road).
-double anticipated_speed(const World& w, int i, int lane) {
+double anticipated_speed(const World& w, int i, int lane, const Neighbour& lead) {
   const IdmParams& p = w.idm_of(i);
   const double v0 = std::min(w.net.lanes[lane].speed_mps * w.speed_factor[i], w.speed_cap_mps[i]);
-  const Neighbour lead = leader_ahead(w, w.route[i], lane, w.pos_m[i], kNeighbourLookAround_m, i);
   const double dt = w.cfg.step_length_s;
   if (lead.slot < 0) return idm_free_speed(p, w.speed_mps[i], v0, dt);
   return idm_next_speed(p, w.speed_mps[i], w.speed_mps[lead.slot], lead.gap_m, v0, dt, true);
+}
+
+double anticipated_speed(const World& w, int i, int lane) {
+  return anticipated_speed(w, i, lane, leader_ahead(w, w.route[i], lane, w.pos_m[i], kNeighbourLookAround_m, i));
+}
+
+// On the own lane the leader is the next vehicle in the lane order (or found beyond the lane end).
+Neighbour own_lane_leader(const World& w, int i) {
+  const std::vector<int>& lv = w.lane_vehicles[w.lane[i]];
+  const int k = w.rank[i];
+  if (k + 1 < static_cast<int>(lv.size())) {
+    const int j = lv[k + 1];
+    return {j, w.pos_m[j] - w.length_m[j] - w.pos_m[i]};
+  }
+  return leader_ahead(w, w.route[i], w.lane[i], w.pos_m[i], kNeighbourLookAround_m, i);
 }
 
 // Whether `target` keeps the route at least as well as `from` (no lane that ends or leads elsewhere).
@@ -55,14 +70,15 @@ Want strategic_want(const World& w, int i) {
   const int lane = w.lane[i], route = w.route[i];
   const VehicleType& t = w.type_of(i);
   if (t.lc_strategic < 0.0) return {};
-  const int best = w.routes.best_lane(w.net, route, w.net.lanes[lane].edge, lane);
+  const int best = w.routes.best_lane(route, lane);
   if (best == lane || w.routes.continuation(route, best) <= w.routes.continuation(route, lane) + kSameContinuation_m)
     return {};
   const int dir = w.net.lanes[best].index > w.net.lanes[lane].index ? 1 : -1;
   const int lanes_to_cross = std::abs(w.net.lanes[best].index - w.net.lanes[lane].index);
   const double left_space = w.routes.continuation(route, lane) - w.pos_m[i];
-  const double la_dist = w.lookahead_speed_mps[i] * kStrategicLookAhead_s * t.lc_strategic * (dir < 0 ? 1.0 : kLookAheadLeft) +
-                         2.0 * (t.length_m + t.min_gap_m);
+  const double la_dist =
+      w.lookahead_speed_mps[i] * kStrategicLookAhead_s * t.lc_strategic * (dir < 0 ? 1.0 : kLookAheadLeft) +
+      2.0 * (t.length_m + t.min_gap_m);
   Want want{dir, Reason::Strategic, left_space / lanes_to_cross < la_dist};
   // A strategic change far from the lane end is only made when it costs no speed.
   if (!want.urgent && anticipated_speed(w, i, neighbour(w, lane, dir)) < anticipated_speed(w, i, lane)) return {};
@@ -82,9 +98,16 @@ Want tactical_want(World& w, int i) {
     return {};
   }
   const double v = w.speed_mps[i];
-  const double v_this = anticipated_speed(w, i, lane);
-  const double v_left = left_ok ? anticipated_speed(w, i, left) : 0.0;
-  double v_right = right_ok ? anticipated_speed(w, i, right) : 0.0;
+  const Neighbour own_lead = own_lane_leader(w, i);
+  const double v_this = anticipated_speed(w, i, lane, own_lead);
+  // With no leader ahead on the own lane no neighbour lane of the same speed limit can be faster.
+  const bool own_free = own_lead.slot < 0;
+  auto neighbour_speed = [&](int n) {
+    if (own_free && w.net.lanes[n].speed_mps <= w.net.lanes[lane].speed_mps) return v_this;
+    return anticipated_speed(w, i, n);
+  };
+  const double v_left = left_ok ? neighbour_speed(left) : 0.0;
+  double v_right = right_ok ? neighbour_speed(right) : 0.0;
   if (v >= kOvertakeRightSpeed_mps) v_right = std::min(v_right, v_this);  // no overtaking on the right
   double& sg = w.speed_gain_prob[i];
   bool gain = false;
@@ -96,11 +119,12 @@ Want tactical_want(World& w, int i) {
     sg -= dt * (v_right - v_this) / std::max(v_right, 10.0);
     gain = true;
   }
-  if (!gain) sg *= std::pow(0.5, dt);
+  if (!gain) sg *= dt == 1.0 ? 0.5 : std::pow(0.5, dt);
   if (t.lc_speed_gain > 0.0) {
     const double thr_left = kSpeedGainThreshold / t.lc_speed_gain;
     const double thr_right = (kSpeedGainThreshold / kSpeedGainRight) / t.lc_speed_gain;
-    const bool left_long = w.routes.continuation(w.route[i], left >= 0 ? left : lane) - w.pos_m[i] > kSpeedGainMinAhead_s * v;
+    const bool left_long =
+        w.routes.continuation(w.route[i], left >= 0 ? left : lane) - w.pos_m[i] > kSpeedGainMinAhead_s * v;
     if (right_ok && sg < -thr_right) return {-1, Reason::SpeedGain, false};
     if (left_ok && sg > thr_left && left_long) return {1, Reason::SpeedGain, false};
   }
@@ -187,7 +211,8 @@ void consider_vehicle(World& w, int i) {
     if (target >= 0 && keeps_route(w, i, lane, target)) want = {w.lc_request_dir[i], Reason::Command, false};
   }
   if (want.dir == 0 && !w.policy_controlled[i]) want = tactical_want(w, i);
-  w.turn_signal[i] = static_cast<int8_t>(want.reason == Reason::Strategic || want.reason == Reason::Command ? want.dir : 0);
+  w.turn_signal[i] =
+      static_cast<int8_t>(want.reason == Reason::Strategic || want.reason == Reason::Command ? want.dir : 0);
   if (want.dir == 0) return;
 
   const int target = neighbour(w, lane, want.dir);
@@ -218,10 +243,43 @@ void consider_vehicle(World& w, int i) {
   // Fall in behind a blocking leader only where the gap behind it could take us.
   if (s.blocked_by_lead && !follower_passes) {
     const VehicleType& t = w.type_of(i);
-    const double room = s.follow.slot < 0 ? kNeighbourLookAround_m
-                                          : s.lead.gap_m + s.follow.gap_m + w.length_m[i];  // leader back to follower front
+    const double room = s.follow.slot < 0
+                            ? kNeighbourLookAround_m
+                            : s.lead.gap_m + s.follow.gap_m + w.length_m[i];  // leader back to follower front
     if (room >= w.length_m[i] + t.min_gap_m + (s.follow.slot < 0 ? 0.0 : w.type_of(s.follow.slot).min_gap_m))
       w.merge_leader[i] = s.lead.slot;
+  }
+}
+
+// Vehicles of an edge, most downstream first, ties to the rightmost lane: a merge of the lanes'
+// position-sorted lists.
+void downstream_order(const World& w, const Edge& edge, std::vector<int>& order) {
+  order.clear();
+  constexpr int kMaxMergedLanes = 16;
+  const int n_lanes = static_cast<int>(edge.lanes.size());
+  if (n_lanes > kMaxMergedLanes) {
+    for (int l : edge.lanes)
+      for (int i : w.lane_vehicles[l])
+        if (!w.arrived[i]) order.push_back(i);
+    std::stable_sort(order.begin(), order.end(), [&](int a, int b) { return w.pos_m[a] > w.pos_m[b]; });
+    return;
+  }
+  int cursor[kMaxMergedLanes];
+  for (int k = 0; k < n_lanes; ++k) cursor[k] = static_cast<int>(w.lane_vehicles[edge.lanes[k]].size()) - 1;
+  while (true) {
+    int pick = -1;
+    double pick_pos = 0.0;
+    for (int k = 0; k < n_lanes; ++k) {
+      if (cursor[k] < 0) continue;
+      const double p = w.pos_m[w.lane_vehicles[edge.lanes[k]][cursor[k]]];
+      if (pick < 0 || p > pick_pos) {
+        pick = k;
+        pick_pos = p;
+      }
+    }
+    if (pick < 0) break;
+    const int i = w.lane_vehicles[edge.lanes[pick]][cursor[pick]--];
+    if (!w.arrived[i]) order.push_back(i);
   }
 }
 
@@ -235,16 +293,8 @@ void change_lanes(World& w) {
         for (int i : w.lane_vehicles[l]) w.turn_signal[i] = 0;
       continue;
     }
-    std::vector<int>& order = w.scratch;
-    order.clear();
-    for (int l : edge.lanes)
-      for (int i : w.lane_vehicles[l])
-        if (!w.arrived[i]) order.push_back(i);
-    std::sort(order.begin(), order.end(), [&](int a, int b) {
-      if (w.pos_m[a] != w.pos_m[b]) return w.pos_m[a] > w.pos_m[b];
-      if (w.lane[a] != w.lane[b]) return w.net.lanes[w.lane[a]].index < w.net.lanes[w.lane[b]].index;
-      return a < b;
-    });
+    downstream_order(w, edge, w.scratch);
+    const std::vector<int>& order = w.scratch;
     for (int i : order)
       if (!w.changed_lane[i]) consider_vehicle(w, i);
   }

@@ -1,16 +1,28 @@
-// Phase 2: junction decisions. A vehicle whose first closed link ahead is within reach uses its wait
-// speed. Links close by signal commands; priority (yield) links join here with the intersection maps.
+// Phase 2: junction decisions, on the plans of all vehicles (synchronous). Zipper merging adapts each
+// approaching vehicle to the foes of the other merging link; a closed link ahead (signal command) makes
+// the vehicle use its wait speed. Priority (yield) links join here with the intersection maps.
+#include <algorithm>
+
 #include "sim/phases.hpp"
+#include "sim/zipper.hpp"
 
 namespace fastsim {
 
 void decide_junctions(World& w) {
-  for (int i = 0; i < w.capacity; ++i) {
-    if (!w.alive[i]) continue;
-    const int link = w.wait_link[i];
-    const bool closed = link >= 0 && w.link_red[link];
-    w.v_next_mps[i] = closed ? w.v_wait_mps[i] : w.v_pass_mps[i];
-  }
+  const double dt = w.cfg.step_length_s;
+  for (const std::vector<int>& on_lane : w.lane_vehicles)
+    for (const int i : on_lane) {
+      double v = w.v_pass_mps[i];
+      const int zl = w.zipper_link[i];
+      if (zl >= 0) {
+        const double via_len = w.net.lanes[w.net.links[zl].next_lane].length_m;
+        v = zipper_speed(w, i, zl, w.zipper_dist_m[i], via_len, v);
+      }
+      const int link = w.wait_link[i];
+      if (link >= 0 && w.link_red[link]) v = std::min(v, w.v_wait_mps[i]);
+      const double floor_v = std::max(0.0, w.speed_mps[i] - w.type_of(i).emergency_decel_mps2 * dt);
+      w.v_next_mps[i] = std::max(v, floor_v);
+    }
 }
 
 }  // namespace fastsim

@@ -18,10 +18,10 @@ struct TripSpec {
 };
 
 struct ConstantDemand {
-  double demand_vph = 2000.0;    // total over all entries
-  double duration_s = 1200.0;    // arrivals in [0, duration)
-  double av_share = 0.0;         // probability that a vehicle is an AV
-  bool conservative_avs = false; // AVs are the conservative type of §5
+  double demand_vph = 2000.0;     // total over all entries
+  double duration_s = 1200.0;     // arrivals in [0, duration)
+  double av_share = 0.0;          // probability that a vehicle is an AV
+  bool conservative_avs = false;  // AVs are the conservative type of §5
 };
 
 // Trips sorted by scheduled time (ties by route, then draw order): deterministic for a given rng state.

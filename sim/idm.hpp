@@ -33,18 +33,22 @@ constexpr double kFreeRoadGap = std::numeric_limits<double>::infinity();
 
 inline double pow_delta(double x, double delta) { return delta == 4.0 ? (x * x) * (x * x) : std::pow(x, delta); }
 
-// Desired gap s*(v, dv) = [s0] + max(0, v*T + v*dv / (2 sqrt(a b))).
-inline double idm_desired_gap(const IdmParams& p, double v, double v_lead, bool respect_min_gap = true) {
-  const double s = std::max(0.0, v * p.tau_s + v * (v - v_lead) / (2.0 * std::sqrt(p.accel_mps2 * p.decel_mps2)));
+inline double two_sqrt_ab(const IdmParams& p) { return 2.0 * std::sqrt(p.accel_mps2 * p.decel_mps2); }
+
+// Desired gap s*(v, dv) = [s0] + max(0, v*T + v*dv / (2 sqrt(a b))); `tsab` is 2 sqrt(a b).
+inline double idm_desired_gap(const IdmParams& p, double v, double v_lead, double tsab, bool respect_min_gap) {
+  const double s = std::max(0.0, v * p.tau_s + v * (v - v_lead) / tsab);
   return respect_min_gap ? s + p.min_gap_m : s;
 }
 
-// One evaluation of the IDM acceleration a(1 - (v/v0)^delta - (s*/s)^2).
-inline double idm_accel(const IdmParams& p, double v, double v_lead, double gap_m, double v0, bool respect_min_gap = true) {
-  const double s_star = idm_desired_gap(p, v, v_lead, respect_min_gap);
+// One evaluation of the IDM acceleration a(1 - (v/v0)^delta - (s*/s)^2); an infinite gap is a free road.
+inline double idm_accel(const IdmParams& p, double v, double v_lead, double gap_m, double v0,
+                        bool respect_min_gap = true) {
+  const double free_term = pow_delta(v / std::max(kIdmNumericalEps, v0), p.delta);
+  if (std::isinf(gap_m)) return p.accel_mps2 * (1.0 - free_term);
+  const double s_star = idm_desired_gap(p, v, v_lead, two_sqrt_ab(p), respect_min_gap);
   const double gap = std::max(kIdmNumericalEps, gap_m);
-  const double interaction = std::isinf(gap) ? 0.0 : (s_star * s_star) / (gap * gap);
-  return p.accel_mps2 * (1.0 - pow_delta(v / std::max(kIdmNumericalEps, v0), p.delta) - interaction);
+  return p.accel_mps2 * (1.0 - free_term - (s_star * s_star) / (gap * gap));
 }
 
 // SUMO's IDM _v: the speed after dt, integrated in sub-steps with the leader's speed held constant.
@@ -52,10 +56,18 @@ inline double idm_next_speed(const IdmParams& p, double v, double v_lead, double
                              bool respect_min_gap = true) {
   const int iterations = std::max(1, static_cast<int>(dt / p.stepping_s + 0.5));
   const double h = dt / iterations;
+  const double tsab = two_sqrt_ab(p);
+  const double inv_v0 = 1.0 / std::max(kIdmNumericalEps, v0);
+  const bool free_road = std::isinf(gap_m);
   double speed = v, gap = gap_m;
   for (int i = 0; i < iterations; ++i) {
-    const double acc = idm_accel(p, speed, v_lead, gap, v0, respect_min_gap);
-    speed = std::max(0.0, speed + acc * h);
+    double acc = 1.0 - pow_delta(speed * inv_v0, p.delta);
+    if (!free_road) {
+      const double s_star = idm_desired_gap(p, speed, v_lead, tsab, respect_min_gap);
+      const double g = std::max(kIdmNumericalEps, gap);
+      acc -= (s_star * s_star) / (g * g);
+    }
+    speed = std::max(0.0, speed + p.accel_mps2 * acc * h);
     gap -= std::max(0.0, (speed - v_lead) * h);
   }
   return speed;
@@ -73,7 +85,8 @@ inline double idm_stop_speed(const IdmParams& p, double v, double gap_m, double 
   if (gap_m < kStopReachedGap) return 0.0;
   const double vs = idm_next_speed(p, v, 0.0, gap_m, v0, dt, false);
   constexpr double kAtRest = 0.01;
-  const double v_stop = (v < kAtRest && vs < kAtRest) ? std::min(v0, safe_stop_speed_euler(gap_m, p.decel_mps2, dt, dt)) : vs;
+  const double v_stop =
+      (v < kAtRest && vs < kAtRest) ? std::min(v0, safe_stop_speed_euler(gap_m, p.decel_mps2, dt, dt)) : vs;
   // IDM's sub-steps chatter near rest (the speed reaches 0, then s* = 0 lets it accelerate again), which
   // could carry the Euler update past the stop point; SUMO then makes an emergency stop at the lane end.
   // We bound the step's travel by the gap instead.
@@ -82,13 +95,13 @@ inline double idm_stop_speed(const IdmParams& p, double v, double gap_m, double 
 
 // Net gap (beyond minGap) a follower at v needs behind a leader at v_lead (lane changes, insertion).
 inline double idm_secure_gap(const IdmParams& p, double v, double v_lead) {
-  return idm_desired_gap(p, v, v_lead, false);
+  return idm_desired_gap(p, v, v_lead, two_sqrt_ab(p), false);
 }
 
 // Largest speed whose secure gap fits in net_gap behind a leader at v_lead: v*T + v(v - vL)/(2 sqrt(ab)) = g.
 inline double idm_insertion_speed(const IdmParams& p, double net_gap, double v_lead) {
   if (net_gap <= 0.0) return 0.0;
-  const double k = 1.0 / (2.0 * std::sqrt(p.accel_mps2 * p.decel_mps2));
+  const double k = 1.0 / two_sqrt_ab(p);
   const double bq = p.tau_s - k * v_lead;
   return (-bq + std::sqrt(bq * bq + 4.0 * k * net_gap)) / (2.0 * k);
 }

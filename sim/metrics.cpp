@@ -71,8 +71,10 @@ void MetricsAccumulator::add(const World& w, double duration_s) {
     } else {
       ++not_released_;
       wait_sum_ += duration_s - spec.scheduled_s;
-      if (w.trips.inserted_s[t] < 0.0) ++m_.waiting_at_end;
-      else ++m_.on_road_at_end;
+      if (w.trips.inserted_s[t] < 0.0)
+        ++m_.waiting_at_end;
+      else
+        ++m_.on_road_at_end;
     }
   }
   outflow_sum_ += duration_s > warmup ? exits_after_warmup * 3600.0 / (duration_s - warmup) : 0.0;
@@ -90,7 +92,8 @@ Metrics MetricsAccumulator::result() const {
   m.t_wait_s = not_released_ > 0 ? wait_sum_ / not_released_ : 0.0;
   m.travel_time_s = quartiles(travel_);
   for (const auto& [g, v] : by_group_) m.travel_time_by_group_s[g] = quartiles(v);
-  for (const auto& [g, c] : group_counts_) m.throughput_by_group_pct[g] = c.second > 0 ? 100.0 * c.first / c.second : 0.0;
+  for (const auto& [g, c] : group_counts_)
+    m.throughput_by_group_pct[g] = c.second > 0 ? 100.0 * c.first / c.second : 0.0;
   m.mean_speed_mps = vehicle_steps_ > 0 ? speed_sum_ / vehicle_steps_ : 0.0;
   m.mean_delay_s = m.released > 0 ? delay_sum_ / m.released : 0.0;
   return m;

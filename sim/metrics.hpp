@@ -17,18 +17,18 @@ Quartiles quartiles(std::vector<double> values);  // linear interpolation betwee
 
 struct Metrics {
   int episodes = 0;
-  long long scheduled = 0;   // vehicles scheduled to enter during the episodes
-  long long released = 0;    // vehicles that left the map
+  long long scheduled = 0;       // vehicles scheduled to enter during the episodes
+  long long released = 0;        // vehicles that left the map
   long long waiting_at_end = 0;  // never inserted
   long long on_road_at_end = 0;
   double throughput_pct = 0.0;
-  double outflow_vph = 0.0;      // exits per hour after the warm-up
-  double t_wait_s = 0.0;         // mean of (end - scheduled entry) over vehicles not released
-  Quartiles travel_time_s;       // released vehicles, from scheduled entry
+  double outflow_vph = 0.0;  // exits per hour after the warm-up
+  double t_wait_s = 0.0;     // mean of (end - scheduled entry) over vehicles not released
+  Quartiles travel_time_s;   // released vehicles, from scheduled entry
   std::map<std::string, Quartiles> travel_time_by_group_s;  // "<route group>_hv" / "<route group>_av"
   std::map<std::string, double> throughput_by_group_pct;
   double mean_speed_mps = 0.0;
-  double mean_delay_s = 0.0;     // travel time minus free-flow time at the vehicle's desired speed
+  double mean_delay_s = 0.0;  // travel time minus free-flow time at the vehicle's desired speed
   long long collisions = 0;
   long long teleports = 0;
   long long dead_end_overruns = 0;

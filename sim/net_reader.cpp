@@ -1,12 +1,11 @@
 // SUMO .net.xml import. Every rejection names the file and the offending element.
 #include "sim/net_reader.hpp"
 
-#include <pugixml.hpp>
-
 #include <algorithm>
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <pugixml.hpp>
 #include <sstream>
 
 #include "sim/error.hpp"
@@ -52,19 +51,18 @@ struct Reader {
     std::istringstream in(attr(n, "shape"));
     std::string tok;
     while (in >> tok) {
-      const auto comma = tok.find(',');
-      char* e1 = nullptr;
-      char* e2 = nullptr;
+      // "x,y" or "x,y,z" (z ignored)
+      const char* begin = tok.c_str();
+      char* end_x = nullptr;
+      char* end_y = nullptr;
       Point p;
-      if (comma != std::string::npos) {
-        const std::string xs = tok.substr(0, comma), ys = tok.substr(comma + 1);
-        p.x = std::strtod(xs.c_str(), &e1);
-        p.y = std::strtod(ys.c_str(), &e2);
-        // a third (z) component is allowed and ignored
-        if (*e2 == ',') e2 = const_cast<char*>("");
+      p.x = std::strtod(begin, &end_x);
+      bool ok = end_x != begin && *end_x == ',';
+      if (ok) {
+        p.y = std::strtod(end_x + 1, &end_y);
+        ok = end_y != end_x + 1 && (*end_y == '\0' || *end_y == ',') && std::isfinite(p.x) && std::isfinite(p.y);
       }
-      if (comma == std::string::npos || *e1 != '\0' || *e2 != '\0' || !std::isfinite(p.x) || !std::isfinite(p.y))
-        fail(std::string("<lane>") + where(n) + ": malformed shape point '" + tok + "'");
+      if (!ok) fail(std::string("<lane>") + where(n) + ": malformed shape point '" + tok + "'");
       pts.push_back(p);
     }
     if (pts.size() < 2) fail(std::string("<lane>") + where(n) + ": shape needs at least two points");
@@ -276,7 +274,8 @@ Network read_net_xml(const std::string& path) {
       if (li < 0) continue;
       const std::string& bits = foes_of[j][i];
       for (size_t k = 0; k < bits.size(); ++k)
-        if (bits[bits.size() - 1 - k] == '1' && junc.request_links[k] >= 0) nw.links[li].foes.push_back(junc.request_links[k]);
+        if (bits[bits.size() - 1 - k] == '1' && junc.request_links[k] >= 0)
+          nw.links[li].foes.push_back(junc.request_links[k]);
       if (nw.links[li].state == LinkState::Zipper && nw.links[li].foes.size() != 1)
         r.fail("junction '" + junc.id + "': a zipper link must have exactly one foe (two lanes merging into one)");
     }

@@ -22,8 +22,8 @@ enum class JunctionType : uint8_t { DeadEnd, Priority, Zipper, Internal };
 
 struct Lane {
   std::string id;
-  int edge = -1;          // owning edge
-  int index = 0;          // lane index within the edge, 0 = rightmost
+  int edge = -1;  // owning edge
+  int index = 0;  // lane index within the edge, 0 = rightmost
   double length_m = 0.0;
   double speed_mps = 0.0;
   bool internal = false;  // a junction-internal lane

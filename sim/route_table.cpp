@@ -79,6 +79,12 @@ RouteTable build_route_table(const Network& net, const Scenario& sc) {
         }
       }
   }
+  t.best_lane_of.assign(t.steps.size(), -1);
+  for (size_t r = 0; r < sc.routes.size(); ++r)
+    for (size_t l = 0; l < net.lanes.size(); ++l)
+      if (!net.lanes[l].internal && t.continuation_m[r * net.lanes.size() + l] >= 0.0)
+        t.best_lane_of[r * net.lanes.size() + l] =
+            t.best_lane(net, static_cast<int>(r), net.lanes[l].edge, static_cast<int>(l));
   return t;
 }
 

@@ -8,9 +8,9 @@
 
 namespace fastsim {
 
-constexpr int kRouteExit = -2;     // the lane is on the route's last edge: the vehicle leaves at its end
-constexpr int kRouteDeadEnd = -1;  // no link continues the route: the vehicle must change lanes first
-constexpr int kOffRoute = -3;      // the lane's edge is not on the route
+constexpr int kRouteExit = -2;               // the lane is on the route's last edge: the vehicle leaves at its end
+constexpr int kRouteDeadEnd = -1;            // no link continues the route: the vehicle must change lanes first
+constexpr int kOffRoute = -3;                // the lane's edge is not on the route
 constexpr double kExitContinuation_m = 1e6;  // continuation credited beyond a route's exit
 
 struct RouteStep {
@@ -20,13 +20,15 @@ struct RouteStep {
 
 struct RouteTable {
   int num_lanes = 0;
-  std::vector<RouteStep> steps;          // [route * num_lanes + lane]
-  std::vector<double> continuation_m;    // [route * num_lanes + lane]; < 0 off route
+  std::vector<RouteStep> steps;        // [route * num_lanes + lane]
+  std::vector<double> continuation_m;  // [route * num_lanes + lane]; < 0 off route
+  std::vector<int> best_lane_of;       // [route * num_lanes + lane]: best_lane() of the lane's edge
 
   const RouteStep& step(int route, int lane) const { return steps[route * num_lanes + lane]; }
   double continuation(int route, int lane) const { return continuation_m[route * num_lanes + lane]; }
   // On a normal edge: the lane of `edge` with the longest continuation nearest to `from_lane`.
   int best_lane(const Network& net, int route, int edge, int from_lane) const;
+  int best_lane(int route, int lane) const { return best_lane_of[route * num_lanes + lane]; }
 };
 
 RouteTable build_route_table(const Network& net, const Scenario& sc);

@@ -1,13 +1,12 @@
 // Scenario file reading (nlohmann::json) and map loading.
 #include "sim/scenario.hpp"
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "sim/error.hpp"
 #include "sim/net_reader.hpp"
@@ -153,8 +152,8 @@ Map load_map(const std::string& name, const std::string& dir) {
   if (!std::filesystem::exists(scenario_file)) {
     std::string known;
     for (const std::string& m : available_maps(dir)) known += (known.empty() ? "" : ", ") + m;
-    throw InputError("unknown map '" + name + "' (no " + scenario_file.string() + "); available: " +
-                     (known.empty() ? "none in " + dir : known));
+    throw InputError("unknown map '" + name + "' (no " + scenario_file.string() +
+                     "); available: " + (known.empty() ? "none in " + dir : known));
   }
   std::ifstream in(scenario_file);
   nlohmann::json j;

@@ -15,8 +15,7 @@ void check_step_length(double dt) {
   throw InputError("step length " + std::to_string(dt) + " s is not one of 1, 0.5, 0.25, 0.1");
 }
 
-World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig c)
-    : net(n), sc(s), routes(r), cfg(c) {
+World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig c) : net(n), sc(s), routes(r), cfg(c) {
   check_step_length(cfg.step_length_s);
   types = {human_type(), av_type(), conservative_av_type()};
   for (int k = 0; k < kNumVehicleKinds; ++k) idm[k] = idm_params(types[k]);
@@ -52,6 +51,8 @@ World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig
   size(v_pass_mps, 0.0);
   size(v_wait_mps, 0.0);
   size(wait_link, -1);
+  size(zipper_link, -1);
+  size(zipper_dist_m, 0.0);
   size(v_next_mps, 0.0);
   size(coop_speed_mps, kNoCap);
   size(merge_leader, -1);
@@ -136,10 +137,12 @@ int World::add_vehicle(int trip_id, int lane_idx, double pos, double speed) {
 }
 
 int World::spawn_vehicle(int route_idx, VehicleKind k, int lane_idx, double pos, double speed, double sf) {
-  if (route_idx < 0 || route_idx >= static_cast<int>(sc.routes.size())) throw InputError("spawn_vehicle: unknown route");
+  if (route_idx < 0 || route_idx >= static_cast<int>(sc.routes.size()))
+    throw InputError("spawn_vehicle: unknown route");
   if (lane_idx < 0 || lane_idx >= static_cast<int>(net.lanes.size())) throw InputError("spawn_vehicle: unknown lane");
   if (routes.step(route_idx, lane_idx).next_lane == kOffRoute)
-    throw InputError("spawn_vehicle: lane '" + net.lanes[lane_idx].id + "' is not on route '" + sc.routes[route_idx].id + "'");
+    throw InputError("spawn_vehicle: lane '" + net.lanes[lane_idx].id + "' is not on route '" +
+                     sc.routes[route_idx].id + "'");
   TripSpec spec;
   spec.scheduled_s = time_s;
   spec.route = route_idx;

@@ -30,8 +30,8 @@ void check_step_length(double dt);
 struct StepStats {
   long long inserted = 0;
   long long left = 0;
-  long long collisions = 0;  // pairs overlapping on a lane after a phase (must stay 0)
-  long long teleports = 0;   // fastsim never teleports; kept to mirror SUMO's report
+  long long collisions = 0;         // pairs overlapping on a lane after a phase (must stay 0)
+  long long teleports = 0;          // fastsim never teleports; kept to mirror SUMO's report
   long long dead_end_overruns = 0;  // a vehicle driving past a dead end (must stay 0)
   double speed_sum_mps = 0.0;       // over vehicle-steps, for the mean speed
   long long vehicle_steps = 0;
@@ -65,11 +65,11 @@ struct World {
   // --- vehicle columns, indexed by slot ---
   int capacity = 0;
   std::vector<uint8_t> alive;
-  std::vector<int> trip;          // index into trips
+  std::vector<int> trip;  // index into trips
   std::vector<int> route;
-  std::vector<uint8_t> kind;      // VehicleKind
+  std::vector<uint8_t> kind;  // VehicleKind
   std::vector<int> lane;
-  std::vector<double> pos_m;      // front bumper along the lane
+  std::vector<double> pos_m;  // front bumper along the lane
   std::vector<double> speed_mps;
   std::vector<double> accel_mps2;
   std::vector<double> length_m;
@@ -77,14 +77,16 @@ struct World {
   std::vector<double> lookahead_speed_mps;  // slowly decaying maximum of the own speed (LC2013)
   std::vector<double> speed_gain_prob;      // > 0: left is better, < 0: right is better
   std::vector<double> keep_right_prob;
-  std::vector<int8_t> turn_signal;          // -1 right, 0 none, +1 left
-  std::vector<uint8_t> policy_controlled;   // speed-gain and keep-right replaced by a controller
-  std::vector<uint8_t> arrived;             // passed the end of its route this step
-  std::vector<uint8_t> changed_lane;        // changed lane this step (at most one change)
+  std::vector<int8_t> turn_signal;         // -1 right, 0 none, +1 left
+  std::vector<uint8_t> policy_controlled;  // speed-gain and keep-right replaced by a controller
+  std::vector<uint8_t> arrived;            // passed the end of its route this step
+  std::vector<uint8_t> changed_lane;       // changed lane this step (at most one change)
   // planning results of the current step
-  std::vector<double> v_pass_mps;  // speed if every link ahead may be passed
-  std::vector<double> v_wait_mps;  // speed if the first closed link ahead must be respected
-  std::vector<int> wait_link;      // that link, -1 if none within look-ahead
+  std::vector<double> v_pass_mps;     // speed if every link ahead may be passed
+  std::vector<double> v_wait_mps;     // speed if the first closed link ahead must be respected
+  std::vector<int> wait_link;         // that link, -1 if none within look-ahead
+  std::vector<int> zipper_link;       // the first zipper link within visibility ahead, -1 if none
+  std::vector<double> zipper_dist_m;  // distance from the front bumper to it
   std::vector<double> v_next_mps;
   // requests between vehicles, consumed by the next plan
   std::vector<double> coop_speed_mps;  // an urgent changer asks this follower to slow to this speed
@@ -112,6 +114,12 @@ struct World {
   const VehicleType& type_of(int slot) const { return types[kind[slot]]; }
   const IdmParams& idm_of(int slot) const { return idm[kind[slot]]; }
   double max_speed(int slot) const { return net.lanes[lane[slot]].speed_mps * speed_factor[slot]; }
+  // Desired speed inside interaction terms (leaders, stops): capped, but never below the current speed,
+  // so that a speed cap brakes through the comfortable free-road term and not through a leader term.
+  double follow_v0(int slot) const {
+    const double vm = max_speed(slot);
+    return std::min(vm, std::max(speed_cap_mps[slot], speed_mps[slot]));
+  }
   int num_present() const { return capacity - static_cast<int>(free_slots.size()); }
   int num_waiting() const;  // scheduled so far and not yet inserted
 
@@ -124,7 +132,7 @@ struct World {
 };
 
 // Commands, the only way controllers act on the world.
-void set_speed_cap(World& w, int slot, double cap_mps);  // kNoCap clears
+void set_speed_cap(World& w, int slot, double cap_mps);                    // kNoCap clears
 void request_lane_change(World& w, int slot, int dir, double duration_s);  // dir -1 right, +1 left
 void set_link_signal(World& w, int link, bool red);
 

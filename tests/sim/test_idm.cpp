@@ -1,6 +1,5 @@
 // IDM and Euler braking against values worked out by hand from SUMO's formulas.
 #include <catch2/catch.hpp>
-
 #include <cmath>
 
 #include "sim/braking.hpp"

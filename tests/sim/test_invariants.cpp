@@ -1,8 +1,8 @@
 // Invariants over many seeds at the highest input of each map, and determinism (same seed -> the
 // same run; 1 thread -> the same as 2 threads).
-#include <catch2/catch.hpp>
 #include <omp.h>
 
+#include <catch2/catch.hpp>
 #include <cmath>
 #include <vector>
 

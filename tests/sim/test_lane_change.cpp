@@ -15,10 +15,13 @@ TEST_CASE("a conservative AV rejects a merge gap an assertive driver takes", "[s
     // Follower on the target lane 30 m (net of minGap) behind the merger's back, both at 20 m/s:
     // more than the follower's secure gap (~22 m after one step), less than ten times it.
     const int ego = w->spawn_vehicle(route_index(*w, "ramp"), kind, lane_index(*w, "merge_0"), 100.0, 20.0);
-    w->spawn_vehicle(route_index(*w, "freeway"), VehicleKind::Human, lane_index(*w, "merge_1"), 100.0 - 5.0 - 2.5 - 30.0, 20.0);
+    w->spawn_vehicle(route_index(*w, "freeway"), VehicleKind::Human, lane_index(*w, "merge_1"),
+                     100.0 - 5.0 - 2.5 - 30.0, 20.0);
     step(*w);
-    if (kind == VehicleKind::Human) CHECK(w->lane[ego] == lane_index(*w, "merge_1"));
-    else CHECK(w->lane[ego] == lane_index(*w, "merge_0"));
+    if (kind == VehicleKind::Human)
+      CHECK(w->lane[ego] == lane_index(*w, "merge_1"));
+    else
+      CHECK(w->lane[ego] == lane_index(*w, "merge_0"));
   }
 }
 

@@ -1,6 +1,5 @@
 // SUMO network import: topology of the committed maps and rejection of what we do not model.
 #include <catch2/catch.hpp>
-
 #include <cstdio>
 #include <fstream>
 #include <string>
@@ -58,11 +57,15 @@ TEST_CASE("malformed and unsupported networks are rejected with the file named",
   CHECK_THROWS_WITH(read_net_xml("/nonexistent/x.net.xml"), Catch::Contains("/nonexistent/x.net.xml: cannot open"));
   const std::string broken = write_temp("broken.net.xml", "<net><edge id='a'><lane id='a_0'");
   CHECK_THROWS_WITH(read_net_xml(broken), Catch::Contains("malformed XML"));
-  const std::string tls = write_temp("tls.net.xml", R"(<net><edge id="a" from="J0" to="J1"><lane id="a_0" index="0" speed="10" length="10" shape="0,0 10,0"/></edge>
+  const std::string tls = write_temp(
+      "tls.net.xml",
+      R"(<net><edge id="a" from="J0" to="J1"><lane id="a_0" index="0" speed="10" length="10" shape="0,0 10,0"/></edge>
 <junction id="J0" type="dead_end" x="0" y="0" incLanes="" intLanes=""/>
 <junction id="J1" type="traffic_light" x="10" y="0" incLanes="a_0" intLanes=""/></net>)");
   CHECK_THROWS_WITH(read_net_xml(tls), Catch::Contains("traffic light"));
-  const std::string shape = write_temp("shape.net.xml", R"(<net><edge id="a"><lane id="a_0" index="0" speed="10" length="10" shape="0,0 x,1"/></edge></net>)");
+  const std::string shape =
+      write_temp("shape.net.xml",
+                 R"(<net><edge id="a"><lane id="a_0" index="0" speed="10" length="10" shape="0,0 x,1"/></edge></net>)");
   CHECK_THROWS_WITH(read_net_xml(shape), Catch::Contains("malformed shape point"));
   const std::string minor = write_temp("minor.net.xml", R"(<net>
 <edge id=":J_0" function="internal"><lane id=":J_0_0" index="0" speed="10" length="5" shape="10,0 15,0"/></edge>

@@ -1,7 +1,6 @@
 // Zipper merging on the lane_drop map: two standing queues discharge into one lane taking turns.
-#include <catch2/catch.hpp>
-
 #include <algorithm>
+#include <catch2/catch.hpp>
 #include <map>
 #include <set>
 #include <vector>

@@ -1,0 +1,97 @@
+// Zipper merging after SUMO 1.15's MSLink::getZipperSpeed.
+#include "sim/zipper.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fastsim {
+namespace {
+
+constexpr double kZipperAdaptTime_s = 10.0;  // SUMO: foes are ignored beyond 10 s and 100 m of the link
+constexpr double kZipperLookahead_s = 4.0;   // SUMO: myLookaheadTimeZipper for time-window conflicts
+
+// Time to cover `dist` accelerating from v towards v_max (SUMO's estimate via the average speed).
+double arrival_time_s(double dist, double v, double v_max, double accel, double* v_end) {
+  *v_end = std::min(v_max, std::sqrt(v * v + 2.0 * accel * dist));
+  return dist / std::max(kIdmNumericalEps, 0.5 * (v + *v_end));
+}
+
+// SUMO's couldBrakeForLeader: the follower is behind and could brake for 1 s to stay behind.
+bool could_brake_for(double follow_dist, double leader_dist, double v_follow, double b_follow, double v_leader) {
+  return follow_dist > leader_dist && follow_dist - leader_dist > v_follow - b_follow - v_leader;
+}
+
+}  // namespace
+
+double zipper_speed(const World& w, int self, int link, double dist, double via_len, double v_safe) {
+  const double dt = w.cfg.step_length_s;
+  const Link& lk = w.net.links[link];
+  const int foe_link = lk.foes.front();
+  const Link& foe = w.net.links[foe_link];
+  const VehicleType& t = w.type_of(self);
+  const IdmParams& p = w.idm_of(self);
+  const double v = w.speed_mps[self];
+  const double v_max = w.max_speed(self);
+  const double v0 = w.follow_v0(self);
+  double v_end_ego = 0.0;
+  const double t_ego = arrival_time_s(dist, v, v_max, t.accel_mps2, &v_end_ego);
+  if (t_ego > kZipperAdaptTime_s && dist > w.cfg.zipper_visibility_m) return v_safe;
+  const int foe_lane = foe.from_lane;
+  const double foe_lane_len = w.net.lanes[foe_lane].length_m;
+  const std::vector<int>& approaching = w.lane_vehicles[foe_lane];
+  for (auto it = approaching.rbegin(); it != approaching.rend(); ++it) {
+    const int f = *it;
+    // Only foes that request to pass count (SUMO: setRequest = planned speed > 0); a foe held at a
+    // standstill by its own leader does not block the merge.
+    if (w.arrived[f] || w.v_pass_mps[f] <= 0.0 || w.routes.step(w.route[f], foe_lane).link != foe_link) continue;
+    const double foe_dist = foe_lane_len - w.pos_m[f];
+    if (foe_dist > std::max(w.cfg.zipper_visibility_m, dist + w.cfg.zipper_visibility_m)) break;
+    const VehicleType& ft = w.type_of(f);
+    const double u = w.speed_mps[f];
+    const double u_max = w.max_speed(f);
+    double u_end = 0.0;
+    const double t_foe = arrival_time_s(foe_dist, u, u_max, ft.accel_mps2, &u_end);
+    // SUMO collects a foe only when the junction time windows come within the zipper look-ahead.
+    const double ego_leave = t_ego + (via_len + w.length_m[self]) / std::max(kIdmNumericalEps, v_end_ego);
+    const double foe_leave =
+        t_foe + (w.net.lanes[foe.next_lane].length_m + w.length_m[f]) / std::max(kIdmNumericalEps, u_end);
+    const bool windows_close =
+        foe_leave < t_ego ? t_ego - foe_leave < kZipperLookahead_s : t_foe <= ego_leave + kZipperLookahead_s;
+    if (!windows_close) continue;
+    const bool foe_later = t_foe > t_ego;
+    if ((foe_later && !could_brake_for(dist, foe_dist, v, t.decel_mps2, u)) ||
+        could_brake_for(foe_dist, dist, u, ft.decel_mps2, v) ||
+        (t_foe == t_ego && foe_dist == dist && w.net.lanes[w.lane[self]].index < w.net.lanes[foe_lane].index))
+      continue;
+    const double u_avg = 0.5 * (u + u_end);
+    const double tf = std::max(1.0, std::ceil(foe_dist / std::max(kIdmNumericalEps, u_avg) / dt) * dt);
+    const double v_end = std::min(v_end_ego, u_end);
+    const double v_avg = 0.5 * (v + v_end);
+    const double te = std::max(1.0, std::ceil(dist / std::max(kIdmNumericalEps, v_avg) / dt) * dt);
+    const double net_gap = dist - w.length_m[f] - t.min_gap_m - foe_dist;
+    const double safe_gap = idm_secure_gap(p, v_end, u_end);
+    const double delta_gap = net_gap + tf * u_avg - safe_gap - v_avg * tf;
+    const double v_safe_gap = v + 2.0 * delta_gap / (tf * tf) * dt;
+    const double v_follow = idm_next_speed(p, v, u, net_gap + t.min_gap_m, v0, dt, true);
+    const double wgt = std::min(1.0, te / 10.0);
+    const double max_decel = wgt * t.decel_mps2 + (1.0 - wgt) * t.emergency_decel_mps2;
+    const double v_zipper = std::max({v_follow, v - max_decel * dt, wgt * v_safe_gap + (1.0 - wgt) * v_follow});
+    v_safe = std::min(v_safe, v_zipper);
+  }
+  return v_safe;
+}
+
+double zipper_junction_leader_speed(const World& w, int self, int link, double dist, double v_safe) {
+  const Link& foe = w.net.links[w.net.links[link].foes.front()];
+  const std::vector<int>& on_via = w.lane_vehicles[foe.next_lane];
+  if (on_via.empty()) return v_safe;
+  const int f = on_via.front();  // the rearmost vehicle inside the junction on the foe lane
+  const double via_len = w.net.lanes[w.net.links[link].next_lane].length_m;
+  const double foe_merge = w.net.lanes[foe.next_lane].length_m - w.pos_m[f];
+  const double gap = dist + via_len - foe_merge - w.length_m[f];
+  const double v0 = w.follow_v0(self);
+  return std::min(
+      v_safe, idm_next_speed(w.idm_of(self), w.speed_mps[self], w.speed_mps[f], gap, v0, w.cfg.step_length_s, true));
+}
+
+}  // namespace fastsim
