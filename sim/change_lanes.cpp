@@ -102,12 +102,29 @@ Want tactical_want(World& w, int i) {
   const double v_this = anticipated_speed(w, i, lane, own_lead);
   // With no leader ahead on the own lane no neighbour lane of the same speed limit can be faster.
   const bool own_free = own_lead.slot < 0;
-  auto neighbour_speed = [&](int n) {
-    if (own_free && w.net.lanes[n].speed_mps <= w.net.lanes[lane].speed_mps) return v_this;
-    return anticipated_speed(w, i, n);
+  Neighbour right_lead;
+  bool right_lead_known = false;
+  auto leader_on = [&](int n) {
+    if (n != right) return leader_ahead(w, w.route[i], n, w.pos_m[i], kNeighbourLookAround_m, i);
+    if (!right_lead_known) right_lead = leader_ahead(w, w.route[i], n, w.pos_m[i], kNeighbourLookAround_m, i);
+    right_lead_known = true;
+    return right_lead;
   };
-  const double v_left = left_ok ? neighbour_speed(left) : 0.0;
-  double v_right = right_ok ? neighbour_speed(right) : 0.0;
+  // The IDM speed grows with the gap and with the leader's speed, so a neighbour lane of the same limit
+  // whose leader is closer and slower than ours cannot be faster: skip the evaluation (same result).
+  auto neighbour_speed = [&](int n) {
+    const bool same_limit = w.net.lanes[n].speed_mps <= w.net.lanes[lane].speed_mps;
+    if (own_free && same_limit) return v_this;
+    const Neighbour lead = leader_on(n);
+    if (same_limit && lead.slot >= 0 && lead.gap_m <= own_lead.gap_m && w.speed_mps[lead.slot] <= w.speed_mps[own_lead.slot])
+      return v_this;
+    return anticipated_speed(w, i, n, lead);
+  };
+  // Speed gain needs the neighbours' anticipated speeds only when it can trigger (lcSpeedGain > 0), and
+  // the right lane's only below the no-overtaking-on-the-right speed (above it v_right <= v_this).
+  const bool gain_possible = t.lc_speed_gain > 0.0;
+  const double v_left = left_ok && gain_possible ? neighbour_speed(left) : 0.0;
+  double v_right = right_ok && gain_possible && v < kOvertakeRightSpeed_mps ? neighbour_speed(right) : 0.0;
   if (v >= kOvertakeRightSpeed_mps) v_right = std::min(v_right, v_this);  // no overtaking on the right
   double& sg = w.speed_gain_prob[i];
   bool gain = false;
@@ -136,7 +153,7 @@ Want tactical_want(World& w, int i) {
     const double neigh_dist = w.routes.continuation(w.route[i], right) - w.pos_m[i];
     double full_gap = std::max(0.0, neigh_dist - brake_gap_euler(v_max, t.decel_mps2, t.tau_s, dt));
     double full_seconds = std::min(acceptance, full_gap / v_max);
-    const Neighbour lead = leader_ahead(w, w.route[i], right, w.pos_m[i], kNeighbourLookAround_m, i);
+    const Neighbour lead = leader_on(right);
     if (lead.slot >= 0 && w.speed_mps[lead.slot] < v_max) {
       const double secure = idm_secure_gap(w.idm_of(i), v_max, w.speed_mps[lead.slot]);
       full_gap = std::max(0.0, std::min(full_gap, lead.gap_m - t.min_gap_m - secure));

@@ -56,16 +56,17 @@ inline double idm_next_speed(const IdmParams& p, double v, double v_lead, double
                              bool respect_min_gap = true) {
   const int iterations = std::max(1, static_cast<int>(dt / p.stepping_s + 0.5));
   const double h = dt / iterations;
-  const double tsab = two_sqrt_ab(p);
+  const double inv_tsab = 1.0 / two_sqrt_ab(p);
   const double inv_v0 = 1.0 / std::max(kIdmNumericalEps, v0);
+  const double s0 = respect_min_gap ? p.min_gap_m : 0.0;
   const bool free_road = std::isinf(gap_m);
   double speed = v, gap = gap_m;
   for (int i = 0; i < iterations; ++i) {
     double acc = 1.0 - pow_delta(speed * inv_v0, p.delta);
     if (!free_road) {
-      const double s_star = idm_desired_gap(p, speed, v_lead, tsab, respect_min_gap);
-      const double g = std::max(kIdmNumericalEps, gap);
-      acc -= (s_star * s_star) / (g * g);
+      const double s_star = std::max(0.0, speed * p.tau_s + speed * (speed - v_lead) * inv_tsab) + s0;
+      const double ratio = s_star / std::max(kIdmNumericalEps, gap);
+      acc -= ratio * ratio;
     }
     speed = std::max(0.0, speed + p.accel_mps2 * acc * h);
     gap -= std::max(0.0, (speed - v_lead) * h);

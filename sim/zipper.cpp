@@ -48,6 +48,7 @@ double zipper_speed(const World& w, int self, int link, double dist, double via_
     if (foe_dist > std::max(w.cfg.zipper_visibility_m, dist + w.cfg.zipper_visibility_m)) break;
     const VehicleType& ft = w.type_of(f);
     const double u = w.speed_mps[f];
+    if (could_brake_for(foe_dist, dist, u, ft.decel_mps2, v)) continue;  // behind us and able to brake
     const double u_max = w.max_speed(f);
     double u_end = 0.0;
     const double t_foe = arrival_time_s(foe_dist, u, u_max, ft.accel_mps2, &u_end);
@@ -60,7 +61,6 @@ double zipper_speed(const World& w, int self, int link, double dist, double via_
     if (!windows_close) continue;
     const bool foe_later = t_foe > t_ego;
     if ((foe_later && !could_brake_for(dist, foe_dist, v, t.decel_mps2, u)) ||
-        could_brake_for(foe_dist, dist, u, ft.decel_mps2, v) ||
         (t_foe == t_ego && foe_dist == dist && w.net.lanes[w.lane[self]].index < w.net.lanes[foe_lane].index))
       continue;
     const double u_avg = 0.5 * (u + u_end);
