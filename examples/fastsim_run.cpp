@@ -2,6 +2,7 @@
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -9,7 +10,9 @@
 
 #include "examples/cli_common.hpp"
 #include "sim/episode.hpp"
+#include "sim/episodes.hpp"
 #include "sim/metrics.hpp"
+#include "sim/rou_writer.hpp"
 #include "sim/route_table.hpp"
 #include "sim/scenario.hpp"
 
@@ -26,13 +29,15 @@ struct RunOptions {
   double av_share = 0.0;
   bool conservative_avs = false;
   double step_length_s = 1.0;
+  std::string split = "eval";
   std::string fcd_out;
+  std::string rou_out;
   bool json = false;
   std::string maps_dir;
   int threads = 0;
 };
 
-std::string fcd_path_for(const std::string& base, int episode, int episodes) {
+std::string path_for(const std::string& base, int episode, int episodes) {
   if (base.empty() || episodes == 1) return base;
   const auto dot = base.rfind('.');
   const std::string suffix = "_ep" + std::to_string(episode);
@@ -51,7 +56,9 @@ nlohmann::json to_json(const RunOptions& o, const Metrics& m) {
   j["av_share"] = o.av_share;
   j["conservative_avs"] = o.conservative_avs;
   j["car_follow_model"] = "idm";
-  j["demand_model"] = "constant-rate Poisson arrivals per second and route";
+  j["split"] = o.split;
+  j["demand_model"] = o.split == "constant" ? "constant-rate Poisson arrivals per second and route"
+                                            : "episode set of SPEC 4 (time-varying inflow, random route split)";
   j["scheduled"] = m.scheduled;
   j["released"] = m.released;
   j["waiting_at_end"] = m.waiting_at_end;
@@ -81,10 +88,17 @@ nlohmann::json to_json(const RunOptions& o, const Metrics& m) {
   return j;
 }
 
+std::string levels_text(const Scenario& sc) {
+  std::string t;
+  for (double d : sc.demand_levels_vph) t += (t.empty() ? "" : ", ") + std::to_string(static_cast<int>(d));
+  return t + " veh/h";
+}
+
 void print_table(const RunOptions& o, const Metrics& m) {
-  std::printf("map %s, demand %.0f veh/h, %d episode(s) of %.0f s, seed %llu, AV share %.2f%s, dt %.2f s, IDM\n",
-              o.map.c_str(), o.demand_vph, o.episodes, o.duration_s, static_cast<unsigned long long>(o.seed),
-              o.av_share, o.conservative_avs ? " (conservative)" : "", o.step_length_s);
+  std::printf("map %s, demand %.0f veh/h, %d %s episode(s) of %.0f s, seed %llu, AV share %.2f%s, dt %.2f s, IDM\n",
+              o.map.c_str(), o.demand_vph, o.episodes, o.split.c_str(), o.duration_s,
+              static_cast<unsigned long long>(o.seed), o.av_share, o.conservative_avs ? " (conservative)" : "",
+              o.step_length_s);
   std::printf("  %-28s %10.1f %%  (%lld of %lld scheduled)\n", "throughput", m.throughput_pct, m.released, m.scheduled);
   std::printf("  %-28s %10.0f veh/h (after %.0f s warm-up)\n", "outflow", m.outflow_vph,
               outflow_warmup_s(o.duration_s));
@@ -129,6 +143,14 @@ int main(int argc, char** argv) {
                "AVs are the conservative type (lcAssertive 0.1, lcSpeedGain 0, accel 2.0, decel 3.5)");
   app.add_option("--step-length", o.step_length_s, "Simulation step in seconds: 1, 0.5, 0.25 or 0.1")
       ->capture_default_str();
+  app.add_option("--split", o.split,
+                 "Episodes: eval (the fixed evaluation episodes of this input rate, at most 20), train (training\n"
+                 "episodes of this input rate, which must be one of the map's levels) or constant (constant-rate\n"
+                 "arrivals with the map's route shares)")
+      ->check(CLI::IsMember({"eval", "train", "constant"}))
+      ->capture_default_str();
+  app.add_option("--export-rou", o.rou_out,
+                 "Write the episodes as SUMO .rou.xml to this file (with several episodes: FILE_ep<k>.xml)");
   app.add_option("--fcd-out", o.fcd_out,
                  "Write trajectories as SUMO FCD XML to this file (with several episodes: FILE_ep<k>.xml)");
   app.add_flag("--json", o.json, "Print one JSON object instead of the table");
@@ -144,6 +166,30 @@ int main(int argc, char** argv) {
     SimConfig cfg;
     cfg.step_length_s = o.step_length_s;
     if (o.threads > 0) omp_set_num_threads(o.threads);
+    // The trips of every episode, drawn before the (parallel) runs.
+    std::vector<std::vector<TripSpec>> trips(o.episodes);
+    EpisodeSetConfig set;
+    set.seed = o.seed;
+    set.duration_s = o.duration_s;
+    set.av_share = o.av_share;
+    set.conservative_avs = o.conservative_avs;
+    const Scenario& sc = map.scenario;
+    for (int e = 0; e < o.episodes; ++e) {
+      if (o.split == "constant") {
+        Rng rng(o.seed, static_cast<uint64_t>(e));
+        trips[e] = constant_demand(sc, {o.demand_vph, o.duration_s, o.av_share, o.conservative_avs}, rng);
+      } else if (o.split == "eval") {
+        generate_episode(sc, set, eval_episode(set, o.demand_vph, e), trips[e]);
+      } else {
+        const auto& levels = sc.demand_levels_vph;
+        const auto it = std::find(levels.begin(), levels.end(), o.demand_vph);
+        if (it == levels.end())
+          throw InputError("training episodes have the map's input rates only; " + o.map + " has " + levels_text(sc));
+        const int index = static_cast<int>(it - levels.begin()) + e * static_cast<int>(levels.size());
+        generate_episode(sc, set, train_episode(sc, set, index), trips[e]);
+      }
+      if (!o.rou_out.empty()) write_rou_xml(path_for(o.rou_out, e, o.episodes), sc, map.net, vehicle_types(), trips[e]);
+    }
     std::vector<World> worlds;
     worlds.reserve(o.episodes);
     for (int e = 0; e < o.episodes; ++e) worlds.emplace_back(map.net, map.scenario, routes, cfg);
@@ -151,11 +197,7 @@ int main(int argc, char** argv) {
 #pragma omp parallel for schedule(dynamic)
     for (int e = 0; e < o.episodes; ++e) {
       try {
-        EpisodeSpec spec;
-        spec.demand = {o.demand_vph, o.duration_s, o.av_share, o.conservative_avs};
-        spec.seed = o.seed;
-        spec.episode = e;
-        run_episode(worlds[e], spec, fcd_path_for(o.fcd_out, e, o.episodes));
+        run_trips(worlds[e], trips[e], o.duration_s, path_for(o.fcd_out, e, o.episodes));
       } catch (const std::exception& ex) {
         errors[e] = ex.what();
       }

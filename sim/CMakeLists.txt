@@ -4,6 +4,8 @@ add_library(fastsim_sim
   scenario.cpp
   route_table.cpp
   demand.cpp
+  episodes.cpp
+  rou_writer.cpp
   world.cpp
   neighbours.cpp
   plan_speeds.cpp

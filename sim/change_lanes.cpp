@@ -116,7 +116,8 @@ Want tactical_want(World& w, int i) {
     const bool same_limit = w.net.lanes[n].speed_mps <= w.net.lanes[lane].speed_mps;
     if (own_free && same_limit) return v_this;
     const Neighbour lead = leader_on(n);
-    if (same_limit && lead.slot >= 0 && lead.gap_m <= own_lead.gap_m && w.speed_mps[lead.slot] <= w.speed_mps[own_lead.slot])
+    if (same_limit && lead.slot >= 0 && lead.gap_m <= own_lead.gap_m &&
+        w.speed_mps[lead.slot] <= w.speed_mps[own_lead.slot])
       return v_this;
     return anticipated_speed(w, i, n, lead);
   };

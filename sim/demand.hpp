@@ -1,6 +1,7 @@
-// Demand until the episode generator of §4 lands: constant-rate Poisson arrivals per second per route,
-// vehicle kind by penetration rate, speed factor drawn once per vehicle.
+// Traffic demand: the trips of an episode. Arrivals are a Poisson count per second and route at a
+// (possibly time-varying) rate; vehicle kind by penetration rate; speed factor drawn once per vehicle.
 #pragma once
+#include <functional>
 #include <vector>
 
 #include "sim/rng.hpp"
@@ -24,7 +25,15 @@ struct ConstantDemand {
   bool conservative_avs = false;  // AVs are the conservative type of §5
 };
 
-// Trips sorted by scheduled time (ties by route, then draw order): deterministic for a given rng state.
+// Rate of route r in second t, veh/h.
+using RouteRate = std::function<double(int route, int second)>;
+
+// Draws arrivals for every second of [0, duration_s) and route into `out` (cleared first, capacity
+// kept), sorted by scheduled time. Deterministic for a given rng state.
+void draw_arrivals(const Scenario& sc, const RouteRate& rate_vph, double duration_s, double av_share,
+                   bool conservative_avs, Rng& rng, std::vector<TripSpec>& out);
+
+// Constant-rate arrivals with the scenario's route shares.
 std::vector<TripSpec> constant_demand(const Scenario& sc, const ConstantDemand& d, Rng& rng);
 
 }  // namespace fastsim

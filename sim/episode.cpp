@@ -15,16 +15,21 @@ void start_episode(World& w, const EpisodeSpec& spec) {
   w.reset(constant_demand(w.sc, spec.demand, rng));
 }
 
-void run_episode(World& w, const EpisodeSpec& spec, const std::string& fcd_path) {
-  start_episode(w, spec);
+void run_trips(World& w, const std::vector<TripSpec>& trips, double duration_s, const std::string& fcd_path) {
+  w.reset(trips);
   std::unique_ptr<FcdWriter> fcd;
   if (!fcd_path.empty()) fcd = std::make_unique<FcdWriter>(fcd_path);
-  while (w.time_s < spec.demand.duration_s - 1e-9) {
+  while (w.time_s < duration_s - 1e-9) {
     const double t = w.time_s;
     step(w);
     if (fcd) fcd->write_step(w, t);
   }
   if (fcd) fcd->finish();
+}
+
+void run_episode(World& w, const EpisodeSpec& spec, const std::string& fcd_path) {
+  Rng rng(spec.seed, static_cast<uint64_t>(spec.episode));
+  run_trips(w, constant_demand(w.sc, spec.demand, rng), spec.demand.duration_s, fcd_path);
 }
 
 void check_conservation(const World& w) {

@@ -1,5 +1,5 @@
-// Running one episode of constant-rate demand on a map: the piece shared by fastsim-run and the
-// benchmark. The world is reset with the episode's trips and stepped to the duration.
+// Running one episode on a map: the piece shared by fastsim-run, the benchmark and the tests. The world
+// is reset with the episode's trips and stepped to the duration.
 #pragma once
 #include <cstdint>
 #include <string>
@@ -20,6 +20,9 @@ void start_episode(World& w, const EpisodeSpec& spec);
 
 // start_episode, then steps to demand.duration_s; writes FCD trajectories when fcd_path is non-empty.
 void run_episode(World& w, const EpisodeSpec& spec, const std::string& fcd_path = "");
+
+// Resets the world with `trips` and steps to duration_s (FCD trajectories when fcd_path is non-empty).
+void run_trips(World& w, const std::vector<TripSpec>& trips, double duration_s, const std::string& fcd_path = "");
 
 // Conservation check (scheduled so far = waiting + present + left); throws InvariantError if broken.
 void check_conservation(const World& w);

@@ -1,5 +1,6 @@
 // Vehicle types: SUMO passenger-car defaults (human driver), the AV type and the conservative AV of §5.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <string>
 
@@ -57,5 +58,10 @@ inline VehicleType conservative_av_type() {
 }
 
 constexpr int kNumVehicleKinds = 3;
+
+// The types of a world, indexed by VehicleKind.
+inline std::array<VehicleType, kNumVehicleKinds> vehicle_types() {
+  return {human_type(), av_type(), conservative_av_type()};
+}
 
 }  // namespace fastsim

@@ -17,7 +17,7 @@ void check_step_length(double dt) {
 
 World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig c) : net(n), sc(s), routes(r), cfg(c) {
   check_step_length(cfg.step_length_s);
-  types = {human_type(), av_type(), conservative_av_type()};
+  types = vehicle_types();
   for (int k = 0; k < kNumVehicleKinds; ++k) idm[k] = idm_params(types[k]);
   // Vehicles never overlap, so no lane holds more than length / (shortest vehicle) of them.
   double min_length = types[0].length_m;
