@@ -32,6 +32,7 @@ find_package(CLI11 REQUIRED)
 set(FASTSIM_MAPS_DIR "${CMAKE_SOURCE_DIR}/maps")
 
 add_subdirectory(sim)
+add_subdirectory(rl)
 add_subdirectory(examples)
 add_subdirectory(bench)
 if(FASTSIM_BUILD_TESTS)

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "examples/cli_common.hpp"
+#include "rl/vec_env.hpp"
 #include "sim/episode.hpp"
 #include "sim/error.hpp"
 #include "sim/route_table.hpp"
@@ -24,6 +25,7 @@ using namespace fastsim;
 namespace {
 
 struct BenchRow {
+  std::string kind = "sim";  // "sim": the simulator alone; "env": RL env steps with observations and reward
   std::string map;
   double demand_vph = 0.0;
   int threads = 1;
@@ -32,7 +34,53 @@ struct BenchRow {
   double wall_s = 0.0;
   double vehicle_steps_per_s = 0.0;
   double mean_vehicles = 0.0;
+  long long env_steps = 0;
+  double env_steps_per_s = 0.0;
+  double av_share = 0.2;
 };
+
+// Env steps (1 s of traffic each, with masks, features and reward) of `envs` environments on the
+// evaluation episodes of `demand`, with 20 % AVs that the "policy" holds at alternating speed actions.
+BenchRow bench_env(const Map& map, const RouteTable& routes, int threads, int envs, double duration_s, uint64_t seed,
+                   double demand) {
+  BenchRow row;
+  row.kind = "env";
+  row.map = map.scenario.name;
+  row.demand_vph = demand;
+  row.threads = threads;
+  row.envs = envs;
+  rl::EnvConfig cfg;
+  cfg.split = EpisodeSplit::Eval;
+  cfg.eval_condition_vph = demand;
+  cfg.episodes.seed = seed;
+  cfg.episodes.duration_s = duration_s;
+  cfg.av_share = row.av_share;
+  rl::VecEnv venv(map, routes, cfg, envs);
+  rl::BatchBuffers obs(envs, venv.C(), venv.N());
+  std::vector<int32_t> actions(static_cast<size_t>(envs) * venv.N(), -1);
+  std::vector<float> rewards(envs);
+  std::vector<uint8_t> trunc(envs);
+  const int steps = static_cast<int>(duration_s) - 1;  // within one episode: its statistics stay readable
+  omp_set_num_threads(threads);
+  venv.observe(obs.view());
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int t = 0; t < steps; ++t) {
+    for (size_t k = 0; k < actions.size(); ++k)
+      actions[k] = obs.av_mask[k] > 0 ? rl::kFirstSpeedAction + 2 + static_cast<int>((t + k) % 2) : -1;
+    venv.step(actions.data(), rewards.data(), trunc.data(), obs.view());
+  }
+  row.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  for (int b = 0; b < envs; ++b) {
+    const World& w = venv.env(b).world();
+    if (w.stats.collisions != 0) throw InvariantError("env benchmark of " + row.map + ": collisions");
+    row.vehicle_steps += w.stats.vehicle_steps;
+  }
+  row.env_steps = static_cast<long long>(envs) * steps;
+  row.env_steps_per_s = row.env_steps / row.wall_s;
+  row.vehicle_steps_per_s = row.vehicle_steps / row.wall_s;
+  row.mean_vehicles = static_cast<double>(row.vehicle_steps) / row.env_steps;
+  return row;
+}
 
 BenchRow bench_map(const Map& map, const RouteTable& routes, int threads, int envs, double duration_s, uint64_t seed) {
   BenchRow row;
@@ -72,9 +120,11 @@ BenchRow bench_map(const Map& map, const RouteTable& routes, int threads, int en
 
 int main(int argc, char** argv) {
   CLI::App app{
-      "Simulator speed: vehicle-steps per second per map at its highest input, with one thread and\n"
-      "with all threads (environments stepped in parallel with OpenMP). Each timed run is checked\n"
-      "for collisions, dead-end overruns and vehicle conservation first.",
+      "Speed (SPEC 11). Per map: the simulator's vehicle-steps per second at the map's highest input, and\n"
+      "the RL environment's env-steps per second (1 s of traffic with masks, features and reward, 20 % AVs\n"
+      "holding speed actions) on the evaluation episodes of its second input rate; each with one thread and\n"
+      "with all threads (environments stepped in parallel with OpenMP). Timed runs are checked first\n"
+      "(collisions, dead-end overruns, vehicle conservation).",
       "fastsim-bench"};
   std::vector<std::string> maps;
   int envs = 8;
@@ -105,16 +155,28 @@ int main(int argc, char** argv) {
         rows.push_back(bench_map(map, routes, threads, envs, duration_s, seed));
         if (!json) {
           const BenchRow& r = rows.back();
-          std::printf("%-10s %6.0f veh/h  threads %d  envs %d  mean %.0f vehicles  %.3f s  %.2f M vehicle-steps/s\n",
+          std::printf("sim %-10s %6.0f veh/h  threads %d  envs %d  mean %.0f vehicles  %.3f s  %.2f M vehicle-steps/s\n",
                       r.map.c_str(), r.demand_vph, r.threads, r.envs, r.mean_vehicles, r.wall_s,
                       r.vehicle_steps_per_s / 1e6);
+        }
+      }
+      const auto& levels = map.scenario.demand_levels_vph;
+      const double env_demand = levels.size() > 1 ? levels[1] : levels.front();
+      for (int threads : thread_counts) {
+        rows.push_back(bench_env(map, routes, threads, envs, duration_s, seed, env_demand));
+        if (!json) {
+          const BenchRow& r = rows.back();
+          std::printf("env %-10s %6.0f veh/h  threads %d  envs %d  mean %.0f vehicles  %.3f s  %.0f env-steps/s (%.0f per thread)\n",
+                      r.map.c_str(), r.demand_vph, r.threads, r.envs, r.mean_vehicles, r.wall_s, r.env_steps_per_s,
+                      r.env_steps_per_s / r.threads);
         }
       }
     }
     if (json) {
       nlohmann::json out = nlohmann::json::array();
       for (const BenchRow& r : rows)
-        out.push_back({{"map", r.map},
+        out.push_back({{"kind", r.kind},
+                       {"map", r.map},
                        {"demand_vph", r.demand_vph},
                        {"threads", r.threads},
                        {"envs", r.envs},
@@ -122,6 +184,7 @@ int main(int argc, char** argv) {
                        {"wall_s", r.wall_s},
                        {"mean_vehicles", r.mean_vehicles},
                        {"vehicle_steps_per_s", r.vehicle_steps_per_s},
+                       {"env_steps_per_s", r.env_steps_per_s},
                        {"car_follow_model", "idm"}});
       std::printf("%s\n", out.dump(2).c_str());
     }

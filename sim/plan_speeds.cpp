@@ -119,6 +119,8 @@ void plan_speeds(World& w) {
         if (cap < v) v_free = std::max(v_free, comfortable_floor);
         v_pass = std::min(v_pass, v_free);
       }
+      // The cap is a hard target: never above it, except while braking down to it comfortably.
+      v_pass = std::min(v_pass, std::max(cap, comfortable_floor));
       // An urgent lane changer asked us to open a gap: blend its request by our cooperativeness.
       if (w.coop_speed_mps[i] < kNoCap) {
         const double c = type.lc_cooperative;

@@ -62,6 +62,7 @@ World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig
   size(rank, -1);
   free_slots.reserve(capacity);
   scratch.reserve(capacity);
+  released_last_step.reserve(capacity);
   link_red.assign(net.links.size(), 0);
   entry_trips.resize(sc.entry_edges.size());
   entry_cursor.assign(sc.entry_edges.size(), 0);
@@ -76,6 +77,7 @@ void World::reset(const std::vector<TripSpec>& new_trips) {
   trips.inserted_s.assign(new_trips.size(), -1.0);
   trips.exit_s.assign(new_trips.size(), -1.0);
   std::fill(alive.begin(), alive.end(), 0);
+  released_last_step.clear();
   free_slots.clear();
   for (int s = capacity - 1; s >= 0; --s) free_slots.push_back(s);
   for (auto& l : lane_vehicles) l.clear();

@@ -108,6 +108,9 @@ struct World {
   std::vector<std::vector<int>> entry_trips;
   std::vector<int> entry_cursor;
 
+  // trips that left the map in the last step (for rewards), capacity reserved
+  std::vector<int> released_last_step;
+
   // scratch for the lane-change phase (no allocation per step)
   std::vector<int> scratch;
 

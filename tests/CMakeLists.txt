@@ -12,8 +12,11 @@ add_executable(fastsim_tests
   sim/test_zipper.cpp
   sim/test_insertion.cpp
   sim/test_invariants.cpp
+  sim/test_episodes.cpp
+  rl/test_env.cpp
+  rl/test_no_alloc.cpp
 )
-target_link_libraries(fastsim_tests PRIVATE fastsim_sim Catch2::Catch2)
+target_link_libraries(fastsim_tests PRIVATE fastsim_rl Catch2::Catch2)
 target_compile_definitions(fastsim_tests PRIVATE FASTSIM_TEST_MAPS_DIR="${FASTSIM_MAPS_DIR}")
 catch_discover_tests(fastsim_tests)
 

@@ -1,0 +1,7 @@
+# The RL side: environment adapter (tensors, masks, actions, reward). Depends on sim, never the reverse.
+add_library(fastsim_rl
+  activation.cpp
+  env.cpp
+  vec_env.cpp
+)
+target_link_libraries(fastsim_rl PUBLIC fastsim_sim)

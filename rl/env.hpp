@@ -1,0 +1,80 @@
+// One RL environment (SPEC §5): a world on a map, an episode of the split, the activated-AV slots,
+// actions applied through the simulator's commands, and the reward. Observations are written by
+// observe() into caller-owned buffers; nothing is allocated per step.
+#pragma once
+#include <algorithm>
+#include <cstdint>
+#include <vector>
+
+#include "rl/activation.hpp"
+#include "rl/env_config.hpp"
+#include "sim/route_table.hpp"
+#include "sim/scenario.hpp"
+#include "sim/world.hpp"
+
+namespace fastsim::rl {
+
+// Views into caller-owned buffers for one environment (row-major):
+// state_mask [C], features [C x 8], av_mask [N], av_row [N] (row of the slot's AV, -1 if none),
+// obs_mask [N x C], action_mask [N x 6].
+struct ObsView {
+  float* state_mask = nullptr;
+  float* features = nullptr;
+  float* av_mask = nullptr;
+  int32_t* av_row = nullptr;
+  float* obs_mask = nullptr;
+  float* action_mask = nullptr;
+};
+
+struct StepResult {
+  double reward = 0.0;
+  int released = 0;
+  bool truncated = false;  // the episode reached its duration (time limit, not a terminal state)
+};
+
+class Env {
+ public:
+  // env_index / num_envs: this env works through training episodes env_index, env_index + num_envs, ...
+  Env(const Map& map, const RouteTable& routes, const EnvConfig& cfg, int env_index = 0, int num_envs = 1);
+
+  int C() const { return map_.scenario.max_vehicles_C; }
+  int N() const { return map_.scenario.max_avs_N; }
+
+  // Starts the next episode of this env's share of the split.
+  void reset_next();
+  void reset_to(const EpisodeId& id);
+  // Applies actions[N] (one per AV slot; ignored for empty slots, -1 = keep the previous command) and
+  // simulates one decision interval.
+  StepResult step(const int32_t* actions);
+  void observe(const ObsView& out) const;
+
+  const World& world() const { return world_; }
+  World& world() { return world_; }
+  const EpisodeId& episode() const { return episode_; }
+  int episode_cursor() const { return cursor_; }
+  void set_episode_cursor(int cursor) { cursor_ = cursor; }
+  int slot_vehicle(int slot) const { return slot_vehicle_[slot]; }  // world slot of an AV slot, -1 if empty
+  // Vehicles present beyond the C rows of the state (they drive on but are not observed).
+  int vehicles_beyond_C() const { return std::max(0, world_.num_present() - C()); }
+
+ private:
+  void update_activation();
+  bool action_allowed(int vehicle, int action) const;
+  int lane_target(int vehicle, int dir) const;
+
+  const Map& map_;
+  const RouteTable& routes_;
+  EnvConfig cfg_;
+  ActivationMap zones_;
+  World world_;
+  int env_index_, num_envs_;
+  int cursor_ = 0;  // training: the next episode is env_index + cursor * num_envs; eval: episode cursor
+  EpisodeId episode_;
+  std::vector<TripSpec> trips_;
+  std::vector<int> slot_vehicle_;      // [N] world slot, -1 empty
+  std::vector<int> slot_trip_;         // [N] trip of that vehicle (slots of world vehicles are recycled)
+  std::vector<int> vehicle_slot_;      // [capacity] AV slot of a world slot, -1 none
+  mutable std::vector<Point> row_xy_;  // [C] scratch of observe(): positions of the state's rows
+};
+
+}  // namespace fastsim::rl

@@ -1,0 +1,226 @@
+// The RL environment on hand-built scenes: features, masks, slots, actions, reward; vectorised envs.
+#include <omp.h>
+
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "rl/vec_env.hpp"
+#include "sim/step.hpp"
+#include "tests/test_helpers.hpp"
+
+using namespace fastsim;
+using namespace fastsim::rl;
+
+namespace {
+
+constexpr float kFeatTol = 1e-5f;  // features are float32 of double arithmetic
+
+// An env on lane_drop whose episode brings (almost) no vehicles: scenes are spawned by hand.
+EnvConfig quiet_config(double range_m = 100.0) {
+  EnvConfig cfg;
+  cfg.split = EpisodeSplit::Eval;
+  cfg.eval_condition_vph = 1e-9;
+  cfg.obs_range_m = range_m;
+  cfg.av_share = 1.0;
+  return cfg;
+}
+
+struct Scene {
+  explicit Scene(double range_m)
+      : env(test::loaded_map("lane_drop").map, test::loaded_map("lane_drop").routes, quiet_config(range_m)) {
+    World& w = env.world();
+    const int route = 0;
+    auto put = [&](const char* lane, double pos, VehicleKind k) {
+      const int s = w.spawn_vehicle(route, k, test::lane_index(w, lane), pos, 0.0);
+      set_speed_cap(w, s, 0.0);  // hold the scene still
+      return s;
+    };
+    av1 = put("e2_0", 50.0, VehicleKind::Av);      // (454, -4.8), in the zone
+    hv1 = put("e2_0", 110.0, VehicleKind::Human);  // 60 m ahead of av1
+    av2 = put("e2_1", 120.0, VehicleKind::Av);     // (524, -1.6), 70.1 m from av1
+    hv2 = put("e4_0", 100.0, VehicleKind::Human);  // far upstream
+    av3 = put("e4_1", 100.0, VehicleKind::Av);     // outside the zone (e4 zone starts at 246 m)
+    std::vector<int32_t> none(env.N(), -1);
+    env.step(none.data());
+    buffers = std::make_unique<BatchBuffers>(1, env.C(), env.N());
+    env.observe(buffers->view().at(0));
+  }
+  int row_of(int slot) const {
+    for (int r = 0; r < env.C(); ++r) {
+      const float* f = &buffers->features[r * kFeatures];
+      const Point p = env.world().net.position_at(env.world().lane[slot], env.world().pos_m[slot]);
+      if (buffers->state_mask[r] > 0 && std::fabs(f[0] * 900.0 - p.x) < 1e-3 &&
+          std::fabs(f[1] * 30.0 - 20.0 - p.y) < 1e-3)
+        return r;
+    }
+    return -1;
+  }
+  Env env;
+  int av1, hv1, av2, hv2, av3;
+  std::unique_ptr<BatchBuffers> buffers;
+};
+
+}  // namespace
+
+TEST_CASE("features of a hand-built scene", "[unit][env]") {
+  Scene s(100.0);
+  const BatchBuffers& b = *s.buffers;
+  int present = 0;
+  for (float m : b.state_mask) present += m > 0;
+  CHECK(present == 5);
+  const int r1 = s.row_of(s.av1);
+  REQUIRE(r1 >= 0);
+  const float* f = &b.features[r1 * kFeatures];
+  CHECK(f[0] == Approx(454.0 / 900.0).margin(kFeatTol));         // x normalised by the box [0, 900]
+  CHECK(f[1] == Approx((-4.8 + 20.0) / 30.0).margin(kFeatTol));  // y by [-20, 10]
+  CHECK(f[2] == Approx(0.0).margin(kFeatTol));                   // heading east: sin 0, cos 1
+  CHECK(f[3] == Approx(1.0).margin(kFeatTol));
+  CHECK(f[4] == Approx(0.0).margin(kFeatTol));          // standing
+  CHECK(f[5] == 0.0f);                                  // no turn signal
+  CHECK(f[6] == 1.0f);                                  // activated AV
+  CHECK(f[7] == Approx(1.0 / 300.0).margin(kFeatTol));  // 1 s since entering, / 300
+  CHECK(b.features[s.row_of(s.hv1) * kFeatures + 6] == -1.0f);
+  CHECK(b.features[s.row_of(s.hv1) * kFeatures + 7] == -1.0f);
+  CHECK(b.features[s.row_of(s.av3) * kFeatures + 6] == 0.0f);  // AV outside the zone: not activated
+}
+
+TEST_CASE("AV slots, observation masks at 100 m and 50 m, action masks", "[unit][env]") {
+  for (double range : {100.0, 50.0}) {
+    Scene s(range);
+    const BatchBuffers& b = *s.buffers;
+    const int C = s.env.C();
+    int active = 0;
+    for (float m : b.av_mask) active += m > 0;
+    CHECK(active == 2);              // av1 and av2; av3 is outside the zones
+    const int slot1 = 0, slot2 = 1;  // lane order: e2_0 before e2_1
+    REQUIRE(s.env.slot_vehicle(slot1) == s.av1);
+    REQUIRE(s.env.slot_vehicle(slot2) == s.av2);
+    const float* see1 = &b.obs_mask[slot1 * C];
+    const float* see2 = &b.obs_mask[slot2 * C];
+    CHECK(see1[s.row_of(s.av1)] == 1.0f);  // sees itself
+    CHECK(see1[s.row_of(s.hv1)] == (range >= 60.0 ? 1.0f : 0.0f));
+    CHECK(see1[s.row_of(s.av2)] == (range >= 70.1 ? 1.0f : 0.0f));
+    CHECK(see1[s.row_of(s.hv2)] == 0.0f);
+    CHECK(see2[s.row_of(s.hv1)] == 1.0f);  // 14.4 m
+    // Action masks: e2_0 has no lane to its right, e2_1 none to its left; speeds always allowed.
+    const float* am1 = &b.action_mask[slot1 * kActions];
+    const float* am2 = &b.action_mask[slot2 * kActions];
+    CHECK(am1[kActionLeft] == 1.0f);
+    CHECK(am1[kActionRight] == 0.0f);
+    CHECK(am2[kActionLeft] == 0.0f);
+    CHECK(am2[kActionRight] == 1.0f);
+    for (int a = kFirstSpeedAction; a < kActions; ++a) CHECK(am1[a] == 1.0f);
+    for (int k = 2; k < s.env.N(); ++k) CHECK(b.av_mask[k] == 0.0f);
+  }
+}
+
+TEST_CASE("a speed action of 0 stops an AV comfortably", "[scenario][env]") {
+  Env env(test::loaded_map("lane_drop").map, test::loaded_map("lane_drop").routes, quiet_config());
+  World& w = env.world();
+  const int av = w.spawn_vehicle(0, VehicleKind::Av, test::lane_index(w, "e2_0"), 20.0, 20.0);
+  std::vector<int32_t> actions(env.N(), -1);
+  env.step(actions.data());  // activates it
+  REQUIRE(env.slot_vehicle(0) == av);
+  actions[0] = kFirstSpeedAction;  // target speed 0
+  double v = w.speed_mps[av];
+  for (int t = 0; t < 12; ++t) {
+    env.step(actions.data());
+    REQUIRE(w.speed_mps[av] >= v - w.type_of(av).decel_mps2 - 1e-9);  // never harder than decel
+    v = w.speed_mps[av];
+  }
+  CHECK(v == 0.0);
+  CHECK(w.stats.collisions == 0);
+}
+
+TEST_CASE("a lane action changes lane when a gap exists and expires otherwise", "[scenario][env]") {
+  Env env(test::loaded_map("lane_drop").map, test::loaded_map("lane_drop").routes, quiet_config());
+  World& w = env.world();
+  const int av = w.spawn_vehicle(0, VehicleKind::Av, test::lane_index(w, "e2_0"), 20.0, 10.0);
+  std::vector<int32_t> actions(env.N(), -1);
+  env.step(actions.data());
+  actions[0] = kActionLeft;
+  env.step(actions.data());
+  CHECK(w.lane[av] == test::lane_index(w, "e2_1"));
+
+  Env boxed_env(test::loaded_map("lane_drop").map, test::loaded_map("lane_drop").routes, quiet_config());
+  World& b = boxed_env.world();
+  const int ego = b.spawn_vehicle(0, VehicleKind::Av, test::lane_index(b, "e2_0"), 20.0, 10.0);
+  const int beside = b.spawn_vehicle(0, VehicleKind::Human, test::lane_index(b, "e2_1"), 21.0, 10.0);
+  set_speed_cap(b, beside, 10.0);
+  std::vector<int32_t> act(boxed_env.N(), -1);
+  boxed_env.step(act.data());
+  set_speed_cap(b, ego, 10.0);  // side by side at the same speed: the left lane stays blocked
+  act[0] = kActionLeft;
+  boxed_env.step(act.data());
+  act[0] = -1;
+  for (int t = 0; t < 6; ++t) {
+    CHECK(b.lane[ego] == test::lane_index(b, "e2_0"));
+    boxed_env.step(act.data());
+  }
+  CHECK(b.lc_request_dir[ego] == 0);  // the 5 s request expired
+}
+
+TEST_CASE("reward in both forms for a scripted release", "[unit][env]") {
+  for (RewardForm form : {RewardForm::PerVehicle, RewardForm::Paper}) {
+    EnvConfig cfg = quiet_config();
+    cfg.reward_form = form;
+    Env env(test::loaded_map("on_ramp").map, test::loaded_map("on_ramp").routes, cfg);
+    World& w = env.world();
+    // Two vehicles leave the two exit lanes within the first second; scheduled at t = 0, so tau = 1 s.
+    for (const char* lane : {"main_out_0", "main_out_1"})
+      w.spawn_vehicle(0, VehicleKind::Human, test::lane_index(w, lane), 290.0, 27.0);
+    std::vector<int32_t> actions(env.N(), -1);
+    const StepResult r = env.step(actions.data());
+    REQUIRE(r.released == 2);
+    if (form == RewardForm::PerVehicle)
+      CHECK(r.reward == Approx(2 * (1.0 + 1.0 / 300.0)));
+    else
+      CHECK(r.reward == Approx(1.0 + 2.0 / 300.0));
+    const StepResult none = env.step(actions.data());
+    CHECK(none.released == 0);
+    CHECK(none.reward == 0.0);
+  }
+}
+
+TEST_CASE("episodes end by truncation and the env moves on to its next episode", "[scenario][env]") {
+  EnvConfig cfg;
+  cfg.episodes.duration_s = 30.0;
+  VecEnv venv(test::loaded_map("on_ramp").map, test::loaded_map("on_ramp").routes, cfg, 2);
+  BatchBuffers obs(2, venv.C(), venv.N()), fin(2, venv.C(), venv.N());
+  std::vector<int32_t> actions(2 * venv.N(), -1);
+  std::vector<float> rewards(2);
+  std::vector<uint8_t> trunc(2);
+  const EpisodeId first = venv.env(1).episode();
+  CHECK(first.index == 1);
+  for (int t = 0; t < 30; ++t) {
+    const BatchView fv = fin.view();
+    venv.step(actions.data(), rewards.data(), trunc.data(), obs.view(), &fv);
+    CHECK(trunc[1] == (t == 29 ? 1 : 0));
+  }
+  CHECK(venv.env(1).episode().index == 3);  // env 1 of 2 takes episodes 1, 3, 5, ...
+  CHECK(venv.env(1).world().time_s == 0.0);
+}
+
+TEST_CASE("vectorised envs are bit-identical with 1 and 2 threads", "[property][env][determinism]") {
+  auto run = [](int threads) {
+    omp_set_num_threads(threads);
+    EnvConfig cfg;
+    VecEnv venv(test::loaded_map("lane_drop").map, test::loaded_map("lane_drop").routes, cfg, 4);
+    BatchBuffers obs(4, venv.C(), venv.N());
+    std::vector<int32_t> actions(4 * venv.N(), -1);
+    std::vector<float> rewards(4), total(4, 0.0f);
+    std::vector<uint8_t> trunc(4);
+    for (int t = 0; t < 200; ++t) {
+      // A fixed action pattern: slow every third AV to 0.66 of the limit.
+      for (int k = 0; k < 4 * venv.N(); ++k) actions[k] = obs.av_mask[k] > 0 && k % 3 == 0 ? kFirstSpeedAction + 2 : -1;
+      venv.step(actions.data(), rewards.data(), trunc.data(), obs.view());
+      for (int b = 0; b < 4; ++b) total[b] += rewards[b];
+    }
+    std::vector<uint64_t> h;
+    for (int b = 0; b < 4; ++b) h.push_back(test::state_hash(venv.env(b).world()));
+    return std::make_pair(h, obs.features);
+  };
+  const auto one = run(1), two = run(2);
+  CHECK(one.first == two.first);
+  CHECK(one.second == two.second);
+}
