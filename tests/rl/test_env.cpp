@@ -224,3 +224,33 @@ TEST_CASE("vectorised envs are bit-identical with 1 and 2 threads", "[property][
   CHECK(one.first == two.first);
   CHECK(one.second == two.second);
 }
+
+TEST_CASE("action masks forbid changes off the route", "[unit][env]") {
+  Env env(test::loaded_map("on_ramp").map, test::loaded_map("on_ramp").routes, quiet_config());
+  World& w = env.world();
+  // A freeway AV on the right freeway lane of the merge section: its right neighbour is the
+  // acceleration lane (a dead end for every route), its left neighbour continues.
+  const int fw = w.spawn_vehicle(test::route_index(w, "freeway"), VehicleKind::Av, test::lane_index(w, "merge_1"), 60.0, 0.0);
+  set_speed_cap(w, fw, 0.0);
+  // A ramp AV on the acceleration lane: left is its way back to the route, right does not exist.
+  const int rp = w.spawn_vehicle(test::route_index(w, "ramp"), VehicleKind::Av, test::lane_index(w, "merge_0"), 30.0, 0.0);
+  set_speed_cap(w, rp, 0.0);
+  std::vector<int32_t> none(env.N(), -1);
+  env.step(none.data());
+  BatchBuffers b(1, env.C(), env.N());
+  env.observe(b.view().at(0));
+  int slot_fw = -1, slot_rp = -1;
+  for (int s = 0; s < env.N(); ++s) {
+    if (env.slot_vehicle(s) == fw) slot_fw = s;
+    if (env.slot_vehicle(s) == rp) slot_rp = s;
+  }
+  REQUIRE(slot_fw >= 0);
+  REQUIRE(slot_rp >= 0);
+  CHECK(b.action_mask[slot_fw * kActions + kActionRight] == 0.0f);
+  CHECK(b.action_mask[slot_fw * kActions + kActionLeft] == 1.0f);
+  CHECK(b.action_mask[slot_rp * kActions + kActionLeft] == 1.0f);
+  CHECK(b.action_mask[slot_rp * kActions + kActionRight] == 0.0f);
+  std::vector<int32_t> bad(env.N(), -1);
+  bad[slot_fw] = kActionRight;
+  CHECK_THROWS(env.step(bad.data()));  // a masked action is a caller bug, not silently ignored
+}
