@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/nn_bench.hpp"
 #include "examples/cli_common.hpp"
 #include "rl/vec_env.hpp"
 #include "sim/episode.hpp"
@@ -140,40 +141,74 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "Random seed of the episodes")->capture_default_str();
   app.add_flag("--json", json, "Print one JSON array of rows (keys: map, threads, vehicle_steps_per_s, ...)");
   app.add_option("--maps-dir", dir, "Directory holding the maps");
+  std::vector<std::string> only;
+  app.add_option("--only", only, "Measure only these parts: sim, env, nn (default: all)")
+      ->check(CLI::IsMember({"sim", "env", "nn"}));
   return run_cli(app, argc, argv, [&]() {
     const std::string root = maps_dir(dir);
     if (maps.empty()) maps = available_maps(root);
     if (maps.empty()) throw InputError("no maps found in " + root);
     const int all = omp_get_num_procs();
+    auto wanted = [&](const char* part) {
+      return only.empty() || std::find(only.begin(), only.end(), part) != only.end();
+    };
     std::vector<BenchRow> rows;
     for (const std::string& name : maps) {
+      if (!wanted("sim") && !wanted("env")) break;
       const Map map = load_map(name, root);
       const RouteTable routes = build_route_table(map.net, map.scenario);
       std::vector<int> thread_counts = {1};
       if (all > 1) thread_counts.push_back(all);
       for (int threads : thread_counts) {
+        if (!wanted("sim")) break;
         rows.push_back(bench_map(map, routes, threads, envs, duration_s, seed));
         if (!json) {
           const BenchRow& r = rows.back();
-          std::printf("sim %-10s %6.0f veh/h  threads %d  envs %d  mean %.0f vehicles  %.3f s  %.2f M vehicle-steps/s\n",
-                      r.map.c_str(), r.demand_vph, r.threads, r.envs, r.mean_vehicles, r.wall_s,
-                      r.vehicle_steps_per_s / 1e6);
+          std::printf(
+              "sim %-10s %6.0f veh/h  threads %d  envs %d  mean %.0f vehicles  %.3f s  %.2f M vehicle-steps/s\n",
+              r.map.c_str(), r.demand_vph, r.threads, r.envs, r.mean_vehicles, r.wall_s, r.vehicle_steps_per_s / 1e6);
         }
       }
       const auto& levels = map.scenario.demand_levels_vph;
       const double env_demand = levels.size() > 1 ? levels[1] : levels.front();
       for (int threads : thread_counts) {
+        if (!wanted("env")) break;
         rows.push_back(bench_env(map, routes, threads, envs, duration_s, seed, env_demand));
         if (!json) {
           const BenchRow& r = rows.back();
-          std::printf("env %-10s %6.0f veh/h  threads %d  envs %d  mean %.0f vehicles  %.3f s  %.0f env-steps/s (%.0f per thread)\n",
-                      r.map.c_str(), r.demand_vph, r.threads, r.envs, r.mean_vehicles, r.wall_s, r.env_steps_per_s,
-                      r.env_steps_per_s / r.threads);
+          std::printf(
+              "env %-10s %6.0f veh/h  threads %d  envs %d  mean %.0f vehicles  %.3f s  %.0f env-steps/s (%.0f per "
+              "thread)\n",
+              r.map.c_str(), r.demand_vph, r.threads, r.envs, r.mean_vehicles, r.wall_s, r.env_steps_per_s,
+              r.env_steps_per_s / r.threads);
         }
+      }
+    }
+    bench::NnReport nn_report;
+    if (wanted("nn")) {
+      nn_report = bench::bench_actor_critic(0.5);
+      if (!json) {
+        std::printf("nn  Eigen float GEMM 256^3, one thread: %.2f GFLOP/s\n", nn_report.matmul_gflops);
+        for (const bench::NnRow& r : nn_report.rows)
+          std::printf(
+              "nn  C %3d N %2d  forward %8.1f us (%.2f GFLOP/s)  forward+backward %8.1f us (%.2f GFLOP/s, %.0f %% of "
+              "GEMM)\n",
+              r.C, r.N, r.forward_us, r.forward_gflops, r.forward_backward_us, r.forward_backward_gflops,
+              100.0 * r.forward_backward_gflops / nn_report.matmul_gflops);
       }
     }
     if (json) {
       nlohmann::json out = nlohmann::json::array();
+      for (const bench::NnRow& r : nn_report.rows)
+        out.push_back({{"kind", "nn"},
+                       {"C", r.C},
+                       {"N", r.N},
+                       {"threads", 1},
+                       {"forward_us", r.forward_us},
+                       {"forward_backward_us", r.forward_backward_us},
+                       {"forward_gflops", r.forward_gflops},
+                       {"forward_backward_gflops", r.forward_backward_gflops},
+                       {"matmul_gflops", nn_report.matmul_gflops}});
       for (const BenchRow& r : rows)
         out.push_back({{"kind", r.kind},
                        {"map", r.map},

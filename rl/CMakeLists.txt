@@ -5,3 +5,5 @@ add_library(fastsim_rl
   vec_env.cpp
 )
 target_link_libraries(fastsim_rl PUBLIC fastsim_sim)
+
+add_subdirectory(nn)

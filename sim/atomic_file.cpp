@@ -10,7 +10,7 @@
 namespace fastsim {
 
 AtomicFile::AtomicFile(const std::string& path) : path_(path), tmp_(path + ".tmp" + std::to_string(::getpid())) {
-  out_.open(tmp_, std::ios::out | std::ios::trunc);
+  out_.open(tmp_, std::ios::out | std::ios::trunc | std::ios::binary);
   if (!out_) throw InputError(path + ": cannot create output file");
 }
 

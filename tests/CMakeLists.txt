@@ -15,8 +15,12 @@ add_executable(fastsim_tests
   sim/test_episodes.cpp
   rl/test_env.cpp
   rl/test_no_alloc.cpp
+  nn/nn_test_helpers.cpp
+  nn/test_layers.cpp
+  nn/test_actor_critic.cpp
+  nn/test_checkpoint.cpp
 )
-target_link_libraries(fastsim_tests PRIVATE fastsim_rl Catch2::Catch2)
+target_link_libraries(fastsim_tests PRIVATE fastsim_rl fastsim_nn Catch2::Catch2)
 target_compile_definitions(fastsim_tests PRIVATE FASTSIM_TEST_MAPS_DIR="${FASTSIM_MAPS_DIR}")
 catch_discover_tests(fastsim_tests)
 

@@ -230,10 +230,12 @@ TEST_CASE("action masks forbid changes off the route", "[unit][env]") {
   World& w = env.world();
   // A freeway AV on the right freeway lane of the merge section: its right neighbour is the
   // acceleration lane (a dead end for every route), its left neighbour continues.
-  const int fw = w.spawn_vehicle(test::route_index(w, "freeway"), VehicleKind::Av, test::lane_index(w, "merge_1"), 60.0, 0.0);
+  const int fw =
+      w.spawn_vehicle(test::route_index(w, "freeway"), VehicleKind::Av, test::lane_index(w, "merge_1"), 60.0, 0.0);
   set_speed_cap(w, fw, 0.0);
   // A ramp AV on the acceleration lane: left is its way back to the route, right does not exist.
-  const int rp = w.spawn_vehicle(test::route_index(w, "ramp"), VehicleKind::Av, test::lane_index(w, "merge_0"), 30.0, 0.0);
+  const int rp =
+      w.spawn_vehicle(test::route_index(w, "ramp"), VehicleKind::Av, test::lane_index(w, "merge_0"), 30.0, 0.0);
   set_speed_cap(w, rp, 0.0);
   std::vector<int32_t> none(env.N(), -1);
   env.step(none.data());

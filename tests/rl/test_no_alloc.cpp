@@ -12,6 +12,11 @@ std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
 }  // namespace
 
+// AddressSanitizer owns operator new in its builds; the count runs in the plain build.
+#if defined(__SANITIZE_ADDRESS__)
+#define FASTSIM_COUNT_ALLOCATIONS 0
+#else
+#define FASTSIM_COUNT_ALLOCATIONS 1
 void* operator new(std::size_t n) {
   if (g_counting) ++g_allocations;
   if (void* p = std::malloc(n ? n : 1)) return p;
@@ -19,11 +24,16 @@ void* operator new(std::size_t n) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+#endif
 
 using namespace fastsim;
 using namespace fastsim::rl;
 
 TEST_CASE("stepping vectorised environments allocates nothing", "[property][env]") {
+  if (!FASTSIM_COUNT_ALLOCATIONS) {
+    WARN("allocation counting is off under AddressSanitizer (it is checked in the plain build)");
+    return;
+  }
   for (const char* map : {"lane_drop", "on_ramp"}) {
     EnvConfig cfg;
     cfg.split = EpisodeSplit::Eval;

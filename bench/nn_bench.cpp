@@ -1,0 +1,90 @@
+// Actor-critic timing on full samples (every row an existing vehicle, every slot an activated AV).
+#include "bench/nn_bench.hpp"
+
+#include <omp.h>
+
+#include <chrono>
+
+#include "rl/nn/actor_critic.hpp"
+#include "sim/rng.hpp"
+
+namespace fastsim::bench {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+struct FullSample {
+  std::vector<float> state_mask, features, av_mask, obs_mask, action_mask;
+  std::vector<int32_t> av_row;
+  FullSample(int C, int N, Rng& rng)
+      : state_mask(C, 1.0f), features(C * 8), av_mask(N, 1.0f), obs_mask(N * C), action_mask(N * 6, 1.0f), av_row(N) {
+    for (float& f : features) f = static_cast<float>(2.0 * rng.uniform() - 1.0);
+    for (int k = 0; k < N; ++k) {
+      av_row[k] = (k * 7) % C;
+      for (int r = 0; r < C; ++r) obs_mask[k * C + r] = rng.uniform() < 0.5 ? 1.0f : 0.0f;
+      obs_mask[k * C + av_row[k]] = 1.0f;
+    }
+  }
+  nn::SampleView view(int C, int N) const {
+    return {
+        state_mask.data(), features.data(), av_mask.data(), av_row.data(), obs_mask.data(), action_mask.data(), C, N};
+  }
+};
+
+double matmul_gflops() {
+  const int n = 256;
+  nn::Mat<float> a = nn::Mat<float>::Random(n, n), b = nn::Mat<float>::Random(n, n), c(n, n);
+  int reps = 0;
+  const auto t0 = Clock::now();
+  while (seconds_since(t0) < 0.5) {
+    c.noalias() = a * b;
+    ++reps;
+  }
+  volatile float sink = c(0, 0);
+  (void)sink;
+  return 2.0 * n * n * n * reps / seconds_since(t0) / 1e9;
+}
+
+}  // namespace
+
+NnReport bench_actor_critic(double seconds_per_row) {
+  omp_set_num_threads(1);
+  NnReport rep;
+  rep.matmul_gflops = matmul_gflops();
+  nn::ActorCritic<float> model(nn::ModelConfig{});
+  std::vector<float> p(model.num_params()), g(model.num_params(), 0.0f);
+  model.init(p.data(), 1);
+  Rng rng(3);
+  for (auto [C, N] : {std::pair{50, 4}, std::pair{100, 8}, std::pair{200, 16}}) {
+    NnRow row;
+    row.C = C;
+    row.N = N;
+    const FullSample s(C, N, rng);
+    nn::SampleCache<float> cache;
+    nn::Mat<float> dlogits = nn::Mat<float>::Constant(N, 6, 0.01f);
+    int reps = 0;
+    auto t0 = Clock::now();
+    while (seconds_since(t0) < seconds_per_row) {
+      model.forward(p.data(), s.view(C, N), cache);
+      ++reps;
+    }
+    row.forward_us = seconds_since(t0) / reps * 1e6;
+    reps = 0;
+    t0 = Clock::now();
+    while (seconds_since(t0) < seconds_per_row) {
+      model.forward(p.data(), s.view(C, N), cache);
+      model.backward(p.data(), g.data(), s.view(C, N), cache, dlogits, 1.0f);
+      ++reps;
+    }
+    row.forward_backward_us = seconds_since(t0) / reps * 1e6;
+    const double f = model.forward_flops(C, N);
+    row.forward_gflops = f / (row.forward_us * 1e3);
+    row.forward_backward_gflops = 3.0 * f / (row.forward_backward_us * 1e3);  // backward ~ 2 x forward
+    rep.rows.push_back(row);
+  }
+  return rep;
+}
+
+}  // namespace fastsim::bench

@@ -1,0 +1,286 @@
+// Forward and hand-written backward of the actor-critic.
+#include "rl/nn/actor_critic.hpp"
+
+#include <cmath>
+
+#include "sim/rng.hpp"
+
+namespace fastsim::nn {
+namespace {
+
+struct AllAllowed {
+  bool operator()(Eigen::Index, Eigen::Index) const { return true; }
+};
+
+}  // namespace
+
+template <class T>
+ActorCritic<T>::ActorCritic(const ModelConfig& cfg) : cfg_(cfg) {
+  emb1_ = add_linear("embed.fc1", cfg.features, cfg.d);
+  emb2_ = add_linear("embed.fc2", cfg.d, cfg.d);
+  for (int l = 0; l < cfg.layers; ++l) actor_.push_back(add_block("actor.layer" + std::to_string(l), true));
+  actor_final_ = add_layernorm("actor.ln_final", cfg.d);
+  head_ = add_linear("actor.head", cfg.d, cfg.actions);
+  for (int l = 0; l < cfg.layers; ++l) critic_.push_back(add_block("critic.layer" + std::to_string(l), false));
+  critic_final_ = add_layernorm("critic.ln_final", cfg.d);
+  value_ = add_linear("critic.value", cfg.d, 1);
+}
+
+template <class T>
+LinearIdx ActorCritic<T>::add_linear(const std::string& name, int in, int out) {
+  LinearIdx l;
+  l.in = in;
+  l.out = out;
+  l.W = layout_.add(name + ".W", in, out);
+  l.b = layout_.add(name + ".b", 1, out);
+  return l;
+}
+
+template <class T>
+LayerNormIdx ActorCritic<T>::add_layernorm(const std::string& name, int d) {
+  LayerNormIdx n;
+  n.d = d;
+  n.g = layout_.add(name + ".g", 1, d);
+  n.b = layout_.add(name + ".b", 1, d);
+  return n;
+}
+
+template <class T>
+BlockIdx ActorCritic<T>::add_block(const std::string& name, bool cross) {
+  BlockIdx b;
+  b.ln_q = add_layernorm(name + ".ln_q", cfg_.d);
+  if (cross) b.ln_kv = add_layernorm(name + ".ln_kv", cfg_.d);
+  b.attn.q = add_linear(name + ".attn.q", cfg_.d, cfg_.d);
+  b.attn.k = add_linear(name + ".attn.k", cfg_.d, cfg_.d);
+  b.attn.v = add_linear(name + ".attn.v", cfg_.d, cfg_.d);
+  b.attn.o = add_linear(name + ".attn.o", cfg_.d, cfg_.d);
+  b.ln_ff = add_layernorm(name + ".ln_ff", cfg_.d);
+  b.ff1 = add_linear(name + ".ff1", cfg_.d, cfg_.ff);
+  b.ff2 = add_linear(name + ".ff2", cfg_.ff, cfg_.d);
+  return b;
+}
+
+template <class T>
+void ActorCritic<T>::init(T* params, uint64_t seed) const {
+  Rng rng(seed, 0x1417);
+  for (const TensorSpec& t : layout_.tensors()) {
+    T* p = params + t.offset;
+    const bool is_gain = t.name.size() > 2 && t.name.compare(t.name.size() - 2, 2, ".g") == 0;
+    const bool is_bias = t.rows == 1 && !is_gain;
+    for (size_t k = 0; k < t.size(); ++k) {
+      if (is_gain)
+        p[k] = T(1);
+      else if (is_bias)
+        p[k] = T(0);
+      else
+        p[k] = static_cast<T>((2.0 * rng.uniform() - 1.0) * std::sqrt(6.0 / (t.rows + t.cols)));
+    }
+  }
+}
+
+template <class T>
+void ActorCritic<T>::forward(const T* p, const SampleView& s, SampleCache<T>& c) const {
+  const int d = cfg_.d;
+  // Compact the existing vehicles and the activated AVs.
+  c.token_row.clear();
+  c.query_slot.clear();
+  c.query_tok.clear();
+  std::vector<int> tok_of_row(s.C, -1);
+  for (int r = 0; r < s.C; ++r)
+    if (s.state_mask[r] > 0) {
+      tok_of_row[r] = static_cast<int>(c.token_row.size());
+      c.token_row.push_back(r);
+    }
+  for (int k = 0; k < s.N; ++k) {
+    const int r = s.av_row[k];
+    if (s.av_mask[k] > 0 && r >= 0 && r < s.C && tok_of_row[r] >= 0) {
+      c.query_slot.push_back(k);
+      c.query_tok.push_back(tok_of_row[r]);
+    }
+  }
+  const int nt = static_cast<int>(c.token_row.size()), nq = static_cast<int>(c.query_slot.size());
+  c.F.resize(nt, cfg_.features);
+  for (int t = 0; t < nt; ++t)
+    for (int f = 0; f < cfg_.features; ++f) c.F(t, f) = static_cast<T>(s.features[c.token_row[t] * cfg_.features + f]);
+  // Shared embedding: X0 = relu(F W1 + b1) W2 + b2
+  linear_forward(c.emb_h, c.F, W(p, emb1_), B(p, emb1_));
+  relu_forward(c.emb_a, c.emb_h);
+  linear_forward(c.X0, c.emb_a, W(p, emb2_), B(p, emb2_));
+
+  // Actor.
+  c.actor.resize(cfg_.layers);
+  c.allowed.resize(nq, nt);
+  for (int i = 0; i < nq; ++i)
+    for (int t = 0; t < nt; ++t)
+      c.allowed(i, t) =
+          cfg_.variant == ActorVariant::CVC || s.obs_mask[c.query_slot[i] * s.C + c.token_row[t]] > 0 ? 1 : 0;
+  Mat<T> q(nq, d);
+  for (int i = 0; i < nq; ++i) q.row(i) = c.X0.row(c.query_tok[i]);
+  for (int l = 0; l < cfg_.layers && nq > 0; ++l) {
+    const BlockIdx& b = actor_[l];
+    BlockCache<T>& bc = c.actor[l];
+    bc.x_in = q;
+    layernorm_forward(bc.q_norm, bc.ln_q, bc.x_in, G(p, b.ln_q), Bn(p, b.ln_q));
+    bc.kv_in = c.X0;
+    if (cfg_.variant == ActorVariant::CVC)
+      for (int i = 0; i < nq; ++i) bc.kv_in.row(c.query_tok[i]) = bc.x_in.row(i);
+    layernorm_forward(bc.kv_norm, bc.ln_kv, bc.kv_in, G(p, b.ln_kv), Bn(p, b.ln_kv));
+    attention_forward(bc.attn_out, bc.attn, bc.q_norm, bc.kv_norm, c.allowed, attn_params(p, b.attn), cfg_.heads);
+    bc.x_mid = bc.x_in + bc.attn_out;
+    layernorm_forward(bc.ff_norm, bc.ln_ff, bc.x_mid, G(p, b.ln_ff), Bn(p, b.ln_ff));
+    feedforward_forward(bc.ff_out, bc.ff, bc.ff_norm, W(p, b.ff1), B(p, b.ff1), W(p, b.ff2), B(p, b.ff2));
+    q = bc.x_mid + bc.ff_out;
+  }
+  c.q_out = q;
+  c.logits.resize(nq, cfg_.actions);
+  if (nq > 0) {
+    layernorm_forward(c.q_final, c.ln_actor, c.q_out, G(p, actor_final_), Bn(p, actor_final_));
+    linear_forward(c.logits, c.q_final, W(p, head_), B(p, head_));
+    for (int i = 0; i < nq; ++i)
+      for (int a = 0; a < cfg_.actions; ++a)
+        if (!(s.action_mask[c.query_slot[i] * cfg_.actions + a] > 0))
+          c.logits(i, a) = -std::numeric_limits<T>::infinity();
+  }
+
+  // Critic: self-attention over all existing vehicles.
+  c.critic.resize(cfg_.layers);
+  Mat<T> x = c.X0;
+  for (int l = 0; l < cfg_.layers && nt > 0; ++l) {
+    const BlockIdx& b = critic_[l];
+    BlockCache<T>& bc = c.critic[l];
+    bc.x_in = x;
+    layernorm_forward(bc.q_norm, bc.ln_q, bc.x_in, G(p, b.ln_q), Bn(p, b.ln_q));
+    attention_forward(bc.attn_out, bc.attn, bc.q_norm, bc.q_norm, AllAllowed{}, attn_params(p, b.attn), cfg_.heads);
+    bc.x_mid = bc.x_in + bc.attn_out;
+    layernorm_forward(bc.ff_norm, bc.ln_ff, bc.x_mid, G(p, b.ln_ff), Bn(p, b.ln_ff));
+    feedforward_forward(bc.ff_out, bc.ff, bc.ff_norm, W(p, b.ff1), B(p, b.ff1), W(p, b.ff2), B(p, b.ff2));
+    x = bc.x_mid + bc.ff_out;
+  }
+  c.x_out = x;
+  c.pooled = RowVec<T>::Zero(d);
+  if (nt > 0) {
+    layernorm_forward(c.x_final, c.ln_critic, c.x_out, G(p, critic_final_), Bn(p, critic_final_));
+    c.pooled = c.x_final.colwise().sum();
+  }
+  c.value = (c.pooled * W(p, value_))(0, 0) + p[value_.b];
+}
+
+template <class T>
+void ActorCritic<T>::backward(const T* p, T* g, const SampleView& s, const SampleCache<T>& c, const Mat<T>& dlogits,
+                              T dvalue) const {
+  (void)s;
+  const int d = cfg_.d;
+  const int nt = static_cast<int>(c.token_row.size()), nq = static_cast<int>(c.query_slot.size());
+  Mat<T> dX0 = Mat<T>::Zero(nt, d);
+
+  // ---- actor
+  if (nq > 0) {
+    // logits = q_final Wh + bh   (masked logits carry no gradient: dlogits is 0 there)
+    Mat<T> dq_final;
+    MatMap<T> dWh = dW(g, head_);
+    RowMap<T> dbh = dB(g, head_);
+    linear_backward(&dq_final, dWh, dbh, dlogits, c.q_final, W(p, head_));
+    // q_final = LN(q_out)
+    Mat<T> dq;
+    RowMap<T> dgf = dG(g, actor_final_), dbf = dBn(g, actor_final_);
+    layernorm_backward(dq, dgf, dbf, dq_final, c.ln_actor, G(p, actor_final_));
+    for (int l = cfg_.layers - 1; l >= 0; --l) {
+      const BlockIdx& b = actor_[l];
+      const BlockCache<T>& bc = c.actor[l];
+      // q = x_mid + FF(LN_ff(x_mid))
+      Mat<T> dff_norm, dx_mid_ln;
+      MatMap<T> dW1 = dW(g, b.ff1), dW2 = dW(g, b.ff2);
+      RowMap<T> db1 = dB(g, b.ff1), db2 = dB(g, b.ff2);
+      feedforward_backward(dff_norm, dW1, db1, dW2, db2, dq, bc.ff, bc.ff_norm, W(p, b.ff1), W(p, b.ff2));
+      RowMap<T> dgff = dG(g, b.ln_ff), dbff = dBn(g, b.ln_ff);
+      layernorm_backward(dx_mid_ln, dgff, dbff, dff_norm, bc.ln_ff, G(p, b.ln_ff));
+      const Mat<T> dx_mid = dq + dx_mid_ln;
+      // x_mid = x_in + Attn(LN_q(x_in), LN_kv(kv_in))
+      Mat<T> dq_norm, dkv_norm;
+      AttentionGrads<T> ag = attn_grads(g, b.attn);
+      attention_backward(dq_norm, dkv_norm, ag, dx_mid, bc.attn, bc.q_norm, bc.kv_norm, attn_params(p, b.attn),
+                         cfg_.heads);
+      Mat<T> dx_in_ln, dkv_in;
+      RowMap<T> dgq = dG(g, b.ln_q), dbq = dBn(g, b.ln_q), dgkv = dG(g, b.ln_kv), dbkv = dBn(g, b.ln_kv);
+      layernorm_backward(dx_in_ln, dgq, dbq, dq_norm, bc.ln_q, G(p, b.ln_q));
+      layernorm_backward(dkv_in, dgkv, dbkv, dkv_norm, bc.ln_kv, G(p, b.ln_kv));
+      dq = dx_mid + dx_in_ln;
+      // kv_in = X0 (DVC), or X0 with the AV rows replaced by x_in (CVC)
+      if (cfg_.variant == ActorVariant::CVC) {
+        for (int i = 0; i < nq; ++i) {
+          dq.row(i) += dkv_in.row(c.query_tok[i]);
+          dkv_in.row(c.query_tok[i]).setZero();
+        }
+      }
+      dX0 += dkv_in;
+    }
+    // q_0 = X0[query_tok]
+    for (int i = 0; i < nq; ++i) dX0.row(c.query_tok[i]) += dq.row(i);
+  }
+
+  // ---- critic
+  // value = pooled w + b
+  g[value_.b] += dvalue;
+  MatMap<T>(g + value_.W, d, 1) += c.pooled.transpose() * dvalue;
+  if (nt > 0) {
+    // pooled = sum over tokens of x_final
+    const Mat<T> dx_final = (CMatMap<T>(p + value_.W, 1, d) * dvalue).replicate(nt, 1);
+    Mat<T> dx;
+    RowMap<T> dgc = dG(g, critic_final_), dbc = dBn(g, critic_final_);
+    layernorm_backward(dx, dgc, dbc, dx_final, c.ln_critic, G(p, critic_final_));
+    for (int l = cfg_.layers - 1; l >= 0; --l) {
+      const BlockIdx& b = critic_[l];
+      const BlockCache<T>& bc = c.critic[l];
+      // x = x_mid + FF(LN_ff(x_mid))
+      Mat<T> dff_norm, dx_mid_ln;
+      MatMap<T> dW1 = dW(g, b.ff1), dW2 = dW(g, b.ff2);
+      RowMap<T> db1 = dB(g, b.ff1), db2 = dB(g, b.ff2);
+      feedforward_backward(dff_norm, dW1, db1, dW2, db2, dx, bc.ff, bc.ff_norm, W(p, b.ff1), W(p, b.ff2));
+      RowMap<T> dgff = dG(g, b.ln_ff), dbff = dBn(g, b.ln_ff);
+      layernorm_backward(dx_mid_ln, dgff, dbff, dff_norm, bc.ln_ff, G(p, b.ln_ff));
+      const Mat<T> dx_mid = dx + dx_mid_ln;
+      // x_mid = x_in + Attn(n, n) with n = LN_q(x_in)
+      Mat<T> dn_q, dn_kv;
+      AttentionGrads<T> ag = attn_grads(g, b.attn);
+      attention_backward(dn_q, dn_kv, ag, dx_mid, bc.attn, bc.q_norm, bc.q_norm, attn_params(p, b.attn), cfg_.heads);
+      const Mat<T> dn = dn_q + dn_kv;
+      Mat<T> dx_in_ln;
+      RowMap<T> dgq = dG(g, b.ln_q), dbq = dBn(g, b.ln_q);
+      layernorm_backward(dx_in_ln, dgq, dbq, dn, bc.ln_q, G(p, b.ln_q));
+      dx = dx_mid + dx_in_ln;
+    }
+    dX0 += dx;
+  }
+
+  // ---- shared embedding: X0 = relu(F W1 + b1) W2 + b2
+  if (nt > 0) {
+    Mat<T> da, dh;
+    MatMap<T> dW2 = dW(g, emb2_), dW1 = dW(g, emb1_);
+    RowMap<T> db2 = dB(g, emb2_), db1 = dB(g, emb1_);
+    linear_backward(&da, dW2, db2, dX0, c.emb_a, W(p, emb2_));
+    relu_backward(dh, da, c.emb_h);
+    linear_backward<T>(nullptr, dW1, db1, dh, c.F, W(p, emb1_));
+  }
+}
+
+template <class T>
+double ActorCritic<T>::forward_flops(int nt, int nq) const {
+  const double d = cfg_.d, ff = cfg_.ff, h = cfg_.heads;
+  (void)h;
+  const double embed = 2.0 * nt * (cfg_.features * d + d * d);
+  const double ffn = [&](double n) { return 2.0 * n * (2.0 * d * ff); }(1.0);
+  double actor = 0.0, critic = 0.0;
+  for (int l = 0; l < cfg_.layers; ++l) {
+    // projections q (nq), k, v (nt), o (nq); scores and context: 2 * nq * nt * d each
+    actor += 2.0 * d * d * (2.0 * nq + 2.0 * nt) + 4.0 * nq * nt * d + nq * ffn;
+    critic += 2.0 * d * d * (4.0 * nt) + 4.0 * nt * nt * d + nt * ffn;
+  }
+  actor += 2.0 * nq * d * cfg_.actions;
+  critic += 2.0 * d;
+  return embed + actor + critic;
+}
+
+template class ActorCritic<float>;
+template class ActorCritic<double>;
+
+}  // namespace fastsim::nn

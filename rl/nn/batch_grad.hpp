@@ -1,0 +1,46 @@
+// Gradient of a loss summed over a batch of samples, OpenMP-parallel over samples. Samples are split
+// into a fixed number of chunks independent of the thread count; each chunk accumulates into its own
+// buffer in sample order and the chunks are summed in chunk order, so the result is bit-identical
+// with any number of threads.
+#pragma once
+#include <functional>
+#include <vector>
+
+#include "rl/nn/actor_critic.hpp"
+
+namespace fastsim::nn {
+
+constexpr int kGradChunks = 16;
+
+// loss_grad(sample, cache, dlogits, dvalue) fills the loss gradient of one sample after its forward
+// pass and returns its loss. Returns the summed loss; grads (size = num_params) is overwritten.
+template <class T>
+double batch_gradient(const ActorCritic<T>& model, const T* params, int num_samples,
+                      const std::function<SampleView(int)>& sample,
+                      const std::function<double(int, const SampleCache<T>&, Mat<T>&, T&)>& loss_grad, T* grads) {
+  const size_t n = model.num_params();
+  const int chunks = std::min(kGradChunks, std::max(1, num_samples));
+  std::vector<std::vector<T>> chunk_grads(chunks, std::vector<T>(n, T(0)));
+  std::vector<double> chunk_loss(chunks, 0.0);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int ch = 0; ch < chunks; ++ch) {
+    SampleCache<T> cache;
+    Mat<T> dlogits;
+    for (int i = ch; i < num_samples; i += chunks) {
+      const SampleView s = sample(i);
+      model.forward(params, s, cache);
+      T dvalue = 0;
+      chunk_loss[ch] += loss_grad(i, cache, dlogits, dvalue);
+      model.backward(params, chunk_grads[ch].data(), s, cache, dlogits, dvalue);
+    }
+  }
+  double loss = 0.0;
+  for (size_t k = 0; k < n; ++k) grads[k] = T(0);
+  for (int ch = 0; ch < chunks; ++ch) {
+    loss += chunk_loss[ch];
+    for (size_t k = 0; k < n; ++k) grads[k] += chunk_grads[ch][k];
+  }
+  return loss;
+}
+
+}  // namespace fastsim::nn

@@ -1,0 +1,32 @@
+// Checkpoint files: magic, format version, model hyper-parameters, named tensor shapes, parameters,
+// optimiser state, an opaque block for the trainer (RNG, episode cursor, ...), and a checksum over all
+// of it. Written atomically (temp file + rename); a truncated, corrupted or mismatched file is rejected
+// with an InputError naming the file and the problem.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "rl/nn/actor_critic.hpp"
+#include "rl/nn/adam.hpp"
+
+namespace fastsim::nn {
+
+constexpr uint32_t kCheckpointVersion = 1;
+
+struct Checkpoint {
+  ModelConfig model;
+  std::vector<TensorSpec> tensors;
+  std::vector<float> params;
+  AdamState<float> adam;       // empty m / v: no optimiser state (a policy file)
+  std::vector<uint8_t> extra;  // trainer state, opaque here
+};
+
+void save_checkpoint(const std::string& path, const Checkpoint& ckpt);
+Checkpoint load_checkpoint(const std::string& path);
+
+// Throws InputError unless the checkpoint's hyper-parameters and tensor shapes match `layout`.
+void check_matches(const Checkpoint& ckpt, const std::string& path, const ModelConfig& model,
+                   const ParamLayout& layout);
+
+}  // namespace fastsim::nn

@@ -1,0 +1,263 @@
+// The actor-critic: whole-model and PPO-loss gradient checks (double), masking, zero AVs,
+// decentralisation (DVC vs CVC), bit-identical updates with 1 and 2 threads.
+#include <omp.h>
+
+#include <catch2/catch.hpp>
+#include <cstring>
+
+#include "rl/nn/adam.hpp"
+#include "rl/nn/batch_grad.hpp"
+#include "rl/nn/ppo_loss.hpp"
+#include "tests/nn/nn_test_helpers.hpp"
+
+using namespace fastsim;
+using namespace fastsim::nn;
+using test::finite_difference;
+using test::grad_close;
+using test::kFdEps;
+using test::RandomSample;
+
+namespace {
+
+ModelConfig small(ActorVariant v) {
+  ModelConfig m;
+  m.d = 8;
+  m.heads = 2;
+  m.ff = 12;
+  m.layers = 2;
+  m.variant = v;
+  return m;
+}
+
+// A linear functional of the outputs: sum over allowed logits of R * logit + w * V.
+double probe_loss(const ActorCritic<double>& model, const std::vector<double>& p, const SampleView& s,
+                  const Mat<double>& R, double w) {
+  SampleCache<double> c;
+  model.forward(p.data(), s, c);
+  double loss = w * c.value;
+  for (int i = 0; i < c.logits.rows(); ++i)
+    for (int a = 0; a < c.logits.cols(); ++a)
+      if (std::isfinite(c.logits(i, a))) loss += R(i, a) * c.logits(i, a);
+  return loss;
+}
+
+}  // namespace
+
+TEST_CASE("whole actor-critic backward matches finite differences (DVC and CVC)", "[gradcheck][nn]") {
+  for (ActorVariant v : {ActorVariant::DVC, ActorVariant::CVC}) {
+    ActorCritic<double> model(small(v));
+    std::vector<double> p(model.num_params());
+    model.init(p.data(), 7);
+    // Perturb gains and biases so that no parameter sits at a special value.
+    Rng rng(11);
+    for (double& x : p) x += 0.1 * (2.0 * rng.uniform() - 1.0);
+    const RandomSample rs(10, 4, 7, 3, 5);
+    const SampleView s = rs.view();
+    SampleCache<double> c;
+    model.forward(p.data(), s, c);
+    REQUIRE(c.query_slot.size() == 3);
+    Mat<double> R(c.logits.rows(), c.logits.cols());
+    for (int i = 0; i < R.rows(); ++i)
+      for (int a = 0; a < R.cols(); ++a) R(i, a) = std::isfinite(c.logits(i, a)) ? 2.0 * rng.uniform() - 1.0 : 0.0;
+    const double w = 0.7;
+    std::vector<double> g(model.num_params(), 0.0);
+    model.backward(p.data(), g.data(), s, c, R, w);
+    int checked = 0;
+    for (size_t k = 0; k < p.size(); ++k) {
+      const double num = finite_difference([&]() { return probe_loss(model, p, s, R, w); }, p[k], kFdEps);
+      INFO((v == ActorVariant::DVC ? "DVC" : "CVC")
+           << " parameter " << k << " analytic " << g[k] << " numeric " << num);
+      REQUIRE(grad_close(g[k], num));
+      ++checked;
+    }
+    CHECK(checked == static_cast<int>(model.num_params()));
+  }
+}
+
+TEST_CASE("PPO loss gradient end to end", "[gradcheck][nn][ppo]") {
+  ActorCritic<double> model(small(ActorVariant::DVC));
+  std::vector<double> p(model.num_params());
+  model.init(p.data(), 3);
+  std::vector<RandomSample> batch = {RandomSample(10, 4, 7, 3, 21), RandomSample(10, 4, 5, 2, 22),
+                                     RandomSample(10, 4, 6, 0, 23)};
+  std::vector<std::vector<int32_t>> actions;
+  std::vector<PpoTarget> targets;
+  Rng rng(9);
+  for (const RandomSample& rs : batch) {
+    std::vector<int32_t> a(rs.N, 0);
+    for (int k = 0; k < rs.N; ++k)
+      for (int x = 0; x < 6; ++x)
+        if (rs.action_mask[k * 6 + x] > 0) a[k] = x;  // the last allowed action
+    actions.push_back(a);
+  }
+  // Old log-probs near the current ones (ratio inside the clip range) for two samples, far for one.
+  const double offsets[3] = {0.05, -0.1, 1.0};
+  for (size_t b = 0; b < batch.size(); ++b) {
+    SampleCache<double> c;
+    model.forward(p.data(), batch[b].view(), c);
+    double logp, ent;
+    joint_logp_entropy(c, batch[b].view(), actions[b].data(), 6, &logp, &ent);
+    targets.push_back({actions[b].data(), logp + offsets[b], b == 1 ? -0.8 : 1.3, 0.5 * (b + 1)});
+  }
+  const PpoCoefficients k;
+  auto total_loss = [&]() {
+    double l = 0.0;
+    for (size_t b = 0; b < batch.size(); ++b) {
+      SampleCache<double> c;
+      model.forward(p.data(), batch[b].view(), c);
+      l += ppo_loss<double>(c, batch[b].view(), targets[b], k, 6, 1.0 / batch.size(), nullptr, nullptr);
+    }
+    return l;
+  };
+  std::vector<double> g(model.num_params(), 0.0);
+  for (size_t b = 0; b < batch.size(); ++b) {
+    SampleCache<double> c;
+    model.forward(p.data(), batch[b].view(), c);
+    Mat<double> dlogits;
+    double dv = 0.0;
+    ppo_loss<double>(c, batch[b].view(), targets[b], k, 6, 1.0 / batch.size(), &dlogits, &dv);
+    model.backward(p.data(), g.data(), batch[b].view(), c, dlogits, dv);
+  }
+  for (size_t i = 0; i < p.size(); ++i) {
+    const double num = finite_difference(total_loss, p[i], kFdEps);
+    INFO("parameter " << i << " analytic " << g[i] << " numeric " << num);
+    REQUIRE(grad_close(g[i], num));
+  }
+}
+
+TEST_CASE("masked actions have probability 0 and are never sampled", "[unit][nn]") {
+  ActorCritic<float> model(ModelConfig{});
+  std::vector<float> p(model.num_params());
+  model.init(p.data(), 1);
+  const RandomSample rs(20, 6, 15, 4, 31);
+  SampleCache<float> c;
+  model.forward(p.data(), rs.view(), c);
+  Rng rng(5);
+  for (size_t i = 0; i < c.query_slot.size(); ++i) {
+    const float* mask = &rs.action_mask[c.query_slot[i] * 6];
+    float lp[6];
+    masked_log_softmax(lp, c.logits.row(i).data(), mask, 6);
+    double total = 0.0;
+    for (int a = 0; a < 6; ++a) {
+      if (!(mask[a] > 0)) REQUIRE(std::exp(lp[a]) == 0.0f);
+      total += std::exp(static_cast<double>(lp[a]));
+    }
+    CHECK(total == Approx(1.0).margin(1e-5));
+    for (int draw = 0; draw < 5000; ++draw) REQUIRE(mask[masked_sample(lp, mask, 6, rng)] > 0);
+  }
+}
+
+TEST_CASE("log-probability and entropy count activated AVs only; zero AVs are handled", "[unit][nn]") {
+  ActorCritic<double> model(small(ActorVariant::DVC));
+  std::vector<double> p(model.num_params());
+  model.init(p.data(), 2);
+  RandomSample rs(10, 4, 7, 3, 41);
+  std::vector<int32_t> actions(4, 2);
+  for (int k = 0; k < 4; ++k)
+    for (int a = 0; a < 6; ++a)
+      if (rs.action_mask[k * 6 + a] > 0) actions[k] = a;
+  SampleCache<double> c;
+  model.forward(p.data(), rs.view(), c);
+  double logp3, ent3;
+  joint_logp_entropy(c, rs.view(), actions.data(), 6, &logp3, &ent3);
+  // Deactivate slot 2: its terms leave the sums, the others are unchanged (DVC).
+  double lp_slot2 = 0.0, h_slot2 = 0.0;
+  {
+    Mat<double> per;
+    double l, e;
+    joint_logp_entropy(c, rs.view(), actions.data(), 6, &l, &e, &per);
+    for (size_t i = 0; i < c.query_slot.size(); ++i)
+      if (c.query_slot[i] == 2) {
+        lp_slot2 = per(i, actions[2]);
+        const float* mask = &rs.action_mask[2 * 6];
+        h_slot2 = masked_entropy(per.row(i).data(), mask, 6);
+      }
+  }
+  rs.av_mask[2] = 0.0f;
+  model.forward(p.data(), rs.view(), c);
+  double logp2, ent2;
+  joint_logp_entropy(c, rs.view(), actions.data(), 6, &logp2, &ent2);
+  CHECK(logp2 == Approx(logp3 - lp_slot2).margin(1e-12));
+  CHECK(ent2 == Approx(ent3 - h_slot2).margin(1e-12));
+  // No activated AV at all: empty logits, finite value, zero log-prob and entropy, backward works.
+  std::fill(rs.av_mask.begin(), rs.av_mask.end(), 0.0f);
+  model.forward(p.data(), rs.view(), c);
+  CHECK(c.logits.rows() == 0);
+  CHECK(std::isfinite(c.value));
+  double l0, e0;
+  joint_logp_entropy(c, rs.view(), actions.data(), 6, &l0, &e0);
+  CHECK(l0 == 0.0);
+  CHECK(e0 == 0.0);
+  std::vector<double> g(model.num_params(), 0.0);
+  model.backward(p.data(), g.data(), rs.view(), c, Mat<double>(0, 6), 1.0);
+  double norm = 0.0;
+  for (double x : g) norm += x * x;
+  CHECK(norm > 0.0);  // the critic still learns
+}
+
+TEST_CASE("DVC: an AV's logits depend only on what it observes; CVC AVs communicate", "[unit][nn]") {
+  for (ActorVariant v : {ActorVariant::DVC, ActorVariant::CVC}) {
+    ActorCritic<double> model(small(v));
+    std::vector<double> p(model.num_params());
+    model.init(p.data(), 4);
+    RandomSample rs(10, 4, 8, 3, 51);
+    // Slot 0 does not see some row r_hidden; slot 1 sees slot 0's vehicle.
+    int hidden = -1;
+    for (int r = 0; r < rs.C; ++r)
+      if (rs.state_mask[r] > 0 && rs.obs_mask[0 * rs.C + r] == 0.0f && r != rs.av_row[0]) hidden = r;
+    REQUIRE(hidden >= 0);
+    rs.obs_mask[1 * rs.C + rs.av_row[0]] = 1.0f;
+    SampleCache<double> c;
+    model.forward(p.data(), rs.view(), c);
+    const RowVec<double> base = c.logits.row(0);  // slot 0 is query 0
+    // (a) Change the features of a vehicle slot 0 does not observe.
+    RandomSample changed = rs;
+    for (int f = 0; f < 8; ++f) changed.features[hidden * 8 + f] += 0.5f;
+    model.forward(p.data(), changed.view(), c);
+    const RowVec<double> after_hidden = c.logits.row(0);
+    // (b) Another AV (slot 1) stops being a query; its features stay.
+    RandomSample fewer = rs;
+    fewer.av_mask[1] = 0.0f;
+    model.forward(p.data(), fewer.view(), c);
+    const RowVec<double> after_fewer = c.logits.row(0);
+    if (v == ActorVariant::DVC) {
+      CHECK((after_hidden - base).cwiseAbs().maxCoeff() == 0.0);
+      CHECK((after_fewer - base).cwiseAbs().maxCoeff() == 0.0);
+    } else {
+      CHECK((after_hidden - base).cwiseAbs().maxCoeff() > 0.0);  // full observability
+      CHECK((after_fewer - base).cwiseAbs().maxCoeff() > 0.0);   // the updated AV tokens are shared
+    }
+  }
+}
+
+TEST_CASE("a batched update is bit-identical with 1 and 2 threads", "[property][nn][determinism]") {
+  ActorCritic<float> model(ModelConfig{});
+  std::vector<RandomSample> batch;
+  for (int b = 0; b < 24; ++b) batch.emplace_back(40, 8, 20 + b % 15, b % 6, 100 + b);
+  std::vector<std::vector<int32_t>> actions(batch.size(), std::vector<int32_t>(8, 0));
+  for (size_t b = 0; b < batch.size(); ++b)
+    for (int k = 0; k < 8; ++k)
+      for (int a = 5; a >= 0; --a)
+        if (batch[b].action_mask[k * 6 + a] > 0) actions[b][k] = a;  // the first allowed action
+  auto update = [&](int threads) {
+    omp_set_num_threads(threads);
+    std::vector<float> p(model.num_params()), g(model.num_params());
+    model.init(p.data(), 9);
+    AdamState<float> adam;
+    for (int it = 0; it < 2; ++it) {
+      batch_gradient<float>(
+          model, p.data(), static_cast<int>(batch.size()), [&](int i) { return batch[i].view(); },
+          [&](int i, const SampleCache<float>& c, Mat<float>& dl, float& dv) {
+            PpoTarget t{actions[i].data(), -1.0, i % 2 ? 1.0 : -1.0, 0.3};
+            return ppo_loss<float>(c, batch[i].view(), t, PpoCoefficients{}, 6, 1.0 / batch.size(), &dl, &dv);
+          },
+          g.data());
+      clip_grad_norm(g.data(), g.size(), 0.5);
+      adam_update(p.data(), g.data(), g.size(), adam, AdamConfig{});
+    }
+    return p;
+  };
+  const std::vector<float> one = update(1), two = update(2);
+  REQUIRE(one.size() == two.size());
+  CHECK(std::memcmp(one.data(), two.data(), one.size() * sizeof(float)) == 0);
+}

@@ -1,0 +1,93 @@
+// Checkpoints: an exact round trip, and every kind of damage rejected with the file named.
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
+
+#include "rl/nn/checkpoint.hpp"
+#include "sim/error.hpp"
+
+using namespace fastsim;
+using namespace fastsim::nn;
+
+namespace {
+
+Checkpoint make_checkpoint(const ActorCritic<float>& model) {
+  Checkpoint c;
+  c.model = model.config();
+  c.tensors = model.layout().tensors();
+  c.params.resize(model.num_params());
+  model.init(c.params.data(), 3);
+  c.adam.resize(model.num_params());
+  for (size_t i = 0; i < c.adam.m.size(); ++i) {
+    c.adam.m[i] = 1e-3f * static_cast<float>(i % 17);
+    c.adam.v[i] = 1e-6f * static_cast<float>(i % 13);
+  }
+  c.adam.step = 42;
+  c.extra = {1, 2, 3, 250, 0, 7};
+  return c;
+}
+
+std::vector<char> read_all(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::vector<char>((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+void write_all(const std::string& path, const std::vector<char>& bytes) {
+  std::ofstream(path, std::ios::binary).write(bytes.data(), static_cast<std::streamsize>(bytes.size()));
+}
+
+}  // namespace
+
+TEST_CASE("checkpoint round trip is exact", "[unit][checkpoint]") {
+  ActorCritic<float> model(ModelConfig{});
+  const Checkpoint c = make_checkpoint(model);
+  const std::string path = "/tmp/fastsim_test.ckpt";
+  save_checkpoint(path, c);
+  const Checkpoint r = load_checkpoint(path);
+  CHECK(r.params == c.params);
+  CHECK(r.adam.m == c.adam.m);
+  CHECK(r.adam.v == c.adam.v);
+  CHECK(r.adam.step == 42);
+  CHECK(r.extra == c.extra);
+  CHECK_NOTHROW(check_matches(r, path, model.config(), model.layout()));
+  std::remove(path.c_str());
+}
+
+TEST_CASE("damaged or mismatched checkpoints are rejected", "[unit][checkpoint]") {
+  ActorCritic<float> model(ModelConfig{});
+  const std::string path = "/tmp/fastsim_test_damaged.ckpt";
+  save_checkpoint(path, make_checkpoint(model));
+  const std::vector<char> good = read_all(path);
+
+  std::vector<char> truncated(good.begin(), good.begin() + good.size() / 2);
+  write_all(path, truncated);
+  CHECK_THROWS_WITH(load_checkpoint(path), Catch::Contains(path) && Catch::Contains("checksum"));
+
+  std::vector<char> flipped = good;
+  flipped[flipped.size() / 3] ^= 0x10;
+  write_all(path, flipped);
+  CHECK_THROWS_WITH(load_checkpoint(path), Catch::Contains("corrupted"));
+
+  std::vector<char> magic = good;
+  magic[0] = 'X';
+  write_all(path, magic);
+  CHECK_THROWS_WITH(load_checkpoint(path), Catch::Contains("bad magic"));
+
+  write_all(path, std::vector<char>(3, 'F'));
+  CHECK_THROWS_AS(load_checkpoint(path), InputError);
+
+  write_all(path, good);
+  ModelConfig other;
+  other.d = 32;
+  ActorCritic<float> small(other);
+  CHECK_THROWS_WITH(check_matches(load_checkpoint(path), path, small.config(), small.layout()),
+                    Catch::Contains("another model"));
+  ModelConfig cvc;
+  cvc.variant = ActorVariant::CVC;
+  ActorCritic<float> cvc_model(cvc);
+  CHECK_THROWS_WITH(check_matches(load_checkpoint(path), path, cvc_model.config(), cvc_model.layout()),
+                    Catch::Contains("variant dvc"));
+  CHECK_THROWS_WITH(load_checkpoint("/nonexistent/x.ckpt"), Catch::Contains("cannot open"));
+  std::remove(path.c_str());
+}
