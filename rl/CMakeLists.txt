@@ -7,3 +7,11 @@ add_library(fastsim_rl
 target_link_libraries(fastsim_rl PUBLIC fastsim_sim)
 
 add_subdirectory(nn)
+
+# PPO trainer and evaluator.
+add_library(fastsim_ppo
+  ppo/train_config.cpp
+  ppo/trainer.cpp
+  ppo/evaluate.cpp
+)
+target_link_libraries(fastsim_ppo PUBLIC fastsim_rl fastsim_nn)

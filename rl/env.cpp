@@ -39,6 +39,17 @@ void Env::reset_to(const EpisodeId& id) {
 }
 
 void Env::reset_next() {
+  if (!world_.trips.spec.empty()) {
+    EpisodeSummary sum;
+    sum.valid = true;
+    for (size_t t = 0; t < world_.trips.spec.size(); ++t) {
+      if (world_.trips.spec[t].scheduled_s > world_.time_s) continue;
+      ++sum.scheduled;
+      if (world_.trips.exit_s[t] >= 0.0) ++sum.released;
+    }
+    sum.throughput_pct = sum.scheduled > 0 ? 100.0 * sum.released / sum.scheduled : 0.0;
+    last_episode_ = sum;
+  }
   if (cfg_.split == EpisodeSplit::Train) {
     const int size = cfg_.episodes.train_size;
     const int index =

@@ -26,6 +26,13 @@ struct ObsView {
   float* action_mask = nullptr;
 };
 
+// What an episode achieved, kept when the env moves on to its next episode.
+struct EpisodeSummary {
+  bool valid = false;
+  long long scheduled = 0, released = 0;
+  double throughput_pct = 0.0;
+};
+
 struct StepResult {
   double reward = 0.0;
   int released = 0;
@@ -53,6 +60,7 @@ class Env {
   const EpisodeId& episode() const { return episode_; }
   int episode_cursor() const { return cursor_; }
   void set_episode_cursor(int cursor) { cursor_ = cursor; }
+  const EpisodeSummary& last_episode() const { return last_episode_; }
   int slot_vehicle(int slot) const { return slot_vehicle_[slot]; }  // world slot of an AV slot, -1 if empty
   // Vehicles present beyond the C rows of the state (they drive on but are not observed).
   int vehicles_beyond_C() const { return std::max(0, world_.num_present() - C()); }
@@ -74,6 +82,7 @@ class Env {
   std::vector<int> slot_vehicle_;      // [N] world slot, -1 empty
   std::vector<int> slot_trip_;         // [N] trip of that vehicle (slots of world vehicles are recycled)
   std::vector<int> vehicle_slot_;      // [capacity] AV slot of a world slot, -1 none
+  EpisodeSummary last_episode_;
   mutable std::vector<Point> row_xy_;  // [C] scratch of observe(): positions of the state's rows
 };
 

@@ -31,6 +31,13 @@ class Rng {
     s_[3] = rotl(s_[3], 45);
     return result;
   }
+  // The full generator state, for checkpoints.
+  void get_state(uint64_t out[4]) const {
+    for (int i = 0; i < 4; ++i) out[i] = s_[i];
+  }
+  void set_state(const uint64_t in[4]) {
+    for (int i = 0; i < 4; ++i) s_[i] = in[i];
+  }
   // Uniform in [0, 1) with 53 random bits.
   double uniform() { return static_cast<double>(next_u64() >> 11) * 0x1.0p-53; }
   // Standard normal by Box-Muller (one value per call; simplicity over speed, used off the hot path).

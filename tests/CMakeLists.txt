@@ -19,8 +19,9 @@ add_executable(fastsim_tests
   nn/test_layers.cpp
   nn/test_actor_critic.cpp
   nn/test_checkpoint.cpp
+  ppo/test_trainer.cpp
 )
-target_link_libraries(fastsim_tests PRIVATE fastsim_rl fastsim_nn Catch2::Catch2)
+target_link_libraries(fastsim_tests PRIVATE fastsim_ppo Catch2::Catch2)
 target_compile_definitions(fastsim_tests PRIVATE FASTSIM_TEST_MAPS_DIR="${FASTSIM_MAPS_DIR}")
 catch_discover_tests(fastsim_tests)
 
@@ -33,4 +34,11 @@ add_test(NAME cli.bad_step_length COMMAND ${EXPECT_ERROR} "step length" ${RUN} -
 add_test(NAME cli.av_share_range COMMAND ${EXPECT_ERROR} "--av-share" ${RUN} --map lane_drop --demand 100 --av-share 1.5)
 add_test(NAME cli.malformed_net COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_maps.sh ${RUN} ${FASTSIM_MAPS_DIR})
 add_test(NAME cli.help COMMAND ${RUN} --help)
+set(TRAIN $<TARGET_FILE:fastsim-train>)
+set(EVAL $<TARGET_FILE:fastsim-eval>)
+add_test(NAME cli.train_bad_variant COMMAND ${EXPECT_ERROR} "--variant" ${TRAIN} --variant xyz)
+add_test(NAME cli.train_missing_resume COMMAND ${EXPECT_ERROR} "run.json" ${TRAIN} --resume /nonexistent/run)
+add_test(NAME cli.eval_missing_checkpoint COMMAND ${EXPECT_ERROR} "cannot open checkpoint" ${EVAL} --checkpoint /nonexistent/p.bin)
+add_test(NAME cli.eval_bad_demand COMMAND ${EXPECT_ERROR} "not a positive rate" ${EVAL} --map lane_drop --demand 2000,-5)
+add_test(NAME cli.train_then_eval COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_then_eval.sh ${TRAIN} ${EVAL})
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "--demand")

@@ -1,0 +1,106 @@
+// fastsim-eval: a trained policy (or no control) on the fixed evaluation episodes; metrics of §8.
+#include <omp.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "examples/cli_common.hpp"
+#include "rl/nn/checkpoint.hpp"
+#include "rl/ppo/evaluate.hpp"
+#include "rl/ppo/train_config.hpp"
+#include "sim/scenario.hpp"
+
+using namespace fastsim;
+using namespace fastsim::rl;
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Evaluate a trained policy (policy.bin or checkpoint.bin) or the no-control baseline on the 20\n"
+      "fixed evaluation episodes of each input rate: throughput, T_wait, travel times, outflow.",
+      "fastsim-eval"};
+  std::string checkpoint, map_name, controller, dir, demand_list;
+  int episodes = 20, threads = 0;
+  double av_share = -1.0, obs_range = -1.0;
+  bool json = false;
+  app.add_option("--checkpoint", checkpoint, "Policy or checkpoint file written by fastsim-train");
+  app.add_option("--map", map_name, "Map (default: the map the policy was trained on)");
+  app.add_option("--demand", demand_list, "Comma-separated input rates, veh/h (default: the map's four rates)");
+  app.add_option("--controller", controller, "policy (needs --checkpoint) or nc (no control)")
+      ->check(CLI::IsMember({"policy", "nc"}));
+  app.add_option("--episodes", episodes, "Evaluation episodes per rate (at most 20)")->capture_default_str();
+  app.add_option("--av-share", av_share, "AV share (default: the policy's, or 0.2)");
+  app.add_option("--obs-range", obs_range, "Observation range, m (default: the policy's)");
+  app.add_flag("--json", json, "Print JSON (one object per rate) instead of a table");
+  app.add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  app.add_option("--maps-dir", dir, "Directory holding the maps");
+  return run_cli(app, argc, argv, [&]() {
+    if (threads > 0) omp_set_num_threads(threads);
+    if (controller.empty()) controller = checkpoint.empty() ? "nc" : "policy";
+    if (controller == "policy" && checkpoint.empty()) throw InputError("--controller policy needs --checkpoint FILE");
+    TrainConfig run;
+    nn::Checkpoint ckpt;
+    if (!checkpoint.empty()) {
+      ckpt = nn::load_checkpoint(checkpoint);
+      try {
+        const auto info = nlohmann::json::parse(std::string(ckpt.extra.begin(), ckpt.extra.end()));
+        run = train_config_from_json(info.at("run"), checkpoint);
+      } catch (const nlohmann::json::exception& e) {
+        throw InputError(checkpoint + ": no run description inside: " + e.what());
+      }
+      if (map_name.empty()) map_name = run.map;
+    }
+    if (map_name.empty()) throw InputError("give --map (or --checkpoint of a policy trained on one)");
+    EnvConfig env = run.env;
+    if (checkpoint.empty()) env.av_share = 0.2;
+    if (av_share >= 0) env.av_share = av_share;
+    if (obs_range > 0) env.obs_range_m = obs_range;
+    if (!(env.av_share >= 0 && env.av_share <= 1)) throw InputError("--av-share must be within [0, 1]");
+    const Map map = load_map(map_name, maps_dir(dir));
+    const RouteTable routes = build_route_table(map.net, map.scenario);
+    std::vector<double> demands;
+    if (demand_list.empty()) {
+      demands = map.scenario.demand_levels_vph;
+    } else {
+      std::stringstream ss(demand_list);
+      for (std::string tok; std::getline(ss, tok, ',');) {
+        char* end = nullptr;
+        const double d = std::strtod(tok.c_str(), &end);
+        if (tok.empty() || *end != '\0' || !(d > 0)) throw InputError("--demand: '" + tok + "' is not a positive rate");
+        demands.push_back(d);
+      }
+    }
+    nn::ActorCritic<float> model(ckpt.params.empty() ? nn::ModelConfig{} : ckpt.model);
+    if (controller == "policy") nn::check_matches(ckpt, checkpoint, ckpt.model, model.layout());
+    PolicyRef policy;
+    if (controller == "policy") policy = {&model, ckpt.params.data()};
+    nlohmann::json out = nlohmann::json::array();
+    if (!json)
+      std::printf("%s on %s, %.0f %% AVs, %d evaluation episodes per rate\n  %8s %10s %9s %9s %9s %9s %9s %6s\n",
+                  controller == "nc" ? "no control" : checkpoint.c_str(), map_name.c_str(), env.av_share * 100,
+                  episodes, "veh/h", "through %", "T_wait s", "tt q25", "tt med", "tt q75", "out veh/h", "coll");
+    for (double d : demands) {
+      const Metrics m = evaluate(map, routes, env, d, episodes, policy);
+      nlohmann::json j = {{"map", map_name},
+                          {"controller", controller},
+                          {"demand_vph", d},
+                          {"episodes", episodes},
+                          {"av_share", env.av_share},
+                          {"throughput_pct", m.throughput_pct},
+                          {"t_wait_s", m.t_wait_s},
+                          {"travel_time_median_s", m.travel_time_s.median},
+                          {"travel_time_q25_s", m.travel_time_s.q25},
+                          {"travel_time_q75_s", m.travel_time_s.q75},
+                          {"outflow_vph", m.outflow_vph},
+                          {"mean_speed_mps", m.mean_speed_mps},
+                          {"collisions", m.collisions}};
+      out.push_back(j);
+      if (!json)
+        std::printf("  %8.0f %10.1f %9.1f %9.1f %9.1f %9.1f %9.0f %6lld\n", d, m.throughput_pct, m.t_wait_s,
+                    m.travel_time_s.q25, m.travel_time_s.median, m.travel_time_s.q75, m.outflow_vph, m.collisions);
+    }
+    if (json) std::printf("%s\n", out.dump(2).c_str());
+    return 0;
+  });
+}

@@ -1,0 +1,137 @@
+// fastsim-train: PPO training of the attention actor-critic on a map (SPEC §6-§7).
+#include <omp.h>
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "examples/cli_common.hpp"
+#include "rl/ppo/trainer.hpp"
+#include "sim/scenario.hpp"
+
+using namespace fastsim;
+using namespace fastsim::rl;
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+void on_signal(int) { g_stop = true; }
+
+std::string duration_text(double s) {
+  char buf[32];
+  if (s >= 3600)
+    std::snprintf(buf, sizeof buf, "%dh%02dm", static_cast<int>(s / 3600), static_cast<int>(s / 60) % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%dm%02ds", static_cast<int>(s / 60), static_cast<int>(s) % 60);
+  return buf;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "PPO training of the attention actor-critic (DVC or CVC) that drives the activated AVs of a map.\n"
+      "Writes run.json, train.csv, checkpoint.bin (every few iterations, where all episodes have just\n"
+      "ended) and policy.bin into the run directory; --resume continues a run exactly.",
+      "fastsim-train"};
+  TrainConfig c;
+  std::string variant = "dvc", reward_form = "per_vehicle", out, resume, dir;
+  int threads = 0;
+  app.add_option("--map", c.map, "Map to train on")->capture_default_str();
+  app.add_option("--av-share", c.env.av_share, "Fraction of vehicles that are AVs, in (0, 1]")->capture_default_str();
+  app.add_flag("--conservative-avs", c.env.conservative_avs, "AVs are the conservative type of SPEC 5");
+  app.add_option("--obs-range", c.env.obs_range_m, "Observation range of an AV, m (100 or 50 in the paper)")
+      ->capture_default_str();
+  app.add_option("--variant", variant, "Actor: dvc (decentralised) or cvc (centralised)")
+      ->check(CLI::IsMember({"dvc", "cvc"}))
+      ->capture_default_str();
+  app.add_option("--seed", c.seed, "Random seed (paper: 8715736, 21320071, 27631279, 38961730, 88104531)")
+      ->capture_default_str();
+  app.add_option("--iterations", c.iterations, "PPO iterations (each: rollout of envs x steps, then updates)")
+      ->capture_default_str();
+  app.add_option("--envs", c.envs, "Environments stepped in parallel")->capture_default_str();
+  app.add_option("--steps", c.steps, "Decisions (1 s each) per environment and iteration")->capture_default_str();
+  app.add_option("--epochs", c.epochs, "Passes over each batch")->capture_default_str();
+  app.add_option("--minibatches", c.minibatches, "Minibatches per epoch")->capture_default_str();
+  app.add_option("--lr", c.adam.lr, "Adam learning rate")->capture_default_str();
+  app.add_option("--gamma", c.gamma, "Discount")->capture_default_str();
+  app.add_option("--lambda", c.lambda, "GAE lambda")->capture_default_str();
+  app.add_option("--clip", c.ppo.clip, "PPO clip range")->capture_default_str();
+  app.add_option("--vf-coef", c.ppo.value_coef, "Value-loss coefficient")->capture_default_str();
+  app.add_option("--ent-coef", c.ppo.entropy_coef, "Entropy coefficient")->capture_default_str();
+  app.add_option("--max-grad-norm", c.adam.max_grad_norm, "Global gradient-norm clip")->capture_default_str();
+  app.add_option("--eta-b", c.env.eta_b, "Reward per released vehicle")->capture_default_str();
+  app.add_option("--eta-a", c.env.eta_a, "Reward per second of a released vehicle's travel time")
+      ->capture_default_str();
+  app.add_option("--reward-form", reward_form,
+                 "per_vehicle: sum_i (eta_b + eta_a tau_i); paper: eta_b + eta_a sum_i tau_i")
+      ->check(CLI::IsMember({"per_vehicle", "paper"}))
+      ->capture_default_str();
+  app.add_option("--episode-duration", c.env.episodes.duration_s, "Seconds per episode")->capture_default_str();
+  app.add_option("--checkpoint-every", c.checkpoint_every,
+                 "Iterations between checkpoints; x --steps must be a multiple of the episode length")
+      ->capture_default_str();
+  app.add_option("--d", c.model.d, "Embedding size")->capture_default_str();
+  app.add_option("--heads", c.model.heads, "Attention heads")->capture_default_str();
+  app.add_option("--out", out, "Run directory (default: runs/<map>-<variant>-<AV %>-<range>-s<seed>)");
+  app.add_option("--resume", resume, "Continue the run in this directory from its last checkpoint");
+  app.add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  app.add_option("--maps-dir", dir, "Directory holding the maps");
+  return run_cli(app, argc, argv, [&]() {
+    if (threads > 0) omp_set_num_threads(threads);
+    const bool resuming = !resume.empty();
+    if (resuming) {
+      const std::string run_json = resume + "/run.json";
+      std::ifstream in(run_json);
+      if (!in) throw InputError(run_json + ": cannot open (is " + resume + " a run directory?)");
+      nlohmann::json j;
+      try {
+        j = nlohmann::json::parse(in);
+      } catch (const nlohmann::json::parse_error& e) {
+        throw InputError(run_json + ": malformed JSON: " + e.what());
+      }
+      const int iterations = c.iterations;
+      const bool iterations_given = app.count("--iterations") > 0;
+      c = train_config_from_json(j, run_json);
+      if (iterations_given) c.iterations = iterations;
+      out = resume;
+      if (!std::filesystem::exists(out + "/checkpoint.bin"))
+        throw InputError(out + "/checkpoint.bin: no checkpoint to resume from");
+    } else {
+      c.model.variant = variant == "cvc" ? nn::ActorVariant::CVC : nn::ActorVariant::DVC;
+      c.env.reward_form = reward_form == "paper" ? RewardForm::Paper : RewardForm::PerVehicle;
+      if (out.empty())
+        out = "runs/" + c.map + "-" + variant + "-" + std::to_string(static_cast<int>(c.env.av_share * 100 + 0.5)) +
+              "-" + std::to_string(static_cast<int>(c.env.obs_range_m)) + "-s" + std::to_string(c.seed);
+    }
+    const Map map = load_map(c.map, maps_dir(dir));
+    const RouteTable routes = build_route_table(map.net, map.scenario);
+    Trainer trainer(map, routes, c, out, resuming);
+    std::signal(SIGINT, on_signal);
+    std::signal(SIGTERM, on_signal);
+    std::fprintf(stderr, "fastsim-train: %s %s, %d %% AVs, %.0f m range, seed %llu -> %s (%s %d/%d)\n", c.map.c_str(),
+                 c.model.variant == nn::ActorVariant::DVC ? "DVC" : "CVC", static_cast<int>(c.env.av_share * 100 + 0.5),
+                 c.env.obs_range_m, static_cast<unsigned long long>(c.seed), out.c_str(),
+                 resuming ? "resuming at iteration" : "iterations", trainer.iteration(), c.iterations);
+    const int first = trainer.iteration();
+    trainer.run(
+        [&](const IterationLog& log) {
+          const double per_it = log.wall_s / std::max(1, log.iteration);
+          const double left = per_it * (c.iterations - log.iteration) * (first > 0 ? 1.0 : 1.0);
+          char tp[32] = "   -  ";
+          if (log.episode_throughput_pct >= 0) std::snprintf(tp, sizeof tp, "%5.1f %%", log.episode_throughput_pct);
+          std::fprintf(stderr,
+                       "iter %4d/%d  env-steps %8lld  %6.0f steps/s  reward/step %.4f  episode throughput %s  "
+                       "entropy %.3f  kl %.4f  left %s\n",
+                       log.iteration, c.iterations, log.env_steps, log.env_steps_per_s, log.mean_reward, tp,
+                       log.entropy, log.approx_kl, duration_text(left).c_str());
+        },
+        &g_stop);
+    std::fprintf(stderr, "fastsim-train: %s after %d iterations; policy %s\n", g_stop ? "stopped" : "done",
+                 trainer.iteration(), trainer.policy_path().c_str());
+    return g_stop ? 130 : 0;
+  });
+}

@@ -1,0 +1,49 @@
+// Acting with the actor-critic on one environment state: logits for the activated AVs, an action per
+// slot (sampled with the env's own RNG, or greedy), the joint log-probability and the value.
+#pragma once
+#include <cstdint>
+
+#include "rl/env_config.hpp"
+#include "rl/nn/actor_critic.hpp"
+#include "rl/nn/categorical.hpp"
+#include "sim/rng.hpp"
+
+namespace fastsim::rl {
+
+struct Decision {
+  double logp = 0.0;
+  double value = 0.0;
+  int num_avs = 0;
+};
+
+// actions[N] is written: -1 for slots without an activated AV. rng == nullptr acts greedily.
+inline Decision act(const nn::ActorCritic<float>& model, const float* params, const nn::SampleView& s,
+                    nn::SampleCache<float>& cache, Rng* rng, int32_t* actions) {
+  model.forward(params, s, cache);
+  for (int k = 0; k < s.N; ++k) actions[k] = -1;
+  Decision d;
+  d.value = cache.value;
+  d.num_avs = static_cast<int>(cache.query_slot.size());
+  float lp[kActions];
+  for (int i = 0; i < d.num_avs; ++i) {
+    const int slot = cache.query_slot[i];
+    const float* mask = s.action_mask + slot * kActions;
+    nn::masked_log_softmax(lp, cache.logits.row(i).data(), mask, kActions);
+    int a = -1;
+    if (rng) {
+      a = nn::masked_sample(lp, mask, kActions, *rng);
+    } else {
+      for (int k = 0; k < kActions; ++k)
+        if (mask[k] > 0 && (a < 0 || lp[k] > lp[a])) a = k;
+    }
+    actions[slot] = a;
+    d.logp += lp[a];
+  }
+  return d;
+}
+
+inline nn::SampleView sample_view(const ObsView& o, int C, int N) {
+  return {o.state_mask, o.features, o.av_mask, o.av_row, o.obs_mask, o.action_mask, C, N};
+}
+
+}  // namespace fastsim::rl

@@ -1,0 +1,97 @@
+// run.json (de)serialisation of the training configuration.
+#include "rl/ppo/train_config.hpp"
+
+#include "sim/error.hpp"
+
+namespace fastsim::rl {
+
+nlohmann::json to_json(const TrainConfig& c) {
+  nlohmann::json j;
+  j["map"] = c.map;
+  j["seed"] = c.seed;
+  j["iterations"] = c.iterations;
+  j["envs"] = c.envs;
+  j["steps"] = c.steps;
+  j["epochs"] = c.epochs;
+  j["minibatches"] = c.minibatches;
+  j["gamma"] = c.gamma;
+  j["lambda"] = c.lambda;
+  j["checkpoint_every"] = c.checkpoint_every;
+  j["env"] = {{"av_share", c.env.av_share},
+              {"conservative_avs", c.env.conservative_avs},
+              {"obs_range_m", c.env.obs_range_m},
+              {"eta_b", c.env.eta_b},
+              {"eta_a", c.env.eta_a},
+              {"reward_form", c.env.reward_form == RewardForm::PerVehicle ? "per_vehicle" : "paper"},
+              {"decision_interval_s", c.env.decision_interval_s},
+              {"lane_change_request_s", c.env.lane_change_request_s},
+              {"episode_duration_s", c.env.episodes.duration_s},
+              {"flow_variation", c.env.episodes.flow_variation},
+              {"split_variation", c.env.episodes.split_variation},
+              {"train_episodes", c.env.episodes.train_size},
+              {"step_length_s", c.env.sim.step_length_s},
+              {"car_follow_model", "idm"}};
+  j["model"] = {{"d", c.model.d},
+                {"heads", c.model.heads},
+                {"ff", c.model.ff},
+                {"layers", c.model.layers},
+                {"variant", c.model.variant == nn::ActorVariant::DVC ? "dvc" : "cvc"}};
+  j["adam"] = {{"lr", c.adam.lr},
+               {"beta1", c.adam.beta1},
+               {"beta2", c.adam.beta2},
+               {"eps", c.adam.eps},
+               {"max_grad_norm", c.adam.max_grad_norm}};
+  j["ppo"] = {{"clip", c.ppo.clip}, {"value_coef", c.ppo.value_coef}, {"entropy_coef", c.ppo.entropy_coef}};
+  return j;
+}
+
+TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& src) {
+  TrainConfig c;
+  try {
+    c.map = j.at("map").get<std::string>();
+    c.seed = j.at("seed").get<uint64_t>();
+    c.iterations = j.at("iterations").get<int>();
+    c.envs = j.at("envs").get<int>();
+    c.steps = j.at("steps").get<int>();
+    c.epochs = j.at("epochs").get<int>();
+    c.minibatches = j.at("minibatches").get<int>();
+    c.gamma = j.at("gamma").get<double>();
+    c.lambda = j.at("lambda").get<double>();
+    c.checkpoint_every = j.at("checkpoint_every").get<int>();
+    const auto& e = j.at("env");
+    c.env.av_share = e.at("av_share").get<double>();
+    c.env.conservative_avs = e.at("conservative_avs").get<bool>();
+    c.env.obs_range_m = e.at("obs_range_m").get<double>();
+    c.env.eta_b = e.at("eta_b").get<double>();
+    c.env.eta_a = e.at("eta_a").get<double>();
+    c.env.reward_form = e.at("reward_form").get<std::string>() == "paper" ? RewardForm::Paper : RewardForm::PerVehicle;
+    c.env.decision_interval_s = e.at("decision_interval_s").get<double>();
+    c.env.lane_change_request_s = e.at("lane_change_request_s").get<double>();
+    c.env.episodes.duration_s = e.at("episode_duration_s").get<double>();
+    c.env.episodes.flow_variation = e.at("flow_variation").get<double>();
+    c.env.episodes.split_variation = e.at("split_variation").get<double>();
+    c.env.episodes.train_size = e.at("train_episodes").get<int>();
+    c.env.sim.step_length_s = e.at("step_length_s").get<double>();
+    const auto& m = j.at("model");
+    c.model.d = m.at("d").get<int>();
+    c.model.heads = m.at("heads").get<int>();
+    c.model.ff = m.at("ff").get<int>();
+    c.model.layers = m.at("layers").get<int>();
+    c.model.variant = m.at("variant").get<std::string>() == "cvc" ? nn::ActorVariant::CVC : nn::ActorVariant::DVC;
+    const auto& a = j.at("adam");
+    c.adam.lr = a.at("lr").get<double>();
+    c.adam.beta1 = a.at("beta1").get<double>();
+    c.adam.beta2 = a.at("beta2").get<double>();
+    c.adam.eps = a.at("eps").get<double>();
+    c.adam.max_grad_norm = a.at("max_grad_norm").get<double>();
+    const auto& p = j.at("ppo");
+    c.ppo.clip = p.at("clip").get<double>();
+    c.ppo.value_coef = p.at("value_coef").get<double>();
+    c.ppo.entropy_coef = p.at("entropy_coef").get<double>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(src + ": malformed run description: " + e.what());
+  }
+  return c;
+}
+
+}  // namespace fastsim::rl

@@ -1,0 +1,388 @@
+// PPO training loop.
+#include "rl/ppo/trainer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "rl/nn/batch_grad.hpp"
+#include "rl/nn/checkpoint.hpp"
+#include "rl/nn/ppo_loss.hpp"
+#include "rl/ppo/policy.hpp"
+#include "sim/atomic_file.hpp"
+#include "sim/error.hpp"
+
+namespace fastsim::rl {
+namespace {
+
+constexpr const char* kCsvHeader =
+    "iteration,env_steps,wall_s,env_steps_per_s,mean_reward,episodes_finished,episode_throughput_pct,policy_loss,"
+    "value_loss,entropy,approx_kl,clip_fraction,grad_norm,decisions_with_avs";
+
+template <class V>
+void copy_into(V& dst, size_t at, const typename V::value_type* src, size_t n) {
+  std::copy(src, src + n, dst.begin() + static_cast<long>(at * n));
+}
+
+nlohmann::json rng_json(const Rng& r) {
+  uint64_t s[4];
+  r.get_state(s);
+  return nlohmann::json::array({s[0], s[1], s[2], s[3]});
+}
+
+void rng_from_json(Rng& r, const nlohmann::json& j) {
+  uint64_t s[4];
+  for (int i = 0; i < 4; ++i) s[i] = j.at(i).get<uint64_t>();
+  r.set_state(s);
+}
+
+void validate(const TrainConfig& c, const Map& map) {
+  auto fail = [](const std::string& m) { throw InputError(m); };
+  if (c.iterations < 1) fail("--iterations must be positive");
+  if (c.envs < 1) fail("--envs must be positive");
+  if (c.steps < 1) fail("--steps must be positive");
+  if (c.epochs < 1 || c.minibatches < 1) fail("--epochs and --minibatches must be positive");
+  if (c.minibatches > c.envs * c.steps) fail("more minibatches than samples per iteration");
+  if (!(c.gamma > 0 && c.gamma <= 1) || !(c.lambda >= 0 && c.lambda <= 1))
+    fail("gamma must be in (0, 1], lambda in [0, 1]");
+  if (!(c.adam.lr > 0)) fail("--lr must be positive");
+  if (!(c.env.av_share > 0 && c.env.av_share <= 1)) fail("--av-share must be in (0, 1]: the policy needs AVs");
+  if (!(c.env.obs_range_m > 0)) fail("--obs-range must be positive");
+  if (c.model.d % c.model.heads != 0) fail("the embedding size must be a multiple of the number of heads");
+  const double episode_steps = c.env.episodes.duration_s / c.env.decision_interval_s;
+  const double per_ckpt = static_cast<double>(c.steps) * c.checkpoint_every;
+  if (c.checkpoint_every < 1 || std::fmod(per_ckpt, episode_steps) != 0.0)
+    fail("--checkpoint-every x --steps (" + std::to_string(static_cast<long long>(per_ckpt)) +
+         ") must be a multiple of the episode length (" + std::to_string(static_cast<long long>(episode_steps)) +
+         " decisions), so that checkpoints fall where every episode has just ended");
+  (void)map;
+}
+
+}  // namespace
+
+Trainer::Trainer(const Map& map, const RouteTable& routes, TrainConfig cfg, std::string out_dir, bool resume)
+    : map_(map),
+      cfg_(std::move(cfg)),
+      out_dir_(std::move(out_dir)),
+      model_(cfg_.model),
+      venv_(
+          map, routes,
+          [&] {
+            EnvConfig e = cfg_.env;
+            e.split = EpisodeSplit::Train;
+            e.episodes.seed = cfg_.seed;
+            return e;
+          }(),
+          cfg_.envs),
+      shuffle_rng_(cfg_.seed, 0x5EED),
+      obs_(cfg_.envs, venv_.C(), venv_.N()),
+      next_obs_(cfg_.envs, venv_.C(), venv_.N()),
+      final_obs_(cfg_.envs, venv_.C(), venv_.N()) {
+  validate(cfg_, map);
+  params_.resize(model_.num_params());
+  grads_.resize(model_.num_params());
+  model_.init(params_.data(), cfg_.seed);
+  adam_.resize(model_.num_params());
+  for (int b = 0; b < cfg_.envs; ++b) policy_rngs_.emplace_back(cfg_.seed, 0xAC7000 + static_cast<uint64_t>(b));
+  const size_t n = static_cast<size_t>(cfg_.envs) * cfg_.steps, C = venv_.C(), N = venv_.N();
+  s_state_mask_.resize(n * C);
+  s_features_.resize(n * C * kFeatures);
+  s_av_mask_.resize(n * N);
+  s_obs_mask_.resize(n * N * C);
+  s_action_mask_.resize(n * N * kActions);
+  s_av_row_.resize(n * N);
+  s_actions_.resize(n * N);
+  for (auto* v : {&s_logp_, &s_value_, &s_reward_, &s_final_value_, &s_adv_, &s_ret_}) v->assign(n, 0.0);
+  s_trunc_.assign(n, 0);
+  s_num_avs_.assign(n, 0);
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir_, ec);
+  if (ec) throw InputError(out_dir_ + ": cannot create the run directory");
+  if (resume) {
+    load_checkpoint();
+  } else {
+    AtomicFile f(out_dir_ + "/run.json");
+    nlohmann::json run = to_json(cfg_);
+    run["version"] = "0.1.0";
+    run["resume_rule"] = "checkpoints are taken where every episode has just ended; --resume continues exactly";
+    f.stream() << run.dump(2) << "\n";
+    f.commit();
+  }
+  venv_.observe(obs_.view());
+}
+
+nn::SampleView Trainer::stored(int i) const {
+  const size_t C = venv_.C(), N = venv_.N();
+  return {s_state_mask_.data() + i * C,
+          s_features_.data() + i * C * kFeatures,
+          s_av_mask_.data() + i * N,
+          s_av_row_.data() + i * N,
+          s_obs_mask_.data() + i * N * C,
+          s_action_mask_.data() + i * N * kActions,
+          static_cast<int>(C),
+          static_cast<int>(N)};
+}
+
+void Trainer::rollout(IterationLog& log) {
+  const int B = cfg_.envs, T = cfg_.steps, C = venv_.C(), N = venv_.N();
+  std::vector<float> rewards(B);
+  std::vector<uint8_t> trunc(B);
+  std::vector<int32_t> actions(static_cast<size_t>(B) * N);
+  std::vector<nn::SampleCache<float>> caches(B);
+  double reward_sum = 0.0, throughput_sum = 0.0;
+  int with_avs = 0;
+  for (int t = 0; t < T; ++t) {
+#pragma omp parallel for schedule(static)
+    for (int b = 0; b < B; ++b) {
+      const int i = t * B + b;
+      const ObsView o = obs_.view().at(b);
+      copy_into(s_state_mask_, i, o.state_mask, C);
+      copy_into(s_features_, i, o.features, static_cast<size_t>(C) * kFeatures);
+      copy_into(s_av_mask_, i, o.av_mask, N);
+      copy_into(s_av_row_, i, o.av_row, N);
+      copy_into(s_obs_mask_, i, o.obs_mask, static_cast<size_t>(N) * C);
+      copy_into(s_action_mask_, i, o.action_mask, static_cast<size_t>(N) * kActions);
+      const Decision d = act(model_, params_.data(), stored(i), caches[b], &policy_rngs_[b], &actions[b * N]);
+      std::copy(&actions[b * N], &actions[b * N] + N, s_actions_.begin() + static_cast<long>(i) * N);
+      s_logp_[i] = d.logp;
+      s_value_[i] = d.value;
+      s_num_avs_[i] = d.num_avs;
+    }
+    const BatchView fin = final_obs_.view();
+    venv_.step(actions.data(), rewards.data(), trunc.data(), obs_.view(), &fin);
+#pragma omp parallel for schedule(static)
+    for (int b = 0; b < B; ++b) {
+      const int i = t * B + b;
+      s_reward_[i] = rewards[b];
+      s_trunc_[i] = trunc[b];
+      s_final_value_[i] = 0.0;
+      if (trunc[b]) {
+        model_.forward(params_.data(), sample_view(fin.at(b), C, N), caches[b]);
+        s_final_value_[i] = caches[b].value;
+      }
+    }
+    for (int b = 0; b < B; ++b) {
+      reward_sum += rewards[b];
+      with_avs += s_num_avs_[t * B + b] > 0;
+      if (trunc[b] && venv_.env(b).last_episode().valid) {
+        throughput_sum += venv_.env(b).last_episode().throughput_pct;
+        ++log.episodes_finished;
+      }
+    }
+  }
+  // Bootstrap from the state after the last step; GAE per environment, cut at truncations (which
+  // bootstrap from the final state of their episode instead).
+  std::vector<double> boot(B);
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < B; ++b) {
+    model_.forward(params_.data(), sample_view(obs_.view().at(b), C, N), caches[b]);
+    boot[b] = caches[b].value;
+  }
+  for (int b = 0; b < B; ++b) {
+    double next_value = boot[b], gae = 0.0;
+    for (int t = T - 1; t >= 0; --t) {
+      const int i = t * B + b;
+      if (s_trunc_[i]) {
+        next_value = s_final_value_[i];
+        gae = 0.0;
+      }
+      const double delta = s_reward_[i] + cfg_.gamma * next_value - s_value_[i];
+      gae = delta + cfg_.gamma * cfg_.lambda * gae;
+      s_adv_[i] = gae;
+      s_ret_[i] = gae + s_value_[i];
+      next_value = s_value_[i];
+    }
+  }
+  // Normalise advantages over the decisions of activated AVs.
+  double mean = 0.0, sq = 0.0;
+  int n = 0;
+  for (int i = 0; i < B * T; ++i)
+    if (s_num_avs_[i] > 0) {
+      mean += s_adv_[i];
+      ++n;
+    }
+  if (n > 0) {
+    mean /= n;
+    for (int i = 0; i < B * T; ++i)
+      if (s_num_avs_[i] > 0) sq += (s_adv_[i] - mean) * (s_adv_[i] - mean);
+    const double sd = std::sqrt(sq / n) + 1e-8;
+    for (int i = 0; i < B * T; ++i)
+      if (s_num_avs_[i] > 0) s_adv_[i] = (s_adv_[i] - mean) / sd;
+  }
+  log.mean_reward = reward_sum / (B * T);
+  log.episode_throughput_pct = log.episodes_finished > 0 ? throughput_sum / log.episodes_finished : -1.0;
+  log.decisions_with_avs = static_cast<double>(with_avs) / (B * T);
+  env_steps_ += static_cast<long long>(B) * T;
+}
+
+void Trainer::update(IterationLog& log) {
+  const int n = cfg_.envs * cfg_.steps;
+  std::vector<int> order(n);
+  std::vector<nn::PpoTerms> terms(n);
+  double pol = 0.0, val = 0.0, ent = 0.0, kl = 0.0, clipped = 0.0, gnorm = 0.0;
+  int counted = 0, policy_counted = 0, updates = 0;
+  for (int epoch = 0; epoch < cfg_.epochs; ++epoch) {
+    for (int i = 0; i < n; ++i) order[i] = i;
+    for (int i = n - 1; i > 0; --i) std::swap(order[i], order[static_cast<int>(shuffle_rng_.uniform() * (i + 1))]);
+    for (int mb = 0; mb < cfg_.minibatches; ++mb) {
+      const int begin = mb * n / cfg_.minibatches, end = (mb + 1) * n / cfg_.minibatches;
+      const int size = end - begin;
+      const double loss = nn::batch_gradient<float>(
+          model_, params_.data(), size, [&](int k) { return stored(order[begin + k]); },
+          [&](int k, const nn::SampleCache<float>& c, nn::Mat<float>& dl, float& dv) {
+            const int i = order[begin + k];
+            const nn::PpoTarget tgt{&s_actions_[static_cast<size_t>(i) * venv_.N()], s_logp_[i], s_adv_[i], s_ret_[i]};
+            return nn::ppo_loss<float>(c, stored(i), tgt, cfg_.ppo, kActions, 1.0 / size, &dl, &dv, &terms[i]);
+          },
+          grads_.data());
+      const double norm = nn::clip_grad_norm(grads_.data(), grads_.size(), cfg_.adam.max_grad_norm);
+      if (!std::isfinite(loss) || !std::isfinite(norm)) {
+        const bool have = std::filesystem::exists(checkpoint_path());
+        throw InputError("training diverged at iteration " + std::to_string(iteration_ + 1) +
+                         " (loss or gradient is NaN/Inf); last good checkpoint: " +
+                         (have ? checkpoint_path() : std::string("none")));
+      }
+      nn::adam_update(params_.data(), grads_.data(), grads_.size(), adam_, cfg_.adam);
+      gnorm += norm;
+      ++updates;
+      for (int k = begin; k < end; ++k) {
+        const int i = order[k];
+        const nn::PpoTerms& t = terms[i];
+        val += t.value;
+        ++counted;
+        if (s_num_avs_[i] == 0) continue;
+        pol += t.policy;
+        ent += t.entropy;
+        kl += s_logp_[i] - t.logp;
+        clipped += t.clipped ? 1.0 : 0.0;
+        ++policy_counted;
+      }
+    }
+  }
+  for (float p : params_)
+    if (!std::isfinite(p))
+      throw InputError("training diverged at iteration " + std::to_string(iteration_ + 1) + " (NaN/Inf parameters)");
+  log.value_loss = counted ? val / counted : 0.0;
+  if (policy_counted) {
+    log.policy_loss = pol / policy_counted;
+    log.entropy = ent / policy_counted;
+    log.approx_kl = kl / policy_counted;
+    log.clip_fraction = clipped / policy_counted;
+  }
+  log.grad_norm = updates ? gnorm / updates : 0.0;
+}
+
+IterationLog Trainer::iterate() {
+  IterationLog log;
+  const auto t0 = std::chrono::steady_clock::now();
+  rollout(log);
+  update(log);
+  const double dt = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ++iteration_;
+  log.iteration = iteration_;
+  log.env_steps = env_steps_;
+  log.env_steps_per_s = cfg_.envs * cfg_.steps / dt;
+  wall_before_s_ += dt;
+  log.wall_s = wall_before_s_;
+  std::ostringstream row;
+  row.precision(8);
+  row << log.iteration << ',' << log.env_steps << ',' << log.wall_s << ',' << log.env_steps_per_s << ','
+      << log.mean_reward << ',' << log.episodes_finished << ',' << log.episode_throughput_pct << ',' << log.policy_loss
+      << ',' << log.value_loss << ',' << log.entropy << ',' << log.approx_kl << ',' << log.clip_fraction << ','
+      << log.grad_norm << ',' << log.decisions_with_avs;
+  csv_rows_.push_back(row.str());
+  return log;
+}
+
+void Trainer::run(const std::function<void(const IterationLog&)>& progress, const std::atomic<bool>* stop) {
+  while (iteration_ < cfg_.iterations) {
+    const IterationLog log = iterate();
+    write_csv();
+    if (iteration_ % cfg_.checkpoint_every == 0) save_checkpoint();
+    if (progress) progress(log);
+    if (stop && stop->load()) break;
+  }
+  save_policy();
+}
+
+void Trainer::write_csv() const {
+  AtomicFile f(out_dir_ + "/train.csv");
+  f.stream() << kCsvHeader << "\n";
+  for (const std::string& r : csv_rows_) f.stream() << r << "\n";
+  f.commit();
+}
+
+void Trainer::save_checkpoint() const {
+  for (int b = 0; b < cfg_.envs; ++b)
+    if (venv_.env(b).world().time_s != 0.0)
+      throw InvariantError("checkpoint taken while an episode is running (steps x checkpoint_every misaligned)");
+  nn::Checkpoint c;
+  c.model = cfg_.model;
+  c.tensors = model_.layout().tensors();
+  c.params = params_;
+  c.adam = adam_;
+  nlohmann::json state;
+  state["run"] = to_json(cfg_);
+  state["iteration"] = iteration_;
+  state["env_steps"] = env_steps_;
+  state["wall_s"] = wall_before_s_;
+  state["csv_rows"] = csv_rows_;
+  state["shuffle_rng"] = rng_json(shuffle_rng_);
+  nlohmann::json envs = nlohmann::json::array();
+  for (int b = 0; b < cfg_.envs; ++b)
+    envs.push_back({{"cursor", venv_.env(b).episode_cursor()}, {"rng", rng_json(policy_rngs_[b])}});
+  state["envs"] = envs;
+  const std::string text = state.dump();
+  c.extra.assign(text.begin(), text.end());
+  nn::save_checkpoint(checkpoint_path(), c);
+}
+
+void Trainer::load_checkpoint() {
+  const std::string path = checkpoint_path();
+  const nn::Checkpoint c = nn::load_checkpoint(path);
+  nn::check_matches(c, path, cfg_.model, model_.layout());
+  nlohmann::json state;
+  try {
+    state = nlohmann::json::parse(std::string(c.extra.begin(), c.extra.end()));
+    const TrainConfig saved = train_config_from_json(state.at("run"), path);
+    if (saved.envs != cfg_.envs || saved.steps != cfg_.steps || saved.seed != cfg_.seed || saved.map != cfg_.map)
+      throw InputError(path + ": the checkpoint belongs to a run with other envs / steps / seed / map");
+    params_ = c.params;
+    adam_ = c.adam;
+    iteration_ = state.at("iteration").get<int>();
+    env_steps_ = state.at("env_steps").get<long long>();
+    wall_before_s_ = state.at("wall_s").get<double>();
+    csv_rows_ = state.at("csv_rows").get<std::vector<std::string>>();
+    rng_from_json(shuffle_rng_, state.at("shuffle_rng"));
+    const auto& envs = state.at("envs");
+    if (static_cast<int>(envs.size()) != cfg_.envs) throw InputError(path + ": environment count mismatch");
+    for (int b = 0; b < cfg_.envs; ++b) {
+      // The checkpoint was taken right after every env started its next episode: start it again.
+      venv_.env(b).set_episode_cursor(envs[b].at("cursor").get<int>() - 1);
+      venv_.env(b).reset_next();
+      rng_from_json(policy_rngs_[b], envs[b].at("rng"));
+    }
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError(path + ": malformed trainer state: " + e.what());
+  }
+  if (adam_.m.size() != params_.size()) throw InputError(path + ": checkpoint has no optimiser state");
+}
+
+void Trainer::save_policy() const {
+  nn::Checkpoint c;
+  c.model = cfg_.model;
+  c.tensors = model_.layout().tensors();
+  c.params = params_;
+  nlohmann::json info;
+  info["run"] = to_json(cfg_);
+  info["iteration"] = iteration_;
+  const std::string text = info.dump();
+  c.extra.assign(text.begin(), text.end());
+  nn::save_checkpoint(policy_path(), c);
+}
+
+}  // namespace fastsim::rl

@@ -1,0 +1,15 @@
+#!/usr/bin/env bash
+# usage: train_then_eval.sh FASTSIM_TRAIN FASTSIM_EVAL — a tiny training run through the programs,
+# then its policy and the no-control baseline on two evaluation episodes (JSON keys checked).
+set -eu
+train=$1; eval=$2
+dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
+"$train" --map lane_drop --iterations 2 --envs 2 --steps 10 --checkpoint-every 2 --episode-duration 20 \
+         --d 16 --heads 2 --out "$dir/run" 2>"$dir/log"
+grep -q "iter    2/2" "$dir/log"
+test -s "$dir/run/policy.bin" && test -s "$dir/run/train.csv" && test -s "$dir/run/run.json"
+for c in policy nc; do
+  "$eval" --checkpoint "$dir/run/policy.bin" --controller $c --demand 2000 --episodes 2 --json > "$dir/$c.json"
+  for key in demand_vph throughput_pct t_wait_s travel_time_median_s; do grep -q "\"$key\"" "$dir/$c.json"; done
+done
+echo ok
