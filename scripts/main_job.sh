@@ -1,12 +1,22 @@
 #!/usr/bin/env bash
-# The main job for now: installs what is missing, builds, and simulates the lane drop at the four
-# input rates of the paper (20 episodes each, 20 % AVs driving the default model), printing the table.
-# Training (fastsim-train) replaces this once the PPO trainer lands.
+# The main job: install what is missing, build (optimised for this machine), train a DVC policy on the
+# lane drop (20 % AVs, 100 m observation range), then print no control vs the trained policy on the
+# fixed evaluation episodes of the four input rates, and plot the learning curve.
+# Re-running continues the same run from its last checkpoint. Extra arguments go to fastsim-train.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
-bash scripts/build.sh
-for demand in 1500 2000 2500 3000; do
-  ./build/examples/fastsim-run --map lane_drop --demand "$demand" --episodes 20 --av-share 0.2 "$@"
-  echo
-done
+BUILD_DIR=build-native CMAKE_ARGS="-DFASTSIM_NATIVE=ON -DFASTSIM_BUILD_TESTS=OFF" bash scripts/build.sh
+bin=build-native/examples
+run=runs/main-lane_drop
+if [ -f "$run/checkpoint.bin" ]; then
+  "$bin/fastsim-train" --resume "$run" "$@"
+else
+  "$bin/fastsim-train" --map lane_drop --av-share 0.2 --obs-range 100 --variant dvc \
+                       --iterations 40 --epochs 2 --out "$run" "$@"
+fi
+echo
+"$bin/fastsim-eval" --map lane_drop --controller nc --av-share 0.2
+echo
+"$bin/fastsim-eval" --checkpoint "$run/policy.bin"
+python3 scripts/plot_training.py "$run/train.csv" "$run/learning_curve.png"
