@@ -79,9 +79,9 @@ class Env {
   int cursor_ = 0;  // training: the next episode is env_index + cursor * num_envs; eval: episode cursor
   EpisodeId episode_;
   std::vector<TripSpec> trips_;
-  std::vector<int> slot_vehicle_;      // [N] world slot, -1 empty
-  std::vector<int> slot_trip_;         // [N] trip of that vehicle (slots of world vehicles are recycled)
-  std::vector<int> vehicle_slot_;      // [capacity] AV slot of a world slot, -1 none
+  std::vector<int> slot_vehicle_;  // [N] world slot, -1 empty
+  std::vector<int> slot_trip_;     // [N] trip of that vehicle (slots of world vehicles are recycled)
+  std::vector<int> vehicle_slot_;  // [capacity] AV slot of a world slot, -1 none
   EpisodeSummary last_episode_;
   mutable std::vector<Point> row_xy_;  // [C] scratch of observe(): positions of the state's rows
 };

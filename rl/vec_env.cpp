@@ -8,13 +8,14 @@
 namespace fastsim::rl {
 
 ObsView BatchView::at(int b) const {
+  const size_t bb = static_cast<size_t>(b);
   ObsView v;
-  v.state_mask = state_mask + static_cast<size_t>(b) * C;
-  v.features = features + static_cast<size_t>(b) * C * kFeatures;
-  v.av_mask = av_mask + static_cast<size_t>(b) * N;
-  v.av_row = av_row + static_cast<size_t>(b) * N;
-  v.obs_mask = obs_mask + static_cast<size_t>(b) * N * C;
-  v.action_mask = action_mask + static_cast<size_t>(b) * N * kActions;
+  v.state_mask = first.state_mask + bb * C;
+  v.features = first.features + bb * C * kFeatures;
+  v.av_mask = first.av_mask + bb * N;
+  v.av_row = first.av_row + bb * N;
+  v.obs_mask = first.obs_mask + bb * N * C;
+  v.action_mask = first.action_mask + bb * N * kActions;
   return v;
 }
 
@@ -30,7 +31,8 @@ BatchBuffers::BatchBuffers(int b, int c, int n)
       N(n) {}
 
 BatchView BatchBuffers::view() {
-  return {state_mask.data(), features.data(), av_mask.data(), av_row.data(), obs_mask.data(), action_mask.data(), C, N};
+  return {
+      {state_mask.data(), features.data(), av_mask.data(), av_row.data(), obs_mask.data(), action_mask.data()}, C, N};
 }
 
 VecEnv::VecEnv(const Map& map, const RouteTable& routes, const EnvConfig& cfg, int num_envs) {

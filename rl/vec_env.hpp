@@ -9,17 +9,12 @@
 
 namespace fastsim::rl {
 
-// Batched views: state_mask [B x C], features [B x C x 8], av_mask [B x N], av_row [B x N],
-// obs_mask [B x N x C], action_mask [B x N x 6].
+// Batched views: the ObsView of environment 0 in buffers that hold B of them back to back
+// (state_mask [B x C], features [B x C x 8], ..., action_mask [B x N x 6]).
 struct BatchView {
-  float* state_mask = nullptr;
-  float* features = nullptr;
-  float* av_mask = nullptr;
-  int32_t* av_row = nullptr;
-  float* obs_mask = nullptr;
-  float* action_mask = nullptr;
+  ObsView first;
   int C = 0, N = 0;
-  ObsView at(int b) const;
+  ObsView at(int b) const;  // the view of environment b
 };
 
 // Owning storage for one batch of observations, for callers that want it (the trainer, tests).

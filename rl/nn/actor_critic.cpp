@@ -79,6 +79,27 @@ void ActorCritic<T>::init(T* params, uint64_t seed) const {
 }
 
 template <class T>
+Mat<T> ActorCritic<T>::ff_sublayer_forward(const T* p, const BlockIdx& b, BlockCache<T>& bc) const {
+  // out = x_mid + FF(LN_ff(x_mid))
+  layernorm_forward(bc.ff_norm, bc.ln_ff, bc.x_mid, G(p, b.ln_ff), Bn(p, b.ln_ff));
+  feedforward_forward(bc.ff_out, bc.ff, bc.ff_norm, W(p, b.ff1), B(p, b.ff1), W(p, b.ff2), B(p, b.ff2));
+  return bc.x_mid + bc.ff_out;
+}
+
+template <class T>
+Mat<T> ActorCritic<T>::ff_sublayer_backward(const T* p, T* g, const BlockIdx& b, const BlockCache<T>& bc,
+                                            const Mat<T>& dout) const {
+  // out = x_mid + FF(LN_ff(x_mid))
+  Mat<T> dff_norm, dx_mid_ln;
+  MatMap<T> dW1 = dW(g, b.ff1), dW2 = dW(g, b.ff2);
+  RowMap<T> db1 = dB(g, b.ff1), db2 = dB(g, b.ff2);
+  feedforward_backward(dff_norm, dW1, db1, dW2, db2, dout, bc.ff, bc.ff_norm, W(p, b.ff1), W(p, b.ff2));
+  RowMap<T> dgff = dG(g, b.ln_ff), dbff = dBn(g, b.ln_ff);
+  layernorm_backward(dx_mid_ln, dgff, dbff, dff_norm, bc.ln_ff, G(p, b.ln_ff));
+  return dout + dx_mid_ln;
+}
+
+template <class T>
 void ActorCritic<T>::forward(const T* p, const SampleView& s, SampleCache<T>& c) const {
   const int d = cfg_.d;
   // Compact the existing vehicles and the activated AVs.
@@ -127,9 +148,7 @@ void ActorCritic<T>::forward(const T* p, const SampleView& s, SampleCache<T>& c)
     layernorm_forward(bc.kv_norm, bc.ln_kv, bc.kv_in, G(p, b.ln_kv), Bn(p, b.ln_kv));
     attention_forward(bc.attn_out, bc.attn, bc.q_norm, bc.kv_norm, c.allowed, attn_params(p, b.attn), cfg_.heads);
     bc.x_mid = bc.x_in + bc.attn_out;
-    layernorm_forward(bc.ff_norm, bc.ln_ff, bc.x_mid, G(p, b.ln_ff), Bn(p, b.ln_ff));
-    feedforward_forward(bc.ff_out, bc.ff, bc.ff_norm, W(p, b.ff1), B(p, b.ff1), W(p, b.ff2), B(p, b.ff2));
-    q = bc.x_mid + bc.ff_out;
+    q = ff_sublayer_forward(p, b, bc);
   }
   c.q_out = q;
   c.logits.resize(nq, cfg_.actions);
@@ -152,9 +171,7 @@ void ActorCritic<T>::forward(const T* p, const SampleView& s, SampleCache<T>& c)
     layernorm_forward(bc.q_norm, bc.ln_q, bc.x_in, G(p, b.ln_q), Bn(p, b.ln_q));
     attention_forward(bc.attn_out, bc.attn, bc.q_norm, bc.q_norm, AllAllowed{}, attn_params(p, b.attn), cfg_.heads);
     bc.x_mid = bc.x_in + bc.attn_out;
-    layernorm_forward(bc.ff_norm, bc.ln_ff, bc.x_mid, G(p, b.ln_ff), Bn(p, b.ln_ff));
-    feedforward_forward(bc.ff_out, bc.ff, bc.ff_norm, W(p, b.ff1), B(p, b.ff1), W(p, b.ff2), B(p, b.ff2));
-    x = bc.x_mid + bc.ff_out;
+    x = ff_sublayer_forward(p, b, bc);
   }
   c.x_out = x;
   c.pooled = RowVec<T>::Zero(d);
@@ -187,14 +204,7 @@ void ActorCritic<T>::backward(const T* p, T* g, const SampleView& s, const Sampl
     for (int l = cfg_.layers - 1; l >= 0; --l) {
       const BlockIdx& b = actor_[l];
       const BlockCache<T>& bc = c.actor[l];
-      // q = x_mid + FF(LN_ff(x_mid))
-      Mat<T> dff_norm, dx_mid_ln;
-      MatMap<T> dW1 = dW(g, b.ff1), dW2 = dW(g, b.ff2);
-      RowMap<T> db1 = dB(g, b.ff1), db2 = dB(g, b.ff2);
-      feedforward_backward(dff_norm, dW1, db1, dW2, db2, dq, bc.ff, bc.ff_norm, W(p, b.ff1), W(p, b.ff2));
-      RowMap<T> dgff = dG(g, b.ln_ff), dbff = dBn(g, b.ln_ff);
-      layernorm_backward(dx_mid_ln, dgff, dbff, dff_norm, bc.ln_ff, G(p, b.ln_ff));
-      const Mat<T> dx_mid = dq + dx_mid_ln;
+      const Mat<T> dx_mid = ff_sublayer_backward(p, g, b, bc, dq);
       // x_mid = x_in + Attn(LN_q(x_in), LN_kv(kv_in))
       Mat<T> dq_norm, dkv_norm;
       AttentionGrads<T> ag = attn_grads(g, b.attn);
@@ -231,14 +241,7 @@ void ActorCritic<T>::backward(const T* p, T* g, const SampleView& s, const Sampl
     for (int l = cfg_.layers - 1; l >= 0; --l) {
       const BlockIdx& b = critic_[l];
       const BlockCache<T>& bc = c.critic[l];
-      // x = x_mid + FF(LN_ff(x_mid))
-      Mat<T> dff_norm, dx_mid_ln;
-      MatMap<T> dW1 = dW(g, b.ff1), dW2 = dW(g, b.ff2);
-      RowMap<T> db1 = dB(g, b.ff1), db2 = dB(g, b.ff2);
-      feedforward_backward(dff_norm, dW1, db1, dW2, db2, dx, bc.ff, bc.ff_norm, W(p, b.ff1), W(p, b.ff2));
-      RowMap<T> dgff = dG(g, b.ln_ff), dbff = dBn(g, b.ln_ff);
-      layernorm_backward(dx_mid_ln, dgff, dbff, dff_norm, bc.ln_ff, G(p, b.ln_ff));
-      const Mat<T> dx_mid = dx + dx_mid_ln;
+      const Mat<T> dx_mid = ff_sublayer_backward(p, g, b, bc, dx);
       // x_mid = x_in + Attn(n, n) with n = LN_q(x_in)
       Mat<T> dn_q, dn_kv;
       AttentionGrads<T> ag = attn_grads(g, b.attn);

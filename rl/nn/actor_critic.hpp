@@ -103,6 +103,9 @@ class ActorCritic {
   LinearIdx add_linear(const std::string& name, int in, int out);
   LayerNormIdx add_layernorm(const std::string& name, int d);
   BlockIdx add_block(const std::string& name, bool cross);
+  // The feed-forward half of a block, shared by actor and critic: x_mid -> x_mid + FF(LN_ff(x_mid)).
+  Mat<T> ff_sublayer_forward(const T* p, const BlockIdx& b, BlockCache<T>& bc) const;
+  Mat<T> ff_sublayer_backward(const T* p, T* g, const BlockIdx& b, const BlockCache<T>& bc, const Mat<T>& dout) const;
 
   CMatMap<T> W(const T* p, const LinearIdx& l) const { return CMatMap<T>(p + l.W, l.in, l.out); }
   CRowMap<T> B(const T* p, const LinearIdx& l) const { return CRowMap<T>(p + l.b, l.out); }
