@@ -25,6 +25,8 @@ using namespace fastsim;
 
 namespace {
 
+CarFollowModel g_car_follow = CarFollowModel::Idm;  // --cf, for every row
+
 struct BenchRow {
   std::string kind = "sim";  // "sim": the simulator alone; "env": RL env steps with observations and reward
   std::string map;
@@ -56,6 +58,7 @@ BenchRow bench_env(const Map& map, const RouteTable& routes, int threads, int en
   cfg.episodes.seed = seed;
   cfg.episodes.duration_s = duration_s;
   cfg.av_share = row.av_share;
+  cfg.sim.car_follow = g_car_follow;
   rl::VecEnv venv(map, routes, cfg, envs);
   rl::BatchBuffers obs(envs, venv.C(), venv.N());
   std::vector<int32_t> actions(static_cast<size_t>(envs) * venv.N(), -1);
@@ -91,7 +94,9 @@ BenchRow bench_map(const Map& map, const RouteTable& routes, int threads, int en
   row.envs = envs;
   std::vector<std::unique_ptr<World>> worlds;
   for (int e = 0; e < envs; ++e) {
-    worlds.push_back(std::make_unique<World>(map.net, map.scenario, routes));
+    SimConfig sim;
+    sim.car_follow = g_car_follow;
+    worlds.push_back(std::make_unique<World>(map.net, map.scenario, routes, sim));
     EpisodeSpec spec;
     spec.demand.demand_vph = row.demand_vph;
     spec.demand.duration_s = duration_s;
@@ -142,9 +147,14 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "Print one JSON array of rows (keys: map, threads, vehicle_steps_per_s, ...)");
   app.add_option("--maps-dir", dir, "Directory holding the maps");
   std::vector<std::string> only;
+  std::string car_follow = "idm";
+  app.add_option("--cf", car_follow, "Car-following model of the sim and env rows: idm or krauss")
+      ->check(CLI::IsMember({"idm", "krauss"}))
+      ->capture_default_str();
   app.add_option("--only", only, "Measure only these parts: sim, env, nn (default: all)")
       ->check(CLI::IsMember({"sim", "env", "nn"}));
   return run_cli(app, argc, argv, [&]() {
+    g_car_follow = parse_car_follow(car_follow);
     const std::string root = maps_dir(dir);
     if (maps.empty()) maps = available_maps(root);
     if (maps.empty()) throw InputError("no maps found in " + root);
@@ -220,7 +230,7 @@ int main(int argc, char** argv) {
                        {"mean_vehicles", r.mean_vehicles},
                        {"vehicle_steps_per_s", r.vehicle_steps_per_s},
                        {"env_steps_per_s", r.env_steps_per_s},
-                       {"car_follow_model", "idm"}});
+                       {"car_follow_model", car_follow}});
       std::printf("%s\n", out.dump(2).c_str());
     }
     return 0;

@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
       "Evaluate a trained policy (policy.bin or checkpoint.bin) or the no-control baseline on the 20\n"
       "fixed evaluation episodes of each input rate: throughput, T_wait, travel times, outflow.",
       "fastsim-eval"};
-  std::string checkpoint, map_name, controller, dir, demand_list;
+  std::string checkpoint, map_name, controller, dir, demand_list, car_follow;
   int episodes = 20, threads = 0;
   double av_share = -1.0, obs_range = -1.0;
   bool json = false;
@@ -32,6 +32,8 @@ int main(int argc, char** argv) {
   app.add_option("--episodes", episodes, "Evaluation episodes per rate (at most 20)")->capture_default_str();
   app.add_option("--av-share", av_share, "AV share (default: the policy's, or 0.2)");
   app.add_option("--obs-range", obs_range, "Observation range, m (default: the policy's)");
+  app.add_option("--cf", car_follow, "Car-following model: idm or krauss (default: the policy's, or idm)")
+      ->check(CLI::IsMember({"idm", "krauss"}));
   app.add_flag("--json", json, "Print JSON (one object per rate) instead of a table");
   app.add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(CLI::NonNegativeNumber);
   app.add_option("--maps-dir", dir, "Directory holding the maps");
@@ -56,6 +58,7 @@ int main(int argc, char** argv) {
     if (checkpoint.empty()) env.av_share = 0.2;
     if (av_share >= 0) env.av_share = av_share;
     if (obs_range > 0) env.obs_range_m = obs_range;
+    if (!car_follow.empty()) env.sim.car_follow = parse_car_follow(car_follow);
     if (!(env.av_share >= 0 && env.av_share <= 1)) throw InputError("--av-share must be within [0, 1]");
     const Map map = load_map(map_name, maps_dir(dir));
     const RouteTable routes = build_route_table(map.net, map.scenario);
@@ -77,9 +80,10 @@ int main(int argc, char** argv) {
     if (controller == "policy") policy = {&model, ckpt.params.data()};
     nlohmann::json out = nlohmann::json::array();
     if (!json)
-      std::printf("%s on %s, %.0f %% AVs, %d evaluation episodes per rate\n  %8s %10s %9s %9s %9s %9s %9s %6s\n",
+      std::printf("%s on %s, %.0f %% AVs, %s, %d evaluation episodes per rate\n  %8s %10s %9s %9s %9s %9s %9s %6s\n",
                   controller == "nc" ? "no control" : checkpoint.c_str(), map_name.c_str(), env.av_share * 100,
-                  episodes, "veh/h", "through %", "T_wait s", "tt q25", "tt med", "tt q75", "out veh/h", "coll");
+                  car_follow_name(env.sim.car_follow), episodes, "veh/h", "through %", "T_wait s", "tt q25", "tt med",
+                  "tt q75", "out veh/h", "coll");
     for (double d : demands) {
       const Metrics m = evaluate(map, routes, env, d, episodes, policy);
       nlohmann::json j = {{"map", map_name},
@@ -87,6 +91,7 @@ int main(int argc, char** argv) {
                           {"demand_vph", d},
                           {"episodes", episodes},
                           {"av_share", env.av_share},
+                          {"car_follow_model", car_follow_name(env.sim.car_follow)},
                           {"throughput_pct", m.throughput_pct},
                           {"t_wait_s", m.t_wait_s},
                           {"travel_time_median_s", m.travel_time_s.median},

@@ -35,6 +35,7 @@ struct RunOptions {
   bool json = false;
   std::string maps_dir;
   int threads = 0;
+  std::string car_follow = "idm";
 };
 
 std::string path_for(const std::string& base, int episode, int episodes) {
@@ -55,7 +56,7 @@ nlohmann::json to_json(const RunOptions& o, const Metrics& m) {
   j["step_length_s"] = o.step_length_s;
   j["av_share"] = o.av_share;
   j["conservative_avs"] = o.conservative_avs;
-  j["car_follow_model"] = "idm";
+  j["car_follow_model"] = o.car_follow;
   j["split"] = o.split;
   j["demand_model"] = o.split == "constant" ? "constant-rate Poisson arrivals per second and route"
                                             : "episode set of SPEC 4 (time-varying inflow, random route split)";
@@ -153,6 +154,9 @@ int main(int argc, char** argv) {
                  "Write the episodes as SUMO .rou.xml to this file (with several episodes: FILE_ep<k>.xml)");
   app.add_option("--fcd-out", o.fcd_out,
                  "Write trajectories as SUMO FCD XML to this file (with several episodes: FILE_ep<k>.xml)");
+  app.add_option("--cf", o.car_follow, "Car-following model of every vehicle: idm or krauss (SUMO's default)")
+      ->check(CLI::IsMember({"idm", "krauss"}))
+      ->capture_default_str();
   app.add_flag("--json", o.json, "Print one JSON object instead of the table");
   app.add_option("--maps-dir", o.maps_dir,
                  "Directory holding the maps (default: $FASTSIM_MAPS_DIR or the source tree)");
@@ -165,6 +169,7 @@ int main(int argc, char** argv) {
     const RouteTable routes = build_route_table(map.net, map.scenario);
     SimConfig cfg;
     cfg.step_length_s = o.step_length_s;
+    cfg.car_follow = parse_car_follow(o.car_follow);
     if (o.threads > 0) omp_set_num_threads(o.threads);
     // The trips of every episode, drawn before the (parallel) runs.
     std::vector<std::vector<TripSpec>> trips(o.episodes);
@@ -188,7 +193,8 @@ int main(int argc, char** argv) {
         const int index = static_cast<int>(it - levels.begin()) + e * static_cast<int>(levels.size());
         generate_episode(sc, set, train_episode(sc, set, index), trips[e]);
       }
-      if (!o.rou_out.empty()) write_rou_xml(path_for(o.rou_out, e, o.episodes), sc, map.net, vehicle_types(), trips[e]);
+      if (!o.rou_out.empty())
+        write_rou_xml(path_for(o.rou_out, e, o.episodes), sc, map.net, vehicle_types(cfg.car_follow), trips[e]);
     }
     std::vector<World> worlds;
     worlds.reserve(o.episodes);
@@ -197,7 +203,8 @@ int main(int argc, char** argv) {
 #pragma omp parallel for schedule(dynamic)
     for (int e = 0; e < o.episodes; ++e) {
       try {
-        run_trips(worlds[e], trips[e], o.duration_s, path_for(o.fcd_out, e, o.episodes));
+        run_trips(worlds[e], trips[e], o.duration_s, path_for(o.fcd_out, e, o.episodes),
+                  Rng(o.seed, 0xD1CE0000ull + static_cast<uint64_t>(e)).next_u64());
       } catch (const std::exception& ex) {
         errors[e] = ex.what();
       }

@@ -38,7 +38,7 @@ int main(int argc, char** argv) {
       "ended) and policy.bin into the run directory; --resume continues a run exactly.",
       "fastsim-train"};
   TrainConfig c;
-  std::string variant = "dvc", reward_form = "per_vehicle", out, resume, dir;
+  std::string variant = "dvc", reward_form = "per_vehicle", out, resume, dir, car_follow = "idm";
   int threads = 0;
   app.add_option("--map", c.map, "Map to train on")->capture_default_str();
   app.add_option("--av-share", c.env.av_share, "Fraction of vehicles that are AVs, in (0, 1]")->capture_default_str();
@@ -69,6 +69,9 @@ int main(int argc, char** argv) {
   app.add_option("--reward-form", reward_form,
                  "per_vehicle: sum_i (eta_b + eta_a tau_i); paper: eta_b + eta_a sum_i tau_i")
       ->check(CLI::IsMember({"per_vehicle", "paper"}))
+      ->capture_default_str();
+  app.add_option("--cf", car_follow, "Car-following model: idm or krauss (SUMO's default)")
+      ->check(CLI::IsMember({"idm", "krauss"}))
       ->capture_default_str();
   app.add_option("--episode-duration", c.env.episodes.duration_s, "Seconds per episode")->capture_default_str();
   app.add_option("--checkpoint-every", c.checkpoint_every,
@@ -103,6 +106,7 @@ int main(int argc, char** argv) {
     } else {
       c.model.variant = variant == "cvc" ? nn::ActorVariant::CVC : nn::ActorVariant::DVC;
       c.env.reward_form = reward_form == "paper" ? RewardForm::Paper : RewardForm::PerVehicle;
+      c.env.sim.car_follow = parse_car_follow(car_follow);
       if (out.empty())
         out = "runs/" + c.map + "-" + variant + "-" + std::to_string(static_cast<int>(c.env.av_share * 100 + 0.5)) +
               "-" + std::to_string(static_cast<int>(c.env.obs_range_m)) + "-s" + std::to_string(c.seed);

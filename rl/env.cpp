@@ -32,7 +32,7 @@ Env::Env(const Map& map, const RouteTable& routes, const EnvConfig& cfg, int env
 void Env::reset_to(const EpisodeId& id) {
   episode_ = id;
   generate_episode(map_.scenario, cfg_.episodes, id, trips_);
-  world_.reset(trips_);
+  world_.reset(trips_, Rng(cfg_.episodes.seed, episode_stream(id) ^ 0xD1CE).next_u64());
   std::fill(slot_vehicle_.begin(), slot_vehicle_.end(), -1);
   std::fill(slot_trip_.begin(), slot_trip_.end(), -1);
   std::fill(vehicle_slot_.begin(), vehicle_slot_.end(), -1);

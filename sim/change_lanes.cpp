@@ -39,11 +39,12 @@ int neighbour(const World& w, int lane, int dir) { return dir < 0 ? w.net.lanes[
 
 // The speed the vehicle could drive next step on `lane` (its leader there, or a free road).
 double anticipated_speed(const World& w, int i, int lane, const Neighbour& lead) {
-  const IdmParams& p = w.idm_of(i);
+  const CarFollowParams& p = w.cf_of(i);
   const double v0 = std::min(w.net.lanes[lane].speed_mps * w.speed_factor[i], w.speed_cap_mps[i]);
   const double dt = w.cfg.step_length_s;
-  if (lead.slot < 0) return idm_free_speed(p, w.speed_mps[i], v0, dt);
-  return idm_next_speed(p, w.speed_mps[i], w.speed_mps[lead.slot], lead.gap_m, v0, dt, true);
+  if (lead.slot < 0) return cf_free_speed(p, w.speed_mps[i], v0, dt);
+  return cf_follow_speed(p, w.speed_mps[i], w.speed_mps[lead.slot], w.type_of(lead.slot).decel_mps2, lead.gap_m, v0,
+                         dt);
 }
 
 double anticipated_speed(const World& w, int i, int lane) {
@@ -156,7 +157,8 @@ Want tactical_want(World& w, int i) {
     double full_seconds = std::min(acceptance, full_gap / v_max);
     const Neighbour lead = leader_on(right);
     if (lead.slot >= 0 && w.speed_mps[lead.slot] < v_max) {
-      const double secure = idm_secure_gap(w.idm_of(i), v_max, w.speed_mps[lead.slot]);
+      const double secure =
+          cf_secure_gap(w.cf_of(i), v_max, w.speed_mps[lead.slot], w.type_of(lead.slot).decel_mps2, dt);
       full_gap = std::max(0.0, std::min(full_gap, lead.gap_m - t.min_gap_m - secure));
       full_seconds = std::min(full_seconds, full_gap / (v_max - w.speed_mps[lead.slot]));
     }
@@ -184,13 +186,15 @@ Safety check_change(const World& w, int i, int target) {
   const double safety = 1.0 / std::max(t.lc_assertive, 1e-6);
   if (s.lead.slot >= 0) {
     const double net = s.lead.gap_m - t.min_gap_m;
-    const double need = idm_secure_gap(w.idm_of(i), v, w.speed_mps[s.lead.slot]) * safety;
+    const double need =
+        cf_secure_gap(w.cf_of(i), v, w.speed_mps[s.lead.slot], w.type_of(s.lead.slot).decel_mps2, w.cfg.step_length_s) *
+        safety;
     s.blocked_by_lead = net < 0.0 || net < need;
   }
   if (s.follow.slot >= 0) {
     const int f = s.follow.slot;
     const double net = s.follow.gap_m - w.type_of(f).min_gap_m;
-    const double secure = idm_secure_gap(w.idm_of(f), w.speed_mps[f], v);
+    const double secure = cf_secure_gap(w.cf_of(f), w.speed_mps[f], v, t.decel_mps2, w.cfg.step_length_s);
     s.blocked_by_follow = net < 0.0 || net < secure * safety;
     // A helping follower opens its own secure gap; a changer asking for more (lcAssertive < 1) waits.
     s.follow_deficit_m = std::max(0.0, secure - net);

@@ -21,7 +21,12 @@ void decide_junctions(World& w) {
       const int link = w.wait_link[i];
       if (link >= 0 && w.link_red[link]) v = std::min(v, w.v_wait_mps[i]);
       const double floor_v = std::max(0.0, w.speed_mps[i] - w.type_of(i).emergency_decel_mps2 * dt);
-      w.v_next_mps[i] = std::max(v, floor_v);
+      v = std::max(v, floor_v);
+      // Krauss dawdling comes after every safety bound, so it can only slow a vehicle down. The draws
+      // follow the lane order: deterministic for the episode's seed.
+      const CarFollowParams& cf = w.cf_of(i);
+      if (cf.model == CarFollowModel::Krauss) v = krauss_dawdle(cf.krauss, w.speed_mps[i], v, w.rng.uniform(), dt);
+      w.v_next_mps[i] = v;
     }
 }
 

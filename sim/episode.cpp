@@ -12,11 +12,13 @@ namespace fastsim {
 
 void start_episode(World& w, const EpisodeSpec& spec) {
   Rng rng(spec.seed, static_cast<uint64_t>(spec.episode));
-  w.reset(constant_demand(w.sc, spec.demand, rng));
+  const std::vector<TripSpec> trips = constant_demand(w.sc, spec.demand, rng);
+  w.reset(trips, rng.next_u64());
 }
 
-void run_trips(World& w, const std::vector<TripSpec>& trips, double duration_s, const std::string& fcd_path) {
-  w.reset(trips);
+void run_trips(World& w, const std::vector<TripSpec>& trips, double duration_s, const std::string& fcd_path,
+               uint64_t rng_seed) {
+  w.reset(trips, rng_seed);
   std::unique_ptr<FcdWriter> fcd;
   if (!fcd_path.empty()) fcd = std::make_unique<FcdWriter>(fcd_path);
   while (w.time_s < duration_s - 1e-9) {
@@ -29,7 +31,8 @@ void run_trips(World& w, const std::vector<TripSpec>& trips, double duration_s, 
 
 void run_episode(World& w, const EpisodeSpec& spec, const std::string& fcd_path) {
   Rng rng(spec.seed, static_cast<uint64_t>(spec.episode));
-  run_trips(w, constant_demand(w.sc, spec.demand, rng), spec.demand.duration_s, fcd_path);
+  const std::vector<TripSpec> trips = constant_demand(w.sc, spec.demand, rng);
+  run_trips(w, trips, spec.demand.duration_s, fcd_path, rng.next_u64());
 }
 
 void check_conservation(const World& w) {

@@ -22,7 +22,8 @@ void start_episode(World& w, const EpisodeSpec& spec);
 void run_episode(World& w, const EpisodeSpec& spec, const std::string& fcd_path = "");
 
 // Resets the world with `trips` and steps to duration_s (FCD trajectories when fcd_path is non-empty).
-void run_trips(World& w, const std::vector<TripSpec>& trips, double duration_s, const std::string& fcd_path = "");
+void run_trips(World& w, const std::vector<TripSpec>& trips, double duration_s, const std::string& fcd_path = "",
+               uint64_t rng_seed = 0);
 
 // Conservation check (scheduled so far = waiting + present + left); throws InvariantError if broken.
 void check_conservation(const World& w);

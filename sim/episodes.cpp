@@ -49,6 +49,8 @@ double multiplier_at(const std::vector<double>& knots, double t_s, double durati
 
 }  // namespace
 
+uint64_t episode_stream(const EpisodeId& id) { return stream_of(id); }
+
 const char* split_name(EpisodeSplit s) { return s == EpisodeSplit::Train ? "train" : "eval"; }
 
 EpisodeSplit parse_split(const std::string& s) {

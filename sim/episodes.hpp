@@ -46,6 +46,9 @@ EpisodeId eval_episode(const EpisodeSetConfig& cfg, double condition_vph, int in
 // The episode's trips into `out` (cleared, capacity kept), sorted by scheduled time.
 void generate_episode(const Scenario& sc, const EpisodeSetConfig& cfg, const EpisodeId& id, std::vector<TripSpec>& out);
 
+// The random stream of an episode (disjoint across splits, conditions and indices).
+uint64_t episode_stream(const EpisodeId& id);
+
 // The nominal-relative inflow multiplier of an episode at time t (for plots and tests).
 double inflow_multiplier(const EpisodeSetConfig& cfg, const EpisodeId& id, double t_s);
 

@@ -18,7 +18,8 @@ bool try_insert(World& w, int trip_id) {
   const int route = spec.route;
   const int edge = w.sc.routes[route].edges.front();
   const VehicleType& type = w.types[static_cast<int>(spec.kind)];
-  const IdmParams& p = w.idm[static_cast<int>(spec.kind)];
+  const CarFollowParams& p = w.cf[static_cast<int>(spec.kind)];
+  const double dt = w.cfg.step_length_s;
   constexpr double kSameContinuation_m = 0.5;
   double best_cont = -1.0;
   for (int l : w.net.edges[edge].lanes) best_cont = std::max(best_cont, w.routes.continuation(route, l));
@@ -43,16 +44,16 @@ bool try_insert(World& w, int trip_id) {
     const double net_gap = chosen_leader.gap_m - pos - type.min_gap_m;
     if (net_gap < 0.0) return false;
     const int leader = chosen_leader.slot;
-    v = std::min(v, idm_insertion_speed(p, net_gap, w.speed_mps[leader]));
+    v = std::min(v, cf_insertion_speed(p, net_gap, w.speed_mps[leader], w.type_of(leader).decel_mps2, dt));
     // Also able to stop behind the leader should it brake at its own decel (Euler braking distances),
     // so that an insertion into a queue that is still closing never needs an emergency stop.
-    const double dt = w.cfg.step_length_s;
     const double leader_stop = brake_gap_euler(w.speed_mps[leader], w.type_of(leader).decel_mps2, 0.0, dt);
     v = std::min(v, safe_stop_speed_euler(net_gap + leader_stop, type.decel_mps2, type.tau_s, dt));
   }
   // Be able to stop before a dead end of the route ahead.
   const double cont = w.routes.continuation(route, chosen);
-  if (cont < kExitContinuation_m) v = std::min(v, idm_insertion_speed(p, std::max(0.0, cont - pos), 0.0));
+  if (cont < kExitContinuation_m)
+    v = std::min(v, cf_insertion_speed(p, std::max(0.0, cont - pos), 0.0, type.decel_mps2, dt));
   return w.add_vehicle(trip_id, chosen, pos, v) >= 0;
 }
 

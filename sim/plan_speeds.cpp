@@ -19,8 +19,8 @@ double zipper_inside_speed(const World& w, int self, int link, double v_safe) {
     const double d = foe_len - w.pos_m[f];
     if (d > my_merge || (d == my_merge && !foe_first_on_tie)) continue;
     const double v0 = w.follow_v0(self);
-    return std::min(v_safe, idm_next_speed(w.idm_of(self), w.speed_mps[self], w.speed_mps[f],
-                                           my_merge - d - w.length_m[f], v0, w.cfg.step_length_s, true));
+    return std::min(v_safe, cf_follow_speed(w.cf_of(self), w.speed_mps[self], w.speed_mps[f], w.type_of(f).decel_mps2,
+                                            my_merge - d - w.length_m[f], v0, w.cfg.step_length_s));
   }
   return v_safe;
 }
@@ -32,7 +32,7 @@ void plan_speeds(World& w) {
   for (const std::vector<int>& on_lane : w.lane_vehicles)
     for (const int i : on_lane) {
       const VehicleType& type = w.type_of(i);
-      const IdmParams& p = w.idm_of(i);
+      const CarFollowParams& p = w.cf_of(i);
       const int lane = w.lane[i];
       const double v = w.speed_mps[i];
       const double v_max = w.max_speed(i);
@@ -44,9 +44,9 @@ void plan_speeds(World& w) {
       double v_stop_at_link = kNoCap;
       int wait_link = -1;
       bool followed = false;  // an interaction term bounds the speed: the free road term cannot bind
-      auto follow = [&](double gap, double v_lead) {
+      auto follow = [&](double gap, int leader) {
         followed = true;
-        return idm_next_speed(p, v, v_lead, gap, v0, dt, true);
+        return cf_follow_speed(p, v, w.speed_mps[leader], w.type_of(leader).decel_mps2, gap, v0, dt);
       };
 
       // A zipper link ahead: follow vehicles already on the foe's internal lane now; the foes still
@@ -69,7 +69,7 @@ void plan_speeds(World& w) {
       const bool has_lane_leader = k + 1 < static_cast<int>(lv.size());
       if (has_lane_leader) {
         const int j = lv[k + 1];
-        v_pass = std::min(v_pass, follow(w.pos_m[j] - w.length_m[j] - w.pos_m[i], w.speed_mps[j]));
+        v_pass = std::min(v_pass, follow(w.pos_m[j] - w.length_m[j] - w.pos_m[i], j));
         // The leader shields us from lane ends and links, but not from zipper foes that merge between us.
         const RouteStep& st = w.routes.step(w.route[i], lane);
         const double seen = w.net.lanes[lane].length_m - w.pos_m[i];
@@ -86,7 +86,7 @@ void plan_speeds(World& w) {
           if (st.next_lane == kRouteExit) break;
           if (st.next_lane < 0) {  // dead end for this route: stop at the lane end and wait to change lanes
             followed = true;
-            v_pass = std::min(v_pass, idm_stop_speed(p, v, seen, v0, dt));
+            v_pass = std::min(v_pass, cf_stop_speed(p, v, seen, v0, dt));
             break;
           }
           const Link& link = w.net.links[st.link];
@@ -94,7 +94,7 @@ void plan_speeds(World& w) {
           if (w.link_red[st.link] && wait_link < 0) {
             constexpr double kStoplineGap_m = 1.0;  // SUMO's jmStoplineGap for major / signalled links
             wait_link = st.link;
-            v_stop_at_link = idm_stop_speed(p, v, seen - kStoplineGap_m, v0, dt);
+            v_stop_at_link = cf_stop_speed(p, v, seen - kStoplineGap_m, v0, dt);
           }
           if (link.state == LinkState::Zipper && seen <= w.cfg.zipper_visibility_m) zipper(st.link, seen);
           // A slower lane ahead: arrive there at its limit (braking with decel over the distance seen).
@@ -104,7 +104,7 @@ void plan_speeds(World& w) {
           const std::vector<int>& nv = w.lane_vehicles[next];
           if (!nv.empty()) {
             const int j = nv.front();
-            v_pass = std::min(v_pass, follow(seen + w.pos_m[j] - w.length_m[j], w.speed_mps[j]));
+            v_pass = std::min(v_pass, follow(seen + w.pos_m[j] - w.length_m[j], j));
             break;
           }
           seen += w.net.lanes[next].length_m;
@@ -115,7 +115,7 @@ void plan_speeds(World& w) {
       // Free road towards min(desired, cap); a cap below the current speed brakes comfortably. With a
       // leader the follow speed (same v0, an extra braking term) is never above the free speed.
       if (!followed || cap < v_max) {
-        double v_free = idm_free_speed(p, v, std::min(v_max, cap), dt);
+        double v_free = cf_free_speed(p, v, std::min(v_max, cap), dt);
         if (cap < v) v_free = std::max(v_free, comfortable_floor);
         v_pass = std::min(v_pass, v_free);
       }
@@ -129,8 +129,7 @@ void plan_speeds(World& w) {
       // We are blocked from an urgent change by the target-lane leader: fall in behind it.
       const int m = w.merge_leader[i];
       if (m >= 0 && w.alive[m] && w.net.lanes[w.lane[m]].edge == w.net.lanes[lane].edge && w.lane[m] != lane)
-        v_pass = std::min(v_pass,
-                          std::max(comfortable_floor, follow(w.pos_m[m] - w.length_m[m] - w.pos_m[i], w.speed_mps[m])));
+        v_pass = std::min(v_pass, std::max(comfortable_floor, follow(w.pos_m[m] - w.length_m[m] - w.pos_m[i], m)));
       w.coop_speed_mps[i] = kNoCap;
       w.merge_leader[i] = -1;
 

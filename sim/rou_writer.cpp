@@ -14,12 +14,14 @@ void write_rou_xml(const std::string& path, const Scenario& sc, const Network& n
   char buf[512];
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- fastsim episode of map " << sc.name << " -->\n<routes>\n";
   for (const VehicleType& t : types) {
-    std::snprintf(buf, sizeof buf,
-                  "    <vType id=\"%s\" vClass=\"passenger\" carFollowModel=\"IDM\" length=\"%g\" minGap=\"%g\" "
-                  "accel=\"%g\" decel=\"%g\" emergencyDecel=\"%g\" tau=\"%g\" lcStrategic=\"%g\" "
-                  "lcCooperative=\"%g\" lcSpeedGain=\"%g\" lcKeepRight=\"%g\" lcAssertive=\"%g\"/>\n",
-                  t.id.c_str(), t.length_m, t.min_gap_m, t.accel_mps2, t.decel_mps2, t.emergency_decel_mps2, t.tau_s,
-                  t.lc_strategic, t.lc_cooperative, t.lc_speed_gain, t.lc_keep_right, t.lc_assertive);
+    std::snprintf(
+        buf, sizeof buf,
+        "    <vType id=\"%s\" vClass=\"passenger\" carFollowModel=\"%s\" sigma=\"%g\" length=\"%g\" minGap=\"%g\" "
+        "accel=\"%g\" decel=\"%g\" emergencyDecel=\"%g\" tau=\"%g\" lcStrategic=\"%g\" "
+        "lcCooperative=\"%g\" lcSpeedGain=\"%g\" lcKeepRight=\"%g\" lcAssertive=\"%g\"/>\n",
+        t.id.c_str(), t.car_follow == CarFollowModel::Krauss ? "Krauss" : "IDM", t.sigma, t.length_m, t.min_gap_m,
+        t.accel_mps2, t.decel_mps2, t.emergency_decel_mps2, t.tau_s, t.lc_strategic, t.lc_cooperative, t.lc_speed_gain,
+        t.lc_keep_right, t.lc_assertive);
     out << buf;
   }
   for (const Route& r : sc.routes) {

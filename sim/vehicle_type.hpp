@@ -7,7 +7,10 @@
 namespace fastsim {
 
 // Car-following model of a type; chosen by enum so the hot loop has no virtual calls.
-enum class CarFollowModel : uint8_t { Idm };
+enum class CarFollowModel : uint8_t { Idm, Krauss };
+
+const char* car_follow_name(CarFollowModel m);
+CarFollowModel parse_car_follow(const std::string& name);  // "idm" | "krauss"; throws InputError
 
 enum class VehicleKind : uint8_t { Human = 0, Av = 1, ConservativeAv = 2 };
 
@@ -21,6 +24,7 @@ struct VehicleType {
   double decel_mps2 = 4.5;
   double emergency_decel_mps2 = 9.0;
   double tau_s = 1.0;
+  double sigma = 0.5;  // Krauss dawdling (IDM ignores it)
   double speed_factor_mean = 1.0;
   double speed_factor_dev = 0.1;  // speedFactor ~ N(1, 0.1) truncated to [0.2, 2], drawn once per vehicle
   double lc_strategic = 1.0;
@@ -60,8 +64,10 @@ inline VehicleType conservative_av_type() {
 constexpr int kNumVehicleKinds = 3;
 
 // The types of a world, indexed by VehicleKind.
-inline std::array<VehicleType, kNumVehicleKinds> vehicle_types() {
-  return {human_type(), av_type(), conservative_av_type()};
+inline std::array<VehicleType, kNumVehicleKinds> vehicle_types(CarFollowModel model = CarFollowModel::Idm) {
+  std::array<VehicleType, kNumVehicleKinds> t = {human_type(), av_type(), conservative_av_type()};
+  for (VehicleType& v : t) v.car_follow = model;
+  return t;
 }
 
 }  // namespace fastsim

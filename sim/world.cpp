@@ -9,6 +9,14 @@
 
 namespace fastsim {
 
+const char* car_follow_name(CarFollowModel m) { return m == CarFollowModel::Krauss ? "krauss" : "idm"; }
+
+CarFollowModel parse_car_follow(const std::string& name) {
+  if (name == "idm") return CarFollowModel::Idm;
+  if (name == "krauss") return CarFollowModel::Krauss;
+  throw InputError("unknown car-following model '" + name + "' (use idm or krauss)");
+}
+
 void check_step_length(double dt) {
   for (double allowed : {1.0, 0.5, 0.25, 0.1})
     if (std::fabs(dt - allowed) < 1e-9) return;
@@ -17,8 +25,8 @@ void check_step_length(double dt) {
 
 World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig c) : net(n), sc(s), routes(r), cfg(c) {
   check_step_length(cfg.step_length_s);
-  types = vehicle_types();
-  for (int k = 0; k < kNumVehicleKinds; ++k) idm[k] = idm_params(types[k]);
+  types = vehicle_types(cfg.car_follow);
+  for (int k = 0; k < kNumVehicleKinds; ++k) cf[k] = car_follow_params(types[k]);
   // Vehicles never overlap, so no lane holds more than length / (shortest vehicle) of them.
   double min_length = types[0].length_m;
   for (const VehicleType& t : types) min_length = std::min(min_length, t.length_m);
@@ -69,7 +77,8 @@ World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig
   reset({});
 }
 
-void World::reset(const std::vector<TripSpec>& new_trips) {
+void World::reset(const std::vector<TripSpec>& new_trips, uint64_t rng_seed) {
+  rng = Rng(rng_seed, 0xDA3D1E);
   time_s = 0.0;
   step_index = 0;
   stats = StepStats{};

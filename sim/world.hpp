@@ -7,9 +7,10 @@
 #include <limits>
 #include <vector>
 
+#include "sim/car_following.hpp"
 #include "sim/demand.hpp"
-#include "sim/idm.hpp"
 #include "sim/network.hpp"
+#include "sim/rng.hpp"
 #include "sim/route_table.hpp"
 #include "sim/scenario.hpp"
 #include "sim/vehicle_type.hpp"
@@ -19,9 +20,10 @@ namespace fastsim {
 constexpr double kNoCap = std::numeric_limits<double>::infinity();
 
 struct SimConfig {
-  double step_length_s = 1.0;          // 1, 0.5, 0.25 or 0.1
-  double zipper_visibility_m = 100.0;  // SUMO's visibility on zipper links
-  double lane_change_request_s = 5.0;  // default duration of a lane-change command
+  double step_length_s = 1.0;                       // 1, 0.5, 0.25 or 0.1
+  double zipper_visibility_m = 100.0;               // SUMO's visibility on zipper links
+  double lane_change_request_s = 5.0;               // default duration of a lane-change command
+  CarFollowModel car_follow = CarFollowModel::Idm;  // of every vehicle type
 };
 
 // Checks a step length against the allowed values; throws InputError otherwise.
@@ -47,15 +49,17 @@ struct TripRecords {
 struct World {
   World(const Network& net, const Scenario& sc, const RouteTable& routes, SimConfig cfg = {});
 
-  // Starts a new episode with these trips (sorted by scheduled time); keeps all capacity.
-  void reset(const std::vector<TripSpec>& trips);
+  // Starts a new episode with these trips (sorted by scheduled time); keeps all capacity. The seed
+  // drives the episode's in-step randomness (Krauss dawdling).
+  void reset(const std::vector<TripSpec>& trips, uint64_t rng_seed = 0);
 
   const Network& net;
   const Scenario& sc;
   const RouteTable& routes;
   SimConfig cfg;
   std::array<VehicleType, kNumVehicleKinds> types;
-  std::array<IdmParams, kNumVehicleKinds> idm;
+  std::array<CarFollowParams, kNumVehicleKinds> cf;
+  Rng rng;  // in-step randomness, reseeded by reset()
 
   double time_s = 0.0;
   long long step_index = 0;
@@ -115,7 +119,7 @@ struct World {
   std::vector<int> scratch;
 
   const VehicleType& type_of(int slot) const { return types[kind[slot]]; }
-  const IdmParams& idm_of(int slot) const { return idm[kind[slot]]; }
+  const CarFollowParams& cf_of(int slot) const { return cf[kind[slot]]; }
   double max_speed(int slot) const { return net.lanes[lane[slot]].speed_mps * speed_factor[slot]; }
   // Desired speed inside interaction terms (leaders, stops): capped, but never below the current speed,
   // so that a speed cap brakes through the comfortable free-road term and not through a leader term.

@@ -29,7 +29,7 @@ double zipper_speed(const World& w, int self, int link, double dist, double via_
   const int foe_link = lk.foes.front();
   const Link& foe = w.net.links[foe_link];
   const VehicleType& t = w.type_of(self);
-  const IdmParams& p = w.idm_of(self);
+  const CarFollowParams& p = w.cf_of(self);
   const double v = w.speed_mps[self];
   const double v_max = w.max_speed(self);
   const double v0 = w.follow_v0(self);
@@ -69,10 +69,10 @@ double zipper_speed(const World& w, int self, int link, double dist, double via_
     const double v_avg = 0.5 * (v + v_end);
     const double te = std::max(1.0, std::ceil(dist / std::max(kIdmNumericalEps, v_avg) / dt) * dt);
     const double net_gap = dist - w.length_m[f] - t.min_gap_m - foe_dist;
-    const double safe_gap = idm_secure_gap(p, v_end, u_end);
+    const double safe_gap = cf_secure_gap(p, v_end, u_end, ft.decel_mps2, dt);
     const double delta_gap = net_gap + tf * u_avg - safe_gap - v_avg * tf;
     const double v_safe_gap = v + 2.0 * delta_gap / (tf * tf) * dt;
-    const double v_follow = idm_next_speed(p, v, u, net_gap + t.min_gap_m, v0, dt, true);
+    const double v_follow = cf_follow_speed(p, v, u, ft.decel_mps2, net_gap + t.min_gap_m, v0, dt);
     const double wgt = std::min(1.0, te / 10.0);
     const double max_decel = wgt * t.decel_mps2 + (1.0 - wgt) * t.emergency_decel_mps2;
     const double v_zipper = std::max({v_follow, v - max_decel * dt, wgt * v_safe_gap + (1.0 - wgt) * v_follow});
@@ -90,8 +90,8 @@ double zipper_junction_leader_speed(const World& w, int self, int link, double d
   const double foe_merge = w.net.lanes[foe.next_lane].length_m - w.pos_m[f];
   const double gap = dist + via_len - foe_merge - w.length_m[f];
   const double v0 = w.follow_v0(self);
-  return std::min(
-      v_safe, idm_next_speed(w.idm_of(self), w.speed_mps[self], w.speed_mps[f], gap, v0, w.cfg.step_length_s, true));
+  return std::min(v_safe, cf_follow_speed(w.cf_of(self), w.speed_mps[self], w.speed_mps[f], w.type_of(f).decel_mps2,
+                                          gap, v0, w.cfg.step_length_s));
 }
 
 }  // namespace fastsim

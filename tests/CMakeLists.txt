@@ -13,6 +13,7 @@ add_executable(fastsim_tests
   sim/test_insertion.cpp
   sim/test_invariants.cpp
   sim/test_episodes.cpp
+  sim/test_krauss.cpp
   rl/test_env.cpp
   rl/test_no_alloc.cpp
   nn/nn_test_helpers.cpp
@@ -34,6 +35,7 @@ add_test(NAME cli.bad_step_length COMMAND ${EXPECT_ERROR} "step length" ${RUN} -
 add_test(NAME cli.av_share_range COMMAND ${EXPECT_ERROR} "--av-share" ${RUN} --map lane_drop --demand 100 --av-share 1.5)
 add_test(NAME cli.malformed_net COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_maps.sh ${RUN} ${FASTSIM_MAPS_DIR})
 add_test(NAME cli.help COMMAND ${RUN} --help)
+add_test(NAME cli.bad_car_follow COMMAND ${EXPECT_ERROR} "--cf" ${RUN} --map lane_drop --demand 100 --cf gipps)
 set(TRAIN $<TARGET_FILE:fastsim-train>)
 set(EVAL $<TARGET_FILE:fastsim-eval>)
 add_test(NAME cli.train_bad_variant COMMAND ${EXPECT_ERROR} "--variant" ${TRAIN} --variant xyz)

@@ -30,7 +30,7 @@ nlohmann::json to_json(const TrainConfig& c) {
               {"split_variation", c.env.episodes.split_variation},
               {"train_episodes", c.env.episodes.train_size},
               {"step_length_s", c.env.sim.step_length_s},
-              {"car_follow_model", "idm"}};
+              {"car_follow_model", car_follow_name(c.env.sim.car_follow)}};
   j["model"] = {{"d", c.model.d},
                 {"heads", c.model.heads},
                 {"ff", c.model.ff},
@@ -72,6 +72,7 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
     c.env.episodes.split_variation = e.at("split_variation").get<double>();
     c.env.episodes.train_size = e.at("train_episodes").get<int>();
     c.env.sim.step_length_s = e.at("step_length_s").get<double>();
+    c.env.sim.car_follow = parse_car_follow(e.at("car_follow_model").get<std::string>());
     const auto& m = j.at("model");
     c.model.d = m.at("d").get<int>();
     c.model.heads = m.at("heads").get<int>();

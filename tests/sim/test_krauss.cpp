@@ -1,0 +1,99 @@
+// Krauss (SUMO's default model) against values worked out by hand from SUMO 1.15's formulas, dawdling
+// bounds over many draws, and the simulator invariants with Krauss on every map.
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "sim/episode.hpp"
+#include "sim/krauss.hpp"
+#include "sim/phases.hpp"
+#include "sim/rng.hpp"
+#include "sim/step.hpp"
+#include "tests/test_helpers.hpp"
+
+using namespace fastsim;
+
+namespace {
+constexpr double kHand = 1e-3;  // hand arithmetic to four digits
+}  // namespace
+
+TEST_CASE("Krauss safe speeds by hand (sigma 0)", "[unit][krauss]") {
+  KraussParams p;  // a 2.6, b 4.5, emergency 9, tau 1
+  // Standing obstacle 10 m ahead, dt = t = 1: vstop = 7.25 (SUMO's worked example).
+  CHECK(krauss_stop_speed(p, 8.0, 10.0 + 0.001, 30.0, 1.0) == Approx(7.25).margin(kHand));
+  // The stop speed is also bounded by v + a dt: from 2 m/s at most 4.6 m/s.
+  CHECK(krauss_stop_speed(p, 2.0, 10.0 + 0.001, 30.0, 1.0) == Approx(4.6).margin(kHand));
+  // Following at equal speeds 10 m/s, net gap 10 m: the leader's braking distance with b = 4.5,
+  // n = floor(10 / 4.5) = 2, brakeGap = 2*10 - 4.5*3 = 6.5; vstop(16.5 + eps, 4.5, tau 1) by the formula:
+  // n = floor(0.5 - (1 - 0.5 sqrt(1 + 4 (2*16.5/4.5 - 1 + 1))) ) = floor(0.5 - (1 - 0.5*5.5227)) = 2,
+  // h = 0.5*2*1*4.5 + 2*4.5*1 = 13.5, v = 9 + (16.5 - 13.5) / 3 = 10.0.
+  CHECK(krauss_safe_follow_speed(p, 10.0, 10.0, 4.5, 10.0 + 0.001, 1.0) == Approx(10.0).margin(kHand));
+  CHECK(krauss_follow_speed(p, 10.0, 10.0, 4.5, 10.0 + 0.001, 30.0, 1.0) == Approx(10.0).margin(kHand));
+  // A lane end 4 m ahead at 12 m/s: vstop(4, 4.5, 1) = n = 0: (4 - 0) / 1 = 4, a hard stop request;
+  // follow speed towards a standing leader with net gap 4 m is the same bound.
+  CHECK(krauss_stop_speed(p, 12.0, 4.0 + 0.001, 30.0, 1.0) == Approx(4.0).margin(kHand));
+  // The emergency correction: v 20, standing leader 5 m ahead. Raw vstop(5): n = floor(0.5 - (1 - 0.5
+  // sqrt(1 + 4 * 2.2222))) = 1, h = 4.5, v = 4.5 + 0.5 / 2 = 4.75 (decel 15.25 > b); needed =
+  // 400 / 10 = 40 -> clamp(1.2 * 40, 4.5, 15.25) = 15.25 -> vsafe stays 4.75.
+  CHECK(krauss_safe_follow_speed(p, 20.0, 0.0, 4.5, 5.0 + 0.001, 1.0) == Approx(4.75).margin(kHand));
+  // With more room the correction softens the braking: v 20, leader at 10 m/s 30 m ahead (b_lead 4.5).
+  const double soft = krauss_safe_follow_speed(p, 20.0, 10.0, 4.5, 30.0, 1.0);
+  CHECK(soft >= 20.0 - 4.5 - 1e-9);
+  // Secure gap at equal speeds is about v * tau.
+  CHECK(krauss_secure_gap(p, 10.0, 10.0, 4.5, 1.0) == Approx(10.0).margin(kHand));
+}
+
+TEST_CASE("Krauss dawdling only slows, never below v - decel dt or 0", "[property][krauss]") {
+  KraussParams p;
+  Rng rng(17);
+  for (int k = 0; k < 100000; ++k) {
+    const double v = 30.0 * rng.uniform();
+    // The phase hands dawdling a safe speed within [v - emergencyDecel dt, v + a dt].
+    const double lo = std::max(0.0, v - p.emergency_decel_mps2), hi = v + p.accel_mps2;
+    const double v_pos = lo + (hi - lo) * rng.uniform();
+    const double r = rng.uniform();
+    const double out = krauss_dawdle(p, v, v_pos, r, 1.0);
+    REQUIRE(out <= std::max(v_pos, 0.0) + 1e-12);
+    REQUIRE(out >= 0.0);
+    REQUIRE(out >= std::min(std::max(0.0, v - p.decel_mps2), v_pos) - 1e-12);
+  }
+  // sigma = 0: no dawdling at all.
+  KraussParams exact = p;
+  exact.sigma = 0.0;
+  CHECK(krauss_dawdle(exact, 10.0, 11.0, 0.9, 1.0) == 11.0);
+}
+
+TEST_CASE("invariants and determinism with Krauss on every map", "[property][krauss][invariants]") {
+  constexpr int kKraussSeeds = 20;
+  for (const char* map : {"lane_drop", "on_ramp"}) {
+    SimConfig cfg;
+    cfg.car_follow = CarFollowModel::Krauss;
+    const test::LoadedMap& m = test::loaded_map(map);
+    World w(m.map.net, m.map.scenario, m.routes, cfg);
+    for (int seed = 1; seed <= kKraussSeeds; ++seed) {
+      EpisodeSpec spec;
+      spec.demand.demand_vph = m.map.scenario.demand_levels_vph.back();
+      spec.demand.av_share = 0.2;
+      spec.seed = seed;
+      start_episode(w, spec);
+      while (w.time_s < spec.demand.duration_s - 1e-9) {
+        step(w);
+        check_conservation(w);
+        REQUIRE(count_overlaps(w) == 0);
+        for (int i = 0; i < w.capacity; ++i)
+          if (w.alive[i]) REQUIRE(w.speed_mps[i] >= 0.0);
+      }
+      INFO(map << " seed " << seed);
+      REQUIRE(w.stats.collisions == 0);
+      REQUIRE(w.stats.dead_end_overruns == 0);
+      REQUIRE(w.stats.left > 0);
+    }
+    // Dawdling draws come from the world's own stream: the same seed gives the same run.
+    World a(m.map.net, m.map.scenario, m.routes, cfg), b(m.map.net, m.map.scenario, m.routes, cfg);
+    EpisodeSpec spec;
+    spec.demand.demand_vph = m.map.scenario.demand_levels_vph.back();
+    spec.seed = 3;
+    run_episode(a, spec);
+    run_episode(b, spec);
+    CHECK(test::state_hash(a) == test::state_hash(b));
+  }
+}
