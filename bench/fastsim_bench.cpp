@@ -152,6 +152,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"idm", "krauss"}))
       ->capture_default_str();
   app.add_option("--only", only, "Measure only these parts: sim, env, nn (default: all)")
+      ->delimiter(',')
       ->check(CLI::IsMember({"sim", "env", "nn"}));
   return run_cli(app, argc, argv, [&]() {
     g_car_follow = parse_car_follow(car_follow);
