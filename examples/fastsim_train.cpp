@@ -37,6 +37,8 @@ int main(int argc, char** argv) {
       "Writes run.json, train.csv, checkpoint.bin (every few iterations, where all episodes have just\n"
       "ended) and policy.bin into the run directory; --resume continues a run exactly.",
       "fastsim-train"};
+  // A repeated option takes its last value, so that scripts can pass defaults and users override them.
+  app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   TrainConfig c;
   std::string variant = "dvc", reward_form = "per_vehicle", out, resume, dir, car_follow = "idm";
   int threads = 0;
