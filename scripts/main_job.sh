@@ -19,4 +19,5 @@ echo
 "$bin/fastsim-eval" --map lane_drop --controller nc --av-share 0.2
 echo
 "$bin/fastsim-eval" --checkpoint "$run/policy.bin"
-python3 scripts/plot_training.py "$run/train.csv" "$run/learning_curve.png"
+# Debian's python3 (where python3-matplotlib is installed), whatever python3 comes first on PATH.
+/usr/bin/python3 scripts/plot_training.py "$run/train.csv" "$run/learning_curve.png"

@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Learning curve of a fastsim-train run: train.csv -> PNG (reward per step, episode throughput, entropy).
 
 usage: python3 scripts/plot_training.py RUN_DIR/train.csv [OUT.png]
