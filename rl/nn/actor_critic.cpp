@@ -268,10 +268,10 @@ void ActorCritic<T>::backward(const T* p, T* g, const SampleView& s, const Sampl
 
 template <class T>
 double ActorCritic<T>::forward_flops(int nt, int nq) const {
-  const double d = cfg_.d, ff = cfg_.ff, h = cfg_.heads;
-  (void)h;
+  // FLOPs = 2 x multiply-adds of every matrix product; softmax and layer norms are not counted.
+  const double d = cfg_.d, ff = cfg_.ff;
   const double embed = 2.0 * nt * (cfg_.features * d + d * d);
-  const double ffn = [&](double n) { return 2.0 * n * (2.0 * d * ff); }(1.0);
+  const double ffn = 2.0 * (2.0 * d * ff);  // per token: d -> ff -> d
   double actor = 0.0, critic = 0.0;
   for (int l = 0; l < cfg_.layers; ++l) {
     // projections q (nq), k, v (nt), o (nq); scores and context: 2 * nq * nt * d each
