@@ -1,0 +1,63 @@
+// queue-discharge: how fast a standing queue empties on the lane drop, in fastsim, with the same scene
+// written as a SUMO .rou.xml for comparison (sumo -n maps/lane_drop/lane_drop.net.xml -r FILE
+// --tripinfo-output trips.xml). Scenes: "single" (36 vehicles 7.5 m apart on e1_0) and "zipper"
+// (two queues of 20 side by side on e2, 8 m apart, merging into e1).
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cstdio>
+#include <fstream>
+
+#include "examples/cli_common.hpp"
+#include "sim/route_table.hpp"
+#include "sim/scenario.hpp"
+#include "sim/step.hpp"
+
+using namespace fastsim;
+
+int main(int argc, char** argv) {
+  CLI::App app{"Discharge of a standing queue on lane_drop (IDM, speedFactor 1), and the same scene as SUMO routes.",
+               "queue-discharge"};
+  std::string scene = "zipper", rou_out, dir;
+  app.add_option("--scene", scene, "single or zipper")
+      ->check(CLI::IsMember({"single", "zipper"}))
+      ->capture_default_str();
+  app.add_option("--rou-out", rou_out, "Write the scene as a SUMO .rou.xml (all vehicles depart at 0)");
+  app.add_option("--maps-dir", dir, "Directory holding the maps");
+  return run_cli(app, argc, argv, [&]() {
+    const Map map = load_map("lane_drop", maps_dir(dir));
+    const RouteTable routes = build_route_table(map.net, map.scenario);
+    World w(map.net, map.scenario, routes);
+    struct Placed {
+      std::string lane;
+      double pos;
+    };
+    std::vector<Placed> placed;
+    if (scene == "single")
+      for (int k = 0; k < 36; ++k) placed.push_back({"e1_0", 290.0 - 7.5 * k});
+    else
+      for (int k = 0; k < 20; ++k) {
+        placed.push_back({"e2_0", 185.0 - 8.0 * k});
+        placed.push_back({"e2_1", 185.0 - 8.0 * k});
+      }
+    for (const Placed& p : placed)
+      w.spawn_vehicle(0, VehicleKind::Human, map.net.lane_by_id.at(p.lane), p.pos, 0.0, 1.0);
+    run_until(w, 200.0);
+    std::vector<double> exits = w.trips.exit_s;
+    std::sort(exits.begin(), exits.end());
+    std::printf("exit times (s):");
+    for (double e : exits) std::printf(" %.0f", e);
+    std::printf("\nfastsim discharge over exits 6..30: %.0f veh/h\n", 3600.0 * 24 / (exits[30] - exits[6]));
+    if (!rou_out.empty()) {
+      std::ofstream out(rou_out);
+      if (!out) throw InputError(rou_out + ": cannot create output file");
+      out << "<routes>\n  <vType id=\"car\" vClass=\"passenger\" carFollowModel=\"IDM\" speedDev=\"0\"/>\n"
+          << "  <route id=\"r\" edges=\"" << (scene == "single" ? "e1" : "e2 e1") << "\"/>\n";
+      std::sort(placed.begin(), placed.end(), [](const Placed& a, const Placed& b) { return a.pos < b.pos; });
+      for (size_t k = 0; k < placed.size(); ++k)
+        out << "  <vehicle id=\"v" << k << "\" type=\"car\" route=\"r\" depart=\"0\" departPos=\"" << placed[k].pos
+            << "\" departSpeed=\"0\" departLane=\"" << placed[k].lane.back() << "\"/>\n";
+      out << "</routes>\n";
+    }
+    return 0;
+  });
+}
