@@ -32,16 +32,17 @@ std::string group_name(const Scenario& sc, const TripSpec& t) {
 namespace {
 
 // Free-flow travel time of a route along its best lanes at speed limit x speed factor.
-double free_flow_time_s(const World& w, int route, double speed_factor) {
-  const Route& r = w.sc.routes[route];
-  int lane = w.routes.best_lane(w.net, route, r.edges.front(), w.net.edges[r.edges.front()].lanes.front());
+double free_flow_time_s(const Network& net, const Scenario& sc, const RouteTable& routes, int route,
+                        double speed_factor) {
+  const Route& r = sc.routes[route];
+  int lane = routes.best_lane(net, route, r.edges.front(), net.edges[r.edges.front()].lanes.front());
   double t = 0.0;
   for (int guard = 0; guard < 64 && lane >= 0; ++guard) {
-    t += w.net.lanes[lane].length_m / (w.net.lanes[lane].speed_mps * speed_factor);
-    const RouteStep& st = w.routes.step(route, lane);
+    t += net.lanes[lane].length_m / (net.lanes[lane].speed_mps * speed_factor);
+    const RouteStep& st = routes.step(route, lane);
     if (st.next_lane < 0) break;
     lane = st.next_lane;
-    if (!w.net.lanes[lane].internal) lane = w.routes.best_lane(w.net, route, w.net.lanes[lane].edge, lane);
+    if (!net.lanes[lane].internal) lane = routes.best_lane(net, route, net.lanes[lane].edge, lane);
   }
   return t;
 }
@@ -49,40 +50,45 @@ double free_flow_time_s(const World& w, int route, double speed_factor) {
 }  // namespace
 
 void MetricsAccumulator::add(const World& w, double duration_s) {
+  add(w.net, w.sc, w.routes, w.trips, w.stats, duration_s);
+}
+
+void MetricsAccumulator::add(const Network& net, const Scenario& sc, const RouteTable& routes,
+                             const TripRecords& trips, const StepStats& stats, double duration_s) {
   ++m_.episodes;
   const double warmup = outflow_warmup_s(duration_s);
   long long exits_after_warmup = 0;
-  for (size_t t = 0; t < w.trips.spec.size(); ++t) {
-    const TripSpec& spec = w.trips.spec[t];
+  for (size_t t = 0; t < trips.spec.size(); ++t) {
+    const TripSpec& spec = trips.spec[t];
     if (spec.scheduled_s > duration_s) continue;
     ++m_.scheduled;
-    const std::string g = group_name(w.sc, spec);
+    const std::string g = group_name(sc, spec);
     auto& gc = group_counts_[g];
     ++gc.second;
-    const double exit = w.trips.exit_s[t];
+    const double exit = trips.exit_s[t];
     if (exit >= 0.0 && exit <= duration_s + 1e-9) {
       ++m_.released;
       ++gc.first;
       const double tt = exit - spec.scheduled_s;
       travel_.push_back(tt);
       by_group_[g].push_back(tt);
-      delay_sum_ += tt - free_flow_time_s(w, spec.route, spec.speed_factor);
+      delay_sum_ += tt - free_flow_time_s(net, sc, routes, spec.route, spec.speed_factor);
       if (exit > warmup) ++exits_after_warmup;
     } else {
       ++not_released_;
       wait_sum_ += duration_s - spec.scheduled_s;
-      if (w.trips.inserted_s[t] < 0.0)
+      if (trips.inserted_s[t] < 0.0)
         ++m_.waiting_at_end;
       else
         ++m_.on_road_at_end;
     }
   }
   outflow_sum_ += duration_s > warmup ? exits_after_warmup * 3600.0 / (duration_s - warmup) : 0.0;
-  speed_sum_ += w.stats.speed_sum_mps;
-  vehicle_steps_ += w.stats.vehicle_steps;
-  m_.collisions += w.stats.collisions;
-  m_.teleports += w.stats.teleports;
-  m_.dead_end_overruns += w.stats.dead_end_overruns;
+  speed_sum_ += stats.speed_sum_mps;
+  vehicle_steps_ += stats.vehicle_steps;
+  m_.collisions += stats.collisions;
+  m_.teleports += stats.teleports;
+  m_.dead_end_overruns += stats.dead_end_overruns;
 }
 
 Metrics MetricsAccumulator::result() const {

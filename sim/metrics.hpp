@@ -41,6 +41,10 @@ class MetricsAccumulator {
  public:
   // Adds a world whose episode ran to `duration_s`.
   void add(const World& w, double duration_s);
+  // Adds an episode given by its trip records and step counters (from fastsim or from another
+  // simulator that ran the same trips, e.g. SUMO in validation/).
+  void add(const Network& net, const Scenario& sc, const RouteTable& routes, const TripRecords& trips,
+           const StepStats& stats, double duration_s);
   Metrics result() const;
 
  private:

@@ -127,6 +127,27 @@ Scenario read_scenario(const std::string& path, const Network& net) {
   if (c < 1 || n < 1 || c != std::floor(c) || n != std::floor(n)) f.fail("C and N must be positive integers");
   sc.max_vehicles_C = static_cast<int>(c);
   sc.max_avs_N = static_cast<int>(n);
+  if (j.contains("bottlenecks")) {
+    const json& bns = j.at("bottlenecks");
+    if (!bns.is_array()) f.fail("'bottlenecks' must be an array");
+    for (size_t i = 0; i < bns.size(); ++i) {
+      const std::string ctx = "bottleneck " + std::to_string(i);
+      Bottleneck b;
+      b.name = f.str(bns[i], "name", ctx);
+      b.detector_edge = f.edge(net, f.str(bns[i], "detector_edge", ctx), ctx);
+      b.detector_pos_m = f.num(bns[i], "detector_pos_m", ctx);
+      const double len = net.lanes[net.edges[b.detector_edge].lanes.front()].length_m;
+      if (b.detector_pos_m < 0 || b.detector_pos_m > len)
+        f.fail(ctx + ": detector_pos_m must lie on the detector edge (0.." + std::to_string(len) + " m)");
+      const json& q = f.need(bns[i], "queue_edges", ctx);
+      if (!q.is_array() || q.empty()) f.fail(ctx + ": 'queue_edges' must be a non-empty array of edge ids");
+      for (const json& e : q) {
+        if (!e.is_string()) f.fail(ctx + ": edge ids must be strings");
+        b.queue_edges.push_back(f.edge(net, e.get<std::string>(), ctx));
+      }
+      sc.bottlenecks.push_back(std::move(b));
+    }
+  }
   return sc;
 }
 
@@ -165,7 +186,8 @@ Map load_map(const std::string& name, const std::string& dir) {
   if (!j.is_object() || !j.contains("net_file") || !j["net_file"].is_string())
     throw InputError(scenario_file.string() + ": missing string field 'net_file'");
   Map m;
-  m.net = read_net_xml((folder / j["net_file"].get<std::string>()).string());
+  m.net_file = (folder / j["net_file"].get<std::string>()).string();
+  m.net = read_net_xml(m.net_file);
   m.scenario = read_scenario(scenario_file.string(), m.net);
   return m;
 }

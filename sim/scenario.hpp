@@ -20,6 +20,16 @@ struct ActivationZone {
   double from_m = 0.0, to_m = 0.0;  // along the edge's lanes
 };
 
+// A bottleneck whose discharge is measured (validation/): a counter across every lane of `detector_edge`
+// at `detector_pos_m` downstream of it; the bottleneck counts as saturated while a queue (a vehicle slower
+// than the queue speed) stands on one of `queue_edges` upstream of it.
+struct Bottleneck {
+  std::string name;
+  int detector_edge = -1;
+  double detector_pos_m = 0.0;
+  std::vector<int> queue_edges;
+};
+
 struct Scenario {
   std::string name;
   std::string source_file;
@@ -30,6 +40,7 @@ struct Scenario {
   std::vector<ActivationZone> activation_zones;
   int max_vehicles_C = 0;
   int max_avs_N = 0;
+  std::vector<Bottleneck> bottlenecks;  // optional; validation needs at least one
 
   int entry_of_route(int route) const;  // index into entry_edges
 };
@@ -40,6 +51,7 @@ Scenario read_scenario(const std::string& path, const Network& net);
 
 // A map = its network and scenario, loaded from <maps_dir>/<name>/.
 struct Map {
+  std::string net_file;  // path of the .net.xml (SUMO runs the same file)
   Network net;
   Scenario scenario;
 };

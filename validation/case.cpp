@@ -1,0 +1,146 @@
+// Case files (JSON between the parent and its SUMO child processes) and the bottleneck observer.
+#include "validation/case.hpp"
+
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "sim/atomic_file.hpp"
+#include "sim/error.hpp"
+
+namespace fastsim::validation {
+
+using nlohmann::json;
+
+namespace {
+
+json read_json(const std::string& path, const char* what) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open " + what);
+  try {
+    return json::parse(in);
+  } catch (const json::exception& e) {
+    throw InputError(path + ": malformed " + what + ": " + e.what());
+  }
+}
+
+void write_json(const std::string& path, const json& j) {
+  AtomicFile f(path);
+  f.stream() << j.dump() << '\n';
+  f.commit();
+}
+
+}  // namespace
+
+void write_case_spec(const std::string& path, const CaseSpec& c) {
+  write_json(path, {{"map", c.map},
+                    {"maps_dir", c.maps_dir},
+                    {"car_follow", c.car_follow},
+                    {"demand_vph", c.demand_vph},
+                    {"episode", c.episode},
+                    {"duration_s", c.duration_s},
+                    {"step_length_s", c.step_length_s},
+                    {"seed", c.seed},
+                    {"rou_file", c.rou_file},
+                    {"result_file", c.result_file}});
+}
+
+CaseSpec read_case_spec(const std::string& path) {
+  const json j = read_json(path, "validation case");
+  CaseSpec c;
+  try {
+    c.map = j.at("map");
+    c.maps_dir = j.at("maps_dir");
+    c.car_follow = j.at("car_follow");
+    c.demand_vph = j.at("demand_vph");
+    c.episode = j.at("episode");
+    c.duration_s = j.at("duration_s");
+    c.step_length_s = j.at("step_length_s");
+    c.seed = j.at("seed");
+    c.rou_file = j.at("rou_file");
+    c.result_file = j.at("result_file");
+  } catch (const json::exception& e) {
+    throw InputError(path + ": bad validation case: " + e.what());
+  }
+  return c;
+}
+
+void write_case_result(const std::string& path, const CaseResult& r) {
+  json bns = json::array();
+  for (const BottleneckTrace& b : r.bottlenecks)
+    bns.push_back({{"crossing_time_s", b.crossing_time_s}, {"crossing_speed_mps", b.crossing_speed_mps},
+                   {"queued", b.queued}});
+  write_json(path, {{"simulator", r.simulator},
+                    {"version", r.version},
+                    {"inserted_s", r.inserted_s},
+                    {"exit_s", r.exit_s},
+                    {"collisions", r.stats.collisions},
+                    {"teleports", r.stats.teleports},
+                    {"vehicle_steps", r.stats.vehicle_steps},
+                    {"speed_sum_mps", r.stats.speed_sum_mps},
+                    {"step_wall_s", r.step_wall_s},
+                    {"bottlenecks", bns}});
+}
+
+CaseResult read_case_result(const std::string& path) {
+  const json j = read_json(path, "validation result");
+  CaseResult r;
+  try {
+    r.simulator = j.at("simulator");
+    r.version = j.at("version");
+    r.inserted_s = j.at("inserted_s").get<std::vector<double>>();
+    r.exit_s = j.at("exit_s").get<std::vector<double>>();
+    r.stats.collisions = j.at("collisions");
+    r.stats.teleports = j.at("teleports");
+    r.stats.vehicle_steps = j.at("vehicle_steps");
+    r.stats.speed_sum_mps = j.at("speed_sum_mps");
+    r.step_wall_s = j.at("step_wall_s");
+    for (const json& b : j.at("bottlenecks"))
+      r.bottlenecks.push_back({b.at("crossing_time_s").get<std::vector<double>>(),
+                               b.at("crossing_speed_mps").get<std::vector<double>>(),
+                               b.at("queued").get<std::vector<uint8_t>>()});
+  } catch (const json::exception& e) {
+    throw InputError(path + ": bad validation result: " + e.what());
+  }
+  if (r.inserted_s.size() != r.exit_s.size()) throw InputError(path + ": trip columns differ in length");
+  return r;
+}
+
+BottleneckObserver::BottleneckObserver(const std::vector<Bottleneck>& bns, int max_vehicle_ids)
+    : bns_(bns),
+      traces_(bns.size()),
+      counted_(bns.size(), std::vector<uint8_t>(max_vehicle_ids, 0)),
+      queued_now_(bns.size(), 0),
+      crossed_now_(bns.size()) {}
+
+void BottleneckObserver::begin_step() {
+  std::fill(queued_now_.begin(), queued_now_.end(), 0);
+  for (auto& c : crossed_now_) c.clear();
+}
+
+void BottleneckObserver::vehicle(int id, int edge, double pos_m, double speed_mps) {
+  for (size_t b = 0; b < bns_.size(); ++b) {
+    const Bottleneck& bn = bns_[b];
+    if (edge == bn.detector_edge && pos_m >= bn.detector_pos_m && id >= 0 &&
+        id < static_cast<int>(counted_[b].size()) && !counted_[b][id]) {
+      counted_[b][id] = 1;
+      crossed_now_[b].push_back({id, speed_mps});
+    }
+    if (speed_mps < kQueueSpeedMps)
+      for (int q : bn.queue_edges)
+        if (q == edge) queued_now_[b] = 1;
+  }
+}
+
+void BottleneckObserver::end_step(double time_s) {
+  for (size_t b = 0; b < bns_.size(); ++b) {
+    traces_[b].queued.push_back(queued_now_[b]);
+    for (const auto& [id, v] : crossed_now_[b]) {
+      traces_[b].crossing_time_s.push_back(time_s);
+      traces_[b].crossing_speed_mps.push_back(v);
+    }
+  }
+}
+
+std::vector<BottleneckTrace> BottleneckObserver::take() { return std::move(traces_); }
+
+}  // namespace fastsim::validation

@@ -1,0 +1,69 @@
+// One validation case (a map, an input rate, one evaluation episode, one simulator) and what a run of it
+// leaves: the trip records, the step counters, the bottleneck observations and the stepping time. Both
+// simulators fill the same CaseResult, so that every figure is computed by the same code from it.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "sim/world.hpp"
+
+namespace fastsim::validation {
+
+// Speed under which a vehicle counts as queued when deciding whether a bottleneck is saturated.
+constexpr double kQueueSpeedMps = 2.0;
+
+struct CaseSpec {
+  std::string map;
+  std::string maps_dir;
+  std::string car_follow = "idm";
+  double demand_vph = 0.0;
+  int episode = 0;
+  double duration_s = 1200.0;
+  double step_length_s = 1.0;
+  uint64_t seed = 1;
+  std::string rou_file;  // the episode as SUMO routes (written by the parent)
+  std::string result_file;
+};
+
+// Observations of one bottleneck, per step.
+struct BottleneckTrace {
+  std::vector<double> crossing_time_s;  // end of the step in which a vehicle first reached the detector
+  std::vector<double> crossing_speed_mps;
+  std::vector<uint8_t> queued;  // per step: a queue stood on the queue edges at the end of the step
+};
+
+struct CaseResult {
+  std::vector<double> inserted_s;  // per trip, -1 = never
+  std::vector<double> exit_s;      // per trip, -1 = never
+  StepStats stats;                 // collisions, teleports, vehicle-steps, speed sum
+  std::vector<BottleneckTrace> bottlenecks;
+  double step_wall_s = 0.0;  // wall time spent stepping the simulator only
+  std::string simulator;     // "fastsim" | "sumo"
+  std::string version;       // of the simulator
+};
+
+void write_case_spec(const std::string& path, const CaseSpec& c);
+CaseSpec read_case_spec(const std::string& path);
+void write_case_result(const std::string& path, const CaseResult& r);  // atomic
+CaseResult read_case_result(const std::string& path);                  // InputError naming the file
+
+// Bottleneck observation shared by both simulators: the caller reports every vehicle on the road after
+// each step (its normal or internal edge, position along the lane, speed); crossings are counted once
+// per vehicle, at the first step it is on the detector edge at or beyond the detector position.
+class BottleneckObserver {
+ public:
+  BottleneckObserver(const std::vector<Bottleneck>& bns, int max_vehicle_ids);
+  void begin_step();
+  void vehicle(int vehicle_id, int edge, double pos_m, double speed_mps);
+  void end_step(double time_s);
+  std::vector<BottleneckTrace> take();
+
+ private:
+  const std::vector<Bottleneck>& bns_;
+  std::vector<BottleneckTrace> traces_;
+  std::vector<std::vector<uint8_t>> counted_;  // [bottleneck][vehicle id]
+  std::vector<uint8_t> queued_now_;
+  std::vector<std::vector<std::pair<int, double>>> crossed_now_;  // [bottleneck] (id, speed)
+};
+
+}  // namespace fastsim::validation

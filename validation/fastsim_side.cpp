@@ -1,0 +1,42 @@
+// The fastsim side of a case: the same trips as the exported .rou.xml, stepped with the timer around
+// the step only, observed after every step like the SUMO side.
+#include <chrono>
+
+#include "sim/rng.hpp"
+#include "sim/step.hpp"
+#include "sim/vehicle_type.hpp"
+#include "validation/simulators.hpp"
+
+namespace fastsim::validation {
+
+CaseResult run_fastsim_case(const CaseSpec& c, const Map& map, const RouteTable& routes,
+                            const std::vector<TripSpec>& trips) {
+  SimConfig cfg;
+  cfg.step_length_s = c.step_length_s;
+  cfg.car_follow = parse_car_follow(c.car_follow);
+  World w(map.net, map.scenario, routes, cfg);
+  // The same in-step random stream as fastsim-run uses for this episode (Krauss dawdling).
+  w.reset(trips, Rng(c.seed, 0xD1CE0000ull + static_cast<uint64_t>(c.episode)).next_u64());
+  BottleneckObserver obs(map.scenario.bottlenecks, static_cast<int>(trips.size()));
+  double wall = 0.0;
+  while (w.time_s < c.duration_s - 1e-9) {
+    const auto t0 = std::chrono::steady_clock::now();
+    step(w);
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    obs.begin_step();
+    for (int s = 0; s < w.capacity; ++s)
+      if (w.alive[s]) obs.vehicle(w.trip[s], map.net.lanes[w.lane[s]].edge, w.pos_m[s], w.speed_mps[s]);
+    obs.end_step(w.time_s);
+  }
+  CaseResult r;
+  r.simulator = "fastsim";
+  r.version = "fastsim 0.1.0";
+  r.inserted_s = w.trips.inserted_s;
+  r.exit_s = w.trips.exit_s;
+  r.stats = w.stats;
+  r.bottlenecks = obs.take();
+  r.step_wall_s = wall;
+  return r;
+}
+
+}  // namespace fastsim::validation

@@ -1,0 +1,80 @@
+// The SUMO side of a case, through libsumo: the same .net.xml and the exported episode (.rou.xml: same
+// vehicles, depart times, routes, vTypes, departLane="best" departSpeed="max"), teleports off, every
+// overlap reported as a collision. The only file of the project that includes libsumo.
+#include <libsumo/libsumo.h>
+
+#include <chrono>
+#include <iostream>
+
+#include "sim/error.hpp"
+#include "validation/simulators.hpp"
+
+namespace fastsim::validation {
+
+bool sumo_available() { return true; }
+
+std::string sumo_version() { return "linked with libsumo"; }
+
+namespace {
+
+int trip_id(const std::string& vehicle_id, int num_trips) {
+  // The exported routes name vehicle k "k"; anything else is not ours.
+  try {
+    size_t used = 0;
+    const int k = std::stoi(vehicle_id, &used);
+    if (used == vehicle_id.size() && k >= 0 && k < num_trips) return k;
+  } catch (const std::exception&) {
+  }
+  throw InvariantError("SUMO reports a vehicle '" + vehicle_id + "' that is not a trip of the episode");
+}
+
+}  // namespace
+
+CaseResult run_sumo_case(const CaseSpec& c, const Map& map, int num_trips) {
+  const std::string dt = std::to_string(c.step_length_s);
+  try {
+    libsumo::Simulation::start({"sumo", "-n", map.net_file, "-r", c.rou_file, "--begin", "0", "--end",
+                                std::to_string(c.duration_s), "--step-length", dt, "--seed", std::to_string(c.seed),
+                                // fastsim never teleports; a collision is an overlap, as in fastsim
+                                "--time-to-teleport", "-1", "--collision.action", "warn", "--collision.mingap-factor",
+                                "0", "--xml-validation", "never", "--no-step-log", "true", "--no-warnings", "true",
+                                "--duration-log.disable", "true"});
+  } catch (const std::exception& e) {
+    throw InputError(c.rou_file + ": SUMO refused the case: " + e.what());
+  }
+  std::cout.unsetf(std::ios::fixed);  // SUMO switches std::cout to fixed, 2 decimals
+  std::cout.precision(6);
+
+  CaseResult r;
+  r.simulator = "sumo";
+  r.version = libsumo::Simulation::getVersion().second;
+  r.inserted_s.assign(num_trips, -1.0);
+  r.exit_s.assign(num_trips, -1.0);
+  BottleneckObserver obs(map.scenario.bottlenecks, num_trips);
+  const long long steps = static_cast<long long>(c.duration_s / c.step_length_s + 0.5);
+  for (long long k = 0; k < steps; ++k) {
+    const auto t0 = std::chrono::steady_clock::now();
+    libsumo::Simulation::step();
+    r.step_wall_s += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double t = libsumo::Simulation::getTime();
+    for (const std::string& id : libsumo::Simulation::getDepartedIDList())
+      r.inserted_s[trip_id(id, num_trips)] = t - c.step_length_s;  // inserted at the start of the step
+    for (const std::string& id : libsumo::Simulation::getArrivedIDList()) r.exit_s[trip_id(id, num_trips)] = t;
+    r.stats.collisions += static_cast<long long>(libsumo::Simulation::getCollisions().size());
+    r.stats.teleports += libsumo::Simulation::getStartingTeleportNumber();
+    obs.begin_step();
+    for (const std::string& id : libsumo::Vehicle::getIDList()) {
+      const double v = libsumo::Vehicle::getSpeed(id);
+      r.stats.speed_sum_mps += v;
+      ++r.stats.vehicle_steps;
+      obs.vehicle(trip_id(id, num_trips), map.net.edge_index(libsumo::Vehicle::getRoadID(id)),
+                  libsumo::Vehicle::getLanePosition(id), v);
+    }
+    obs.end_step(t);
+  }
+  libsumo::Simulation::close();
+  r.bottlenecks = obs.take();
+  return r;
+}
+
+}  // namespace fastsim::validation

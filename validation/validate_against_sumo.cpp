@@ -1,0 +1,253 @@
+// validate-against-sumo: the same maps and evaluation episodes in fastsim and in SUMO (libsumo, one child
+// process per SUMO case), and a side-by-side agreement report with a tolerance and a verdict per figure.
+#include <omp.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "examples/cli_common.hpp"
+#include "sim/episodes.hpp"
+#include "sim/rou_writer.hpp"
+#include "sim/route_table.hpp"
+#include "sim/scenario.hpp"
+#include "validation/child_processes.hpp"
+#include "validation/report.hpp"
+#include "validation/simulators.hpp"
+
+#ifndef FASTSIM_SOURCE_DIR
+#define FASTSIM_SOURCE_DIR "."
+#endif
+
+using namespace fastsim;
+using namespace fastsim::validation;
+namespace fs = std::filesystem;
+
+namespace {
+
+struct Options {
+  std::string map = "all";
+  std::vector<double> demands;
+  int episodes = 10;
+  double duration_s = 1200.0;
+  double step_length_s = 1.0;
+  std::string car_follow = "idm";
+  uint64_t seed = 1;
+  std::string out = "validation-report";
+  int jobs = 0;
+  std::string maps_dir;
+  bool no_plots = false;
+  std::string worker_case;  // hidden: run one SUMO case (in a child process)
+};
+
+std::vector<TripSpec> case_trips(const Scenario& sc, const CaseSpec& c) {
+  EpisodeSetConfig set;
+  set.seed = c.seed;
+  set.duration_s = c.duration_s;
+  std::vector<TripSpec> trips;
+  generate_episode(sc, set, eval_episode(set, c.demand_vph, c.episode), trips);
+  return trips;
+}
+
+int run_worker(const std::string& case_file) {
+  const CaseSpec c = read_case_spec(case_file);
+  const Map map = load_map(c.map, c.maps_dir);
+  const std::vector<TripSpec> trips = case_trips(map.scenario, c);
+  const CaseResult r = run_sumo_case(c, map, static_cast<int>(trips.size()));
+  write_case_result(c.result_file, r);
+  return 0;
+}
+
+std::string join_command(int argc, char** argv) {
+  std::string s;
+  for (int i = 0; i < argc; ++i) s += (i ? " " : "") + std::string(i == 0 ? "validate-against-sumo" : argv[i]);
+  return s;
+}
+
+// Draws the plots from the CSVs; returns "" when drawn, else why not.
+std::string draw_plots(const std::string& dir) {
+  const std::string script = std::string(FASTSIM_SOURCE_DIR) + "/validation/plot_validation.py";
+  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string log = (fs::path(dir) / "plots.log").string();
+  const std::string cmd = python + " '" + script + "' '" + dir + "' > '" + log + "' 2>&1";
+  if (std::system(cmd.c_str()) != 0) return "not drawn (" + cmd + " failed; see plots.log)";
+  return "";
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Run the same maps and evaluation episodes in fastsim and in SUMO (libsumo, one child process per SUMO\n"
+      "case) and write a side-by-side agreement report to DIR: report.md (PASS/FAIL per figure with its\n"
+      "tolerance), figures.csv, detector.csv, speed.csv and plots. Exit status 0 when every figure passes, 3\n"
+      "when the report holds a FAIL, 1 on an error.",
+      "validate-against-sumo"};
+  Options o;
+  app.add_option("--map", o.map, "A map name, or all (every map of the maps directory)")->capture_default_str();
+  app.add_option("--demand", o.demands, "Input rates, veh/h, comma separated (default: the map's four levels)")
+      ->delimiter(',')
+      ->check(CLI::PositiveNumber);
+  app.add_option("--episodes", o.episodes, "Evaluation episodes per input rate (1..20)")
+      ->check(CLI::Range(1, 20))
+      ->capture_default_str();
+  app.add_option("--duration", o.duration_s, "Seconds per episode")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--step-length", o.step_length_s, "Step length in both simulators: 1, 0.5, 0.25 or 0.1")
+      ->capture_default_str();
+  app.add_option("--cf", o.car_follow, "Car-following model in both: idm or krauss")
+      ->check(CLI::IsMember({"idm", "krauss"}))
+      ->capture_default_str();
+  app.add_option("--seed", o.seed, "Seed of the evaluation episode set (and of SUMO)")->capture_default_str();
+  app.add_option("--out", o.out, "Report directory (created; its cases/ keeps every .rou.xml and log)")
+      ->capture_default_str();
+  app.add_option("--jobs", o.jobs, "Parallel SUMO processes and fastsim threads (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--maps-dir", o.maps_dir, "Directory holding the maps (default: $FASTSIM_MAPS_DIR or the source tree)");
+  app.add_flag("--no-plots", o.no_plots, "Skip the plots (python3-matplotlib)");
+  app.add_option("--sumo-case", o.worker_case, "(internal) run one SUMO case file in this process")->group("");
+
+  return run_cli(app, argc, argv, [&]() -> int {
+    if (!o.worker_case.empty()) return run_worker(o.worker_case);
+    if (!sumo_available()) throw InputError("SUMO is " + sumo_version());
+    check_step_length(o.step_length_s);
+    parse_car_follow(o.car_follow);
+    const int jobs = o.jobs > 0 ? o.jobs : omp_get_num_procs();
+    const std::string dir = maps_dir(o.maps_dir);
+    const std::vector<std::string> names = o.map == "all" ? available_maps(dir) : std::vector<std::string>{o.map};
+    if (names.empty()) throw InputError("no maps in " + dir);
+    const fs::path out = fs::absolute(o.out), cases = out / "cases";
+    std::error_code ec;
+    fs::create_directories(cases, ec);
+    if (ec) throw InputError(cases.string() + ": cannot create the report directory: " + ec.message());
+
+    // Every case of every map, the routes exported for SUMO.
+    std::vector<Map> maps;
+    std::vector<RouteTable> tables;
+    for (const std::string& n : names) {
+      maps.push_back(load_map(n, dir));
+      tables.push_back(build_route_table(maps.back().net, maps.back().scenario));
+      if (maps.back().scenario.bottlenecks.empty())
+        throw InputError(maps.back().scenario.source_file + ": no 'bottlenecks' to measure (validation needs one)");
+    }
+    struct Job {
+      int map;
+      std::string base;  // cases/<map>_<demand>_ep<k>: .rou.xml, .case.json, .sumo.json, .sumo.log
+      CaseSpec spec;
+      std::vector<TripSpec> trips;
+      CaseResult fastsim, sumo;
+    };
+    std::vector<Job> work;
+    std::vector<Condition> conditions;
+    std::vector<int> condition_map;
+    for (size_t m = 0; m < maps.size(); ++m) {
+      const Scenario& sc = maps[m].scenario;
+      const std::vector<double> demands = o.demands.empty() ? sc.demand_levels_vph : o.demands;
+      for (double d : demands) {
+        conditions.push_back({sc.name, d, o.duration_s, o.step_length_s, {}, {}, {}});
+        condition_map.push_back(static_cast<int>(m));
+        for (int e = 0; e < o.episodes; ++e) {
+          char name[128];
+          std::snprintf(name, sizeof name, "%s_%g_ep%d", sc.name.c_str(), d, e);
+          Job j{static_cast<int>(m), (cases / name).string(), {}, {}, {}, {}};
+          j.spec = {sc.name, dir, o.car_follow, d, e, o.duration_s, o.step_length_s, o.seed,
+                    j.base + ".rou.xml", j.base + ".sumo.json"};
+          j.trips = case_trips(sc, j.spec);
+          write_rou_xml(j.spec.rou_file, sc, maps[m].net, vehicle_types(parse_car_follow(o.car_follow)), j.trips);
+          write_case_spec(j.base + ".case.json", j.spec);
+          work.push_back(std::move(j));
+        }
+      }
+    }
+    std::printf("validate-against-sumo: %zu map(s), %zu case(s) per simulator, %d job(s); report in %s\n",
+                maps.size(), work.size(), jobs, out.c_str());
+    std::fflush(stdout);
+
+    // fastsim first, `jobs` cases at a time (the same load on the machine as the SUMO processes).
+    std::vector<std::string> errors(work.size());
+#pragma omp parallel for schedule(dynamic) num_threads(jobs)
+    for (size_t k = 0; k < work.size(); ++k) {
+      try {
+        work[k].fastsim = run_fastsim_case(work[k].spec, maps[work[k].map], tables[work[k].map], work[k].trips);
+      } catch (const std::exception& e) {
+        errors[k] = e.what();
+      }
+    }
+    for (const std::string& e : errors)
+      if (!e.empty()) throw InputError(e);
+    std::printf("  fastsim: %zu cases done; SUMO running ...\n", work.size());
+    std::fflush(stdout);
+
+    std::vector<ChildJob> children;
+    const std::string self = self_executable();
+    for (const Job& j : work) children.push_back({{self, "--sumo-case", j.base + ".case.json"}, j.base + ".sumo.log"});
+    const std::vector<int> failed = run_children(children, jobs);
+    if (!failed.empty())
+      throw InputError(std::to_string(failed.size()) + " SUMO case(s) failed, first: see " +
+                       children[failed.front()].log_file);
+    for (Job& j : work) j.sumo = read_case_result(j.spec.result_file);
+
+    // Figures per condition, speed per map.
+    std::vector<ConditionReport> reports;
+    std::string sumo_ver;
+    size_t k = 0;
+    for (size_t c = 0; c < conditions.size(); ++c) {
+      Condition& cond = conditions[c];
+      const Map& map = maps[condition_map[c]];
+      ConditionReport rep{cond.map, cond.demand_vph, {}, {}, {}};
+      for (int e = 0; e < o.episodes; ++e, ++k) {
+        cond.trips.push_back(work[k].trips);
+        cond.fastsim.push_back(work[k].fastsim);
+        cond.sumo.push_back(work[k].sumo);
+        sumo_ver = work[k].sumo.version;
+        for (const DetectorBin& b : detector_bins(map.scenario, work[k].fastsim, o.step_length_s, o.duration_s))
+          rep.fastsim_bins.push_back(b);
+        for (const DetectorBin& b : detector_bins(map.scenario, work[k].sumo, o.step_length_s, o.duration_s))
+          rep.sumo_bins.push_back(b);
+      }
+      rep.figures = condition_figures(map, tables[condition_map[c]], cond);
+      reports.push_back(std::move(rep));
+    }
+    std::vector<SpeedRow> speed;
+    for (size_t m = 0; m < maps.size(); ++m) {
+      std::vector<const CaseResult*> f, s;
+      for (const Job& j : work)
+        if (j.map == static_cast<int>(m)) {
+          f.push_back(&j.fastsim);
+          s.push_back(&j.sumo);
+        }
+      speed.push_back({maps[m].scenario.name, vehicle_steps_per_s(f), vehicle_steps_per_s(s)});
+    }
+    ReportMeta meta{join_command(argc, argv), sumo_ver, o.car_follow, o.step_length_s, o.duration_s, o.episodes,
+                    jobs, o.no_plots ? "skipped (--no-plots)" : ""};
+    write_report(out.string(), meta, reports, speed);
+    if (!o.no_plots) {
+      meta.plots = draw_plots(out.string());
+      if (!meta.plots.empty()) write_report(out.string(), meta, reports, speed);
+    }
+
+    // The headline on stdout.
+    std::printf("  %-10s %8s %14s %14s %16s %16s  %s\n", "map", "veh/h", "thr% fastsim", "thr% SUMO",
+                "discharge fast", "discharge SUMO", "verdicts (P/F/na)");
+    for (const ConditionReport& r : reports) {
+      const Tally t = tally({r});
+      double tf = 0, ts = 0, df = 0, ds = 0;
+      for (const Figure& g : r.figures) {
+        if (g.name == "throughput_pct") tf = g.fastsim, ts = g.sumo;
+        if (g.name.rfind("discharge_vph", 0) == 0 && df == 0) df = g.fastsim, ds = g.sumo;
+      }
+      std::printf("  %-10s %8.0f %14.1f %14.1f %16.0f %16.0f  %d/%d/%d\n", r.map.c_str(), r.demand_vph, tf, ts, df,
+                  ds, t.pass, t.fail, t.not_applicable);
+    }
+    for (const SpeedRow& s : speed)
+      std::printf("  speed %-10s fastsim %.3g vs SUMO %.3g vehicle-steps/s: %.1fx\n", s.map.c_str(), s.fastsim_vps,
+                  s.sumo_vps, s.sumo_vps > 0 ? s.fastsim_vps / s.sumo_vps : 0.0);
+    const Tally t = tally(reports);
+    std::printf("  %d PASS, %d FAIL, %d n/a; report: %s/report.md%s\n", t.pass, t.fail, t.not_applicable,
+                out.c_str(), meta.plots.empty() ? "" : (" (plots " + meta.plots + ")").c_str());
+    return t.fail > 0 ? 3 : 0;
+  });
+}
