@@ -21,8 +21,9 @@ add_executable(fastsim_tests
   nn/test_actor_critic.cpp
   nn/test_checkpoint.cpp
   ppo/test_trainer.cpp
+  validation/test_validation.cpp
 )
-target_link_libraries(fastsim_tests PRIVATE fastsim_ppo Catch2::Catch2)
+target_link_libraries(fastsim_tests PRIVATE fastsim_ppo fastsim_validation Catch2::Catch2)
 target_compile_definitions(fastsim_tests PRIVATE FASTSIM_TEST_MAPS_DIR="${FASTSIM_MAPS_DIR}")
 catch_discover_tests(fastsim_tests)
 
@@ -44,3 +45,12 @@ add_test(NAME cli.eval_missing_checkpoint COMMAND ${EXPECT_ERROR} "cannot open c
 add_test(NAME cli.eval_bad_demand COMMAND ${EXPECT_ERROR} "not a positive rate" ${EVAL} --map lane_drop --demand 2000,-5)
 add_test(NAME cli.train_then_eval COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_then_eval.sh ${TRAIN} ${EVAL})
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "--demand")
+
+# SUMO (label "sumo"): a short validation against SUMO through libsumo; skipped (77) without SUMO.
+add_test(NAME sumo.validate_short COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/validate_against_sumo.sh
+         $<TARGET_FILE:validate-against-sumo>)
+set_tests_properties(sumo.validate_short PROPERTIES LABELS sumo SKIP_RETURN_CODE 77 TIMEOUT 600)
+if(FASTSIM_SANITIZE)
+  # libsumo (not instrumented) keeps process-wide singletons until exit: not leaks of ours.
+  set_tests_properties(sumo.validate_short PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()

@@ -1,0 +1,29 @@
+#!/usr/bin/env bash
+# usage: validate_against_sumo.sh VALIDATE_BINARY — a short validation (one 300 s episode per map at the
+# top input rate) must complete and write the whole report: every map, zero collisions and teleports in
+# both simulators, and a speed ratio. Skipped (exit 77) when the build has no SUMO.
+set -u
+bin=$1
+export SUMO_HOME=${SUMO_HOME:-/usr/share/sumo}
+out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
+if "$bin" --map lane_drop --episodes 1 --duration 1 --out "$out/probe" --no-plots 2>&1 | grep -q "SUMO is not available"; then
+  echo "skipped: this build has no SUMO (install the Debian package sumo and re-run cmake)"; exit 77
+fi
+fail=0
+for m in lane_drop on_ramp; do
+  top=$(python3 -c "import json,sys; print(int(json.load(open(sys.argv[1]))['demand_vph'][-1]))" "$(dirname "$0")/../../maps/$m/scenario.json")
+  "$bin" --map $m --demand "$top" --episodes 1 --duration 300 --out "$out/$m" --no-plots
+  rc=$?
+  if [ $rc -ne 0 ] && [ $rc -ne 3 ]; then echo "FAIL: $m: exit status $rc"; fail=1; continue; fi
+  for f in report.md figures.csv detector.csv speed.csv; do
+    [ -s "$out/$m/$f" ] || { echo "FAIL: $m: $f missing"; fail=1; }
+  done
+  grep -q "^$m,$top,collisions,0,0,.*,PASS" "$out/$m/figures.csv" || { echo "FAIL: $m: collisions"; fail=1; }
+  grep -q "^$m,$top,teleports,0,0,.*,PASS" "$out/$m/figures.csv" || { echo "FAIL: $m: teleports"; fail=1; }
+  grep -q "^$m,$top,throughput_pct," "$out/$m/figures.csv" || { echo "FAIL: $m: no throughput row"; fail=1; }
+  # Both simulators moved vehicles and were timed: a positive ratio.
+  awk -F, -v m=$m 'NR > 1 && $1 == m && $2 > 0 && $3 > 0 { ok = 1 } END { exit !ok }' "$out/$m/speed.csv" ||
+    { echo "FAIL: $m: speed row"; fail=1; }
+  cat "$out/$m/report.md" | grep -E "^\| (throughput_pct|discharge)" || true
+done
+exit $fail

@@ -1,0 +1,155 @@
+// validation/ without SUMO: the bottleneck observer, detector intervals, tolerance verdicts, the case
+// files' round trip, and the fastsim side against the simulator's own episode runner.
+#include <catch2/catch.hpp>
+#include <cstdio>
+#include <filesystem>
+
+#include "sim/episode.hpp"
+#include "sim/episodes.hpp"
+#include "sim/metrics.hpp"
+#include "tests/test_helpers.hpp"
+#include "validation/figures.hpp"
+#include "validation/simulators.hpp"
+
+using namespace fastsim;
+using namespace fastsim::validation;
+
+namespace {
+
+Bottleneck bottleneck_on(int detector_edge, int queue_edge) {
+  return {"b", detector_edge, 100.0, {queue_edge}};
+}
+
+}  // namespace
+
+TEST_CASE("observer counts a vehicle once, at the first step past the detector", "[unit][validation]") {
+  const std::vector<Bottleneck> bns{bottleneck_on(2, 1)};
+  BottleneckObserver obs(bns, 3);
+  auto step = [&](double t, std::vector<std::tuple<int, int, double, double>> vs) {
+    obs.begin_step();
+    for (auto [id, e, p, v] : vs) obs.vehicle(id, e, p, v);
+    obs.end_step(t);
+  };
+  step(1, {{0, 2, 90.0, 20.0}, {1, 1, 10.0, 0.5}});   // 0 before the detector; 1 queued upstream
+  step(2, {{0, 2, 110.0, 21.0}, {1, 1, 11.0, 3.0}});  // 0 crosses; nobody slow upstream
+  step(3, {{0, 2, 130.0, 22.0}, {2, 2, 100.0, 9.0}}); // 0 again (not counted); 2 exactly at the detector
+  const auto tr = obs.take();
+  REQUIRE(tr.size() == 1);
+  CHECK(tr[0].crossing_time_s == std::vector<double>{2.0, 3.0});
+  CHECK(tr[0].crossing_speed_mps == std::vector<double>{21.0, 9.0});
+  CHECK(tr[0].queued == std::vector<uint8_t>{1, 0, 0});
+}
+
+TEST_CASE("detector intervals: flow per hour, mean crossing speed, saturated only if queued throughout",
+          "[unit][validation]") {
+  Scenario sc;
+  sc.bottlenecks = {bottleneck_on(0, 1)};
+  CaseResult r;
+  r.bottlenecks.resize(1);
+  BottleneckTrace& tr = r.bottlenecks[0];
+  tr.queued.assign(180, 1);
+  tr.queued[150] = 0;  // the third interval has one free step
+  for (int k = 0; k < 30; ++k) {  // 30 crossings in [0, 60): 1800 veh/h at 20 m/s
+    tr.crossing_time_s.push_back(1.0 + 2 * k);
+    tr.crossing_speed_mps.push_back(20.0);
+  }
+  tr.crossing_time_s.push_back(61.0);  // the step (60, 61] belongs to the second interval
+  tr.crossing_speed_mps.push_back(10.0);
+  const auto bins = detector_bins(sc, r, 1.0, 180.0);
+  REQUIRE(bins.size() == 3);
+  CHECK(bins[0].flow_vph == Approx(1800.0));
+  CHECK(bins[0].mean_speed_mps == Approx(20.0));
+  CHECK(bins[1].flow_vph == Approx(60.0));
+  CHECK(bins[1].mean_speed_mps == Approx(10.0));
+  CHECK(bins[0].saturated);
+  CHECK(bins[1].saturated);
+  CHECK_FALSE(bins[2].saturated);
+  CHECK(bins[2].flow_vph == 0.0);
+}
+
+TEST_CASE("case result files round-trip; a damaged one names the file", "[unit][validation]") {
+  CaseResult r;
+  r.simulator = "sumo";
+  r.version = "SUMO 1.15.0";
+  r.inserted_s = {0.0, 3.0, -1.0};
+  r.exit_s = {40.0, -1.0, -1.0};
+  r.stats.collisions = 0;
+  r.stats.vehicle_steps = 77;
+  r.stats.speed_sum_mps = 1234.5;
+  r.step_wall_s = 0.25;
+  r.bottlenecks = {{{39.0}, {25.0}, {0, 1, 1}}};
+  const std::string path = (std::filesystem::temp_directory_path() / "fastsim_case_result.json").string();
+  write_case_result(path, r);
+  const CaseResult back = read_case_result(path);
+  CHECK(back.inserted_s == r.inserted_s);
+  CHECK(back.exit_s == r.exit_s);
+  CHECK(back.stats.vehicle_steps == 77);
+  CHECK(back.bottlenecks[0].queued == r.bottlenecks[0].queued);
+  CHECK(back.version == r.version);
+  {
+    std::FILE* f = std::fopen(path.c_str(), "w");
+    std::fputs("{\"simulator\": \"sumo\"", f);
+    std::fclose(f);
+  }
+  CHECK_THROWS_WITH(read_case_result(path), Catch::Contains(path) && Catch::Contains("malformed"));
+  std::filesystem::remove(path);
+}
+
+TEST_CASE("the fastsim side runs the episode exactly as fastsim-run does", "[scenario][validation]") {
+  const auto& lm = test::loaded_map("lane_drop");
+  const Map& map = lm.map;
+  const RouteTable& routes = lm.routes;
+  CaseSpec c;
+  c.map = "lane_drop";
+  c.demand_vph = 2500;
+  c.episode = 3;
+  c.duration_s = 400;
+  EpisodeSetConfig set;
+  set.duration_s = c.duration_s;
+  std::vector<TripSpec> trips;
+  generate_episode(map.scenario, set, eval_episode(set, c.demand_vph, c.episode), trips);
+  const CaseResult r = run_fastsim_case(c, map, routes, trips);
+  World w(map.net, map.scenario, routes);
+  run_trips(w, trips, c.duration_s, "", Rng(c.seed, 0xD1CE0000ull + 3).next_u64());
+  CHECK(r.inserted_s == w.trips.inserted_s);
+  CHECK(r.exit_s == w.trips.exit_s);
+  CHECK(r.stats.collisions == 0);
+  // Every vehicle that left passed the detector on e1 (100 m before the 300 m exit lane's end) first.
+  long long left = 0;
+  for (double e : r.exit_s) left += e >= 0;
+  CHECK(static_cast<long long>(r.bottlenecks[0].crossing_time_s.size()) >= left);
+  CHECK(r.bottlenecks[0].queued.size() == 400u);
+}
+
+TEST_CASE("figures: the same results agree with themselves; a throughput gap beyond 5 points fails",
+          "[unit][validation]") {
+  const auto& lm = test::loaded_map("lane_drop");
+  const Map& map = lm.map;
+  const RouteTable& routes = lm.routes;
+  Condition cond{"lane_drop", 3000, 600, 1.0, {}, {}, {}};
+  EpisodeSetConfig set;
+  set.duration_s = cond.duration_s;
+  std::vector<TripSpec> trips;
+  generate_episode(map.scenario, set, eval_episode(set, 3000, 0), trips);
+  CaseSpec c;
+  c.duration_s = cond.duration_s;
+  const CaseResult r = run_fastsim_case(c, map, routes, trips);
+  cond.trips = {trips};
+  cond.fastsim = {r};
+  cond.sumo = {r};
+  for (const Figure& f : condition_figures(map, routes, cond)) {
+    INFO(f.name);
+    CHECK(f.verdict != Verdict::Fail);
+    CHECK(f.fastsim == f.sumo);
+  }
+  // Drop a tenth of the exits on the "SUMO" side: throughput falls by more than 5 points.
+  CaseResult worse = r;
+  int dropped = 0;
+  for (double& e : worse.exit_s)
+    if (e >= 0 && dropped++ % 5 == 0) e = -1.0;
+  cond.sumo = {worse};
+  bool throughput_failed = false;
+  for (const Figure& f : condition_figures(map, routes, cond))
+    if (f.name == "throughput_pct") throughput_failed = f.verdict == Verdict::Fail;
+  CHECK(throughput_failed);
+}
