@@ -6,8 +6,10 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <memory>
 
 #include "examples/cli_common.hpp"
+#include "sim/fcd_writer.hpp"
 #include "sim/route_table.hpp"
 #include "sim/scenario.hpp"
 #include "sim/step.hpp"
@@ -17,11 +19,12 @@ using namespace fastsim;
 int main(int argc, char** argv) {
   CLI::App app{"Discharge of a standing queue on lane_drop (IDM, speedFactor 1), and the same scene as SUMO routes.",
                "queue-discharge"};
-  std::string scene = "zipper", rou_out, dir;
+  std::string scene = "zipper", rou_out, fcd_out, dir;
   app.add_option("--scene", scene, "single or zipper")
       ->check(CLI::IsMember({"single", "zipper"}))
       ->capture_default_str();
   app.add_option("--rou-out", rou_out, "Write the scene as a SUMO .rou.xml (all vehicles depart at 0)");
+  app.add_option("--fcd-out", fcd_out, "Write fastsim's trajectories as SUMO FCD XML");
   app.add_option("--maps-dir", dir, "Directory holding the maps");
   return run_cli(app, argc, argv, [&]() {
     const Map map = load_map("lane_drop", maps_dir(dir));
@@ -41,7 +44,14 @@ int main(int argc, char** argv) {
       }
     for (const Placed& p : placed)
       w.spawn_vehicle(0, VehicleKind::Human, map.net.lane_by_id.at(p.lane), p.pos, 0.0, 1.0);
-    run_until(w, 200.0);
+    std::unique_ptr<FcdWriter> fcd;
+    if (!fcd_out.empty()) fcd = std::make_unique<FcdWriter>(fcd_out);
+    while (w.time_s < 200.0 - 1e-9) {
+      const double t = w.time_s;
+      step(w);
+      if (fcd) fcd->write_step(w, t);
+    }
+    if (fcd) fcd->finish();
     std::vector<double> exits = w.trips.exit_s;
     std::sort(exits.begin(), exits.end());
     std::printf("exit times (s):");

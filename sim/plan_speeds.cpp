@@ -53,11 +53,13 @@ void plan_speeds(World& w) {
       // approaching are a junction decision (decide_junctions), as in SUMO.
       int zipper_link = -1;
       double zipper_dist = 0.0;
+      double zipper_cap = kNoCap;  // leaders before the link bound the announced arrival speed
       auto zipper = [&](int link, double dist_to_link) {
         if (zipper_link >= 0) return;
         zipper_link = link;
         zipper_dist = dist_to_link;
         v_pass = zipper_junction_leader_speed(w, i, link, dist_to_link, v_pass);
+        zipper_cap = v_pass;
       };
       // Already on a zipper's internal lane: keep the merge order up to the merge point.
       const int entered_by = w.net.lanes[lane].entered_by_link;
@@ -140,6 +142,12 @@ void plan_speeds(World& w) {
       w.wait_link[i] = wait_link;
       w.zipper_link[i] = zipper_link;
       w.zipper_dist_m[i] = zipper_dist;
+      if (zipper_link >= 0) {
+        // SUMO announces the approach with the speed planned up to the link (leaders beyond it and the
+        // junction decision not yet applied).
+        const double v_link = std::min(zipper_cap, cf_free_speed(p, v, std::min(v_max, cap), dt));
+        announce_zipper_approach(w, i, std::max(v_link, floor_v), zipper_cap);
+      }
     }
 }
 

@@ -61,6 +61,10 @@ World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig
   size(wait_link, -1);
   size(zipper_link, -1);
   size(zipper_dist_m, 0.0);
+  size(zipper_arrival_s, 0.0);
+  size(zipper_leave_s, 0.0);
+  size(zipper_arrival_speed_mps, 0.0);
+  size(zipper_leave_speed_mps, 0.0);
   size(v_next_mps, 0.0);
   size(coop_speed_mps, kNoCap);
   size(merge_leader, -1);

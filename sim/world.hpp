@@ -91,6 +91,12 @@ struct World {
   std::vector<int> wait_link;         // that link, -1 if none within look-ahead
   std::vector<int> zipper_link;       // the first zipper link within visibility ahead, -1 if none
   std::vector<double> zipper_dist_m;  // distance from the front bumper to it
+  // The approach announced at that zipper link (SUMO's ApproachingVehicleInformation), from which the
+  // junction decision compares vehicles: times relative to the step start, rounded to SUMO's ms.
+  std::vector<double> zipper_arrival_s;
+  std::vector<double> zipper_leave_s;
+  std::vector<double> zipper_arrival_speed_mps;
+  std::vector<double> zipper_leave_speed_mps;
   std::vector<double> v_next_mps;
   // requests between vehicles, consumed by the next plan
   std::vector<double> coop_speed_mps;  // an urgent changer asks this follower to slow to this speed

@@ -9,21 +9,54 @@ namespace {
 
 constexpr double kZipperAdaptTime_s = 10.0;  // SUMO: foes are ignored beyond 10 s and 100 m of the link
 constexpr double kZipperLookahead_s = 4.0;   // SUMO: myLookaheadTimeZipper for time-window conflicts
+constexpr double kHaltingSpeed_mps = 0.1;    // SUMO_const_haltingSpeed: the slowest assumed cruise
 
-// Time to cover `dist` accelerating from v towards v_max (SUMO's estimate via the average speed).
-double arrival_time_s(double dist, double v, double v_max, double accel, double* v_end) {
-  *v_end = std::min(v_max, std::sqrt(v * v + 2.0 * accel * dist));
-  return dist / std::max(kIdmNumericalEps, 0.5 * (v + *v_end));
-}
+// SUMO keeps times in milliseconds (TIME2STEPS rounds): ties between announced times matter.
+double to_ms(double t_s) { return std::floor(t_s * 1000.0 + 0.5) / 1000.0; }
+
+// SUMO's estimateSpeedAfterDistance.
+double speed_after(double dist, double v, double accel) { return std::sqrt(std::max(0.0, v * v + 2.0 * accel * dist)); }
 
 // SUMO's couldBrakeForLeader: the follower is behind and could brake for 1 s to stay behind.
 bool could_brake_for(double follow_dist, double leader_dist, double v_follow, double b_follow, double v_leader) {
   return follow_dist > leader_dist && follow_dist - leader_dist > v_follow - b_follow - v_leader;
 }
 
+// SUMO's unsafeMergeSpeeds: the follower could not stop behind a leader braking from its speed.
+bool unsafe_merge(double leader_speed, double follower_speed, double leader_decel, double follower_decel) {
+  return leader_speed * leader_speed / leader_decel <= follower_speed * follower_speed / follower_decel;
+}
+
 }  // namespace
 
+double minimal_arrival_time_s(double dist, double v, double arrival_speed, double accel, double decel) {
+  if (dist <= 0.0) return 0.0;
+  const double a = arrival_speed >= v ? accel : -decel;
+  const double accel_time = a == 0.0 ? 0.0 : (arrival_speed - v) / a;
+  const double accel_way = accel_time * (arrival_speed + v) * 0.5;
+  if (dist >= accel_way) return accel_time + (dist - accel_way) / std::max({v, arrival_speed, kHaltingSpeed_mps});
+  return -(v - std::sqrt(std::max(0.0, v * v + 2.0 * a * dist))) / a;
+}
+
+void announce_zipper_approach(World& w, int self, double v_link, double link_cap) {
+  const VehicleType& t = w.type_of(self);
+  const Link& lk = w.net.links[w.zipper_link[self]];
+  const double dist = w.zipper_dist_m[self];
+  const double via_len = w.net.lanes[lk.next_lane].length_m;
+  const double lane_max = w.net.lanes[lk.from_lane].speed_mps * w.speed_factor[self];
+  const double arrival_speed = std::min({speed_after(dist, v_link, t.accel_mps2), lane_max, link_cap});
+  const double arrival = to_ms(minimal_arrival_time_s(dist, v_link, arrival_speed, t.accel_mps2, t.decel_mps2));
+  const double leave_speed = std::min(w.net.lanes[lk.next_lane].speed_mps * w.speed_factor[self],
+                                      speed_after(via_len, arrival_speed, t.accel_mps2));
+  w.zipper_arrival_s[self] = arrival;
+  w.zipper_arrival_speed_mps[self] = arrival_speed;
+  w.zipper_leave_speed_mps[self] = leave_speed;
+  w.zipper_leave_s[self] =
+      to_ms(arrival + (via_len + w.length_m[self]) / std::max(kIdmNumericalEps, 0.5 * (arrival_speed + leave_speed)));
+}
+
 double zipper_speed(const World& w, int self, int link, double dist, double via_len, double v_safe) {
+  (void)via_len;
   const double dt = w.cfg.step_length_s;
   const Link& lk = w.net.links[link];
   const int foe_link = lk.foes.front();
@@ -33,36 +66,37 @@ double zipper_speed(const World& w, int self, int link, double dist, double via_
   const double v = w.speed_mps[self];
   const double v_max = w.max_speed(self);
   const double v0 = w.follow_v0(self);
-  double v_end_ego = 0.0;
-  const double t_ego = arrival_time_s(dist, v, v_max, t.accel_mps2, &v_end_ego);
+  const double t_ego = w.zipper_arrival_s[self], ego_leave = w.zipper_leave_s[self];
   if (t_ego > kZipperAdaptTime_s && dist > w.cfg.zipper_visibility_m) return v_safe;
+  const double v_end_ego = std::min(v_max, speed_after(dist, v, t.accel_mps2));
   const int foe_lane = foe.from_lane;
-  const double foe_lane_len = w.net.lanes[foe_lane].length_m;
   const std::vector<int>& approaching = w.lane_vehicles[foe_lane];
   for (auto it = approaching.rbegin(); it != approaching.rend(); ++it) {
     const int f = *it;
-    // Only foes that request to pass count (SUMO: setRequest = planned speed > 0); a foe held at a
-    // standstill by its own leader does not block the merge.
-    if (w.arrived[f] || w.v_pass_mps[f] <= 0.0 || w.routes.step(w.route[f], foe_lane).link != foe_link) continue;
-    const double foe_dist = foe_lane_len - w.pos_m[f];
-    if (foe_dist > std::max(w.cfg.zipper_visibility_m, dist + w.cfg.zipper_visibility_m)) break;
+    // Only foes that announced an approach to the other link and request to pass (planned speed > 0).
+    if (w.arrived[f] || w.zipper_link[f] != foe_link || w.v_pass_mps[f] <= 0.0) continue;
     const VehicleType& ft = w.type_of(f);
+    // SUMO's blockedByFoe: a foe counts only when the announced time windows conflict.
+    const double t_foe = w.zipper_arrival_s[f], foe_leave = w.zipper_leave_s[f];
+    bool blocking;
+    if (foe_leave < t_ego)  // we would follow it
+      blocking = t_ego - foe_leave < kZipperLookahead_s ||
+                 unsafe_merge(w.zipper_leave_speed_mps[f], w.zipper_arrival_speed_mps[self], ft.decel_mps2,
+                              t.decel_mps2);
+    else if (t_foe > ego_leave + kZipperLookahead_s)  // we would lead; it can brake to a stop (speed 0)
+      blocking = unsafe_merge(w.zipper_leave_speed_mps[self], 0.0, t.decel_mps2, ft.decel_mps2);
+    else
+      blocking = true;
+    if (!blocking) continue;
+    const double foe_dist = w.zipper_dist_m[f];
     const double u = w.speed_mps[f];
-    if (could_brake_for(foe_dist, dist, u, ft.decel_mps2, v)) continue;  // behind us and able to brake
-    const double u_max = w.max_speed(f);
-    double u_end = 0.0;
-    const double t_foe = arrival_time_s(foe_dist, u, u_max, ft.accel_mps2, &u_end);
-    // SUMO collects a foe only when the junction time windows come within the zipper look-ahead.
-    const double ego_leave = t_ego + (via_len + w.length_m[self]) / std::max(kIdmNumericalEps, v_end_ego);
-    const double foe_leave =
-        t_foe + (w.net.lanes[foe.next_lane].length_m + w.length_m[f]) / std::max(kIdmNumericalEps, u_end);
-    const bool windows_close =
-        foe_leave < t_ego ? t_ego - foe_leave < kZipperLookahead_s : t_foe <= ego_leave + kZipperLookahead_s;
-    if (!windows_close) continue;
-    const bool foe_later = t_foe > t_ego;
-    if ((foe_later && !could_brake_for(dist, foe_dist, v, t.decel_mps2, u)) ||
+    // Ignore foes that arrive after us (unless ahead and easy to brake for), foes behind us that can
+    // brake for us, and resolve exact ties by lane index.
+    if ((t_foe > t_ego && !could_brake_for(dist, foe_dist, v, t.decel_mps2, u)) ||
+        could_brake_for(foe_dist, dist, u, ft.decel_mps2, v) ||
         (t_foe == t_ego && foe_dist == dist && w.net.lanes[w.lane[self]].index < w.net.lanes[foe_lane].index))
       continue;
+    const double u_end = std::min(w.max_speed(f), speed_after(foe_dist, u, ft.accel_mps2));
     const double u_avg = 0.5 * (u + u_end);
     const double tf = std::max(1.0, std::ceil(foe_dist / std::max(kIdmNumericalEps, u_avg) / dt) * dt);
     const double v_end = std::min(v_end_ego, u_end);

@@ -6,8 +6,19 @@
 
 namespace fastsim {
 
+// SUMO's MSCFModel::getMinimalArrivalTime: time to cover `dist` from speed v reaching `arrival_speed`
+// (accelerating or braking as late as possible, then cruising; cruising at least at 0.1 m/s).
+double minimal_arrival_time_s(double dist, double v, double arrival_speed, double accel, double decel);
+
+// Planning: announces the vehicle's approach to its zipper link (SUMO's setApproaching): arrival speed
+// from the speed planned so far `v_link` accelerating over the distance, bounded by the lane's limit and
+// by `link_cap` (the follow speeds of leaders before the link: a queued vehicle arrives at its current
+// pace), the minimal arrival time, and leave time and speed over the internal lane.
+void announce_zipper_approach(World& w, int self, double v_link, double link_cap);
+
 // Junction decision for a vehicle `dist` before zipper `link`: the speed that keeps the merge order with
-// the foes still approaching the other link (only foes whose planned speed is > 0 request to pass).
+// the foes approaching the other link whose announced time windows conflict with its own (SUMO's
+// blockedByFoe with the 4 s zipper look-ahead; only foes whose planned speed is > 0 request to pass).
 double zipper_speed(const World& w, int self, int link, double dist, double via_len, double v_safe);
 
 // Planning: follow the rearmost vehicle already on the foe's internal lane (it merges first).

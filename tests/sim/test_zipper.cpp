@@ -1,11 +1,13 @@
 // Zipper merging on the lane_drop map: two standing queues discharge into one lane taking turns.
 #include <algorithm>
+#include <cmath>
 #include <catch2/catch.hpp>
 #include <map>
 #include <set>
 #include <vector>
 
 #include "sim/step.hpp"
+#include "sim/zipper.hpp"
 #include "tests/test_helpers.hpp"
 
 using namespace fastsim;
@@ -60,4 +62,36 @@ TEST_CASE("zipper: vehicles from the two merging lanes alternate", "[scenario][z
     CHECK(longest_run(order) == 1);
     CHECK(std::count(order.begin(), order.end(), 0) == 6);
   }
+}
+
+TEST_CASE("minimal arrival time: SUMO's getMinimalArrivalTime by hand", "[unit][zipper]") {
+  // Accelerating from 2 m/s to 10 m/s at 2.6: 3.077 s over 18.46 m, then 10 m/s for the rest.
+  CHECK(minimal_arrival_time_s(50.0, 2.0, 10.0, 2.6, 4.5) == Approx(8.0 / 2.6 + (50.0 - 8.0 / 2.6 * 6.0) / 10.0));
+  // Not reaching the arrival speed: x with x (2 v + a x) / 2 = d  ->  x = (-v + sqrt(v^2 + 2 a d)) / a.
+  CHECK(minimal_arrival_time_s(5.0, 2.0, 10.0, 2.6, 4.5) == Approx((-2.0 + std::sqrt(4.0 + 26.0)) / 2.6));
+  // A queued vehicle announces its current pace; standing still counts as 0.1 m/s (SUMO's halting speed).
+  CHECK(minimal_arrival_time_s(15.0, 0.3, 0.3, 2.6, 4.5) == Approx(50.0));
+  CHECK(minimal_arrival_time_s(15.0, 0.0, 0.0, 2.6, 4.5) == Approx(150.0));
+  CHECK(minimal_arrival_time_s(0.0, 5.0, 5.0, 2.6, 4.5) == 0.0);
+}
+
+TEST_CASE("zipper: two standing queues discharge at SUMO's rate", "[scenario][zipper]") {
+  // The queue-discharge scene (two queues of 20, side by side 8 m apart on e2): SUMO 1.15 empties it
+  // at 1838 veh/h over exits 6..30 (examples/queue-discharge --rou-out, then sumo), a single-lane queue at
+  // 2107 veh/h. Before queued vehicles announced their arrival at their current pace (as SUMO does), our
+  // zipper serialised both queues into one virtual queue and discharged at 1571 veh/h.
+  constexpr double kSumoDischargeVph = 1838.0;
+  constexpr double kDischargeTolRel = 0.03;  // a vehicle-second of rounding over 24 headways
+  auto w = test::empty_world("lane_drop");
+  const int route = test::route_index(*w, "through");
+  for (int k = 0; k < 20; ++k) {
+    w->spawn_vehicle(route, VehicleKind::Human, lane_index(*w, "e2_0"), 185.0 - 8.0 * k, 0.0);
+    w->spawn_vehicle(route, VehicleKind::Human, lane_index(*w, "e2_1"), 185.0 - 8.0 * k, 0.0);
+  }
+  run_until(*w, 200.0);
+  std::vector<double> exits = w->trips.exit_s;
+  std::sort(exits.begin(), exits.end());
+  REQUIRE(exits.front() >= 0.0);
+  CHECK(w->stats.collisions == 0);
+  CHECK(3600.0 * 24 / (exits[30] - exits[6]) == Approx(kSumoDischargeVph).epsilon(kDischargeTolRel));
 }
