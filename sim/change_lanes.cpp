@@ -10,6 +10,7 @@
 
 #include "sim/neighbours.hpp"
 #include "sim/phases.hpp"
+#include "sim/zipper.hpp"
 
 namespace fastsim {
 namespace {
@@ -199,6 +200,8 @@ Safety check_change(const World& w, int i, int target) {
     // A helping follower opens its own secure gap; a changer asking for more (lcAssertive < 1) waits.
     s.follow_deficit_m = std::max(0.0, secure - net);
   }
+  // SUMO's unsafeLinkAhead: no change onto a lane whose zipper we would reach alongside a foe.
+  if (!s.blocked_by_lead && !s.blocked_by_follow && zipper_unsafe_after_change(w, i, target)) s.blocked_by_lead = true;
   s.safe = !s.blocked_by_lead && !s.blocked_by_follow;
   return s;
 }

@@ -11,6 +11,7 @@ namespace fastsim {
 namespace {
 
 constexpr double kInsertionLookAhead_m = 250.0;  // far enough to see a queue reaching back to the entry
+constexpr int kInsertionSafetyIterations = 8;    // each lowers the speed by the overshoot of the last
 
 // Tries to insert one trip now; false when no lane has room (the trip stays in the backlog).
 bool try_insert(World& w, int trip_id) {
@@ -49,6 +50,22 @@ bool try_insert(World& w, int trip_id) {
     // so that an insertion into a queue that is still closing never needs an emergency stop.
     const double leader_stop = brake_gap_euler(w.speed_mps[leader], w.type_of(leader).decel_mps2, 0.0, dt);
     v = std::min(v, safe_stop_speed_euler(net_gap + leader_stop, type.decel_mps2, type.tau_s, dt));
+    // And, close behind a leader, survive its emergency stop with one step of reaction (our addition to
+    // SUMO's check: IDM leaders at the tail of a stop-and-go queue do brake at emergencyDecel, and an
+    // insertion a few metres behind such a leader at its IDM secure gap could not avoid it).
+    const double e_lead = w.type_of(leader).emergency_decel_mps2;
+    const double leader_emergency_stop = brake_gap_euler(w.speed_mps[leader], e_lead, 0.0, dt);
+    const double bumper_gap = chosen_leader.gap_m - pos;
+    v = std::min(v, safe_stop_speed_euler(bumper_gap + leader_emergency_stop, type.emergency_decel_mps2, dt, dt));
+    // The reaction step is driven at the model's next speed (which may still grow): lower the insertion
+    // speed until that step ends behind a leader stopping as hard as it can.
+    const double leader_next = std::max(0.0, w.speed_mps[leader] - e_lead * dt);
+    for (int k = 0; k < kInsertionSafetyIterations && v > 0.0; ++k) {
+      const double v_next = cf_follow_speed(p, v, w.speed_mps[leader], w.type_of(leader).decel_mps2, bumper_gap,
+                                            w.net.lanes[chosen].speed_mps * spec.speed_factor, dt);
+      if (v_next * dt <= bumper_gap + leader_next * dt) break;
+      v = std::max(0.0, v - (v_next * dt - bumper_gap - leader_next * dt) / dt);
+    }
   }
   // Be able to stop before a dead end of the route ahead.
   const double cont = w.routes.continuation(route, chosen);

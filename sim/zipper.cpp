@@ -55,6 +55,33 @@ void announce_zipper_approach(World& w, int self, double v_link, double link_cap
       to_ms(arrival + (via_len + w.length_m[self]) / std::max(kIdmNumericalEps, 0.5 * (arrival_speed + leave_speed)));
 }
 
+bool zipper_windows_conflict(const World& w, int self, int f) {
+  const VehicleType &t = w.type_of(self), &ft = w.type_of(f);
+  const double t_ego = w.zipper_arrival_s[self], ego_leave = w.zipper_leave_s[self];
+  const double t_foe = w.zipper_arrival_s[f], foe_leave = w.zipper_leave_s[f];
+  if (foe_leave < t_ego)  // we would follow it
+    return t_ego - foe_leave < kZipperLookahead_s ||
+           unsafe_merge(w.zipper_leave_speed_mps[f], w.zipper_arrival_speed_mps[self], ft.decel_mps2, t.decel_mps2);
+  if (t_foe > ego_leave + kZipperLookahead_s)  // we would lead; it can brake to a stop (speed 0)
+    return unsafe_merge(w.zipper_leave_speed_mps[self], 0.0, t.decel_mps2, ft.decel_mps2);
+  return true;  // the windows overlap
+}
+
+bool zipper_unsafe_after_change(const World& w, int self, int target) {
+  if (w.zipper_link[self] < 0) return false;  // no approach announced (SUMO: no drive item, no check)
+  const int link = w.routes.step(w.route[self], target).link;
+  if (link < 0 || w.net.links[link].state != LinkState::Zipper) return false;
+  const double seen = w.net.lanes[target].length_m - w.pos_m[self];
+  const VehicleType& t = w.type_of(self);
+  const double v = w.speed_mps[self];
+  if (seen >= w.cfg.zipper_visibility_m || seen >= v * v / (2.0 * t.decel_mps2)) return false;
+  const int foe_link = w.net.links[link].foes.front();
+  for (int f : w.lane_vehicles[w.net.links[foe_link].from_lane])
+    if (f != self && w.zipper_link[f] == foe_link && w.v_pass_mps[f] > 0.0 && zipper_windows_conflict(w, self, f))
+      return true;
+  return false;
+}
+
 double zipper_speed(const World& w, int self, int link, double dist, double via_len, double v_safe) {
   (void)via_len;
   const double dt = w.cfg.step_length_s;
@@ -66,7 +93,7 @@ double zipper_speed(const World& w, int self, int link, double dist, double via_
   const double v = w.speed_mps[self];
   const double v_max = w.max_speed(self);
   const double v0 = w.follow_v0(self);
-  const double t_ego = w.zipper_arrival_s[self], ego_leave = w.zipper_leave_s[self];
+  const double t_ego = w.zipper_arrival_s[self];
   if (t_ego > kZipperAdaptTime_s && dist > w.cfg.zipper_visibility_m) return v_safe;
   const double v_end_ego = std::min(v_max, speed_after(dist, v, t.accel_mps2));
   const int foe_lane = foe.from_lane;
@@ -76,18 +103,8 @@ double zipper_speed(const World& w, int self, int link, double dist, double via_
     // Only foes that announced an approach to the other link and request to pass (planned speed > 0).
     if (w.arrived[f] || w.zipper_link[f] != foe_link || w.v_pass_mps[f] <= 0.0) continue;
     const VehicleType& ft = w.type_of(f);
-    // SUMO's blockedByFoe: a foe counts only when the announced time windows conflict.
-    const double t_foe = w.zipper_arrival_s[f], foe_leave = w.zipper_leave_s[f];
-    bool blocking;
-    if (foe_leave < t_ego)  // we would follow it
-      blocking = t_ego - foe_leave < kZipperLookahead_s ||
-                 unsafe_merge(w.zipper_leave_speed_mps[f], w.zipper_arrival_speed_mps[self], ft.decel_mps2,
-                              t.decel_mps2);
-    else if (t_foe > ego_leave + kZipperLookahead_s)  // we would lead; it can brake to a stop (speed 0)
-      blocking = unsafe_merge(w.zipper_leave_speed_mps[self], 0.0, t.decel_mps2, ft.decel_mps2);
-    else
-      blocking = true;
-    if (!blocking) continue;
+    if (!zipper_windows_conflict(w, self, f)) continue;
+    const double t_foe = w.zipper_arrival_s[f];
     const double foe_dist = w.zipper_dist_m[f];
     const double u = w.speed_mps[f];
     // Ignore foes that arrive after us (unless ahead and easy to brake for), foes behind us that can

@@ -16,6 +16,14 @@ double minimal_arrival_time_s(double dist, double v, double arrival_speed, doubl
 // pace), the minimal arrival time, and leave time and speed over the internal lane.
 void announce_zipper_approach(World& w, int self, double v_link, double link_cap);
 
+// SUMO's blockedByFoe at a zipper: whether foe f's announced window conflicts with self's (4 s look-ahead,
+// or merge speeds that could not be braked for).
+bool zipper_windows_conflict(const World& w, int self, int f);
+
+// SUMO's unsafeLinkAhead: after changing to `target`, the vehicle would reach that lane's zipper link within
+// its braking distance (and 100 m) while a foe's approach window there conflicts with its own.
+bool zipper_unsafe_after_change(const World& w, int self, int target);
+
 // Junction decision for a vehicle `dist` before zipper `link`: the speed that keeps the merge order with
 // the foes approaching the other link whose announced time windows conflict with its own (SUMO's
 // blockedByFoe with the 4 s zipper look-ahead; only foes whose planned speed is > 0 request to pass).
