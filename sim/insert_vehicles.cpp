@@ -11,7 +11,9 @@ namespace fastsim {
 namespace {
 
 constexpr double kInsertionLookAhead_m = 250.0;  // far enough to see a queue reaching back to the entry
-constexpr int kInsertionSafetyIterations = 8;    // each lowers the speed by the overshoot of the last
+constexpr int kInsertionSafetyIterations = 8;
+constexpr double kInsertionMarginFactor = 0.5;  // keep minGap / 2 (the invariant of SPEC 2) in that step    // each
+                                                // lowers the speed by the overshoot of the last
 
 // Tries to insert one trip now; false when no lane has room (the trip stays in the backlog).
 bool try_insert(World& w, int trip_id) {
@@ -63,8 +65,9 @@ bool try_insert(World& w, int trip_id) {
     for (int k = 0; k < kInsertionSafetyIterations && v > 0.0; ++k) {
       const double v_next = cf_follow_speed(p, v, w.speed_mps[leader], w.type_of(leader).decel_mps2, bumper_gap,
                                             w.net.lanes[chosen].speed_mps * spec.speed_factor, dt);
-      if (v_next * dt <= bumper_gap + leader_next * dt) break;
-      v = std::max(0.0, v - (v_next * dt - bumper_gap - leader_next * dt) / dt);
+      const double room = bumper_gap - kInsertionMarginFactor * type.min_gap_m + leader_next * dt;
+      if (v_next * dt <= room) break;
+      v = std::max(0.0, v - (v_next * dt - room) / dt);
     }
   }
   // Be able to stop before a dead end of the route ahead.

@@ -8,6 +8,8 @@
 namespace fastsim {
 namespace {
 
+constexpr double kLeaderStopMarginFactor = 0.5;  // keep minGap / 2 (SPEC 2's gap invariant)
+
 // Already on a zipper's internal lane: follow the vehicle on the foe internal lane that is closest
 // behind the merge point among those that merge before us.
 double zipper_inside_speed(const World& w, int self, int link, double v_safe) {
@@ -46,7 +48,14 @@ void plan_speeds(World& w) {
       bool followed = false;  // an interaction term bounds the speed: the free road term cannot bind
       auto follow = [&](double gap, int leader) {
         followed = true;
-        return cf_follow_speed(p, v, w.speed_mps[leader], w.type_of(leader).decel_mps2, gap, v0, dt);
+        const double v_lead = w.speed_mps[leader];
+        // Our one addition to the models: end the step at least minGap / 2 behind the leader even if it
+        // stops as hard as it can (emergencyDecel) during the step. It binds only below a ~1 s time
+        // gap, where SUMO's IDM and Krauss can collide after a chain of emergency stops.
+        const double v_survive = (gap - kLeaderStopMarginFactor * type.min_gap_m) / dt +
+                                 std::max(0.0, v_lead - w.type_of(leader).emergency_decel_mps2 * dt);
+        return std::min(cf_follow_speed(p, v, v_lead, w.type_of(leader).decel_mps2, gap, v0, dt),
+                        std::max(0.0, v_survive));
       };
 
       // A zipper link ahead: follow vehicles already on the foe's internal lane now; the foes still

@@ -17,6 +17,7 @@ namespace {
 
 constexpr int kSeeds = 50;
 constexpr double kSpeedTol = 1e-9;  // speeds are compared with the limit they were computed from
+constexpr double kGapTol = 1e-9;    // the plan keeps exactly minGap / 2 behind an emergency stop, up to rounding
 
 EpisodeSpec highest_input(const World& w, uint64_t seed, double av_share = 0.2) {
   EpisodeSpec spec;
@@ -53,7 +54,7 @@ TEST_CASE("invariants hold over 50 seeds on every map at the highest input", "[p
       REQUIRE(w->stats.left > 0);
     }
     INFO(map);
-    CHECK(worst_gap_after_first >= 2.5 / 2.0);  // >= minGap / 2 after the first step (SPEC §2)
+    CHECK(worst_gap_after_first >= 2.5 / 2.0 - kGapTol);  // >= minGap / 2 after the first step (SPEC §2)
   }
 }
 
