@@ -10,6 +10,8 @@ add_library(fastsim_sim
   neighbours.cpp
   plan_speeds.cpp
   decide_junctions.cpp
+  approach.cpp
+  priority.cpp
   zipper.cpp
   move_vehicles.cpp
   change_lanes.cpp

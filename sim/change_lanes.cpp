@@ -236,8 +236,9 @@ void consider_vehicle(World& w, int i) {
     if (target >= 0 && keeps_route(w, i, lane, target)) want = {w.lc_request_dir[i], Reason::Command, false};
   }
   if (want.dir == 0 && !w.policy_controlled[i]) want = tactical_want(w, i);
-  w.turn_signal[i] =
-      static_cast<int8_t>(want.reason == Reason::Strategic || want.reason == Reason::Command ? want.dir : 0);
+  // A pending strategic or commanded change shows its direction; otherwise the route's next turn.
+  w.turn_signal[i] = static_cast<int8_t>(
+      want.reason == Reason::Strategic || want.reason == Reason::Command ? want.dir : w.route_signal[i]);
   if (want.dir == 0) return;
 
   const int target = neighbour(w, lane, want.dir);
@@ -245,7 +246,7 @@ void consider_vehicle(World& w, int i) {
   if (s.safe) {
     execute_change(w, i, target);
     if (want.reason == Reason::Command) w.lc_request_dir[i] = 0;
-    w.turn_signal[i] = 0;
+    w.turn_signal[i] = w.route_signal[i];
     return;
   }
   if (!want.urgent) return;
@@ -315,7 +316,7 @@ void change_lanes(World& w) {
     const Edge& edge = w.net.edges[e];
     if (edge.internal || edge.lanes.size() < 2) {
       for (int l : edge.lanes)
-        for (int i : w.lane_vehicles[l]) w.turn_signal[i] = 0;
+        for (int i : w.lane_vehicles[l]) w.turn_signal[i] = w.route_signal[i];
       continue;
     }
     downstream_order(w, edge, w.scratch);

@@ -1,9 +1,11 @@
 // Phase 2: junction decisions, on the plans of all vehicles (synchronous). Zipper merging adapts each
-// approaching vehicle to the foes of the other merging link; a closed link ahead (signal command) makes
-// the vehicle use its wait speed. Priority (yield) links join here with the intersection maps.
+// approaching vehicle to the foes of the other merging link; at priority junctions a vehicle waits at
+// the stop line while its link is closed (sim/priority.hpp); a closed link ahead (signal command) makes
+// the vehicle use its wait speed.
 #include <algorithm>
 
 #include "sim/phases.hpp"
+#include "sim/priority.hpp"
 #include "sim/zipper.hpp"
 
 namespace fastsim {
@@ -13,10 +15,12 @@ void decide_junctions(World& w) {
   for (const std::vector<int>& on_lane : w.lane_vehicles)
     for (const int i : on_lane) {
       double v = w.v_pass_mps[i];
-      const int zl = w.zipper_link[i];
-      if (zl >= 0) {
-        const double via_len = w.net.lanes[w.net.links[zl].next_lane].length_m;
-        v = zipper_speed(w, i, zl, w.zipper_dist_m[i], via_len, v);
+      const int al = w.approach_link[i];
+      if (al >= 0 && w.net.links[al].state == LinkState::Zipper) {
+        const double via_len = w.net.lanes[w.net.links[al].next_lane].length_m;
+        v = zipper_speed(w, i, al, w.approach_dist_m[i], via_len, v);
+      } else if (al >= 0) {
+        v = priority_speed(w, i, v);
       }
       const int link = w.wait_link[i];
       if (link >= 0 && w.link_red[link]) v = std::min(v, w.v_wait_mps[i]);

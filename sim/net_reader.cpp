@@ -86,8 +86,18 @@ LinkState link_state(const Reader& r, const pugi::xml_node& c) {
   const std::string s = r.attr(c, "state");
   if (s == "M") return LinkState::Major;
   if (s == "Z") return LinkState::Zipper;
+  if (s == "m") return LinkState::Minor;
   r.fail("<connection from='" + std::string(c.attribute("from").value()) + "' to='" + c.attribute("to").value() +
-         "'> has link state '" + s + "'; only major (M) and zipper (Z) links are modelled so far");
+         "'> has link state '" + s + "'; only major (M), minor (m) and zipper (Z) links are modelled");
+}
+
+TurnDir turn_dir(const Reader& r, const pugi::xml_node& c) {
+  const std::string d = c.attribute("dir").value();
+  if (d == "l" || d == "L" || d == "t") return TurnDir::Left;
+  if (d == "r" || d == "R") return TurnDir::Right;
+  if (d.empty() || d == "s") return TurnDir::Straight;
+  r.fail("<connection from='" + std::string(c.attribute("from").value()) + "' to='" + c.attribute("to").value() +
+         "'> has unknown direction '" + d + "'");
 }
 
 void finish_lane_geometry(Lane& lane) {
@@ -180,6 +190,9 @@ Network read_net_xml(const std::string& path) {
   std::unordered_map<std::string, int> junction_by_id;
   std::unordered_map<int, std::pair<int, int>> request_of_via;  // via lane -> (junction, request index)
   std::vector<std::vector<std::string>> foes_of;                // per junction, per request: foes bitstring
+  std::vector<std::vector<std::string>> response_of;            // per junction, per request: response bitstring
+  std::vector<std::vector<uint8_t>> cont_of;                    // per junction, per request: may enter to wait inside
+  std::vector<std::vector<int>> int_lanes_of, inc_lanes_of;     // per junction
   for (pugi::xml_node j : net.children("junction")) {
     Junction junc;
     junc.id = r.attr(j, "id");
@@ -193,16 +206,31 @@ Network read_net_xml(const std::string& path) {
       if (it == nw.lane_by_id.end()) r.fail("junction '" + junc.id + "' lists unknown internal lane '" + id + "'");
       int_lanes.push_back(it->second);
     }
-    std::vector<std::string> foes(int_lanes.size());
+    std::vector<int> inc_lanes;
+    std::istringstream incs(j.attribute("incLanes").value());
+    for (std::string id; incs >> id;) {
+      const auto it = nw.lane_by_id.find(id);
+      if (it == nw.lane_by_id.end()) r.fail("junction '" + junc.id + "' lists unknown incoming lane '" + id + "'");
+      inc_lanes.push_back(it->second);
+    }
+    std::vector<std::string> foes(int_lanes.size()), response(int_lanes.size());
+    std::vector<uint8_t> cont(int_lanes.size(), 0);
     for (pugi::xml_node q : j.children("request")) {
       const int idx = r.integer(q, "index");
       if (idx >= static_cast<int>(int_lanes.size()))
         r.fail("junction '" + junc.id + "': request index " + std::to_string(idx) + " has no internal lane");
       foes[idx] = r.attr(q, "foes");
-      if (foes[idx].size() != int_lanes.size())
-        r.fail("junction '" + junc.id + "': request " + std::to_string(idx) + " foes has the wrong length");
+      response[idx] = r.attr(q, "response");
+      cont[idx] = std::string(q.attribute("cont").value()) == "1";
+      if (foes[idx].size() != int_lanes.size() || response[idx].size() != int_lanes.size())
+        r.fail("junction '" + junc.id + "': request " + std::to_string(idx) + " foes/response has the wrong length");
     }
-    for (size_t i = 0; i < int_lanes.size(); ++i) request_of_via[int_lanes[i]] = {jidx, static_cast<int>(i)};
+    if (junc.type != JunctionType::Internal)
+      for (size_t i = 0; i < int_lanes.size(); ++i) request_of_via[int_lanes[i]] = {jidx, static_cast<int>(i)};
+    int_lanes_of.push_back(int_lanes);
+    inc_lanes_of.push_back(inc_lanes);
+    response_of.push_back(std::move(response));
+    cont_of.push_back(std::move(cont));
     junc.request_links.assign(int_lanes.size(), -1);
     junction_by_id[junc.id] = jidx;
     foes_of.push_back(std::move(foes));
@@ -230,6 +258,7 @@ Network read_net_xml(const std::string& path) {
     link.from_lane = nw.edges[fe].lanes[fl];
     link.to_edge = te;
     link.state = link_state(r, c);
+    link.dir = turn_dir(r, c);
     const std::string via = c.attribute("via").value();
     if (!via.empty()) {
       const auto it = nw.lane_by_id.find(via);
@@ -242,21 +271,33 @@ Network read_net_xml(const std::string& path) {
       // an internal lane continuing into the next internal lane of a split left turn
       link.to_edge = -1;
     }
-    if (!nw.edges[fe].internal) {
-      if (via.empty())
-        r.fail("<connection from='" + from + "' to='" + to +
-               "'> has no internal lane; build the net with internal links (netconvert default)");
-      const auto req = request_of_via.find(link.next_lane);
-      if (req == request_of_via.end()) r.fail("via lane '" + via + "' is in no junction's intLanes");
-      link.junction = req->second.first;
-      link.request_index = req->second.second;
-    }
+    if (!nw.edges[fe].internal && via.empty())
+      r.fail("<connection from='" + from + "' to='" + to +
+             "'> has no internal lane; build the net with internal links (netconvert default)");
     const int lidx = static_cast<int>(nw.links.size());
     nw.lanes[link.from_lane].links.push_back(lidx);
     nw.lanes[link.next_lane].incoming.push_back(link.from_lane);
     if (nw.lanes[link.next_lane].internal) nw.lanes[link.next_lane].entered_by_link = lidx;
-    if (link.junction >= 0) nw.junctions[link.junction].request_links[link.request_index] = lidx;
     nw.links.push_back(link);
+  }
+  // Request index of each junction link: its via lane, or for a left turn split by an internal junction
+  // the later internal lane of the chain, is the junction's intLane at that index.
+  for (size_t li = 0; li < nw.links.size(); ++li) {
+    Link& link = nw.links[li];
+    if (nw.lanes[link.from_lane].internal) continue;
+    int lane = link.next_lane;
+    auto req = request_of_via.find(lane);
+    for (int guard = 0; guard < 8 && req == request_of_via.end() && nw.lanes[lane].internal &&
+                        !nw.lanes[lane].links.empty();
+         ++guard) {
+      lane = nw.links[nw.lanes[lane].links.front()].next_lane;
+      req = request_of_via.find(lane);
+    }
+    if (req == request_of_via.end())
+      r.fail("via lane '" + nw.lanes[link.next_lane].id + "' is in no junction's intLanes");
+    link.junction = req->second.first;
+    link.request_index = req->second.second;
+    nw.junctions[link.junction].request_links[link.request_index] = static_cast<int>(li);
   }
   // Links out of internal lanes towards further internal lanes take the final edge of their chain.
   for (Link& link : nw.links)
@@ -278,6 +319,47 @@ Network read_net_xml(const std::string& path) {
           nw.links[li].foes.push_back(junc.request_links[k]);
       if (nw.links[li].state == LinkState::Zipper && nw.links[li].foes.size() != 1)
         r.fail("junction '" + junc.id + "': a zipper link must have exactly one foe (two lanes merging into one)");
+      if (junc.type != JunctionType::Priority) continue;
+      // Priority junctions: yield per the response bits; blocked while a foe's conflict lane is occupied.
+      const std::string& resp = response_of[j][i];
+      // A link with an internal junction (cont="1", a main-road left turn) enters without yielding and
+      // yields at its waiting point inside the junction.
+      for (size_t k = 0; k < resp.size() && !cont_of[j][i]; ++k)
+        if (resp[resp.size() - 1 - k] == '1' && junc.request_links[k] >= 0)
+          nw.links[li].must_yield.push_back(junc.request_links[k]);
+      for (int f : nw.links[li].foes) {
+        const int conflict = int_lanes_of[j][nw.links[f].request_index];
+        nw.links[li].blocking_lanes.push_back(conflict);
+        // A yielding link also waits while a foe left turn waits inside the junction before its conflict
+        // lane (SUMO sees it as a link leader); major links do not, so the left turn can never block them.
+        if (nw.links[li].state == LinkState::Minor && nw.links[f].next_lane != conflict)
+          nw.links[li].blocking_lanes.push_back(nw.links[f].next_lane);
+      }
+      if (nw.links[li].state == LinkState::Minor && nw.links[li].must_yield.empty())
+        nw.links[li].state = LinkState::Major;  // 'm' without anybody to yield to
+    }
+  }
+  // Internal junctions (a left turn waiting inside the junction): the link out of the waiting internal
+  // lane yields to the links of the junction's incoming lanes that cross it and to the internal lanes
+  // listed as its foes.
+  for (size_t j = 0; j < nw.junctions.size(); ++j) {
+    if (nw.junctions[j].type != JunctionType::Internal) continue;
+    const auto own = nw.lane_by_id.find(nw.junctions[j].id);
+    if (own == nw.lane_by_id.end()) r.fail("internal junction '" + nw.junctions[j].id + "' names no internal lane");
+    const std::vector<int>& ints = int_lanes_of[j];
+    for (int from : inc_lanes_of[j]) {
+      if (!nw.lanes[from].internal) continue;
+      for (int li : nw.lanes[from].links) {
+        Link& link = nw.links[li];
+        if (link.next_lane != own->second) continue;
+        link.blocking_lanes = ints;
+        for (int other : inc_lanes_of[j])
+          if (!nw.lanes[other].internal)
+            for (int ol : nw.lanes[other].links)
+              if (std::find(ints.begin(), ints.end(), nw.links[ol].next_lane) != ints.end())
+                link.must_yield.push_back(ol);
+        if (link.must_yield.empty() && link.state == LinkState::Minor) link.state = LinkState::Major;
+      }
     }
   }
   nw.min_x = nw.min_y = 1e300;

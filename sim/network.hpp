@@ -15,8 +15,12 @@ struct Point {
 // Right-of-way class of a link, from the connection's `state` attribute.
 enum class LinkState : uint8_t {
   Major,   // 'M': has priority, never yields to approaching vehicles
+  Minor,   // 'm': yields to the approaching vehicles of its must-yield links (gap acceptance)
   Zipper,  // 'Z': two merging lanes take turns
 };
+
+// The turn a link makes (its `dir`), for turn signals.
+enum class TurnDir : uint8_t { Straight, Right, Left };
 
 enum class JunctionType : uint8_t { DeadEnd, Priority, Zipper, Internal };
 
@@ -50,7 +54,15 @@ struct Link {
   int junction = -1;
   int request_index = -1;  // index in the junction's request table, -1 for links out of internal lanes
   LinkState state = LinkState::Major;
+  TurnDir dir = TurnDir::Straight;
   std::vector<int> foes;  // links whose vehicles conflict with this one (zipper: the other merging link)
+  // Right of way at priority junctions (SUMO's MSLink::opened). A minor link yields to the vehicles
+  // approaching its must-yield links (the junction's response bits; for a left turn waiting inside the
+  // junction, the oncoming links through its internal junction). Any link stays closed while one of its
+  // blocking lanes (the conflict lanes of its foes, i.e. vehicles already inside the junction) is occupied.
+  std::vector<int> must_yield;
+  std::vector<int> blocking_lanes;
+  bool needs_decision() const { return state != LinkState::Major || !blocking_lanes.empty(); }
 };
 
 struct Junction {

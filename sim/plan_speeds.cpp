@@ -9,6 +9,30 @@ namespace fastsim {
 namespace {
 
 constexpr double kLeaderStopMarginFactor = 0.5;  // keep minGap / 2 (SPEC 2's gap invariant)
+constexpr double kStoplineGap_m = 1.0;           // SUMO's jmStoplineGap: where a vehicle waits before a link
+constexpr double kApproachRange_m = 100.0;       // links are announced within this distance (SUMO: look-ahead)
+constexpr double kSignalDistance_m = 100.0;      // a turn is signalled this far ahead of its link
+
+// The highest speed towards a slower lane `seen` ahead: brake down to its limit over the distance, and
+// enter it within this step only at its limit (SUMO's freeSpeed towards a lower limit).
+double slower_lane_speed(double v_lim_next, double decel, double seen, double dt) {
+  return std::min(std::sqrt(v_lim_next * v_lim_next + 2.0 * decel * seen), std::max(v_lim_next, seen / dt));
+}
+
+// The turn signal for the route's next turn within the signalling distance (+1 left, -1 right, 0 none).
+int8_t route_turn_signal(const World& w, int i) {
+  double seen = w.net.lanes[w.lane[i]].length_m - w.pos_m[i];
+  int cur = w.lane[i];
+  for (int guard = 0; guard < 8 && seen <= kSignalDistance_m; ++guard) {
+    const RouteStep& st = w.routes.step(w.route[i], cur);
+    if (st.link < 0 || st.next_lane < 0) return 0;
+    const TurnDir d = w.net.links[st.link].dir;
+    if (d != TurnDir::Straight) return d == TurnDir::Left ? 1 : -1;
+    cur = st.next_lane;
+    seen += w.net.lanes[cur].length_m;
+  }
+  return 0;
+}
 
 // Already on a zipper's internal lane: follow the vehicle on the foe internal lane that is closest
 // behind the merge point among those that merge before us.
@@ -58,17 +82,23 @@ void plan_speeds(World& w) {
                         std::max(0.0, v_survive));
       };
 
-      // A zipper link ahead: follow vehicles already on the foe's internal lane now; the foes still
-      // approaching are a junction decision (decide_junctions), as in SUMO.
-      int zipper_link = -1;
-      double zipper_dist = 0.0;
-      double zipper_cap = kNoCap;  // leaders before the link bound the announced arrival speed
-      auto zipper = [&](int link, double dist_to_link) {
-        if (zipper_link >= 0) return;
-        zipper_link = link;
-        zipper_dist = dist_to_link;
-        v_pass = zipper_junction_leader_speed(w, i, link, dist_to_link, v_pass);
-        zipper_cap = v_pass;
+      // The first link ahead that needs a decision (zipper, yield, occupied conflict lanes) is announced
+      // (SUMO's setApproaching) and decided in decide_junctions. At a zipper, vehicles already on the
+      // foe's internal lane are followed now.
+      int approach_link = -1;
+      double approach_dist = 0.0;
+      double approach_cap = kNoCap;  // leaders before the link bound the announced arrival speed
+      double approach_v_stop = kNoCap;
+      auto announce = [&](int link, double dist_to_link) {
+        const bool zipper = w.net.links[link].state == LinkState::Zipper;
+        if (approach_link >= 0 || dist_to_link > (zipper ? w.cfg.zipper_visibility_m : kApproachRange_m)) return;
+        approach_link = link;
+        approach_dist = dist_to_link;
+        if (zipper)
+          v_pass = zipper_junction_leader_speed(w, i, link, dist_to_link, v_pass);
+        else
+          approach_v_stop = cf_stop_speed(p, v, std::max(0.0, dist_to_link - kStoplineGap_m), v0, dt);
+        approach_cap = v_pass;
       };
       // Already on a zipper's internal lane: keep the merge order up to the merge point.
       const int entered_by = w.net.lanes[lane].entered_by_link;
@@ -84,8 +114,11 @@ void plan_speeds(World& w) {
         // The leader shields us from lane ends and links, but not from zipper foes that merge between us.
         const RouteStep& st = w.routes.step(w.route[i], lane);
         const double seen = w.net.lanes[lane].length_m - w.pos_m[i];
-        if (st.link >= 0 && w.net.links[st.link].state == LinkState::Zipper && seen <= w.cfg.zipper_visibility_m)
-          zipper(st.link, seen);
+        if (st.link >= 0 && w.net.links[st.link].needs_decision()) announce(st.link, seen);
+        if (st.next_lane >= 0) {
+          const double v_lim_next = w.net.lanes[st.next_lane].speed_mps * w.speed_factor[i];
+          if (v_lim_next < v_max) v_pass = std::min(v_pass, slower_lane_speed(v_lim_next, type.decel_mps2, seen, dt));
+        }
       } else {
         // Walk the route ahead: lane ends, links, the first vehicle on a later lane.
         const double look_ahead =
@@ -102,16 +135,32 @@ void plan_speeds(World& w) {
           }
           const Link& link = w.net.links[st.link];
           const int next = st.next_lane;
+          // A vehicle that entered another internal lane from this lane end and still hangs over it with
+          // its back (a left turn waiting inside the junction) blocks us too (SUMO's partial occupation).
+          if (!w.net.lanes[cur].internal)
+            for (int other : w.net.lanes[cur].links) {
+              if (other == st.link || w.lane_vehicles[w.net.links[other].next_lane].empty()) continue;
+              const int j = w.lane_vehicles[w.net.links[other].next_lane].front();
+              if (w.pos_m[j] - w.length_m[j] < 0.0)
+                v_pass = std::min(v_pass, follow(seen + w.pos_m[j] - w.length_m[j], j));
+            }
           if (w.link_red[st.link] && wait_link < 0) {
-            constexpr double kStoplineGap_m = 1.0;  // SUMO's jmStoplineGap for major / signalled links
             wait_link = st.link;
             v_stop_at_link = cf_stop_speed(p, v, seen - kStoplineGap_m, v0, dt);
           }
-          if (link.state == LinkState::Zipper && seen <= w.cfg.zipper_visibility_m) zipper(st.link, seen);
+          if (link.needs_decision()) {
+            // A minor link beyond the announced one (a left turn's waiting point inside the junction):
+            // approach it as if it had to stop, as SUMO does for every minor link ahead.
+            if (approach_link >= 0 && link.state == LinkState::Minor) {
+              followed = true;
+              v_pass = std::min(v_pass, cf_stop_speed(p, v, std::max(0.0, seen - kStoplineGap_m), v0, dt));
+            }
+            announce(st.link, seen);
+          }
           // A slower lane ahead: arrive there at its limit (braking with decel over the distance seen).
           const double v_lim_next = w.net.lanes[next].speed_mps * w.speed_factor[i];
-          if (v_lim_next < v)
-            v_pass = std::min(v_pass, std::sqrt(v_lim_next * v_lim_next + 2.0 * type.decel_mps2 * seen));
+          // Entering it within this step means entering at its limit (SUMO's freeSpeed towards a limit).
+          if (v_lim_next < v_max) v_pass = std::min(v_pass, slower_lane_speed(v_lim_next, type.decel_mps2, seen, dt));
           const std::vector<int>& nv = w.lane_vehicles[next];
           if (!nv.empty()) {
             const int j = nv.front();
@@ -149,14 +198,16 @@ void plan_speeds(World& w) {
       w.v_pass_mps[i] = std::max(v_pass, floor_v);
       w.v_wait_mps[i] = std::max(std::min(v_pass, v_stop_at_link), floor_v);
       w.wait_link[i] = wait_link;
-      w.zipper_link[i] = zipper_link;
-      w.zipper_dist_m[i] = zipper_dist;
-      if (zipper_link >= 0) {
+      w.approach_link[i] = approach_link;
+      w.approach_dist_m[i] = approach_dist;
+      w.approach_v_stop_mps[i] = std::max(approach_v_stop, floor_v);
+      if (approach_link >= 0) {
         // SUMO announces the approach with the speed planned up to the link (leaders beyond it and the
         // junction decision not yet applied).
-        const double v_link = std::min(zipper_cap, cf_free_speed(p, v, std::min(v_max, cap), dt));
-        announce_zipper_approach(w, i, std::max(v_link, floor_v), zipper_cap);
+        const double v_link = std::min(approach_cap, cf_free_speed(p, v, std::min(v_max, cap), dt));
+        announce_approach(w, i, std::max(v_link, floor_v), approach_cap);
       }
+      w.route_signal[i] = route_turn_signal(w, i);
     }
 }
 

@@ -89,14 +89,16 @@ struct World {
   std::vector<double> v_pass_mps;     // speed if every link ahead may be passed
   std::vector<double> v_wait_mps;     // speed if the first closed link ahead must be respected
   std::vector<int> wait_link;         // that link, -1 if none within look-ahead
-  std::vector<int> zipper_link;       // the first zipper link within visibility ahead, -1 if none
-  std::vector<double> zipper_dist_m;  // distance from the front bumper to it
+  std::vector<int> approach_link;       // the first link ahead that needs a decision (zipper, yield), -1 if none
+  std::vector<double> approach_dist_m;  // distance from the front bumper to it
   // The approach announced at that zipper link (SUMO's ApproachingVehicleInformation), from which the
   // junction decision compares vehicles: times relative to the step start, rounded to SUMO's ms.
-  std::vector<double> zipper_arrival_s;
-  std::vector<double> zipper_leave_s;
-  std::vector<double> zipper_arrival_speed_mps;
-  std::vector<double> zipper_leave_speed_mps;
+  std::vector<double> approach_arrival_s;
+  std::vector<double> approach_leave_s;
+  std::vector<double> approach_arrival_speed_mps;
+  std::vector<double> approach_leave_speed_mps;
+  std::vector<double> approach_v_stop_mps;  // the speed that stops at that link's stop line
+  std::vector<int8_t> route_signal;         // the next turn of the route within signalling distance
   std::vector<double> v_next_mps;
   // requests between vehicles, consumed by the next plan
   std::vector<double> coop_speed_mps;  // an urgent changer asks this follower to slow to this speed

@@ -4,16 +4,13 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sim/approach.hpp"
+
 namespace fastsim {
 namespace {
 
 constexpr double kZipperAdaptTime_s = 10.0;  // SUMO: foes are ignored beyond 10 s and 100 m of the link
 constexpr double kZipperLookahead_s = 4.0;   // SUMO: myLookaheadTimeZipper for time-window conflicts
-constexpr double kHaltingSpeed_mps = 0.1;    // SUMO_const_haltingSpeed: the slowest assumed cruise
-
-// SUMO keeps times in milliseconds (TIME2STEPS rounds): ties between announced times matter.
-double to_ms(double t_s) { return std::floor(t_s * 1000.0 + 0.5) / 1000.0; }
-
 // SUMO's estimateSpeedAfterDistance.
 double speed_after(double dist, double v, double accel) { return std::sqrt(std::max(0.0, v * v + 2.0 * accel * dist)); }
 
@@ -22,53 +19,10 @@ bool could_brake_for(double follow_dist, double leader_dist, double v_follow, do
   return follow_dist > leader_dist && follow_dist - leader_dist > v_follow - b_follow - v_leader;
 }
 
-// SUMO's unsafeMergeSpeeds: the follower could not stop behind a leader braking from its speed.
-bool unsafe_merge(double leader_speed, double follower_speed, double leader_decel, double follower_decel) {
-  return leader_speed * leader_speed / leader_decel <= follower_speed * follower_speed / follower_decel;
-}
-
 }  // namespace
 
-double minimal_arrival_time_s(double dist, double v, double arrival_speed, double accel, double decel) {
-  if (dist <= 0.0) return 0.0;
-  const double a = arrival_speed >= v ? accel : -decel;
-  const double accel_time = a == 0.0 ? 0.0 : (arrival_speed - v) / a;
-  const double accel_way = accel_time * (arrival_speed + v) * 0.5;
-  if (dist >= accel_way) return accel_time + (dist - accel_way) / std::max({v, arrival_speed, kHaltingSpeed_mps});
-  return -(v - std::sqrt(std::max(0.0, v * v + 2.0 * a * dist))) / a;
-}
-
-void announce_zipper_approach(World& w, int self, double v_link, double link_cap) {
-  const VehicleType& t = w.type_of(self);
-  const Link& lk = w.net.links[w.zipper_link[self]];
-  const double dist = w.zipper_dist_m[self];
-  const double via_len = w.net.lanes[lk.next_lane].length_m;
-  const double lane_max = w.net.lanes[lk.from_lane].speed_mps * w.speed_factor[self];
-  const double arrival_speed = std::min({speed_after(dist, v_link, t.accel_mps2), lane_max, link_cap});
-  const double arrival = to_ms(minimal_arrival_time_s(dist, v_link, arrival_speed, t.accel_mps2, t.decel_mps2));
-  const double leave_speed = std::min(w.net.lanes[lk.next_lane].speed_mps * w.speed_factor[self],
-                                      speed_after(via_len, arrival_speed, t.accel_mps2));
-  w.zipper_arrival_s[self] = arrival;
-  w.zipper_arrival_speed_mps[self] = arrival_speed;
-  w.zipper_leave_speed_mps[self] = leave_speed;
-  w.zipper_leave_s[self] =
-      to_ms(arrival + (via_len + w.length_m[self]) / std::max(kIdmNumericalEps, 0.5 * (arrival_speed + leave_speed)));
-}
-
-bool zipper_windows_conflict(const World& w, int self, int f) {
-  const VehicleType &t = w.type_of(self), &ft = w.type_of(f);
-  const double t_ego = w.zipper_arrival_s[self], ego_leave = w.zipper_leave_s[self];
-  const double t_foe = w.zipper_arrival_s[f], foe_leave = w.zipper_leave_s[f];
-  if (foe_leave < t_ego)  // we would follow it
-    return t_ego - foe_leave < kZipperLookahead_s ||
-           unsafe_merge(w.zipper_leave_speed_mps[f], w.zipper_arrival_speed_mps[self], ft.decel_mps2, t.decel_mps2);
-  if (t_foe > ego_leave + kZipperLookahead_s)  // we would lead; it can brake to a stop (speed 0)
-    return unsafe_merge(w.zipper_leave_speed_mps[self], 0.0, t.decel_mps2, ft.decel_mps2);
-  return true;  // the windows overlap
-}
-
 bool zipper_unsafe_after_change(const World& w, int self, int target) {
-  if (w.zipper_link[self] < 0) return false;  // no approach announced (SUMO: no drive item, no check)
+  if (w.approach_link[self] < 0) return false;  // no approach announced (SUMO: no drive item, no check)
   const int link = w.routes.step(w.route[self], target).link;
   if (link < 0 || w.net.links[link].state != LinkState::Zipper) return false;
   const double seen = w.net.lanes[target].length_m - w.pos_m[self];
@@ -77,7 +31,8 @@ bool zipper_unsafe_after_change(const World& w, int self, int target) {
   if (seen >= w.cfg.zipper_visibility_m || seen >= v * v / (2.0 * t.decel_mps2)) return false;
   const int foe_link = w.net.links[link].foes.front();
   for (int f : w.lane_vehicles[w.net.links[foe_link].from_lane])
-    if (f != self && w.zipper_link[f] == foe_link && w.v_pass_mps[f] > 0.0 && zipper_windows_conflict(w, self, f))
+    if (f != self && w.approach_link[f] == foe_link && w.v_pass_mps[f] > 0.0 &&
+        approach_windows_conflict(w, self, f, kZipperLookahead_s, true))
       return true;
   return false;
 }
@@ -93,7 +48,7 @@ double zipper_speed(const World& w, int self, int link, double dist, double via_
   const double v = w.speed_mps[self];
   const double v_max = w.max_speed(self);
   const double v0 = w.follow_v0(self);
-  const double t_ego = w.zipper_arrival_s[self];
+  const double t_ego = w.approach_arrival_s[self];
   if (t_ego > kZipperAdaptTime_s && dist > w.cfg.zipper_visibility_m) return v_safe;
   const double v_end_ego = std::min(v_max, speed_after(dist, v, t.accel_mps2));
   const int foe_lane = foe.from_lane;
@@ -101,11 +56,11 @@ double zipper_speed(const World& w, int self, int link, double dist, double via_
   for (auto it = approaching.rbegin(); it != approaching.rend(); ++it) {
     const int f = *it;
     // Only foes that announced an approach to the other link and request to pass (planned speed > 0).
-    if (w.arrived[f] || w.zipper_link[f] != foe_link || w.v_pass_mps[f] <= 0.0) continue;
+    if (w.arrived[f] || w.approach_link[f] != foe_link || w.v_pass_mps[f] <= 0.0) continue;
     const VehicleType& ft = w.type_of(f);
-    if (!zipper_windows_conflict(w, self, f)) continue;
-    const double t_foe = w.zipper_arrival_s[f];
-    const double foe_dist = w.zipper_dist_m[f];
+    if (!approach_windows_conflict(w, self, f, kZipperLookahead_s, true)) continue;
+    const double t_foe = w.approach_arrival_s[f];
+    const double foe_dist = w.approach_dist_m[f];
     const double u = w.speed_mps[f];
     // Ignore foes that arrive after us (unless ahead and easy to brake for), foes behind us that can
     // brake for us, and resolve exact ties by lane index.

@@ -2,23 +2,10 @@
 // stop line. Vehicles approaching a zipper link adapt to every foe approaching the other merging link
 // that arrives first, spreading the deceleration over the time to the link.
 #pragma once
+#include "sim/approach.hpp"
 #include "sim/world.hpp"
 
 namespace fastsim {
-
-// SUMO's MSCFModel::getMinimalArrivalTime: time to cover `dist` from speed v reaching `arrival_speed`
-// (accelerating or braking as late as possible, then cruising; cruising at least at 0.1 m/s).
-double minimal_arrival_time_s(double dist, double v, double arrival_speed, double accel, double decel);
-
-// Planning: announces the vehicle's approach to its zipper link (SUMO's setApproaching): arrival speed
-// from the speed planned so far `v_link` accelerating over the distance, bounded by the lane's limit and
-// by `link_cap` (the follow speeds of leaders before the link: a queued vehicle arrives at its current
-// pace), the minimal arrival time, and leave time and speed over the internal lane.
-void announce_zipper_approach(World& w, int self, double v_link, double link_cap);
-
-// SUMO's blockedByFoe at a zipper: whether foe f's announced window conflicts with self's (4 s look-ahead,
-// or merge speeds that could not be braked for).
-bool zipper_windows_conflict(const World& w, int self, int f);
 
 // SUMO's unsafeLinkAhead: after changing to `target`, the vehicle would reach that lane's zipper link within
 // its braking distance (and 100 m) while a foe's approach window there conflicts with its own.

@@ -31,7 +31,7 @@ EpisodeSpec highest_input(const World& w, uint64_t seed, double av_share = 0.2) 
 }  // namespace
 
 TEST_CASE("invariants hold over 50 seeds on every map at the highest input", "[property][invariants]") {
-  for (const char* map : {"lane_drop", "on_ramp"}) {
+  for (const char* map : {"lane_drop", "on_ramp", "three_way", "four_way"}) {
     auto w = test::empty_world(map);
     double worst_gap_after_first = 1e9;
     for (int seed = 1; seed <= kSeeds; ++seed) {
@@ -59,7 +59,7 @@ TEST_CASE("invariants hold over 50 seeds on every map at the highest input", "[p
 }
 
 TEST_CASE("the same seed gives a bit-identical run", "[property][determinism]") {
-  for (const char* map : {"lane_drop", "on_ramp"}) {
+  for (const char* map : {"lane_drop", "on_ramp", "three_way", "four_way"}) {
     auto a = test::empty_world(map), b = test::empty_world(map);
     run_episode(*a, highest_input(*a, 7));
     run_episode(*b, highest_input(*b, 7));
@@ -71,10 +71,11 @@ TEST_CASE("the same seed gives a bit-identical run", "[property][determinism]") 
 }
 
 TEST_CASE("environments stepped with 1 and 2 threads give identical runs", "[property][determinism]") {
-  constexpr int kEnvs = 6;
+  constexpr int kEnvs = 8;
+  const char* const kMaps[] = {"lane_drop", "on_ramp", "three_way", "four_way"};
   auto run_all = [&](int threads) {
     std::vector<std::unique_ptr<World>> worlds;
-    for (int e = 0; e < kEnvs; ++e) worlds.push_back(test::empty_world(e % 2 ? "on_ramp" : "lane_drop"));
+    for (int e = 0; e < kEnvs; ++e) worlds.push_back(test::empty_world(kMaps[e % 4]));
     omp_set_num_threads(threads);
 #pragma omp parallel for schedule(dynamic)
     for (int e = 0; e < kEnvs; ++e) run_episode(*worlds[e], highest_input(*worlds[e], 100 + e));

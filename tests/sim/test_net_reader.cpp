@@ -67,15 +67,15 @@ TEST_CASE("malformed and unsupported networks are rejected with the file named",
       write_temp("shape.net.xml",
                  R"(<net><edge id="a"><lane id="a_0" index="0" speed="10" length="10" shape="0,0 x,1"/></edge></net>)");
   CHECK_THROWS_WITH(read_net_xml(shape), Catch::Contains("malformed shape point"));
-  const std::string minor = write_temp("minor.net.xml", R"(<net>
+  const std::string minor = write_temp("equal.net.xml", R"(<net>
 <edge id=":J_0" function="internal"><lane id=":J_0_0" index="0" speed="10" length="5" shape="10,0 15,0"/></edge>
 <edge id="a" from="J0" to="J"><lane id="a_0" index="0" speed="10" length="10" shape="0,0 10,0"/></edge>
 <edge id="b" from="J" to="J2"><lane id="b_0" index="0" speed="10" length="10" shape="15,0 25,0"/></edge>
 <junction id="J0" type="dead_end" x="0" y="0" incLanes="" intLanes=""/>
 <junction id="J" type="priority" x="10" y="0" incLanes="a_0" intLanes=":J_0_0"><request index="0" response="0" foes="0" cont="0"/></junction>
 <junction id="J2" type="dead_end" x="25" y="0" incLanes="b_0" intLanes=""/>
-<connection from="a" to="b" fromLane="0" toLane="0" via=":J_0_0" dir="s" state="m"/>
+<connection from="a" to="b" fromLane="0" toLane="0" via=":J_0_0" dir="s" state="="/>
 <connection from=":J_0" to="b" fromLane="0" toLane="0" dir="s" state="M"/></net>)");
-  CHECK_THROWS_WITH(read_net_xml(minor), Catch::Contains("link state 'm'"));
+  CHECK_THROWS_WITH(read_net_xml(minor), Catch::Contains("link state '='"));  // right-before-left: not modelled
   CHECK_THROWS_AS(read_net_xml(minor), InputError);
 }

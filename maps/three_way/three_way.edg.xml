@@ -1,0 +1,10 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<!-- One lane per direction, 13.89 m/s; the main road (west-east) has priority 2, the minor road 1. -->
+<edges>
+    <edge id="WC" from="W" to="C" numLanes="1" speed="13.89" priority="2"/>
+    <edge id="CE" from="C" to="E" numLanes="1" speed="13.89" priority="2"/>
+    <edge id="EC" from="E" to="C" numLanes="1" speed="13.89" priority="2"/>
+    <edge id="CW" from="C" to="W" numLanes="1" speed="13.89" priority="2"/>
+    <edge id="SC" from="S" to="C" numLanes="1" speed="13.89" priority="1"/>
+    <edge id="CS" from="C" to="S" numLanes="1" speed="13.89" priority="1"/>
+</edges>

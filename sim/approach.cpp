@@ -1,0 +1,65 @@
+// Approach announcements and time-window conflicts at junction links (SUMO's setApproaching,
+// getMinimalArrivalTime, MSLink::blockedByFoe).
+#include "sim/approach.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fastsim {
+namespace {
+
+constexpr double kHaltingSpeed_mps = 0.1;  // SUMO_const_haltingSpeed: the slowest assumed cruise
+
+// SUMO keeps times in milliseconds (TIME2STEPS rounds): ties between announced times matter.
+double to_ms(double t_s) { return std::floor(t_s * 1000.0 + 0.5) / 1000.0; }
+
+// SUMO's estimateSpeedAfterDistance.
+double speed_after(double dist, double v, double accel) { return std::sqrt(std::max(0.0, v * v + 2.0 * accel * dist)); }
+
+// SUMO's unsafeMergeSpeeds: the follower could not stop behind a leader braking from its speed.
+bool unsafe_merge(double leader_speed, double follower_speed, double leader_decel, double follower_decel) {
+  return leader_speed * leader_speed / leader_decel <= follower_speed * follower_speed / follower_decel;
+}
+
+}  // namespace
+
+double minimal_arrival_time_s(double dist, double v, double arrival_speed, double accel, double decel) {
+  if (dist <= 0.0) return 0.0;
+  const double a = arrival_speed >= v ? accel : -decel;
+  const double accel_time = a == 0.0 ? 0.0 : (arrival_speed - v) / a;
+  const double accel_way = accel_time * (arrival_speed + v) * 0.5;
+  if (dist >= accel_way) return accel_time + (dist - accel_way) / std::max({v, arrival_speed, kHaltingSpeed_mps});
+  return -(v - std::sqrt(std::max(0.0, v * v + 2.0 * a * dist))) / a;
+}
+
+void announce_approach(World& w, int self, double v_link, double link_cap) {
+  const VehicleType& t = w.type_of(self);
+  const Link& lk = w.net.links[w.approach_link[self]];
+  const double dist = w.approach_dist_m[self];
+  const double via_len = w.net.lanes[lk.next_lane].length_m;
+  const double lane_max = w.net.lanes[lk.from_lane].speed_mps * w.speed_factor[self];
+  const double arrival_speed = std::min({speed_after(dist, v_link, t.accel_mps2), lane_max, link_cap});
+  const double arrival = to_ms(minimal_arrival_time_s(dist, v_link, arrival_speed, t.accel_mps2, t.decel_mps2));
+  const double leave_speed = std::min(w.net.lanes[lk.next_lane].speed_mps * w.speed_factor[self],
+                                      speed_after(via_len, arrival_speed, t.accel_mps2));
+  w.approach_arrival_s[self] = arrival;
+  w.approach_arrival_speed_mps[self] = arrival_speed;
+  w.approach_leave_speed_mps[self] = leave_speed;
+  w.approach_leave_s[self] =
+      to_ms(arrival + (via_len + w.length_m[self]) / std::max(kIdmNumericalEps, 0.5 * (arrival_speed + leave_speed)));
+}
+
+bool approach_windows_conflict(const World& w, int self, int f, double lookahead_s, bool same_target) {
+  const VehicleType &t = w.type_of(self), &ft = w.type_of(f);
+  const double t_ego = w.approach_arrival_s[self], ego_leave = w.approach_leave_s[self];
+  const double t_foe = w.approach_arrival_s[f], foe_leave = w.approach_leave_s[f];
+  if (foe_leave < t_ego)  // we would follow it
+    return same_target && (t_ego - foe_leave < lookahead_s ||
+                           unsafe_merge(w.approach_leave_speed_mps[f], w.approach_arrival_speed_mps[self],
+                                        ft.decel_mps2, t.decel_mps2));
+  if (t_foe > ego_leave + lookahead_s)  // we would lead; it can brake to a stop (speed 0)
+    return same_target && unsafe_merge(w.approach_leave_speed_mps[self], 0.0, t.decel_mps2, ft.decel_mps2);
+  return true;  // the windows overlap
+}
+
+}  // namespace fastsim
