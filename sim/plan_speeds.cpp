@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "sim/phases.hpp"
+#include "sim/priority.hpp"
 #include "sim/zipper.hpp"
 
 namespace fastsim {
@@ -104,6 +105,8 @@ void plan_speeds(World& w) {
       const int entered_by = w.net.lanes[lane].entered_by_link;
       if (entered_by >= 0 && w.net.links[entered_by].state == LinkState::Zipper)
         v_pass = zipper_inside_speed(w, i, entered_by, v_pass);
+      else if (entered_by >= 0 && !w.net.links[entered_by].blocking_lanes.empty())
+        v_pass = priority_inside_speed(w, i, entered_by, v_pass);
 
       const std::vector<int>& lv = w.lane_vehicles[lane];
       const int k = w.rank[i];
@@ -150,10 +153,11 @@ void plan_speeds(World& w) {
           }
           if (link.needs_decision()) {
             // A minor link beyond the announced one (a left turn's waiting point inside the junction):
-            // approach it as if it had to stop, as SUMO does for every minor link ahead.
+            // approach it cautiously too, as SUMO does for every minor link ahead.
             if (approach_link >= 0 && link.state == LinkState::Minor) {
-              followed = true;
-              v_pass = std::min(v_pass, cf_stop_speed(p, v, std::max(0.0, seen - kStoplineGap_m), v0, dt));
+              // It is decided once it is the next link: never cross it within this step before then.
+              v_pass = std::min(v_pass, std::max(0.0, seen - kStoplineGap_m) / dt);
+              if (seen > kMinorVisibility_m) v_pass = std::min(v_pass, minor_approach_speed(type, seen, dt));
             }
             announce(st.link, seen);
           }
@@ -205,7 +209,11 @@ void plan_speeds(World& w) {
         // SUMO announces the approach with the speed planned up to the link (leaders beyond it and the
         // junction decision not yet applied).
         const double v_link = std::min(approach_cap, cf_free_speed(p, v, std::min(v_max, cap), dt));
-        announce_approach(w, i, std::max(v_link, floor_v), approach_cap);
+        // A cautious approach to a minor link caps the announced arrival speed (SUMO's slowedDownForMinor).
+        const bool cautious =
+            w.net.links[approach_link].state == LinkState::Minor && approach_dist > kMinorVisibility_m;
+        announce_approach(w, i, std::max(v_link, floor_v),
+                          cautious ? std::min(approach_cap, minor_arrival_speed(type, dt)) : approach_cap);
       }
       w.route_signal[i] = route_turn_signal(w, i);
     }

@@ -2,14 +2,15 @@
 #include "sim/priority.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 #include "sim/approach.hpp"
+#include "sim/braking.hpp"
 
 namespace fastsim {
 namespace {
 
-constexpr double kTimegapMinor_s = 1.0;     // SUMO's jmTimegapMinor (MSLink::myLookaheadTime)
-constexpr double kMinorVisibility_m = 4.5;  // SUMO: a minor link's foes are visible from this close
+constexpr double kTimegapMinor_s = 1.0;  // SUMO's jmTimegapMinor (MSLink::myLookaheadTime)
 
 // A junction lane is occupied by a vehicle on it, or by one whose back still hangs over it from the
 // lane it leads to (SUMO's partial occupation).
@@ -24,7 +25,36 @@ bool lane_occupied(const World& w, int lane, int self) {
   return false;
 }
 
+// The normal lane an internal lane leads to.
+int lane_target(const Network& net, int lane) {
+  for (int guard = 0; guard < 8 && net.lanes[lane].internal && !net.lanes[lane].links.empty(); ++guard)
+    lane = net.links[net.lanes[lane].links.front()].next_lane;
+  return lane;
+}
+
+// Length of a link's internal lanes up to the lane it leads to.
+double internal_length(const Network& net, int link) {
+  double len = 0.0;
+  int lane = net.links[link].next_lane;
+  for (int guard = 0; guard < 8 && net.lanes[lane].internal; ++guard) {
+    len += net.lanes[lane].length_m;
+    if (net.lanes[lane].links.empty()) break;
+    lane = net.links[net.lanes[lane].links.front()].next_lane;
+  }
+  return len;
+}
+
 }  // namespace
+
+double minor_arrival_speed(const VehicleType& t, double dt) {
+  const double v_vis = safe_stop_speed_euler(kMinorVisibility_m, t.decel_mps2, 0.0, dt);
+  return std::sqrt(v_vis * v_vis + 2.0 * t.accel_mps2 * kMinorVisibility_m);
+}
+
+double minor_approach_speed(const VehicleType& t, double dist, double dt) {
+  const double v_arr = minor_arrival_speed(t, dt);
+  return std::sqrt(v_arr * v_arr + 2.0 * t.decel_mps2 * std::max(0.0, dist - kMinorVisibility_m));
+}
 
 int link_target_lane(const Network& net, int link) {
   int lane = net.links[link].next_lane;
@@ -33,12 +63,34 @@ int link_target_lane(const Network& net, int link) {
   return lane;
 }
 
+double priority_inside_speed(const World& w, int self, int link, double v_safe) {
+  const Lane& own = w.net.lanes[w.lane[self]];
+  const int target = lane_target(w.net, w.lane[self]);
+  const double my_merge = own.length_m - w.pos_m[self];
+  for (int lane : w.net.links[link].blocking_lanes) {
+    if (lane == w.lane[self] || lane_target(w.net, lane) != target) continue;
+    const double len = w.net.lanes[lane].length_m;
+    // The rearmost vehicle on that lane that merges before us; exact ties go to the lower link index.
+    for (int f : w.lane_vehicles[lane]) {
+      const double d = len - w.pos_m[f];
+      if (d > my_merge || (d == my_merge && w.net.lanes[lane].entered_by_link > link)) continue;
+      v_safe =
+          std::min(v_safe, cf_follow_speed(w.cf_of(self), w.speed_mps[self], w.speed_mps[f], w.type_of(f).decel_mps2,
+                                           my_merge - d - w.length_m[f], w.follow_v0(self), w.cfg.step_length_s));
+      break;
+    }
+  }
+  return v_safe;
+}
+
 bool priority_link_open(const World& w, int self, int link) {
   const Link& lk = w.net.links[link];
-  for (int lane : lk.blocking_lanes)
-    if (lane_occupied(w, lane, self)) return false;
-  if (lk.state != LinkState::Minor) return true;
   const int target = link_target_lane(w.net, link);
+  // Vehicles merging into our target lane are followed (priority_speed), not waited for; crossing
+  // ones close the link until they have left the conflict lane.
+  for (int lane : lk.blocking_lanes)
+    if (lane_target(w.net, lane) != target && lane_occupied(w, lane, self)) return false;
+  if (lk.state != LinkState::Minor) return true;
   for (int fl : lk.must_yield) {
     const bool same_target = link_target_lane(w.net, fl) == target;
     for (int f : w.lane_vehicles[w.net.links[fl].from_lane])
@@ -52,10 +104,23 @@ bool priority_link_open(const World& w, int self, int link) {
 double priority_speed(const World& w, int self, double v_safe) {
   const int link = w.approach_link[self];
   const double v_stop = w.approach_v_stop_mps[self];
+  // Junction leaders: vehicles inside the junction on lanes merging into our target lane are followed
+  // by their distance to the merge point (SUMO's link leaders).
+  const int target = link_target_lane(w.net, link);
+  const double my_merge = w.approach_dist_m[self] + internal_length(w.net, link);
+  for (int lane : w.net.links[link].blocking_lanes) {
+    if (lane_target(w.net, lane) != target || w.lane_vehicles[lane].empty()) continue;
+    const int f = w.lane_vehicles[lane].front();  // the rearmost one
+    if (f == self) continue;
+    const double foe_merge = w.net.lanes[lane].length_m - w.pos_m[f];
+    v_safe =
+        std::min(v_safe, cf_follow_speed(w.cf_of(self), w.speed_mps[self], w.speed_mps[f], w.type_of(f).decel_mps2,
+                                         my_merge - foe_merge - w.length_m[f], w.follow_v0(self), w.cfg.step_length_s));
+  }
   if (!priority_link_open(w, self, link)) return std::min(v_safe, v_stop);
-  // An open minor link is only taken from close to the stop line (SUMO's visibility distance).
+  // Open now, but foes beyond sight: approach it cautiously (able to stop within the visibility distance).
   if (w.net.links[link].state == LinkState::Minor && w.approach_dist_m[self] > kMinorVisibility_m)
-    return std::min(v_safe, v_stop);
+    return std::min(v_safe, minor_approach_speed(w.type_of(self), w.approach_dist_m[self], w.cfg.step_length_s));
   return v_safe;
 }
 

@@ -1,8 +1,9 @@
 // Right of way at priority junctions (SUMO's MSLink::opened for major and minor links, with the
 // internal junction of a main-road left turn). A link is closed while a vehicle occupies one of its
 // blocking lanes (a foe already inside the junction); a minor link is also closed while a vehicle
-// approaching one of its must-yield links has a time window within 1 s of its own. A vehicle on a minor
-// link approaches as if it had to stop and passes only from within the visibility distance of 4.5 m.
+// approaching one of its must-yield links has a time window within 1 s of its own. Approaching a minor
+// link from beyond the visibility distance of 4.5 m, a vehicle slows just enough to be able to stop
+// within that distance (SUMO's couldBrakeForMinor) and so arrives at the link at a moderate speed.
 #pragma once
 #include "sim/world.hpp"
 
@@ -14,6 +15,19 @@ bool priority_link_open(const World& w, int self, int link);
 // Junction decision for a vehicle approaching its announced priority link: v_safe, or the stop speed at
 // the stop line when it must wait.
 double priority_speed(const World& w, int self, double v_safe);
+
+constexpr double kMinorVisibility_m = 4.5;  // SUMO: a minor link's foes are visible from this close
+
+// The highest speed at which a vehicle may reach a minor link it cannot see past yet: able to stop
+// within the visibility distance, then accelerating over it (SUMO's maxArrivalSpeed).
+double minor_arrival_speed(const VehicleType& t, double dt);
+
+// The highest speed now, `dist` before a minor link, that still reaches it at minor_arrival_speed.
+double minor_approach_speed(const VehicleType& t, double dist, double dt);
+
+// Planning, inside a priority junction on the internal lane entered by `link`: follow the vehicle ahead
+// on a lane merging into the same target lane, by distance to the merge point (SUMO's link leaders).
+double priority_inside_speed(const World& w, int self, int link, double v_safe);
 
 // The normal lane a link leads to (after its internal lanes).
 int link_target_lane(const Network& net, int link);
