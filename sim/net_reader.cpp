@@ -330,9 +330,11 @@ Network read_net_xml(const std::string& path) {
       for (int f : nw.links[li].foes) {
         const int conflict = int_lanes_of[j][nw.links[f].request_index];
         nw.links[li].blocking_lanes.push_back(conflict);
-        // A yielding link also waits while a foe left turn waits inside the junction before its conflict
-        // lane (SUMO sees it as a link leader); major links do not, so the left turn can never block them.
-        if (nw.links[li].state == LinkState::Minor && nw.links[f].next_lane != conflict)
+        // A yielding link whose path crosses a foe left turn also waits while that turn waits inside the
+        // junction before its conflict lane: both would otherwise start into the crossing at once.
+        // (Merging ones are followed instead; major links never wait for it, so it cannot block them.)
+        if (nw.links[li].state == LinkState::Minor && nw.links[f].next_lane != conflict &&
+            nw.links[f].to_edge != nw.links[li].to_edge)
           nw.links[li].blocking_lanes.push_back(nw.links[f].next_lane);
       }
       if (nw.links[li].state == LinkState::Minor && nw.links[li].must_yield.empty())

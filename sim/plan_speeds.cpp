@@ -152,11 +152,10 @@ void plan_speeds(World& w) {
             v_stop_at_link = cf_stop_speed(p, v, seen - kStoplineGap_m, v0, dt);
           }
           if (link.needs_decision()) {
-            // A minor link beyond the announced one (a left turn's waiting point inside the junction):
-            // approach it cautiously too, as SUMO does for every minor link ahead.
+            // A minor link beyond the announced one (a left turn's waiting point inside the junction).
             if (approach_link >= 0 && link.state == LinkState::Minor) {
-              // It is decided once it is the next link: never cross it within this step before then.
-              v_pass = std::min(v_pass, std::max(0.0, seen - kStoplineGap_m) / dt);
+              // It is decided only once it is the next link: until then be able to stop before it.
+              v_pass = std::min(v_pass, cf_stop_speed(p, v, std::max(0.0, seen - kStoplineGap_m), v0, dt));
               if (seen > kMinorVisibility_m) v_pass = std::min(v_pass, minor_approach_speed(type, seen, dt));
             }
             announce(st.link, seen);

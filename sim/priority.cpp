@@ -63,12 +63,20 @@ int link_target_lane(const Network& net, int link) {
   return lane;
 }
 
+// A lane merging into `target` whose vehicles we follow: it leads there directly (a left turn still
+// waiting before its internal junction yields to us instead).
+bool merges_into(const Network& net, int lane, int target) {
+  const Lane& l = net.lanes[lane];
+  if (l.links.empty() || net.links[l.links.front()].state == LinkState::Minor) return false;
+  return lane_target(net, lane) == target;
+}
+
 double priority_inside_speed(const World& w, int self, int link, double v_safe) {
   const Lane& own = w.net.lanes[w.lane[self]];
   const int target = lane_target(w.net, w.lane[self]);
   const double my_merge = own.length_m - w.pos_m[self];
   for (int lane : w.net.links[link].blocking_lanes) {
-    if (lane == w.lane[self] || lane_target(w.net, lane) != target) continue;
+    if (lane == w.lane[self] || !merges_into(w.net, lane, target)) continue;
     const double len = w.net.lanes[lane].length_m;
     // The rearmost vehicle on that lane that merges before us; exact ties go to the lower link index.
     for (int f : w.lane_vehicles[lane]) {
@@ -89,7 +97,7 @@ bool priority_link_open(const World& w, int self, int link) {
   // Vehicles merging into our target lane are followed (priority_speed), not waited for; crossing
   // ones close the link until they have left the conflict lane.
   for (int lane : lk.blocking_lanes)
-    if (lane_target(w.net, lane) != target && lane_occupied(w, lane, self)) return false;
+    if (!merges_into(w.net, lane, target) && lane_occupied(w, lane, self)) return false;
   if (lk.state != LinkState::Minor) return true;
   for (int fl : lk.must_yield) {
     const bool same_target = link_target_lane(w.net, fl) == target;
@@ -109,7 +117,7 @@ double priority_speed(const World& w, int self, double v_safe) {
   const int target = link_target_lane(w.net, link);
   const double my_merge = w.approach_dist_m[self] + internal_length(w.net, link);
   for (int lane : w.net.links[link].blocking_lanes) {
-    if (lane_target(w.net, lane) != target || w.lane_vehicles[lane].empty()) continue;
+    if (!merges_into(w.net, lane, target) || w.lane_vehicles[lane].empty()) continue;
     const int f = w.lane_vehicles[lane].front();  // the rearmost one
     if (f == self) continue;
     const double foe_merge = w.net.lanes[lane].length_m - w.pos_m[f];

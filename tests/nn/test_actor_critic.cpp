@@ -147,7 +147,7 @@ TEST_CASE("masked actions have probability 0 and are never sampled", "[unit][nn]
   }
 }
 
-TEST_CASE("log-probability and entropy count activated AVs only; zero AVs are handled", "[unit][nn]") {
+TEST_CASE("log-probability and entropy count activated AVs only, zero AVs are handled", "[unit][nn]") {
   ActorCritic<double> model(small(ActorVariant::DVC));
   std::vector<double> p(model.num_params());
   model.init(p.data(), 2);
@@ -195,7 +195,7 @@ TEST_CASE("log-probability and entropy count activated AVs only; zero AVs are ha
   CHECK(norm > 0.0);  // the critic still learns
 }
 
-TEST_CASE("DVC: an AV's logits depend only on what it observes; CVC AVs communicate", "[unit][nn]") {
+TEST_CASE("DVC: an AV's logits depend only on what it observes, CVC AVs communicate", "[unit][nn]") {
   for (ActorVariant v : {ActorVariant::DVC, ActorVariant::CVC}) {
     ActorCritic<double> model(small(v));
     std::vector<double> p(model.num_params());

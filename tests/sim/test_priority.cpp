@@ -120,10 +120,12 @@ TEST_CASE("a main-road left turn waits inside the junction for oncoming traffic 
   const int behind = w->spawn_vehicle(route_index(*w, "E_W"), VehicleKind::Human, lane_index(*w, "EC_0"), 205.0, 8.0);
   for (int k = 0; k < 6; ++k)
     w->spawn_vehicle(route_index(*w, "W_E"), VehicleKind::Human, lane_index(*w, "WC_0"), 220.0 - 25.0 * k, 13.0);
+  const int left_trip = w->trip[left];  // the slot is freed when the vehicle leaves
   bool waited_inside = false, behind_held = true;
-  for (int t = 0; t < 40 && w->trips.exit_s[w->trip[left]] < 0.0; ++t) {
+  for (int t = 0; t < 40 && w->trips.exit_s[left_trip] < 0.0; ++t) {
     step(*w);
     REQUIRE(w->stats.collisions == 0);
+    if (w->trips.exit_s[left_trip] >= 0.0 || !w->alive[behind]) break;
     const bool inside = w->net.lanes[w->lane[left]].internal;
     const bool oncoming_near = !w->lane_vehicles[lane_index(*w, "WC_0")].empty();
     if (inside && w->speed_mps[left] < 0.1 && oncoming_near) waited_inside = true;
@@ -132,10 +134,11 @@ TEST_CASE("a main-road left turn waits inside the junction for oncoming traffic 
   }
   CHECK(waited_inside);
   CHECK(behind_held);
-  CHECK(w->trips.exit_s[w->trip[left]] > 0.0);  // and turned once the stream had passed
+  CHECK(w->trips.exit_s[left_trip] > 0.0);  // and turned once the stream had passed
 }
 
-TEST_CASE("no two vehicles inside crossing conflict lanes at once; zero collisions", "[property][priority]") {
+TEST_CASE("no two vehicles inside crossing conflict lanes at once, zero collisions, no deadlock",
+          "[property][priority]") {
   // Conflict lanes: the last internal lane of each link (the second part of a split left turn). A
   // yielding link and a link it yields to, ending on different lanes, cross: their conflict lanes are
   // never occupied at once (merging links follow each other onto one lane, checked by the overlap
@@ -157,21 +160,25 @@ TEST_CASE("no two vehicles inside crossing conflict lanes at once; zero collisio
           crossing.push_back({conflict_lane(static_cast<int>(li)), conflict_lane(f)});
     REQUIRE_FALSE(crossing.empty());
     long long violations = 0;
-    for (int seed = 1; seed <= 20; ++seed) {
+    for (int seed = 1; seed <= 30; ++seed) {
       EpisodeSpec spec;
       spec.demand.demand_vph = w->sc.demand_levels_vph.back();
       spec.demand.duration_s = 1200.0;
       spec.seed = seed;
       start_episode(*w, spec);
+      double last_exit = 0.0;
+      long long left = 0;
       while (w->time_s < spec.demand.duration_s - 1e-9) {
         step(*w);
+        if (w->stats.left != left) last_exit = w->time_s, left = w->stats.left;
         for (auto [a, b] : crossing)
           if (!w->lane_vehicles[a].empty() && !w->lane_vehicles[b].empty()) ++violations;
       }
       INFO(map << " seed " << seed);
       REQUIRE(w->stats.collisions == 0);
       // No deadlock: the junction keeps discharging to the end at the highest input.
-      REQUIRE(w->stats.left > 0);
+      constexpr double kMaxExitPause_s = 60.0;  // longer without any exit means the junction is stuck
+      REQUIRE(last_exit > spec.demand.duration_s - kMaxExitPause_s);
     }
     INFO(map);
     CHECK(violations == 0);

@@ -67,7 +67,7 @@ TEST_CASE("detector intervals: flow per hour, mean crossing speed, saturated onl
   CHECK(bins[2].flow_vph == 0.0);
 }
 
-TEST_CASE("case result files round-trip; a damaged one names the file", "[unit][validation]") {
+TEST_CASE("case result files round-trip, a damaged one names the file", "[unit][validation]") {
   CaseResult r;
   r.simulator = "sumo";
   r.version = "SUMO 1.15.0";
@@ -121,7 +121,7 @@ TEST_CASE("the fastsim side runs the episode exactly as fastsim-run does", "[sce
   CHECK(r.bottlenecks[0].queued.size() == 400u);
 }
 
-TEST_CASE("figures: the same results agree with themselves; a throughput gap beyond 5 points fails",
+TEST_CASE("figures: the same results agree with themselves, a throughput gap beyond 5 points fails",
           "[unit][validation]") {
   const auto& lm = test::loaded_map("lane_drop");
   const Map& map = lm.map;
