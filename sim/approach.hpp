@@ -19,6 +19,8 @@ void announce_approach(World& w, int self, double v_link, double link_cap);
 // SUMO's blockedByFoe: whether foe f's announced window conflicts with self's, given the junction's
 // look-ahead (1 s at priority links, 4 s at zipper links); following or leading a foe only conflicts
 // when both enter the same lane (then within the look-ahead or at speeds that could not be braked for).
-bool approach_windows_conflict(const World& w, int self, int f, double lookahead_s, bool same_target);
+// `impatience` in [0, 1] (SUMO: waiting time / 180 s) makes the foe's arrival later if it could stop.
+bool approach_windows_conflict(const World& w, int self, int f, double lookahead_s, bool same_target,
+                               double impatience = 0.0);
 
 }  // namespace fastsim

@@ -13,6 +13,8 @@ void move_vehicles(World& w) {
     const double v_new = w.v_next_mps[i];
     w.accel_mps2[i] = (v_new - w.speed_mps[i]) / dt;
     w.speed_mps[i] = v_new;
+    constexpr double kHaltingSpeed_mps = 0.1;  // SUMO: waiting means at most this speed
+    w.waiting_s[i] = v_new <= kHaltingSpeed_mps ? w.waiting_s[i] + dt : 0.0;
     w.pos_m[i] += v_new * dt;
     w.changed_lane[i] = 0;
     w.stats.speed_sum_mps += v_new;

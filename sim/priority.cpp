@@ -10,7 +10,8 @@
 namespace fastsim {
 namespace {
 
-constexpr double kTimegapMinor_s = 1.0;  // SUMO's jmTimegapMinor (MSLink::myLookaheadTime)
+constexpr double kTimegapMinor_s = 1.0;        // SUMO's jmTimegapMinor (MSLink::myLookaheadTime)
+constexpr double kTimeToImpatience_s = 180.0;  // SUMO 1.15's --time-to-impatience
 
 // A junction lane is occupied by a vehicle on it, or by one whose back still hangs over it from the
 // lane it leads to (SUMO's partial occupation).
@@ -99,11 +100,12 @@ bool priority_link_open(const World& w, int self, int link) {
   for (int lane : lk.blocking_lanes)
     if (!merges_into(w.net, lane, target) && lane_occupied(w, lane, self)) return false;
   if (lk.state != LinkState::Minor) return true;
+  const double impatience = std::min(1.0, w.waiting_s[self] / kTimeToImpatience_s);
   for (int fl : lk.must_yield) {
     const bool same_target = link_target_lane(w.net, fl) == target;
     for (int f : w.lane_vehicles[w.net.links[fl].from_lane])
       if (f != self && w.approach_link[f] == fl && w.v_pass_mps[f] > 0.0 &&
-          approach_windows_conflict(w, self, f, kTimegapMinor_s, same_target))
+          approach_windows_conflict(w, self, f, kTimegapMinor_s, same_target, impatience))
         return false;
   }
   return true;

@@ -66,6 +66,8 @@ World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig
   size(approach_arrival_speed_mps, 0.0);
   size(approach_leave_speed_mps, 0.0);
   size(approach_v_stop_mps, 0.0);
+  size(approach_can_stop, uint8_t{0});
+  size(waiting_s, 0.0);
   size(route_signal, int8_t{0});
   size(v_next_mps, 0.0);
   size(coop_speed_mps, kNoCap);
@@ -135,6 +137,7 @@ int World::add_vehicle(int trip_id, int lane_idx, double pos, double speed) {
   speed_factor[s] = spec.speed_factor;
   lookahead_speed_mps[s] = speed;
   speed_gain_prob[s] = 0.0;
+  waiting_s[s] = 0.0;
   keep_right_prob[s] = 0.0;
   turn_signal[s] = 0;
   policy_controlled[s] = 0;

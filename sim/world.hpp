@@ -98,6 +98,8 @@ struct World {
   std::vector<double> approach_arrival_speed_mps;
   std::vector<double> approach_leave_speed_mps;
   std::vector<double> approach_v_stop_mps;  // the speed that stops at that link's stop line
+  std::vector<uint8_t> approach_can_stop;   // it could still stop before that link (SUMO: arrivalSpeedBraking 0)
+  std::vector<double> waiting_s;            // consecutive time at <= 0.1 m/s (SUMO's waiting time, impatience)
   std::vector<int8_t> route_signal;         // the next turn of the route within signalling distance
   std::vector<double> v_next_mps;
   // requests between vehicles, consumed by the next plan
