@@ -96,10 +96,10 @@ std::string levels_text(const Scenario& sc) {
 }
 
 void print_table(const RunOptions& o, const Metrics& m) {
-  std::printf("map %s, demand %.0f veh/h, %d %s episode(s) of %.0f s, seed %llu, AV share %.2f%s, dt %.2f s, IDM\n",
+  std::printf("map %s, demand %.0f veh/h, %d %s episode(s) of %.0f s, seed %llu, AV share %.2f%s, dt %.2f s, %s\n",
               o.map.c_str(), o.demand_vph, o.episodes, o.split.c_str(), o.duration_s,
               static_cast<unsigned long long>(o.seed), o.av_share, o.conservative_avs ? " (conservative)" : "",
-              o.step_length_s);
+              o.step_length_s, o.car_follow == "krauss" ? "Krauss" : "IDM");
   std::printf("  %-28s %10.1f %%  (%lld of %lld scheduled)\n", "throughput", m.throughput_pct, m.released, m.scheduled);
   std::printf("  %-28s %10.0f veh/h (after %.0f s warm-up)\n", "outflow", m.outflow_vph,
               outflow_warmup_s(o.duration_s));
