@@ -25,8 +25,6 @@ constexpr double kSpeedGainRight = 0.1;           // lcSpeedGainRight: right thr
 constexpr double kKeepRightTime_s = 5.0;          // LC2013's KEEP_RIGHT_TIME
 constexpr double kOvertakeRightSpeed_mps = 60.0 / 3.6;  // no overtaking on the right above this speed
 constexpr double kSpeedGainMinAhead_s = 20.0;
-constexpr double kCongestedSpeed_mps = 60.0 / 3.6;  // MSVehicle::congested: overtaking on the right allowed below
-constexpr double kUrgency = 2.0;                    // LC2013's URGENCY in remainingSeconds
 constexpr double kStandstill_mps =
     0.1;  // SUMO's halting threshold      // the target lane must continue this long at current speed
 
@@ -224,32 +222,6 @@ void execute_change(World& w, int i, int target) {
   w.keep_right_prob[i] = 0.0;
 }
 
-// LC2013's informLeader: an urgent changer blocked by the target-lane leader passes it instead of falling
-// in behind when it is faster and both the space and the time left before its lane ends suffice
-// (overtaking on the right only in congestion, below 60 km/h).
-bool can_overtake_leader(const World& w, int i, const Neighbour& lead, int dir) {
-  const int l = lead.slot;
-  const double v = w.speed_mps[i], dv = v - w.speed_mps[l];
-  if (dv <= 0.0 || (dir > 0 && v >= kCongestedSpeed_mps)) return false;
-  const VehicleType& t = w.type_of(i);
-  const double overtake_dist =
-      std::max(0.0, lead.gap_m + w.length_m[l] + w.type_of(l).min_gap_m + w.length_m[i] +
-                        cf_secure_gap(w.cf_of(l), w.speed_mps[l], v, t.decel_mps2, w.cfg.step_length_s));
-  const int lane = w.lane[i], route = w.route[i];
-  const double left_space = w.routes.continuation(route, lane) - w.pos_m[i];
-  const int lanes_to_cross =
-      std::max(1, std::abs(w.net.lanes[w.routes.best_lane(route, lane)].index - w.net.lanes[lane].index));
-  const double remaining_s =
-      std::max(w.cfg.step_length_s,
-               left_space / std::max(w.lookahead_speed_mps[i], kIdmNumericalEps) / lanes_to_cross / kUrgency);
-  if (left_space - brake_gap_euler(v, t.decel_mps2, 0.0, w.cfg.step_length_s) < overtake_dist) return false;
-  return overtake_dist / dv <= remaining_s;
-}
-
-int dir_of(const World& w, int i, int target) {
-  return w.net.lanes[target].index > w.net.lanes[w.lane[i]].index ? 1 : -1;
-}
-
 void consider_vehicle(World& w, int i) {
   const double dt = w.cfg.step_length_s;
   const double v = w.speed_mps[i];
@@ -294,9 +266,8 @@ void consider_vehicle(World& w, int i) {
       w.coop_speed_mps[f] = std::min(w.coop_speed_mps[f], std::min(vf, help));
     }
   }
-  // Fall in behind a blocking leader only where the gap behind it could take us, and unless we can
-  // overtake it before our lane ends (LC2013's informLeader).
-  if (s.blocked_by_lead && !follower_passes && !can_overtake_leader(w, i, s.lead, dir_of(w, i, target))) {
+  // Fall in behind a blocking leader only where the gap behind it could take us.
+  if (s.blocked_by_lead && !follower_passes) {
     const VehicleType& t = w.type_of(i);
     const double room = s.follow.slot < 0
                             ? kNeighbourLookAround_m
