@@ -203,8 +203,7 @@ int main(int argc, char** argv) {
 #pragma omp parallel for schedule(dynamic)
     for (int e = 0; e < o.episodes; ++e) {
       try {
-        run_trips(worlds[e], trips[e], o.duration_s, path_for(o.fcd_out, e, o.episodes),
-                  Rng(o.seed, 0xD1CE0000ull + static_cast<uint64_t>(e)).next_u64());
+        run_trips(worlds[e], trips[e], o.duration_s, path_for(o.fcd_out, e, o.episodes), episode_rng_seed(o.seed, e));
       } catch (const std::exception& ex) {
         errors[e] = ex.what();
       }

@@ -10,15 +10,11 @@
 namespace fastsim {
 namespace {
 
-constexpr double kHaltingSpeed_mps = 0.1;
-constexpr double kBrakingArrivalDelay_s =
-    30.0;  // SUMO: arrivalTimeBraking of a foe that can stop  // SUMO_const_haltingSpeed: the slowest assumed cruise
+constexpr double kHaltingSpeed_mps = 0.1;        // SUMO_const_haltingSpeed: the slowest assumed cruise
+constexpr double kBrakingArrivalDelay_s = 30.0;  // SUMO: arrivalTimeBraking of a foe that can stop
 
 // SUMO keeps times in milliseconds (TIME2STEPS rounds): ties between announced times matter.
 double to_ms(double t_s) { return std::floor(t_s * 1000.0 + 0.5) / 1000.0; }
-
-// SUMO's estimateSpeedAfterDistance.
-double speed_after(double dist, double v, double accel) { return std::sqrt(std::max(0.0, v * v + 2.0 * accel * dist)); }
 
 // SUMO's unsafeMergeSpeeds: the follower could not stop behind a leader braking from its speed.
 bool unsafe_merge(double leader_speed, double follower_speed, double leader_decel, double follower_decel) {
@@ -42,10 +38,10 @@ void announce_approach(World& w, int self, double v_link, double link_cap) {
   const double dist = w.approach_dist_m[self];
   const double via_len = w.net.lanes[lk.next_lane].length_m;
   const double lane_max = w.net.lanes[lk.from_lane].speed_mps * w.speed_factor[self];
-  const double arrival_speed = std::min({speed_after(dist, v_link, t.accel_mps2), lane_max, link_cap});
+  const double arrival_speed = std::min({speed_after_distance(dist, v_link, t.accel_mps2), lane_max, link_cap});
   const double arrival = to_ms(minimal_arrival_time_s(dist, v_link, arrival_speed, t.accel_mps2, t.decel_mps2));
   const double leave_speed = std::min(w.net.lanes[lk.next_lane].speed_mps * w.speed_factor[self],
-                                      speed_after(via_len, arrival_speed, t.accel_mps2));
+                                      speed_after_distance(via_len, arrival_speed, t.accel_mps2));
   w.approach_arrival_s[self] = arrival;
   w.approach_can_stop[self] = dist >= brake_gap_euler(v_link, t.decel_mps2, t.tau_s, w.cfg.step_length_s);
   w.approach_arrival_speed_mps[self] = arrival_speed;

@@ -6,6 +6,11 @@
 
 namespace fastsim {
 
+// SUMO's estimateSpeedAfterDistance: the speed after covering `dist` from v at constant accel.
+inline double speed_after_distance(double dist, double v, double accel) {
+  return std::sqrt(std::max(0.0, v * v + 2.0 * accel * dist));
+}
+
 // Distance covered while braking from v with decel b in steps of dt, plus the reaction distance v*tau.
 inline double brake_gap_euler(double v, double b, double tau, double dt) {
   const double n = std::floor(v / (b * dt));

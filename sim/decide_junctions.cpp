@@ -17,8 +17,7 @@ void decide_junctions(World& w) {
       double v = w.v_pass_mps[i];
       const int al = w.approach_link[i];
       if (al >= 0 && w.net.links[al].state == LinkState::Zipper) {
-        const double via_len = w.net.lanes[w.net.links[al].next_lane].length_m;
-        v = zipper_speed(w, i, al, w.approach_dist_m[i], via_len, v);
+        v = zipper_speed(w, i, al, w.approach_dist_m[i], v);
       } else if (al >= 0) {
         v = priority_speed(w, i, v);
       }

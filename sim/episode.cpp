@@ -35,6 +35,10 @@ void run_episode(World& w, const EpisodeSpec& spec, const std::string& fcd_path)
   run_trips(w, trips, spec.demand.duration_s, fcd_path, rng.next_u64());
 }
 
+uint64_t episode_rng_seed(uint64_t seed, int episode) {
+  return Rng(seed, 0xD1CE0000ull + static_cast<uint64_t>(episode)).next_u64();
+}
+
 void check_conservation(const World& w) {
   // The last step (which began at time_s - dt) inserted trips scheduled up to its start.
   const double last_step_start = w.time_s - w.cfg.step_length_s;

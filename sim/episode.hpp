@@ -25,6 +25,10 @@ void run_episode(World& w, const EpisodeSpec& spec, const std::string& fcd_path 
 void run_trips(World& w, const std::vector<TripSpec>& trips, double duration_s, const std::string& fcd_path = "",
                uint64_t rng_seed = 0);
 
+// The in-step random seed of episode `episode` of a run with `seed` (fastsim-run, validation: the same
+// episode gets the same Krauss dawdling wherever it runs).
+uint64_t episode_rng_seed(uint64_t seed, int episode);
+
 // Conservation check (scheduled so far = waiting + present + left); throws InvariantError if broken.
 void check_conservation(const World& w);
 

@@ -53,8 +53,8 @@ void MetricsAccumulator::add(const World& w, double duration_s) {
   add(w.net, w.sc, w.routes, w.trips, w.stats, duration_s);
 }
 
-void MetricsAccumulator::add(const Network& net, const Scenario& sc, const RouteTable& routes,
-                             const TripRecords& trips, const StepStats& stats, double duration_s) {
+void MetricsAccumulator::add(const Network& net, const Scenario& sc, const RouteTable& routes, const TripRecords& trips,
+                             const StepStats& stats, double duration_s) {
   ++m_.episodes;
   const double warmup = outflow_warmup_s(duration_s);
   long long exits_after_warmup = 0;

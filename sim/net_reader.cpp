@@ -287,8 +287,8 @@ Network read_net_xml(const std::string& path) {
     if (nw.lanes[link.from_lane].internal) continue;
     int lane = link.next_lane;
     auto req = request_of_via.find(lane);
-    for (int guard = 0; guard < 8 && req == request_of_via.end() && nw.lanes[lane].internal &&
-                        !nw.lanes[lane].links.empty();
+    for (int guard = 0;
+         guard < 8 && req == request_of_via.end() && nw.lanes[lane].internal && !nw.lanes[lane].links.empty();
          ++guard) {
       lane = nw.links[nw.lanes[lane].links.front()].next_lane;
       req = request_of_via.find(lane);
@@ -307,6 +307,12 @@ Network read_net_xml(const std::string& path) {
         lane = nw.links[nw.lanes[lane].links.front()].next_lane;
       link.to_edge = nw.lanes[lane].edge;
     }
+  for (Link& link : nw.links) {
+    int lane = link.next_lane;
+    for (int guard = 0; guard < 8 && nw.lanes[lane].internal && !nw.lanes[lane].links.empty(); ++guard)
+      lane = nw.links[nw.lanes[lane].links.front()].next_lane;
+    link.target_lane = lane;
+  }
   // Foes from the request tables (bit i from the right is request index i).
   for (size_t j = 0; j < nw.junctions.size(); ++j) {
     const Junction& junc = nw.junctions[j];

@@ -49,8 +49,9 @@ struct Edge {
 
 struct Link {
   int from_lane = -1;
-  int next_lane = -1;  // the lane entered next: the internal (via) lane, or the target lane
-  int to_edge = -1;    // the normal edge this link leads to (route matching)
+  int next_lane = -1;    // the lane entered next: the internal (via) lane, or the target lane
+  int to_edge = -1;      // the normal edge this link leads to (route matching)
+  int target_lane = -1;  // the normal lane it leads to, after its internal lanes
   int junction = -1;
   int request_index = -1;  // index in the junction's request table, -1 for links out of internal lanes
   LinkState state = LinkState::Major;

@@ -26,11 +26,9 @@ bool lane_occupied(const World& w, int lane, int self) {
   return false;
 }
 
-// The normal lane an internal lane leads to.
+// The normal lane a lane leads to (itself when normal).
 int lane_target(const Network& net, int lane) {
-  for (int guard = 0; guard < 8 && net.lanes[lane].internal && !net.lanes[lane].links.empty(); ++guard)
-    lane = net.links[net.lanes[lane].links.front()].next_lane;
-  return lane;
+  return net.lanes[lane].internal ? net.links[net.lanes[lane].entered_by_link].target_lane : lane;
 }
 
 // Length of a link's internal lanes up to the lane it leads to.
@@ -49,19 +47,12 @@ double internal_length(const Network& net, int link) {
 
 double minor_arrival_speed(const VehicleType& t, double dt) {
   const double v_vis = safe_stop_speed_euler(kMinorVisibility_m, t.decel_mps2, 0.0, dt);
-  return std::sqrt(v_vis * v_vis + 2.0 * t.accel_mps2 * kMinorVisibility_m);
+  return speed_after_distance(kMinorVisibility_m, v_vis, t.accel_mps2);
 }
 
 double minor_approach_speed(const VehicleType& t, double dist, double dt) {
   const double v_arr = minor_arrival_speed(t, dt);
-  return std::sqrt(v_arr * v_arr + 2.0 * t.decel_mps2 * std::max(0.0, dist - kMinorVisibility_m));
-}
-
-int link_target_lane(const Network& net, int link) {
-  int lane = net.links[link].next_lane;
-  for (int guard = 0; guard < 8 && net.lanes[lane].internal && !net.lanes[lane].links.empty(); ++guard)
-    lane = net.links[net.lanes[lane].links.front()].next_lane;
-  return lane;
+  return speed_after_distance(std::max(0.0, dist - kMinorVisibility_m), v_arr, t.decel_mps2);
 }
 
 // A lane merging into `target` whose vehicles we follow: it leads there directly (a left turn still
@@ -94,7 +85,7 @@ double priority_inside_speed(const World& w, int self, int link, double v_safe) 
 
 bool priority_link_open(const World& w, int self, int link) {
   const Link& lk = w.net.links[link];
-  const int target = link_target_lane(w.net, link);
+  const int target = w.net.links[link].target_lane;
   // Vehicles merging into our target lane are followed (priority_speed), not waited for; crossing
   // ones close the link until they have left the conflict lane.
   for (int lane : lk.blocking_lanes)
@@ -102,7 +93,7 @@ bool priority_link_open(const World& w, int self, int link) {
   if (lk.state != LinkState::Minor) return true;
   const double impatience = std::min(1.0, w.waiting_s[self] / kTimeToImpatience_s);
   for (int fl : lk.must_yield) {
-    const bool same_target = link_target_lane(w.net, fl) == target;
+    const bool same_target = w.net.links[fl].target_lane == target;
     for (int f : w.lane_vehicles[w.net.links[fl].from_lane])
       if (f != self && w.approach_link[f] == fl && w.v_pass_mps[f] > 0.0 &&
           approach_windows_conflict(w, self, f, kTimegapMinor_s, same_target, impatience))
@@ -116,7 +107,7 @@ double priority_speed(const World& w, int self, double v_safe) {
   const double v_stop = w.approach_v_stop_mps[self];
   // Junction leaders: vehicles inside the junction on lanes merging into our target lane are followed
   // by their distance to the merge point (SUMO's link leaders).
-  const int target = link_target_lane(w.net, link);
+  const int target = w.net.links[link].target_lane;
   const double my_merge = w.approach_dist_m[self] + internal_length(w.net, link);
   for (int lane : w.net.links[link].blocking_lanes) {
     if (!merges_into(w.net, lane, target) || w.lane_vehicles[lane].empty()) continue;

@@ -29,7 +29,4 @@ double minor_approach_speed(const VehicleType& t, double dist, double dt);
 // on a lane merging into the same target lane, by distance to the merge point (SUMO's link leaders).
 double priority_inside_speed(const World& w, int self, int link, double v_safe);
 
-// The normal lane a link leads to (after its internal lanes).
-int link_target_lane(const Network& net, int link);
-
 }  // namespace fastsim

@@ -86,9 +86,9 @@ struct World {
   std::vector<uint8_t> arrived;            // passed the end of its route this step
   std::vector<uint8_t> changed_lane;       // changed lane this step (at most one change)
   // planning results of the current step
-  std::vector<double> v_pass_mps;     // speed if every link ahead may be passed
-  std::vector<double> v_wait_mps;     // speed if the first closed link ahead must be respected
-  std::vector<int> wait_link;         // that link, -1 if none within look-ahead
+  std::vector<double> v_pass_mps;       // speed if every link ahead may be passed
+  std::vector<double> v_wait_mps;       // speed if the first closed link ahead must be respected
+  std::vector<int> wait_link;           // that link, -1 if none within look-ahead
   std::vector<int> approach_link;       // the first link ahead that needs a decision (zipper, yield), -1 if none
   std::vector<double> approach_dist_m;  // distance from the front bumper to it
   // The approach announced at that zipper link (SUMO's ApproachingVehicleInformation), from which the

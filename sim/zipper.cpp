@@ -11,8 +11,6 @@ namespace {
 
 constexpr double kZipperAdaptTime_s = 10.0;  // SUMO: foes are ignored beyond 10 s and 100 m of the link
 constexpr double kZipperLookahead_s = 4.0;   // SUMO: myLookaheadTimeZipper for time-window conflicts
-// SUMO's estimateSpeedAfterDistance.
-double speed_after(double dist, double v, double accel) { return std::sqrt(std::max(0.0, v * v + 2.0 * accel * dist)); }
 
 // SUMO's couldBrakeForLeader: the follower is behind and could brake for 1 s to stay behind.
 bool could_brake_for(double follow_dist, double leader_dist, double v_follow, double b_follow, double v_leader) {
@@ -37,8 +35,7 @@ bool zipper_unsafe_after_change(const World& w, int self, int target) {
   return false;
 }
 
-double zipper_speed(const World& w, int self, int link, double dist, double via_len, double v_safe) {
-  (void)via_len;
+double zipper_speed(const World& w, int self, int link, double dist, double v_safe) {
   const double dt = w.cfg.step_length_s;
   const Link& lk = w.net.links[link];
   const int foe_link = lk.foes.front();
@@ -50,7 +47,7 @@ double zipper_speed(const World& w, int self, int link, double dist, double via_
   const double v0 = w.follow_v0(self);
   const double t_ego = w.approach_arrival_s[self];
   if (t_ego > kZipperAdaptTime_s && dist > w.cfg.zipper_visibility_m) return v_safe;
-  const double v_end_ego = std::min(v_max, speed_after(dist, v, t.accel_mps2));
+  const double v_end_ego = std::min(v_max, speed_after_distance(dist, v, t.accel_mps2));
   const int foe_lane = foe.from_lane;
   const std::vector<int>& approaching = w.lane_vehicles[foe_lane];
   for (auto it = approaching.rbegin(); it != approaching.rend(); ++it) {
@@ -68,7 +65,7 @@ double zipper_speed(const World& w, int self, int link, double dist, double via_
         could_brake_for(foe_dist, dist, u, ft.decel_mps2, v) ||
         (t_foe == t_ego && foe_dist == dist && w.net.lanes[w.lane[self]].index < w.net.lanes[foe_lane].index))
       continue;
-    const double u_end = std::min(w.max_speed(f), speed_after(foe_dist, u, ft.accel_mps2));
+    const double u_end = std::min(w.max_speed(f), speed_after_distance(foe_dist, u, ft.accel_mps2));
     const double u_avg = 0.5 * (u + u_end);
     const double tf = std::max(1.0, std::ceil(foe_dist / std::max(kIdmNumericalEps, u_avg) / dt) * dt);
     const double v_end = std::min(v_end_ego, u_end);

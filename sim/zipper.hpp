@@ -14,7 +14,7 @@ bool zipper_unsafe_after_change(const World& w, int self, int target);
 // Junction decision for a vehicle `dist` before zipper `link`: the speed that keeps the merge order with
 // the foes approaching the other link whose announced time windows conflict with its own (SUMO's
 // blockedByFoe with the 4 s zipper look-ahead; only foes whose planned speed is > 0 request to pass).
-double zipper_speed(const World& w, int self, int link, double dist, double via_len, double v_safe);
+double zipper_speed(const World& w, int self, int link, double dist, double v_safe);
 
 // Planning: follow the rearmost vehicle already on the foe's internal lane (it merges first).
 double zipper_junction_leader_speed(const World& w, int self, int link, double dist, double v_safe);

@@ -67,8 +67,8 @@ CaseSpec read_case_spec(const std::string& path) {
 void write_case_result(const std::string& path, const CaseResult& r) {
   json bns = json::array();
   for (const BottleneckTrace& b : r.bottlenecks)
-    bns.push_back({{"crossing_time_s", b.crossing_time_s}, {"crossing_speed_mps", b.crossing_speed_mps},
-                   {"queued", b.queued}});
+    bns.push_back(
+        {{"crossing_time_s", b.crossing_time_s}, {"crossing_speed_mps", b.crossing_speed_mps}, {"queued", b.queued}});
   write_json(path, {{"simulator", r.simulator},
                     {"version", r.version},
                     {"inserted_s", r.inserted_s},
@@ -123,7 +123,7 @@ void BottleneckObserver::vehicle(int id, int edge, double pos_m, double speed_mp
     if (edge == bn.detector_edge && pos_m >= bn.detector_pos_m && id >= 0 &&
         id < static_cast<int>(counted_[b].size()) && !counted_[b][id]) {
       counted_[b][id] = 1;
-      crossed_now_[b].push_back({id, speed_mps});
+      crossed_now_[b].push_back(speed_mps);
     }
     if (speed_mps < kQueueSpeedMps)
       for (int q : bn.queue_edges)
@@ -134,7 +134,7 @@ void BottleneckObserver::vehicle(int id, int edge, double pos_m, double speed_mp
 void BottleneckObserver::end_step(double time_s) {
   for (size_t b = 0; b < bns_.size(); ++b) {
     traces_[b].queued.push_back(queued_now_[b]);
-    for (const auto& [id, v] : crossed_now_[b]) {
+    for (const double v : crossed_now_[b]) {
       traces_[b].crossing_time_s.push_back(time_s);
       traces_[b].crossing_speed_mps.push_back(v);
     }

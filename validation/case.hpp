@@ -63,7 +63,7 @@ class BottleneckObserver {
   std::vector<BottleneckTrace> traces_;
   std::vector<std::vector<uint8_t>> counted_;  // [bottleneck][vehicle id]
   std::vector<uint8_t> queued_now_;
-  std::vector<std::vector<std::pair<int, double>>> crossed_now_;  // [bottleneck] (id, speed)
+  std::vector<std::vector<double>> crossed_now_;  // [bottleneck] speeds of this step's crossings
 };
 
 }  // namespace fastsim::validation

@@ -2,7 +2,7 @@
 // the step only, observed after every step like the SUMO side.
 #include <chrono>
 
-#include "sim/rng.hpp"
+#include "sim/episode.hpp"
 #include "sim/step.hpp"
 #include "sim/vehicle_type.hpp"
 #include "validation/simulators.hpp"
@@ -15,8 +15,7 @@ CaseResult run_fastsim_case(const CaseSpec& c, const Map& map, const RouteTable&
   cfg.step_length_s = c.step_length_s;
   cfg.car_follow = parse_car_follow(c.car_follow);
   World w(map.net, map.scenario, routes, cfg);
-  // The same in-step random stream as fastsim-run uses for this episode (Krauss dawdling).
-  w.reset(trips, Rng(c.seed, 0xD1CE0000ull + static_cast<uint64_t>(c.episode)).next_u64());
+  w.reset(trips, episode_rng_seed(c.seed, c.episode));  // as fastsim-run: the same Krauss dawdling
   BottleneckObserver obs(map.scenario.bottlenecks, static_cast<int>(trips.size()));
   double wall = 0.0;
   while (w.time_s < c.duration_s - 1e-9) {

@@ -47,20 +47,17 @@ Figure relative(const std::string& name, double f, double s, double tol_rel, dou
   return g;
 }
 
-Figure exact_zero(const std::string& name, double f, double s, bool check_fastsim, bool check_sumo) {
-  Figure g{name, f, s, std::string("must be 0 in ") + (check_fastsim && check_sumo ? "both" : check_sumo ? "SUMO" : "fastsim"),
-           Verdict::Pass, ""};
-  if ((check_fastsim && f != 0) || (check_sumo && s != 0)) g.verdict = Verdict::Fail;
-  return g;
+Figure zero_in_both(const std::string& name, double f, double s) {
+  return {name, f, s, "must be 0 in both", f == 0 && s == 0 ? Verdict::Pass : Verdict::Fail, ""};
 }
 
 // Everything one simulator's episodes of a condition give.
 struct Side {
   Metrics m;
   std::map<std::string, std::vector<double>> travel_by_route;
-  std::map<std::string, double> outflow_by_exit_vph;  // mean over episodes
-  double backlog_veh = 0.0;                           // waiting at the entries at the end, per episode
-  double insertion_delay_s = 0.0;                     // mean over inserted vehicles
+  std::map<std::string, double> outflow_by_exit_vph;           // mean over episodes
+  double backlog_veh = 0.0;                                    // waiting at the entries at the end, per episode
+  double insertion_delay_s = 0.0;                              // mean over inserted vehicles
   std::map<std::string, std::vector<double>> saturated_flows;  // per bottleneck, over saturated bins
 };
 
@@ -147,8 +144,9 @@ std::vector<Figure> condition_figures(const Map& map, const RouteTable& routes, 
   std::vector<Figure> out;
   out.push_back(absolute("throughput_pct", f.m.throughput_pct, s.m.throughput_pct, kThroughputTolPts, "pts"));
   for (const auto& [exit, v] : s.outflow_by_exit_vph)
-    out.push_back(relative("outflow_vph[" + exit + "]", f.outflow_by_exit_vph.count(exit) ? f.outflow_by_exit_vph.at(exit) : 0.0,
-                           v, kOutflowTolRel));
+    out.push_back(relative("outflow_vph[" + exit + "]",
+                           f.outflow_by_exit_vph.count(exit) ? f.outflow_by_exit_vph.at(exit) : 0.0, v,
+                           kOutflowTolRel));
   for (const Route& r : map.scenario.routes) {
     const Quartiles qf = quartiles(f.travel_by_route.count(r.id) ? f.travel_by_route.at(r.id) : std::vector<double>{});
     const Quartiles qs = quartiles(s.travel_by_route.count(r.id) ? s.travel_by_route.at(r.id) : std::vector<double>{});
@@ -157,11 +155,11 @@ std::vector<Figure> condition_figures(const Map& map, const RouteTable& routes, 
     out.push_back(relative("travel_time_q75_s[" + r.id + "]", qf.q75, qs.q75, kQuartileTravelTolRel));
   }
   out.push_back(relative("t_wait_s", f.m.t_wait_s, s.m.t_wait_s, kTWaitTolRel, kTWaitTolAbsS, "s"));
-  out.push_back(relative("insertion_backlog_veh", f.backlog_veh, s.backlog_veh, kBacklogTolRel, kBacklogTolAbsVeh,
-                         "veh"));
+  out.push_back(
+      relative("insertion_backlog_veh", f.backlog_veh, s.backlog_veh, kBacklogTolRel, kBacklogTolAbsVeh, "veh"));
   {
-    Figure d{"insertion_delay_s", f.insertion_delay_s, s.insertion_delay_s, "reported only", Verdict::NotApplicable,
-             "mean over inserted vehicles"};
+    Figure d{"insertion_delay_s", f.insertion_delay_s,    s.insertion_delay_s,
+             "reported only",     Verdict::NotApplicable, "mean over inserted vehicles"};
     out.push_back(d);
   }
   out.push_back(relative("mean_speed_mps", f.m.mean_speed_mps, s.m.mean_speed_mps, kMeanSpeedTolRel));
@@ -177,10 +175,8 @@ std::vector<Figure> condition_figures(const Map& map, const RouteTable& routes, 
     }
     out.push_back(g);
   }
-  out.push_back(exact_zero("collisions", static_cast<double>(f.m.collisions), static_cast<double>(s.m.collisions),
-                           true, true));
-  out.push_back(exact_zero("teleports", static_cast<double>(f.m.teleports), static_cast<double>(s.m.teleports), true,
-                           true));
+  out.push_back(zero_in_both("collisions", static_cast<double>(f.m.collisions), static_cast<double>(s.m.collisions)));
+  out.push_back(zero_in_both("teleports", static_cast<double>(f.m.teleports), static_cast<double>(s.m.teleports)));
   return out;
 }
 

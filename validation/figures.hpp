@@ -11,18 +11,18 @@
 namespace fastsim::validation {
 
 // --- tolerances (what "agrees with SUMO" means) ---
-constexpr double kThroughputTolPts = 5.0;      // issue 7: throughput within 5 points
-constexpr double kMedianTravelTolRel = 0.15;   // issue 7: median travel time within 15 %
+constexpr double kThroughputTolPts = 5.0;       // issue 7: throughput within 5 points
+constexpr double kMedianTravelTolRel = 0.15;    // issue 7: median travel time within 15 %
 constexpr double kQuartileTravelTolRel = 0.20;  // the quartiles follow queue length more than the median does
-constexpr double kDischargeTolRel = 0.10;      // issue 7: bottleneck discharge capacity within 10 %
-constexpr double kOutflowTolRel = 0.10;        // outflow per exit: the discharge figure, seen at the exit
-constexpr double kMeanSpeedTolRel = 0.15;      // mean speed moves with travel time
-constexpr double kTWaitTolRel = 0.25;          // T_wait: averaged over the few vehicles not released ...
-constexpr double kTWaitTolAbsS = 30.0;         // ... so small counts get an absolute floor
-constexpr double kBacklogTolRel = 0.25;        // insertion backlog at the end of the episode ...
-constexpr double kBacklogTolAbsVeh = 10.0;     // ... with a floor of 10 vehicles per episode
-constexpr double kBinS = 60.0;                 // detector aggregation interval
-constexpr int kMinSaturatedBins = 3;           // fewer saturated intervals: no discharge figure
+constexpr double kDischargeTolRel = 0.10;       // issue 7: bottleneck discharge capacity within 10 %
+constexpr double kOutflowTolRel = 0.10;         // outflow per exit: the discharge figure, seen at the exit
+constexpr double kMeanSpeedTolRel = 0.15;       // mean speed moves with travel time
+constexpr double kTWaitTolRel = 0.25;           // T_wait: averaged over the few vehicles not released ...
+constexpr double kTWaitTolAbsS = 30.0;          // ... so small counts get an absolute floor
+constexpr double kBacklogTolRel = 0.25;         // insertion backlog at the end of the episode ...
+constexpr double kBacklogTolAbsVeh = 10.0;      // ... with a floor of 10 vehicles per episode
+constexpr double kBinS = 60.0;                  // detector aggregation interval
+constexpr int kMinSaturatedBins = 3;            // fewer saturated intervals: no discharge figure
 
 enum class Verdict { Pass, Fail, NotApplicable };
 const char* verdict_name(Verdict v);

@@ -106,7 +106,8 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--jobs", o.jobs, "Parallel SUMO processes and fastsim threads (0 = all cores)")
       ->check(CLI::NonNegativeNumber);
-  app.add_option("--maps-dir", o.maps_dir, "Directory holding the maps (default: $FASTSIM_MAPS_DIR or the source tree)");
+  app.add_option("--maps-dir", o.maps_dir,
+                 "Directory holding the maps (default: $FASTSIM_MAPS_DIR or the source tree)");
   app.add_flag("--no-plots", o.no_plots, "Skip the plots (python3-matplotlib)");
   app.add_option("--sumo-case", o.worker_case, "(internal) run one SUMO case file in this process")->group("");
 
@@ -153,8 +154,16 @@ int main(int argc, char** argv) {
           char name[128];
           std::snprintf(name, sizeof name, "%s_%g_ep%d", sc.name.c_str(), d, e);
           Job j{static_cast<int>(m), (cases / name).string(), {}, {}, {}, {}};
-          j.spec = {sc.name, dir, o.car_follow, d, e, o.duration_s, o.step_length_s, o.seed,
-                    j.base + ".rou.xml", j.base + ".sumo.json"};
+          j.spec = {sc.name,
+                    dir,
+                    o.car_follow,
+                    d,
+                    e,
+                    o.duration_s,
+                    o.step_length_s,
+                    o.seed,
+                    j.base + ".rou.xml",
+                    j.base + ".sumo.json"};
           j.trips = case_trips(sc, j.spec);
           write_rou_xml(j.spec.rou_file, sc, maps[m].net, vehicle_types(parse_car_follow(o.car_follow)), j.trips);
           write_case_spec(j.base + ".case.json", j.spec);
@@ -162,8 +171,8 @@ int main(int argc, char** argv) {
         }
       }
     }
-    std::printf("validate-against-sumo: %zu map(s), %zu case(s) per simulator, %d job(s); report in %s\n",
-                maps.size(), work.size(), jobs, out.c_str());
+    std::printf("validate-against-sumo: %zu map(s), %zu case(s) per simulator, %d job(s); report in %s\n", maps.size(),
+                work.size(), jobs, out.c_str());
     std::fflush(stdout);
 
     // fastsim first, `jobs` cases at a time (the same load on the machine as the SUMO processes).
@@ -221,8 +230,14 @@ int main(int argc, char** argv) {
         }
       speed.push_back({maps[m].scenario.name, vehicle_steps_per_s(f), vehicle_steps_per_s(s)});
     }
-    ReportMeta meta{join_command(argc, argv), sumo_ver, o.car_follow, o.step_length_s, o.duration_s, o.episodes,
-                    jobs, o.no_plots ? "skipped (--no-plots)" : ""};
+    ReportMeta meta{join_command(argc, argv),
+                    sumo_ver,
+                    o.car_follow,
+                    o.step_length_s,
+                    o.duration_s,
+                    o.episodes,
+                    jobs,
+                    o.no_plots ? "skipped (--no-plots)" : ""};
     write_report(out.string(), meta, reports, speed);
     if (!o.no_plots) {
       meta.plots = draw_plots(out.string());
@@ -230,8 +245,8 @@ int main(int argc, char** argv) {
     }
 
     // The headline on stdout.
-    std::printf("  %-10s %8s %14s %14s %16s %16s  %s\n", "map", "veh/h", "thr% fastsim", "thr% SUMO",
-                "discharge fast", "discharge SUMO", "verdicts (P/F/na)");
+    std::printf("  %-10s %8s %14s %14s %16s %16s  %s\n", "map", "veh/h", "thr% fastsim", "thr% SUMO", "discharge fast",
+                "discharge SUMO", "verdicts (P/F/na)");
     for (const ConditionReport& r : reports) {
       const Tally t = tally({r});
       double tf = 0, ts = 0, df = 0, ds = 0;
@@ -239,15 +254,15 @@ int main(int argc, char** argv) {
         if (g.name == "throughput_pct") tf = g.fastsim, ts = g.sumo;
         if (g.name.rfind("discharge_vph", 0) == 0 && df == 0) df = g.fastsim, ds = g.sumo;
       }
-      std::printf("  %-10s %8.0f %14.1f %14.1f %16.0f %16.0f  %d/%d/%d\n", r.map.c_str(), r.demand_vph, tf, ts, df,
-                  ds, t.pass, t.fail, t.not_applicable);
+      std::printf("  %-10s %8.0f %14.1f %14.1f %16.0f %16.0f  %d/%d/%d\n", r.map.c_str(), r.demand_vph, tf, ts, df, ds,
+                  t.pass, t.fail, t.not_applicable);
     }
     for (const SpeedRow& s : speed)
       std::printf("  speed %-10s fastsim %.3g vs SUMO %.3g vehicle-steps/s: %.1fx\n", s.map.c_str(), s.fastsim_vps,
                   s.sumo_vps, s.sumo_vps > 0 ? s.fastsim_vps / s.sumo_vps : 0.0);
     const Tally t = tally(reports);
-    std::printf("  %d PASS, %d FAIL, %d n/a; report: %s/report.md%s\n", t.pass, t.fail, t.not_applicable,
-                out.c_str(), meta.plots.empty() ? "" : (" (plots " + meta.plots + ")").c_str());
+    std::printf("  %d PASS, %d FAIL, %d n/a; report: %s/report.md%s\n", t.pass, t.fail, t.not_applicable, out.c_str(),
+                meta.plots.empty() ? "" : (" (plots " + meta.plots + ")").c_str());
     return t.fail > 0 ? 3 : 0;
   });
 }

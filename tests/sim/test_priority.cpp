@@ -93,14 +93,12 @@ TEST_CASE("gap acceptance: a minor vehicle waits for an approaching major one, a
     const int minor = w->spawn_vehicle(route_index(*w, "S_E"), VehicleKind::Human, lane_index(*w, "SC_0"), 238.0, 0.0);
     if (major_pos >= 0.0)
       w->spawn_vehicle(route_index(*w, "W_E"), VehicleKind::Human, lane_index(*w, "WC_0"), major_pos, 13.89);
-    const int trip = w->trip[minor];
     double entered = -1.0;
     for (int t = 0; t < 60 && entered < 0.0; ++t) {
       step(*w);
       if (w->net.lanes[w->lane[minor]].internal) entered = w->time_s;
       REQUIRE(w->stats.collisions == 0);
     }
-    (void)trip;
     return entered;
   };
   const double alone = scene(-1.0);
@@ -156,7 +154,7 @@ TEST_CASE("no two vehicles inside crossing conflict lanes at once, zero collisio
     std::vector<std::pair<int, int>> crossing;  // pairs of conflict lanes
     for (size_t li = 0; li < net.links.size(); ++li)
       for (int f : net.links[li].must_yield)
-        if (link_target_lane(net, static_cast<int>(li)) != link_target_lane(net, f))
+        if (net.links[li].target_lane != net.links[f].target_lane)
           crossing.push_back({conflict_lane(static_cast<int>(li)), conflict_lane(f)});
     REQUIRE_FALSE(crossing.empty());
     long long violations = 0;

@@ -16,9 +16,7 @@ using namespace fastsim::validation;
 
 namespace {
 
-Bottleneck bottleneck_on(int detector_edge, int queue_edge) {
-  return {"b", detector_edge, 100.0, {queue_edge}};
-}
+Bottleneck bottleneck_on(int detector_edge, int queue_edge) { return {"b", detector_edge, 100.0, {queue_edge}}; }
 
 }  // namespace
 
@@ -30,9 +28,9 @@ TEST_CASE("observer counts a vehicle once, at the first step past the detector",
     for (auto [id, e, p, v] : vs) obs.vehicle(id, e, p, v);
     obs.end_step(t);
   };
-  step(1, {{0, 2, 90.0, 20.0}, {1, 1, 10.0, 0.5}});   // 0 before the detector; 1 queued upstream
-  step(2, {{0, 2, 110.0, 21.0}, {1, 1, 11.0, 3.0}});  // 0 crosses; nobody slow upstream
-  step(3, {{0, 2, 130.0, 22.0}, {2, 2, 100.0, 9.0}}); // 0 again (not counted); 2 exactly at the detector
+  step(1, {{0, 2, 90.0, 20.0}, {1, 1, 10.0, 0.5}});    // 0 before the detector; 1 queued upstream
+  step(2, {{0, 2, 110.0, 21.0}, {1, 1, 11.0, 3.0}});   // 0 crosses; nobody slow upstream
+  step(3, {{0, 2, 130.0, 22.0}, {2, 2, 100.0, 9.0}});  // 0 again (not counted); 2 exactly at the detector
   const auto tr = obs.take();
   REQUIRE(tr.size() == 1);
   CHECK(tr[0].crossing_time_s == std::vector<double>{2.0, 3.0});
@@ -48,7 +46,7 @@ TEST_CASE("detector intervals: flow per hour, mean crossing speed, saturated onl
   r.bottlenecks.resize(1);
   BottleneckTrace& tr = r.bottlenecks[0];
   tr.queued.assign(180, 1);
-  tr.queued[150] = 0;  // the third interval has one free step
+  tr.queued[150] = 0;             // the third interval has one free step
   for (int k = 0; k < 30; ++k) {  // 30 crossings in [0, 60): 1800 veh/h at 20 m/s
     tr.crossing_time_s.push_back(1.0 + 2 * k);
     tr.crossing_speed_mps.push_back(20.0);
@@ -110,7 +108,7 @@ TEST_CASE("the fastsim side runs the episode exactly as fastsim-run does", "[sce
   generate_episode(map.scenario, set, eval_episode(set, c.demand_vph, c.episode), trips);
   const CaseResult r = run_fastsim_case(c, map, routes, trips);
   World w(map.net, map.scenario, routes);
-  run_trips(w, trips, c.duration_s, "", Rng(c.seed, 0xD1CE0000ull + 3).next_u64());
+  run_trips(w, trips, c.duration_s, "", episode_rng_seed(c.seed, 3));
   CHECK(r.inserted_s == w.trips.inserted_s);
   CHECK(r.exit_s == w.trips.exit_s);
   CHECK(r.stats.collisions == 0);
