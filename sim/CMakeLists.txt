@@ -13,6 +13,7 @@ add_library(fastsim_sim
   approach.cpp
   priority.cpp
   zipper.cpp
+  lane_change_help.cpp
   move_vehicles.cpp
   change_lanes.cpp
   insert_vehicles.cpp

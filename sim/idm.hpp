@@ -107,4 +107,22 @@ inline double idm_insertion_speed(const IdmParams& p, double net_gap, double v_l
   return (-bq + std::sqrt(bq * bq + 4.0 * k * net_gap)) / (2.0 * k);
 }
 
+// SUMO's MSCFModel_IDM::insertionFollowSpeed: the desired speed if its secure gap fits; otherwise one
+// IDM step from it, repeated from the result while a further step would still lose 1 m/s or more (a
+// speed that is nearly stationary behind this leader at this gap).
+inline double idm_insertion_follow_speed(const IdmParams& p, double v_desired, double net_gap, double v_lead, double v0,
+                                         double dt) {
+  constexpr int kMaxRefinements = 100;     // SUMO recurses without a bound; it converges in a few steps
+  constexpr double kStationary_mps = 1.0;  // SUMO: stop refining when a step loses less than 1 m/s
+  double speed = v_desired;
+  for (int k = 0; k < kMaxRefinements; ++k) {
+    if (net_gap >= idm_secure_gap(p, speed, v_lead)) return speed;
+    const double speed2 = idm_next_speed(p, speed, v_lead, net_gap + p.min_gap_m, v0, dt, true);
+    const double speed3 = idm_next_speed(p, speed2, v_lead, net_gap + p.min_gap_m, v0, dt, true);
+    if (speed2 - speed3 < kStationary_mps) return speed2;
+    speed = speed2;
+  }
+  return speed;
+}
+
 }  // namespace fastsim

@@ -47,11 +47,13 @@ bool try_insert(World& w, int trip_id) {
     const double net_gap = chosen_leader.gap_m - pos - type.min_gap_m;
     if (net_gap < 0.0) return false;
     const int leader = chosen_leader.slot;
-    v = std::min(v, cf_insertion_speed(p, net_gap, w.speed_mps[leader], w.type_of(leader).decel_mps2, dt));
-    // Also able to stop behind the leader should it brake at its own decel (Euler braking distances),
-    // so that an insertion into a queue that is still closing never needs an emergency stop.
-    const double leader_stop = brake_gap_euler(w.speed_mps[leader], w.type_of(leader).decel_mps2, 0.0, dt);
-    v = std::min(v, safe_stop_speed_euler(net_gap + leader_stop, type.decel_mps2, type.tau_s, dt));
+    v = cf_insertion_follow_speed(p, v, net_gap, w.speed_mps[leader], w.type_of(leader).decel_mps2, v, dt);
+    // Krauss: also able to stop behind the leader should it brake at its own decel (Euler braking
+    // distances), SUMO's own Krauss insertion rule. IDM inserts at its insertionFollowSpeed only.
+    if (p.model == CarFollowModel::Krauss) {
+      const double leader_stop = brake_gap_euler(w.speed_mps[leader], w.type_of(leader).decel_mps2, 0.0, dt);
+      v = std::min(v, safe_stop_speed_euler(net_gap + leader_stop, type.decel_mps2, type.tau_s, dt));
+    }
     // And, close behind a leader, survive its emergency stop with one step of reaction (our addition to
     // SUMO's check: IDM leaders at the tail of a stop-and-go queue do brake at emergencyDecel, and an
     // insertion a few metres behind such a leader at its IDM secure gap could not avoid it).

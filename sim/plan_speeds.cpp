@@ -13,6 +13,7 @@ constexpr double kLeaderStopMarginFactor = 0.5;  // keep minGap / 2 (SPEC 2's ga
 constexpr double kStoplineGap_m = 1.0;           // SUMO's jmStoplineGap: where a vehicle waits before a link
 constexpr double kApproachRange_m = 100.0;       // links are announced within this distance (SUMO: look-ahead)
 constexpr double kSignalDistance_m = 100.0;      // a turn is signalled this far ahead of its link
+constexpr double kRewindLookAheadLengths = 5.0;  // SUMO's CRLL_LOOK_AHEAD (vehicle lengths)
 
 // The highest speed towards a slower lane `seen` ahead: brake down to its limit over the distance, and
 // enter it within this step only at its limit (SUMO's freeSpeed towards a lower limit).
@@ -127,6 +128,10 @@ void plan_speeds(World& w) {
         const double look_ahead =
             std::max(v_max * dt + brake_gap_euler(v_max, type.decel_mps2, type.tau_s, dt), w.cfg.zipper_visibility_m);
         double seen = w.net.lanes[lane].length_m - w.pos_m[i];
+        // SUMO looks at least through the whole next non-internal lane (for checkRewindLinkLanes), so a
+        // dead end there (an acceleration lane's end) is felt from the ramp already.
+        double seen_internal = w.net.lanes[lane].internal ? seen : 0.0, seen_non_internal = 0.0;
+        bool had_non_internal = false;
         int cur = lane;
         while (true) {
           const RouteStep& st = w.routes.step(w.route[i], cur);
@@ -164,15 +169,25 @@ void plan_speeds(World& w) {
           const double v_lim_next = w.net.lanes[next].speed_mps * w.speed_factor[i];
           // Entering it within this step means entering at its limit (SUMO's freeSpeed towards a limit).
           if (v_lim_next < v_max) v_pass = std::min(v_pass, slower_lane_speed(v_lim_next, type.decel_mps2, seen, dt));
+          // SUMO's end of the look-ahead, checked once this lane's link is processed.
+          if (!w.net.lanes[next].internal) had_non_internal = true;
+          if (seen > look_ahead && had_non_internal &&
+              seen_non_internal > std::max(kRewindLookAheadLengths * w.length_m[i], w.length_m[i] + seen_internal))
+            break;
           const std::vector<int>& nv = w.lane_vehicles[next];
           if (!nv.empty()) {
             const int j = nv.front();
             v_pass = std::min(v_pass, follow(seen + w.pos_m[j] - w.length_m[j], j));
             break;
           }
-          seen += w.net.lanes[next].length_m;
+          const double next_len = w.net.lanes[next].length_m;
+          if (w.net.lanes[next].internal) {
+            seen_internal += next_len;
+          } else {
+            seen_non_internal += next_len;
+          }
+          seen += next_len;
           cur = next;
-          if (seen > look_ahead) break;
         }
       }
       // Free road towards min(desired, cap); a cap below the current speed brakes comfortably. With a
@@ -184,17 +199,13 @@ void plan_speeds(World& w) {
       }
       // The cap is a hard target: never above it, except while braking down to it comfortably.
       v_pass = std::min(v_pass, std::max(cap, comfortable_floor));
-      // An urgent lane changer asked us to open a gap: blend its request by our cooperativeness.
+      // Lane-change negotiation advised a speed (an urgent changer asked us to open a gap, or we fall
+      // in behind a target-lane leader): blend it by our cooperativeness (SUMO's patchSpeed).
       if (w.coop_speed_mps[i] < kNoCap) {
         const double c = type.lc_cooperative;
         v_pass = std::min(v_pass, std::max(comfortable_floor, c * w.coop_speed_mps[i] + (1.0 - c) * v_pass));
       }
-      // We are blocked from an urgent change by the target-lane leader: fall in behind it.
-      const int m = w.merge_leader[i];
-      if (m >= 0 && w.alive[m] && w.net.lanes[w.lane[m]].edge == w.net.lanes[lane].edge && w.lane[m] != lane)
-        v_pass = std::min(v_pass, std::max(comfortable_floor, follow(w.pos_m[m] - w.length_m[m] - w.pos_m[i], m)));
       w.coop_speed_mps[i] = kNoCap;
-      w.merge_leader[i] = -1;
 
       // SUMO's finalizeSpeed: never brake harder than the emergency deceleration, never below 0.
       const double floor_v = std::max(0.0, v - type.emergency_decel_mps2 * dt);

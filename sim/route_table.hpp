@@ -26,6 +26,12 @@ struct RouteTable {
 
   const RouteStep& step(int route, int lane) const { return steps[route * num_lanes + lane]; }
   double continuation(int route, int lane) const { return continuation_m[route * num_lanes + lane]; }
+  // SUMO's bestLanes length: from the lane's start to where it stops serving the route (its dead end or
+  // the route's end; nothing is credited beyond the exit). Lane-change rules compare it with distances.
+  double best_lanes_length(int route, int lane) const {
+    const double c = continuation(route, lane);
+    return c >= kExitContinuation_m ? c - kExitContinuation_m : c;
+  }
   // On a normal edge: the lane of `edge` with the longest continuation nearest to `from_lane`.
   int best_lane(const Network& net, int route, int edge, int from_lane) const;
   int best_lane(int route, int lane) const { return best_lane_of[route * num_lanes + lane]; }

@@ -71,13 +71,17 @@ World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig
   size(route_signal, int8_t{0});
   size(v_next_mps, 0.0);
   size(coop_speed_mps, kNoCap);
-  size(merge_leader, -1);
+  size(blocking_follower_dir, int8_t{0});
   size(speed_cap_mps, kNoCap);
   size(lc_request_dir, int8_t{0});
   size(lc_request_until_s, 0.0);
   size(rank, -1);
   free_slots.reserve(capacity);
   scratch.reserve(capacity);
+  last_blocked.assign(net.lanes.size(), -1);
+  first_blocked.assign(net.lanes.size(), -1);
+  lane_brutto_m.assign(net.lanes.size(), 0.0);
+  lane_dens_m.assign(net.lanes.size(), 0.0);
   released_last_step.reserve(capacity);
   link_red.assign(net.links.size(), 0);
   entry_trips.resize(sc.entry_edges.size());
@@ -144,7 +148,7 @@ int World::add_vehicle(int trip_id, int lane_idx, double pos, double speed) {
   arrived[s] = 0;
   changed_lane[s] = 0;
   coop_speed_mps[s] = kNoCap;
-  merge_leader[s] = -1;
+  blocking_follower_dir[s] = 0;
   speed_cap_mps[s] = kNoCap;
   lc_request_dir[s] = 0;
   wait_link[s] = -1;

@@ -103,8 +103,8 @@ struct World {
   std::vector<int8_t> route_signal;         // the next turn of the route within signalling distance
   std::vector<double> v_next_mps;
   // requests between vehicles, consumed by the next plan
-  std::vector<double> coop_speed_mps;  // an urgent changer asks this follower to slow to this speed
-  std::vector<int> merge_leader;       // the target-lane leader an urgent changer must fall in behind
+  std::vector<double> coop_speed_mps;         // speed advice from lane-change negotiation, for the next step
+  std::vector<int8_t> blocking_follower_dir;  // blocks an urgent changer going this way (this pass only)
   // commands (TraCI-like)
   std::vector<double> speed_cap_mps;
   std::vector<int8_t> lc_request_dir;
@@ -127,6 +127,12 @@ struct World {
 
   // scratch for the lane-change phase (no allocation per step)
   std::vector<int> scratch;
+  // per lane, during the lane-change pass: the latest and the first vehicle whose urgent change onto
+  // this lane was blocked (LC2013's lastBlocked / firstBlocked), -1 if none
+  std::vector<int> last_blocked, first_blocked;
+  // per lane, during the lane-change pass: length + minGap of all its vehicles (brutto), and of those
+  // already processed in this pass (downstream of the candidate; SUMO's changer "dens")
+  std::vector<double> lane_brutto_m, lane_dens_m;
 
   const VehicleType& type_of(int slot) const { return types[kind[slot]]; }
   const CarFollowParams& cf_of(int slot) const { return cf[kind[slot]]; }

@@ -65,7 +65,11 @@ TEST_CASE("a ramp vehicle changes lane before the acceleration lane ends", "[sce
   CHECK(w->stats.dead_end_overruns == 0);
 }
 
-TEST_CASE("a blocked merger stops at the dead end and waits", "[scenario][lane_change]") {
+// Reference trajectories from SUMO 1.15 (IDM, same net, same scene scripted with TraCI: followers held
+// by setSpeed, lane-change mode 0 for the column), FCD precision 0.01.
+constexpr double kSumoFcdTolerance = 0.011;  // SUMO prints 2 decimals; ours agree to rounding
+
+TEST_CASE("a blocked merger stops short of the dead end where SUMO does and waits", "[scenario][lane_change]") {
   auto w = test::empty_world("on_ramp");
   const int target = lane_index(*w, "merge_1");
   const int route = route_index(*w, "freeway");
@@ -74,12 +78,41 @@ TEST_CASE("a blocked merger stops at the dead end and waits", "[scenario][lane_c
     set_speed_cap(*w, w->spawn_vehicle(route, VehicleKind::Human, target, pos, 0.0), 0.0);
   const int acc = lane_index(*w, "merge_0");
   const int ego = w->spawn_vehicle(route_index(*w, "ramp"), VehicleKind::Human, acc, 150.0, 15.0);
-  for (int t = 0; t < 60; ++t) step(*w);
+  // SUMO: it cannot overtake the column in the time left (LC2013 informLeader), so it falls in behind
+  // a standing car at full braking: 15.08, 11.10, 6.60, 2.10, 0 m/s and waits at 248.85 m.
+  const double sumo_speed[] = {16.75, 14.80, 16.10, 16.32, 15.08, 11.10, 6.60, 2.10, 0.0};
+  for (double v_ref : sumo_speed) {
+    step(*w);
+    CHECK(w->speed_mps[ego] == Approx(v_ref).margin(kSumoFcdTolerance));
+  }
+  for (int t = 0; t < 50; ++t) step(*w);
   CHECK(w->lane[ego] == acc);
   CHECK(w->speed_mps[ego] < 0.1);
-  CHECK(w->pos_m[ego] <= w->net.lanes[acc].length_m);
-  CHECK(w->pos_m[ego] > w->net.lanes[acc].length_m - 1.0);
+  CHECK(w->pos_m[ego] == Approx(248.85).margin(kSumoFcdTolerance));
   CHECK(w->stats.dead_end_overruns == 0);
+  CHECK(w->stats.collisions == 0);
+}
+
+TEST_CASE("a merger into a moving stream changes where and when SUMO does", "[scenario][lane_change]") {
+  auto w = test::empty_world("on_ramp");
+  const int m1 = lane_index(*w, "merge_1"), in0 = lane_index(*w, "main_in_0");
+  const int route = route_index(*w, "freeway");
+  // A platoon at 8 m/s, 16 m apart, on the target lane and upstream of it; its head is held at 8 m/s.
+  int head = -1;
+  for (int p = 250; p >= 0; p -= 16) {
+    const int s = w->spawn_vehicle(route, VehicleKind::Human, m1, p, 8.0);
+    if (head < 0) head = s;
+  }
+  for (int p = 270; p >= 0; p -= 16) w->spawn_vehicle(route, VehicleKind::Human, in0, p, 8.0);
+  set_speed_cap(*w, head, 8.0);
+  const int ego = w->spawn_vehicle(route_index(*w, "ramp"), VehicleKind::Human, lane_index(*w, "merge_0"), 20.0, 15.0);
+  // SUMO: negotiates along the lane (overtaking, falling behind), changes in step 7 at 131.85 m.
+  const double sumo_pos[] = {37.20, 52.45, 69.83, 85.27, 102.74, 118.27, 131.85, 145.80};
+  for (int t = 0; t < 8; ++t) {
+    step(*w);
+    CHECK(w->pos_m[ego] == Approx(sumo_pos[t]).margin(kSumoFcdTolerance));
+    CHECK(w->lane[ego] == (t < 6 ? lane_index(*w, "merge_0") : m1));
+  }
   CHECK(w->stats.collisions == 0);
 }
 
