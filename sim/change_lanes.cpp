@@ -31,6 +31,7 @@ constexpr double kMinSpeedForTime_mps = 0.1;            // SUMO's floor when div
 constexpr double kRelGainMinSpeed_mps = 10.0;           // RELGAIN_NORMALIZATION_MIN_SPEED
 constexpr double kHelpOvertake_mps = 10.0 / 3.6;        // HELP_OVERTAKE
 constexpr double kNumericalEps = 1e-6;
+constexpr double kRightSlowerTolerance_mps = 5.0 / 3.6;  // LC2013: the right lane counts as slower beyond this
 
 enum class Reason { None, Strategic, Command, Cooperative, SpeedGain, KeepRight };
 
@@ -44,18 +45,45 @@ struct Want {
 
 int neighbour(const World& w, int lane, int dir) { return dir < 0 ? w.net.lanes[lane].right : w.net.lanes[lane].left; }
 
-// The speed the vehicle could drive next step on `lane` (its leader there, or a free road).
-double anticipated_speed(const World& w, int i, int lane, const Neighbour& lead) {
+// LC2013's anticipateFollowSpeed: the speed next second behind `lead` (or on a free lane whose end is
+// `dist` away). The Euler safe speed (brake gaps, as Krauss) unless a leader accelerates; then the
+// model's own follow speed from SUMO's maxSpeed1s. Capped by the own lane's desired speed v_max.
+double anticipate_follow_speed(const World& w, int i, const Neighbour& lead, double dist, double v_max,
+                               bool accelerating) {
   const CarFollowParams& p = w.cf_of(i);
-  const double v0 = std::min(w.net.lanes[lane].speed_mps * w.speed_factor[i], w.speed_cap_mps[i]);
+  const VehicleType& t = w.type_of(i);
   const double dt = w.cfg.step_length_s;
-  if (lead.slot < 0) return cf_free_speed(p, w.speed_mps[i], v0, dt);
-  return cf_follow_speed(p, w.speed_mps[i], w.speed_mps[lead.slot], w.type_of(lead.slot).decel_mps2, lead.gap_m, v0,
-                         dt);
+  double future;
+  if (accelerating) {
+    const double v1 = w.speed_mps[i] + t.accel_mps2 - t.accel_mps2 * dt;
+    future = lead.slot < 0 ? cf_follow_speed(p, v1, 0.0, 0.0, dist + t.min_gap_m, v_max, dt)
+                           : cf_follow_speed(p, v1, w.speed_mps[lead.slot], w.type_of(lead.slot).decel_mps2, lead.gap_m,
+                                             v_max, dt);
+  } else if (lead.slot < 0) {
+    future = safe_stop_speed_euler(dist, t.decel_mps2, t.tau_s, dt);
+  } else {
+    const double b = std::max(t.decel_mps2, w.type_of(lead.slot).decel_mps2);
+    future = safe_stop_speed_euler(lead.gap_m - t.min_gap_m + brake_gap_euler(w.speed_mps[lead.slot], b, 0.0, dt),
+                                   t.decel_mps2, t.tau_s, dt);
+  }
+  return std::min(v_max, future);
 }
 
-double anticipated_speed(const World& w, int i, int lane) {
-  return anticipated_speed(w, i, lane, leader_ahead(w, w.route[i], lane, w.pos_m[i], kNeighbourLookAround_m, i));
+// Anticipated speeds on the own lane and on neighbour lane n (LC2013: "acceleratingLeader" when either
+// leader accelerates). Lengths are SUMO's bestLanes lengths from the lane start.
+struct LaneSpeeds {
+  double this_v = 0.0, neigh_v = 0.0;
+};
+
+LaneSpeeds lane_speeds(const World& w, int i, int n, const Neighbour& own_lead, const Neighbour& neigh_lead) {
+  const bool accelerating = (neigh_lead.slot >= 0 && w.accel_mps2[neigh_lead.slot] > 0.0) ||
+                            (own_lead.slot >= 0 && w.accel_mps2[own_lead.slot] > 0.0);
+  const double v_max = w.max_speed(i);
+  const int route = w.route[i];
+  LaneSpeeds s;
+  s.neigh_v = anticipate_follow_speed(w, i, neigh_lead, w.routes.best_lanes_length(route, n), v_max, accelerating);
+  s.this_v = anticipate_follow_speed(w, i, own_lead, w.routes.best_lanes_length(route, w.lane[i]), v_max, accelerating);
+  return s;
 }
 
 // On the own lane the leader is the next vehicle in the lane order (or found beyond the lane end).
@@ -109,10 +137,8 @@ Want strategic_want(const World& w, int i) {
   // Urgency counts the queue on the best lane as used up (SUMO's usableDist, JAM_FACTOR 1).
   const double usable = left_space - occupation(w, route, best);
   const double la_dist = strategic_lookahead(w, i, dir);
-  Want want{dir, Reason::Strategic, usable / lanes_to_cross < la_dist, left_space, lanes_to_cross};
-  // A strategic change far from the lane end is only made when it costs no speed.
-  if (!want.urgent && anticipated_speed(w, i, neighbour(w, lane, dir)) < anticipated_speed(w, i, lane)) return {};
-  return want;
+  // Not urgent: made only when it costs no speed, decided after speed gain and keep right.
+  return {dir, Reason::Strategic, usable / lanes_to_cross < la_dist, left_space, lanes_to_cross};
 }
 
 // LC2013's strategic "stay" rules for a non-urgent change towards `target`: not away from the best lane
@@ -177,87 +203,64 @@ OvertakeRight no_overtaking_on_the_right(World& w, int i, int left) {
   return r;
 }
 
-Want tactical_want(World& w, int i, const OvertakeRight& ovr) {
-  const int lane = w.lane[i];
+// LC2013's speed gain and keep right towards neighbour lane n in direction dir (right is looked at
+// first), and a pending non-urgent strategic change in that direction when it costs no speed.
+Want tactical_want(World& w, int i, int dir, int n, const OvertakeRight& ovr, const Neighbour& own_lead,
+                   bool strategic_this_way) {
   const VehicleType& t = w.type_of(i);
   const double dt = w.cfg.step_length_s;
-  const int right = neighbour(w, lane, -1), left = neighbour(w, lane, 1);
-  const bool right_ok = right >= 0 && keeps_route(w, i, lane, right) && !strategic_stay(w, i, -1, right);
-  const bool left_ok = left >= 0 && keeps_route(w, i, lane, left) && !strategic_stay(w, i, 1, left);
-  if (!right_ok && !left_ok) return {};  // SUMO keeps the gain and keep-right memories here
   const double v = w.speed_mps[i];
-  const Neighbour own_lead = own_lane_leader(w, i);
-  const double v_this = anticipated_speed(w, i, lane, own_lead);
-  // With no leader ahead on the own lane no neighbour lane of the same speed limit can be faster.
-  const bool own_free = own_lead.slot < 0;
-  Neighbour right_lead;
-  bool right_lead_known = false;
-  auto leader_on = [&](int n) {
-    if (n != right) return leader_ahead(w, w.route[i], n, w.pos_m[i], kNeighbourLookAround_m, i);
-    if (!right_lead_known) right_lead = leader_ahead(w, w.route[i], n, w.pos_m[i], kNeighbourLookAround_m, i);
-    right_lead_known = true;
-    return right_lead;
-  };
-  // The IDM speed grows with the gap and with the leader's speed, so a neighbour lane of the same limit
-  // whose leader is closer and slower than ours cannot be faster: skip the evaluation (same result).
-  auto neighbour_speed = [&](int n) {
-    const bool same_limit = w.net.lanes[n].speed_mps <= w.net.lanes[lane].speed_mps;
-    if (own_free && same_limit) return v_this;
-    const Neighbour lead = leader_on(n);
-    if (same_limit && lead.slot >= 0 && lead.gap_m <= own_lead.gap_m &&
-        w.speed_mps[lead.slot] <= w.speed_mps[own_lead.slot])
-      return v_this;
-    return anticipated_speed(w, i, n, lead);
-  };
-  // Speed gain needs the neighbours' anticipated speeds only when it can trigger (lcSpeedGain > 0), and
-  // the right lane's only below the no-overtaking-on-the-right speed (above it v_right <= v_this).
-  const bool gain_possible = t.lc_speed_gain > 0.0;
-  const double v_left = left_ok && gain_possible ? neighbour_speed(left) : 0.0;
-  const double v_this_left = std::min(v_this, ovr.v_safe);  // held behind a slower left leader
-  double v_right = right_ok && gain_possible && v < kOvertakeRightSpeed_mps ? neighbour_speed(right) : 0.0;
-  if (v >= kOvertakeRightSpeed_mps) v_right = std::min(v_right, v_this);  // no overtaking on the right
+  const int route = w.route[i], lane = w.lane[i];
+  const Neighbour neigh_lead = leader_ahead(w, route, n, w.pos_m[i], kNeighbourLookAround_m, i);
+  LaneSpeeds s = lane_speeds(w, i, n, own_lead, neigh_lead);
+  if (dir > 0) s.this_v = std::min(s.this_v, ovr.v_safe);
+  const double rel_gain = (s.neigh_v - s.this_v) / std::max(s.neigh_v, kRelGainMinSpeed_mps);
+  const double gain_param = std::max(kNumericalEps, t.lc_speed_gain);
+  const double thr_left = kSpeedGainThreshold / gain_param;
+  const double thr_right = (kSpeedGainThreshold / kSpeedGainRight) / gain_param;
+  const double neigh_dist = w.routes.best_lanes_length(route, n);
+  const bool long_enough = neigh_dist / std::max(kMinSpeedForTime_mps, v) > kSpeedGainMinAhead_s;
   double& sg = w.speed_gain_prob[i];
-  bool gain = false;
-  if (left_ok && v_left > v_this_left) {
-    sg += dt * (v_left - v_this_left) / std::max(v_left, kRelGainMinSpeed_mps);
-    gain = true;
-  }
-  if (right_ok && v_right > v_this) {
-    sg -= dt * (v_right - v_this) / std::max(v_right, kRelGainMinSpeed_mps);
-    gain = true;
-  }
-  if (!gain) sg *= dt == 1.0 ? 0.5 : std::pow(0.5, dt);
-  if (t.lc_speed_gain > 0.0) {
-    const double thr_left = kSpeedGainThreshold / t.lc_speed_gain;
-    const double thr_right = (kSpeedGainThreshold / kSpeedGainRight) / t.lc_speed_gain;
-    // SUMO measures the neighbour's length from the lane start here (neighDist / v > 20 s).
-    auto long_enough = [&](int n) {
-      return w.routes.best_lanes_length(w.route[i], n) / std::max(kMinSpeedForTime_mps, v) > kSpeedGainMinAhead_s;
-    };
-    if (right_ok && sg < -thr_right && long_enough(right)) return {-1, Reason::SpeedGain, false};
-    if (left_ok && sg > thr_left && (v_left > v_this_left || ovr.push_left) && long_enough(left))
+  if (dir < 0) {
+    if (s.this_v - kRightSlowerTolerance_mps > s.neigh_v) {
+      if (sg < 0.0) sg *= std::pow(0.5, dt);
+    } else {
+      // SUMO also lets a small loss on the right push the wish left here (sg -= a negative gain).
+      if (sg < 0.0 || rel_gain > 0.0) sg -= dt * rel_gain;
+      // Keep right (the legacy acceptance time): the urge grows with the time one could drive at full
+      // speed on the right lane.
+      const double v_max = std::max(1.0, w.max_speed(i));
+      const double acceptance = 7.0 * (v_max / w.net.lanes[lane].speed_mps) * std::max(1.0, v);
+      double full_gap = std::max(0.0, neigh_dist - brake_gap_euler(v_max, t.decel_mps2, t.tau_s, dt));
+      double full_seconds = std::min(acceptance, full_gap / v_max);
+      if (neigh_lead.slot >= 0 && w.speed_mps[neigh_lead.slot] < v_max) {
+        const double v_l = w.speed_mps[neigh_lead.slot];
+        const double secure = cf_secure_gap(w.cf_of(i), v_max, v_l, w.type_of(neigh_lead.slot).decel_mps2, dt);
+        full_gap = std::max(0.0, std::min(full_gap, neigh_lead.gap_m - t.min_gap_m - secure));
+        full_seconds = std::min(full_seconds, full_gap / (v_max - v_l));
+      }
+      // Not congested and a slower lane leader: overtaking it on the right is not allowed, stay.
+      if (v >= kOvertakeRightSpeed_mps && own_lead.slot >= 0 && w.max_speed(own_lead.slot) < v_max) {
+        full_gap = std::min(full_gap, own_lead.gap_m - t.min_gap_m);
+        full_seconds = std::min(full_seconds, full_gap / (v_max - w.speed_mps[own_lead.slot]));
+        sg += dt * (v_max - w.max_speed(own_lead.slot)) / std::max(v_max, kRelGainMinSpeed_mps);
+      }
+      w.keep_right_prob[i] += dt * (full_seconds / acceptance) / kKeepRightTime_s;
+      if (t.lc_keep_right > 0.0 && w.keep_right_prob[i] * t.lc_keep_right > 1.0) return {-1, Reason::KeepRight, false};
+    }
+    if (sg < -thr_right && long_enough) return {-1, Reason::SpeedGain, false};
+  } else {
+    if (s.this_v > s.neigh_v) {
+      if (sg > 0.0) sg *= std::pow(0.5, dt);
+    } else if (s.this_v == s.neigh_v) {
+      if (sg > 0.0) sg *= std::pow(0.8, dt);
+    } else {
+      sg += dt * rel_gain;
+    }
+    if (sg > thr_left && (rel_gain > kNumericalEps || ovr.push_left) && long_enough)
       return {1, Reason::SpeedGain, false};
   }
-  // Keep right (LC2013's legacy acceptance time): the urge grows with the time one could drive at
-  // full speed on the right lane.
-  if (right_ok && t.lc_keep_right > 0.0) {
-    const double v_max = std::max(1.0, w.max_speed(i));
-    const double acceptance = 7.0 * (v_max / w.net.lanes[lane].speed_mps) * std::max(1.0, v);
-    const double neigh_dist = w.routes.best_lanes_length(w.route[i], right);  // from the lane start, as SUMO
-    double full_gap = std::max(0.0, neigh_dist - brake_gap_euler(v_max, t.decel_mps2, t.tau_s, dt));
-    double full_seconds = std::min(acceptance, full_gap / v_max);
-    const Neighbour lead = leader_on(right);
-    if (lead.slot >= 0 && w.speed_mps[lead.slot] < v_max) {
-      const double secure =
-          cf_secure_gap(w.cf_of(i), v_max, w.speed_mps[lead.slot], w.type_of(lead.slot).decel_mps2, dt);
-      full_gap = std::max(0.0, std::min(full_gap, lead.gap_m - t.min_gap_m - secure));
-      full_seconds = std::min(full_seconds, full_gap / (v_max - w.speed_mps[lead.slot]));
-    }
-    w.keep_right_prob[i] += dt * (full_seconds / acceptance) / kKeepRightTime_s;
-    if (w.keep_right_prob[i] * t.lc_keep_right > 1.0) return {-1, Reason::KeepRight, false};
-  } else {
-    w.keep_right_prob[i] = 0.0;
-  }
+  if (strategic_this_way && rel_gain >= 0.0 && (dir < 0 ? sg < 0.0 : sg > 0.0)) return {dir, Reason::Strategic, false};
   return {};
 }
 
@@ -351,6 +354,8 @@ void consider_vehicle(World& w, int i) {
   slow_down_for_blocked(w, i, w.last_blocked[lane]);
   if (w.first_blocked[lane] != w.last_blocked[lane]) slow_down_for_blocked(w, i, w.first_blocked[lane]);
   Want want = strategic_want(w, i);
+  const int pending_strategic = want.urgent ? 0 : want.dir;  // a non-urgent strategic wish, decided last
+  if (!want.urgent) want = {};
   if (want.dir == 0 && w.lc_request_dir[i] != 0) {
     const int target = neighbour(w, lane, w.lc_request_dir[i]);
     if (target >= 0 && keeps_route(w, i, lane, target)) want = {w.lc_request_dir[i], Reason::Command, false};
@@ -359,32 +364,51 @@ void consider_vehicle(World& w, int i) {
   OvertakeRight ovr;
   if (!(want.urgent && want.dir > 0)) ovr = no_overtaking_on_the_right(w, i, neighbour(w, lane, 1));
   if (want.dir == 0 && !w.policy_controlled[i]) want = cooperative_want(w, i);
-  if (want.dir == 0 && !w.policy_controlled[i]) want = tactical_want(w, i, ovr);
-  // A pending strategic or commanded change shows its direction; otherwise the route's next turn.
-  w.turn_signal[i] = static_cast<int8_t>(
-      want.reason == Reason::Strategic || want.reason == Reason::Command ? want.dir : w.route_signal[i]);
-  if (want.dir == 0) return;
-
-  const int target = neighbour(w, lane, want.dir);
-  const Safety s = check_change(w, i, target);
-  if (s.safe) {
+  // A strategic or commanded change shows its direction; otherwise the route's next turn.
+  const int signal_dir =
+      want.reason == Reason::Command || want.reason == Reason::Strategic ? want.dir : pending_strategic;
+  w.turn_signal[i] = static_cast<int8_t>(signal_dir != 0 ? signal_dir : w.route_signal[i]);
+  auto try_change = [&](const Want& wt, const Safety& s, int target) {
+    if (!s.safe) return false;
     execute_change(w, i, target);
-    if (want.reason == Reason::Command) w.lc_request_dir[i] = 0;
+    if (wt.reason == Reason::Command) w.lc_request_dir[i] = 0;
     w.turn_signal[i] = w.route_signal[i];
+    return true;
+  };
+  if (want.dir != 0) {
+    const int target = neighbour(w, lane, want.dir);
+    const Safety s = check_change(w, i, target);
+    if (try_change(want, s, target) || !want.urgent) return;
+    w.last_blocked[target] = i;
+    if (w.first_blocked[target] < 0) w.first_blocked[target] = i;
+    UrgentChange c;
+    c.dir = want.dir;
+    c.left_space_m = want.left_space_m;
+    c.lanes_to_cross = want.lanes_to_cross;
+    c.lead = s.lead;
+    c.follow = s.follow;
+    c.blocked_by_lead = s.blocked_by_lead;
+    c.blocked_by_follow = s.blocked_by_follow;
+    ask_for_help(w, i, c);
     return;
   }
-  if (!want.urgent) return;
-  w.last_blocked[target] = i;
-  if (w.first_blocked[target] < 0) w.first_blocked[target] = i;
-  UrgentChange c;
-  c.dir = want.dir;
-  c.left_space_m = want.left_space_m;
-  c.lanes_to_cross = want.lanes_to_cross;
-  c.lead = s.lead;
-  c.follow = s.follow;
-  c.blocked_by_lead = s.blocked_by_lead;
-  c.blocked_by_follow = s.blocked_by_follow;
-  ask_for_help(w, i, c);
+  // Tactical wishes, right first then left (MSLaneChanger). Policy-controlled AVs have none of their own,
+  // only the pending strategic change when it costs no speed.
+  const Neighbour own_lead = own_lane_leader(w, i);
+  for (int dir : {-1, 1}) {
+    const int n = neighbour(w, lane, dir);
+    if (n < 0 || !keeps_route(w, i, lane, n) || strategic_stay(w, i, dir, n)) continue;
+    Want wt;
+    if (w.policy_controlled[i]) {
+      if (pending_strategic != dir) continue;
+      const LaneSpeeds ls =
+          lane_speeds(w, i, n, own_lead, leader_ahead(w, w.route[i], n, w.pos_m[i], kNeighbourLookAround_m, i));
+      if (ls.neigh_v >= ls.this_v) wt = {dir, Reason::Strategic, false};
+    } else {
+      wt = tactical_want(w, i, dir, n, ovr, own_lead, pending_strategic == dir);
+    }
+    if (wt.dir != 0 && try_change(wt, check_change(w, i, n), n)) return;
+  }
 }
 
 // Vehicles of an edge, most downstream first, ties to the rightmost lane: a merge of the lanes'

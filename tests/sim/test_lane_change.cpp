@@ -73,9 +73,13 @@ TEST_CASE("a blocked merger stops short of the dead end where SUMO does and wait
   auto w = test::empty_world("on_ramp");
   const int target = lane_index(*w, "merge_1");
   const int route = route_index(*w, "freeway");
-  // A standing column on the target lane (vehicles 7.5 m apart, held by speed caps of 0).
-  for (double pos = 7.0; pos < w->net.lanes[target].length_m; pos += 7.5)
-    set_speed_cap(*w, w->spawn_vehicle(route, VehicleKind::Human, target, pos, 0.0), 0.0);
+  // A standing column on the target lane (vehicles 7.5 m apart, held by speed caps of 0; as in the SUMO
+  // run they make no lane changes of their own: SUMO's laneChangeMode 0, our policy_controlled flag).
+  for (double pos = 7.0; pos < w->net.lanes[target].length_m; pos += 7.5) {
+    const int c = w->spawn_vehicle(route, VehicleKind::Human, target, pos, 0.0);
+    set_speed_cap(*w, c, 0.0);
+    w->policy_controlled[c] = 1;
+  }
   const int acc = lane_index(*w, "merge_0");
   const int ego = w->spawn_vehicle(route_index(*w, "ramp"), VehicleKind::Human, acc, 150.0, 15.0);
   // SUMO: it cannot overtake the column in the time left (LC2013 informLeader), so it falls in behind
