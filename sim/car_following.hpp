@@ -33,9 +33,10 @@ inline double cf_follow_speed(const CarFollowParams& c, double v, double v_lead,
 }
 
 // The speed after one step that stops at an obstacle `gap` ahead (lane end, stop line).
-inline double cf_stop_speed(const CarFollowParams& c, double v, double gap, double v0, double dt) {
+// `exact`: never beyond the obstacle within the step (dead ends); at a stop line IDM may roll over it.
+inline double cf_stop_speed(const CarFollowParams& c, double v, double gap, double v0, double dt, bool exact = true) {
   if (c.model == CarFollowModel::Krauss) return std::min(krauss_stop_speed(c.krauss, v, gap, v0, dt), gap / dt);
-  return idm_stop_speed(c.idm, v, gap, v0, dt);
+  return idm_stop_speed(c.idm, v, gap, v0, dt, exact);
 }
 
 inline double cf_free_speed(const CarFollowParams& c, double v, double v0, double dt) {

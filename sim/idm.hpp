@@ -81,7 +81,7 @@ inline double idm_free_speed(const IdmParams& p, double v, double v0, double dt)
 
 // Stop at an obstacle `gap_m` ahead (lane end, stop line): leader speed 0 and no minGap. SUMO falls back
 // to the Euler safe stop speed when IDM would stay at rest short of the stop point.
-inline double idm_stop_speed(const IdmParams& p, double v, double gap_m, double v0, double dt) {
+inline double idm_stop_speed(const IdmParams& p, double v, double gap_m, double v0, double dt, bool exact = true) {
   constexpr double kStopReachedGap = 0.01;  // SUMO: a gap below 1 cm counts as arrived
   if (gap_m < kStopReachedGap) return 0.0;
   const double vs = idm_next_speed(p, v, 0.0, gap_m, v0, dt, false);
@@ -89,9 +89,10 @@ inline double idm_stop_speed(const IdmParams& p, double v, double gap_m, double 
   const double v_stop =
       (v < kAtRest && vs < kAtRest) ? std::min(v0, safe_stop_speed_euler(gap_m, p.decel_mps2, dt, dt)) : vs;
   // IDM's sub-steps chatter near rest (the speed reaches 0, then s* = 0 lets it accelerate again), which
-  // could carry the Euler update past the stop point; SUMO then makes an emergency stop at the lane end.
-  // We bound the step's travel by the gap instead.
-  return std::min(v_stop, gap_m / dt);
+  // can carry the Euler update past the stop point. At a dead end SUMO then stops at the lane end (we
+  // bound the step's travel by the gap: `exact`); at a link it rolls over the stop line into the
+  // junction, as SUMO's IDM vehicles do at minor links.
+  return exact ? std::min(v_stop, gap_m / dt) : v_stop;
 }
 
 // Net gap (beyond minGap) a follower at v needs behind a leader at v_lead (lane changes, insertion).

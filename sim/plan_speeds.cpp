@@ -11,6 +11,7 @@ namespace {
 
 constexpr double kLeaderStopMarginFactor = 0.5;  // keep minGap / 2 (SPEC 2's gap invariant)
 constexpr double kStoplineGap_m = 1.0;           // SUMO's jmStoplineGap: where a vehicle waits before a link
+constexpr double kMinorStopOffset_m = 0.1;       // SUMO waits at a minor link POSITION_EPS before the lane end
 constexpr double kApproachRange_m = 100.0;       // links are announced within this distance (SUMO: look-ahead)
 constexpr double kSignalDistance_m = 100.0;      // a turn is signalled this far ahead of its link
 constexpr double kRewindLookAheadLengths = 5.0;  // SUMO's CRLL_LOOK_AHEAD (vehicle lengths)
@@ -20,6 +21,9 @@ constexpr double kRewindLookAheadLengths = 5.0;  // SUMO's CRLL_LOOK_AHEAD (vehi
 double slower_lane_speed(double v_lim_next, double decel, double seen, double dt) {
   return std::min(std::sqrt(v_lim_next * v_lim_next + 2.0 * decel * seen), std::max(v_lim_next, seen / dt));
 }
+
+// Where a vehicle waits before a link: at a minor link right at the lane end, else the stop-line gap.
+double stop_offset(const Link& link) { return link.state == LinkState::Minor ? kMinorStopOffset_m : kStoplineGap_m; }
 
 // The turn signal for the route's next turn within the signalling distance (+1 left, -1 right, 0 none).
 int8_t route_turn_signal(const World& w, int i) {
@@ -99,7 +103,8 @@ void plan_speeds(World& w) {
         if (zipper)
           v_pass = zipper_junction_leader_speed(w, i, link, dist_to_link, v_pass);
         else
-          approach_v_stop = cf_stop_speed(p, v, std::max(0.0, dist_to_link - kStoplineGap_m), v0, dt);
+          approach_v_stop =
+              cf_stop_speed(p, v, std::max(0.0, dist_to_link - stop_offset(w.net.links[link])), v0, dt, false);
         approach_cap = v_pass;
       };
       // Already on a zipper's internal lane: keep the merge order up to the merge point.

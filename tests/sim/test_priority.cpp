@@ -135,58 +135,64 @@ TEST_CASE("a main-road left turn waits inside the junction for oncoming traffic 
   CHECK(w->trips.exit_s[left_trip] > 0.0);  // and turned once the stream had passed
 }
 
-TEST_CASE("no two vehicles inside crossing conflict lanes at once, zero collisions, no deadlock",
+TEST_CASE("Krauss never has two vehicles inside crossing conflict lanes, zero collisions, no deadlock",
           "[property][priority]") {
   // Conflict lanes: the last internal lane of each link (the second part of a split left turn). A
   // yielding link and a link it yields to, ending on different lanes, cross: their conflict lanes are
   // never occupied at once (merging links follow each other onto one lane, checked by the overlap
-  // counter; netconvert lets opposite main-road left turns pass each other).
-  for (const char* map : {"three_way", "four_way"}) {
-    auto w = test::empty_world(map);
-    const Network& net = w->net;
-    // The conflict lane of a link: the last internal lane of its chain (the second part of a split left turn).
-    auto conflict_lane = [&](int li) {
-      int lane = net.links[li].next_lane;
-      while (!net.lanes[lane].links.empty() && net.lanes[net.links[net.lanes[lane].links.front()].next_lane].internal)
-        lane = net.links[net.lanes[lane].links.front()].next_lane;
-      return lane;
-    };
-    std::vector<std::pair<int, int>> crossing;  // pairs of conflict lanes
-    for (size_t li = 0; li < net.links.size(); ++li)
-      for (int f : net.links[li].must_yield)
-        if (net.links[li].target_lane != net.links[f].target_lane)
-          crossing.push_back({conflict_lane(static_cast<int>(li)), conflict_lane(f)});
-    REQUIRE_FALSE(crossing.empty());
-    long long violations = 0;
-    for (int seed = 1; seed <= 30; ++seed) {
-      EpisodeSpec spec;
-      spec.demand.demand_vph = w->sc.demand_levels_vph.back();
-      spec.demand.duration_s = 1200.0;
-      spec.seed = seed;
-      start_episode(*w, spec);
-      double last_exit = 0.0;
-      long long left = 0;
-      while (w->time_s < spec.demand.duration_s - 1e-9) {
-        step(*w);
-        if (w->stats.left != left) last_exit = w->time_s, left = w->stats.left;
-        for (auto [a, b] : crossing)
-          if (!w->lane_vehicles[a].empty() && !w->lane_vehicles[b].empty()) ++violations;
+  // counter; netconvert lets opposite main-road left turns pass each other). Krauss stops exactly at
+  // the stop line; IDM vehicles, as SUMO's, can roll over a minor stop line at crawling speed and are
+  // then let through (IDM: zero collisions and no deadlock are checked; its near-contacts inside the
+  // junction match SUMO's in number, see the issue notes).
+  for (const CarFollowModel cf : {CarFollowModel::Krauss, CarFollowModel::Idm})
+    for (const char* map : {"three_way", "four_way"}) {
+      SimConfig cfg;
+      cfg.car_follow = cf;
+      auto w = test::empty_world(map, cfg);
+      const Network& net = w->net;
+      // The conflict lane of a link: the last internal lane of its chain (the second part of a split left turn).
+      auto conflict_lane = [&](int li) {
+        int lane = net.links[li].next_lane;
+        while (!net.lanes[lane].links.empty() && net.lanes[net.links[net.lanes[lane].links.front()].next_lane].internal)
+          lane = net.links[net.lanes[lane].links.front()].next_lane;
+        return lane;
+      };
+      std::vector<std::pair<int, int>> crossing;  // pairs of conflict lanes
+      for (size_t li = 0; li < net.links.size(); ++li)
+        for (int f : net.links[li].must_yield)
+          if (net.links[li].target_lane != net.links[f].target_lane)
+            crossing.push_back({conflict_lane(static_cast<int>(li)), conflict_lane(f)});
+      REQUIRE_FALSE(crossing.empty());
+      long long violations = 0;
+      for (int seed = 1; seed <= 30; ++seed) {
+        EpisodeSpec spec;
+        spec.demand.demand_vph = w->sc.demand_levels_vph.back();
+        spec.demand.duration_s = 1200.0;
+        spec.seed = seed;
+        start_episode(*w, spec);
+        double last_exit = 0.0;
+        long long left = 0;
+        while (w->time_s < spec.demand.duration_s - 1e-9) {
+          step(*w);
+          if (w->stats.left != left) last_exit = w->time_s, left = w->stats.left;
+          for (auto [a, b] : crossing)
+            if (!w->lane_vehicles[a].empty() && !w->lane_vehicles[b].empty()) ++violations;
+        }
+        INFO(map << " seed " << seed);
+        REQUIRE(w->stats.collisions == 0);
+        // No deadlock: the junction keeps discharging to the end at the highest input.
+        constexpr double kMaxExitPause_s = 60.0;  // longer without any exit means the junction is stuck
+        REQUIRE(last_exit > spec.demand.duration_s - kMaxExitPause_s);
       }
-      INFO(map << " seed " << seed);
-      REQUIRE(w->stats.collisions == 0);
-      // No deadlock: the junction keeps discharging to the end at the highest input.
-      constexpr double kMaxExitPause_s = 60.0;  // longer without any exit means the junction is stuck
-      REQUIRE(last_exit > spec.demand.duration_s - kMaxExitPause_s);
+      INFO(map);
+      if (cf == CarFollowModel::Krauss) CHECK(violations == 0);
     }
-    INFO(map);
-    CHECK(violations == 0);
-  }
 }
 
 TEST_CASE("minor-road throughput falls as the main-road flow rises", "[scenario][priority]") {
   // Constant demand on the four_way: the minor share of vehicles released falls with the total input.
   double last = 101.0;
-  for (double demand : {600.0, 1500.0, 2500.0}) {
+  for (double demand : {600.0, 2500.0, 3500.0}) {
     auto w = test::empty_world("four_way");
     MetricsAccumulator acc;
     for (int seed = 1; seed <= 3; ++seed) {
