@@ -75,14 +75,28 @@ struct LaneSpeeds {
   double this_v = 0.0, neigh_v = 0.0;
 };
 
-LaneSpeeds lane_speeds(const World& w, int i, int n, const Neighbour& own_lead, const Neighbour& neigh_lead) {
+// The own lane's anticipated speed depends on the neighbour only through the accelerating flag: kept
+// per flag for the two directions of one vehicle.
+struct OwnLaneSpeed {
+  double v[2] = {0.0, 0.0};
+  bool known[2] = {false, false};
+};
+
+LaneSpeeds lane_speeds(const World& w, int i, int n, const Neighbour& own_lead, const Neighbour& neigh_lead,
+                       OwnLaneSpeed& own) {
   const bool accelerating = (neigh_lead.slot >= 0 && w.accel_mps2[neigh_lead.slot] > 0.0) ||
                             (own_lead.slot >= 0 && w.accel_mps2[own_lead.slot] > 0.0);
   const double v_max = w.max_speed(i);
   const int route = w.route[i];
   LaneSpeeds s;
   s.neigh_v = anticipate_follow_speed(w, i, neigh_lead, w.routes.best_lanes_length(route, n), v_max, accelerating);
-  s.this_v = anticipate_follow_speed(w, i, own_lead, w.routes.best_lanes_length(route, w.lane[i]), v_max, accelerating);
+  const int k = accelerating ? 1 : 0;
+  if (!own.known[k]) {
+    own.v[k] =
+        anticipate_follow_speed(w, i, own_lead, w.routes.best_lanes_length(route, w.lane[i]), v_max, accelerating);
+    own.known[k] = true;
+  }
+  s.this_v = own.v[k];
   return s;
 }
 
@@ -171,11 +185,9 @@ struct OvertakeRight {
   bool push_left = false;  // it would have to brake for it soon: change left instead
 };
 
-OvertakeRight no_overtaking_on_the_right(World& w, int i, int left) {
+OvertakeRight no_overtaking_on_the_right(World& w, int i, const Neighbour& lead) {
   OvertakeRight r;
   const double v = w.speed_mps[i];
-  if (left < 0 || v < kOvertakeRightSpeed_mps) return r;
-  const Neighbour lead = leader_ahead(w, w.route[i], left, w.pos_m[i], kNeighbourLookAround_m, i);
   if (lead.slot < 0) return r;
   const int nv = lead.slot;
   const double v_l = w.speed_mps[nv];
@@ -206,13 +218,12 @@ OvertakeRight no_overtaking_on_the_right(World& w, int i, int left) {
 // LC2013's speed gain and keep right towards neighbour lane n in direction dir (right is looked at
 // first), and a pending non-urgent strategic change in that direction when it costs no speed.
 Want tactical_want(World& w, int i, int dir, int n, const OvertakeRight& ovr, const Neighbour& own_lead,
-                   bool strategic_this_way) {
+                   const Neighbour& neigh_lead, OwnLaneSpeed& own, bool strategic_this_way) {
   const VehicleType& t = w.type_of(i);
   const double dt = w.cfg.step_length_s;
   const double v = w.speed_mps[i];
   const int route = w.route[i], lane = w.lane[i];
-  const Neighbour neigh_lead = leader_ahead(w, route, n, w.pos_m[i], kNeighbourLookAround_m, i);
-  LaneSpeeds s = lane_speeds(w, i, n, own_lead, neigh_lead);
+  LaneSpeeds s = lane_speeds(w, i, n, own_lead, neigh_lead, own);
   if (dir > 0) s.this_v = std::min(s.this_v, ovr.v_safe);
   const double rel_gain = (s.neigh_v - s.this_v) / std::max(s.neigh_v, kRelGainMinSpeed_mps);
   const double gain_param = std::max(kNumericalEps, t.lc_speed_gain);
@@ -361,8 +372,19 @@ void consider_vehicle(World& w, int i) {
     if (target >= 0 && keeps_route(w, i, lane, target)) want = {w.lc_request_dir[i], Reason::Command, false};
   }
   // Not urgently on the way left: no overtaking on the right (a rule every driver keeps).
+  // The left lane's leader serves the no-overtaking rule and the left wish (no lane changes between).
+  const int left_lane = neighbour(w, lane, 1);
+  Neighbour left_lead;
+  bool left_lead_known = false;
+  auto neighbour_leader = [&](int n) {
+    if (n != left_lane) return leader_ahead(w, w.route[i], n, w.pos_m[i], kNeighbourLookAround_m, i);
+    if (!left_lead_known) left_lead = leader_ahead(w, w.route[i], n, w.pos_m[i], kNeighbourLookAround_m, i);
+    left_lead_known = true;
+    return left_lead;
+  };
   OvertakeRight ovr;
-  if (!(want.urgent && want.dir > 0)) ovr = no_overtaking_on_the_right(w, i, neighbour(w, lane, 1));
+  if (!(want.urgent && want.dir > 0) && left_lane >= 0 && v >= kOvertakeRightSpeed_mps)
+    ovr = no_overtaking_on_the_right(w, i, neighbour_leader(left_lane));
   if (want.dir == 0 && !w.policy_controlled[i]) want = cooperative_want(w, i);
   // A strategic or commanded change shows its direction; otherwise the route's next turn.
   const int signal_dir =
@@ -395,17 +417,17 @@ void consider_vehicle(World& w, int i) {
   // Tactical wishes, right first then left (MSLaneChanger). Policy-controlled AVs have none of their own,
   // only the pending strategic change when it costs no speed.
   const Neighbour own_lead = own_lane_leader(w, i);
+  OwnLaneSpeed own;
   for (int dir : {-1, 1}) {
     const int n = neighbour(w, lane, dir);
     if (n < 0 || !keeps_route(w, i, lane, n) || strategic_stay(w, i, dir, n)) continue;
     Want wt;
     if (w.policy_controlled[i]) {
       if (pending_strategic != dir) continue;
-      const LaneSpeeds ls =
-          lane_speeds(w, i, n, own_lead, leader_ahead(w, w.route[i], n, w.pos_m[i], kNeighbourLookAround_m, i));
+      const LaneSpeeds ls = lane_speeds(w, i, n, own_lead, neighbour_leader(n), own);
       if (ls.neigh_v >= ls.this_v) wt = {dir, Reason::Strategic, false};
     } else {
-      wt = tactical_want(w, i, dir, n, ovr, own_lead, pending_strategic == dir);
+      wt = tactical_want(w, i, dir, n, ovr, own_lead, neighbour_leader(n), own, pending_strategic == dir);
     }
     if (wt.dir != 0 && try_change(wt, check_change(w, i, n), n)) return;
   }
