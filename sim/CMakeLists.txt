@@ -14,6 +14,7 @@ add_library(fastsim_sim
   priority.cpp
   zipper.cpp
   lane_change_help.cpp
+  lane_change_wants.cpp
   move_vehicles.cpp
   change_lanes.cpp
   insert_vehicles.cpp

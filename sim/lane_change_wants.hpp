@@ -1,0 +1,65 @@
+// LC2013's motivations to change lanes, as SUMO 1.15 evaluates them for one vehicle and direction:
+// strategic (with urgency and the "stay" rules), cooperative, speed gain, keep right, and the ban on
+// overtaking on the right. The lane-change phase (sim/change_lanes.cpp) orders vehicles, checks safety
+// and executes; the negotiation of a blocked urgent change is in sim/lane_change_help.hpp.
+#pragma once
+#include "sim/neighbours.hpp"
+#include "sim/world.hpp"
+
+namespace fastsim {
+
+constexpr double kNeighbourLookAround_m = 200.0;        // how far leaders / followers are searched on a target lane
+constexpr double kLookAheadSpeedMemory = 0.9;           // LC2013's LOOK_AHEAD_SPEED_MEMORY
+constexpr double kOvertakeRightSpeed_mps = 60.0 / 3.6;  // no overtaking on the right above this speed
+
+enum class Reason { None, Strategic, Command, Cooperative, SpeedGain, KeepRight };
+
+struct Want {
+  int dir = 0;  // -1 right, +1 left
+  Reason reason = Reason::None;
+  bool urgent = false;
+  double left_space_m = 0.0;  // strategic: room left on the current lane's continuation
+  int lanes_to_cross = 1;
+};
+
+// Anticipated speeds on the own lane and on neighbour lane n (LC2013: "acceleratingLeader" when either
+// leader accelerates). Lengths are SUMO's bestLanes lengths from the lane start.
+struct LaneSpeeds {
+  double this_v = 0.0, neigh_v = 0.0;
+};
+
+// The own lane's anticipated speed depends on the neighbour only through the accelerating flag: kept
+// per flag for the two directions of one vehicle.
+struct OwnLaneSpeed {
+  double v[2] = {0.0, 0.0};
+  bool known[2] = {false, false};
+};
+
+// LC2013's ban on overtaking on the right while not congested: behind-and-right of a slower vehicle on
+// the left lane, stay behind it (speed advice, braking at most b) and build up the wish to move left.
+struct OvertakeRight {
+  double v_safe = kNoCap;  // the speed that stays behind the left leader
+  bool push_left = false;  // it would have to brake for it soon: change left instead
+};
+
+int lc_neighbour(const World& w, int lane, int dir);  // -1 right, +1 left; -1 if none
+// On the own lane the leader is the next vehicle in the lane order (or found beyond the lane end).
+Neighbour own_lane_leader(const World& w, int i);
+// Whether `target` keeps the route at least as well as `from` (no lane that ends or leads elsewhere).
+bool keeps_route(const World& w, int i, int from, int target);
+// The strategic wish towards the route's best lane (urgent or not; dir 0 if on a best lane).
+Want strategic_want(const World& w, int i);
+// LC2013's strategic stay rules for a non-urgent change towards `target`.
+bool strategic_stay(const World& w, int i, int dir, int target);
+// Behind-and-right of a slower left-lane vehicle `lead` while not congested: stay behind it.
+OvertakeRight no_overtaking_on_the_right(World& w, int i, const Neighbour& lead);
+// A vehicle marked as blocking an urgent changer moves out of its way.
+Want cooperative_want(const World& w, int i);
+// Anticipated speeds on the own lane and on neighbour lane n.
+LaneSpeeds lane_speeds(const World& w, int i, int n, const Neighbour& own_lead, const Neighbour& neigh_lead,
+                       OwnLaneSpeed& own);
+// Speed gain and keep right towards n in direction dir, then a pending non-urgent strategic change.
+Want tactical_want(World& w, int i, int dir, int n, const OvertakeRight& ovr, const Neighbour& own_lead,
+                   const Neighbour& neigh_lead, OwnLaneSpeed& own, bool strategic_this_way);
+
+}  // namespace fastsim
