@@ -12,7 +12,7 @@ namespace {
 constexpr double kLeaderStopMarginFactor = 0.5;  // keep minGap / 2 (SPEC 2's gap invariant)
 constexpr double kStoplineGap_m = 1.0;           // SUMO's jmStoplineGap: where a vehicle waits before a link
 constexpr double kMinorStopOffset_m = 0.1;       // SUMO waits at a minor link POSITION_EPS before the lane end
-constexpr double kApproachRange_m = 100.0;       // links are announced within this distance (SUMO: look-ahead)
+constexpr double kApproachRange_m = 1000.0;      // announce every link of the look-ahead (SUMO's lfLinks)
 constexpr double kSignalDistance_m = 100.0;      // a turn is signalled this far ahead of its link
 constexpr double kRewindLookAheadLengths = 5.0;  // SUMO's CRLL_LOOK_AHEAD (vehicle lengths)
 
