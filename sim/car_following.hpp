@@ -58,7 +58,8 @@ inline double cf_insertion_speed(const CarFollowParams& c, double net_gap, doubl
   return idm_insertion_speed(c.idm, net_gap, v_lead);
 }
 
-// The insertion speed behind a leader (SUMO's insertionFollowSpeed), starting from the desired v.
+// The insertion speed behind a leader (SUMO's insertionFollowSpeed), starting from the desired v: IDM
+// steps down from it; Krauss takes the Euler safe speed (maximumSafeFollowSpeed on insertion).
 inline double cf_insertion_follow_speed(const CarFollowParams& c, double v, double net_gap, double v_lead,
                                         double b_lead, double v0, double dt) {
   if (c.model == CarFollowModel::Krauss) return std::min(v, cf_insertion_speed(c, net_gap, v_lead, b_lead, dt));

@@ -67,7 +67,6 @@ void execute_change(World& w, int i, int target) {
 // waiting ahead of it on the neighbour lane stays behind it, so that it can merge in.
 void slow_down_for_blocked(World& w, int i, int blocked) {
   if (blocked < 0 || blocked == i) return;
-  constexpr double kPositionEps_m = 0.1;
   const VehicleType& t = w.type_of(i);
   const double gap = w.pos_m[blocked] - w.length_m[blocked] - w.pos_m[i] - t.min_gap_m;
   if (gap <= kPositionEps_m || w.speed_mps[i] >= t.decel_mps2 * w.cfg.step_length_s) return;
@@ -106,7 +105,7 @@ void consider_vehicle(World& w, int i) {
     return left_lead;
   };
   OvertakeRight ovr;
-  if (!(want.urgent && want.dir > 0) && left_lane >= 0 && v >= kOvertakeRightSpeed_mps)
+  if (!(want.urgent && want.dir > 0) && left_lane >= 0 && v >= kCongestedSpeed_mps)
     ovr = no_overtaking_on_the_right(w, i, neighbour_leader(left_lane));
   if (want.dir == 0 && !w.policy_controlled[i]) want = cooperative_want(w, i);
   // A strategic or commanded change shows its direction; otherwise the route's next turn.

@@ -48,13 +48,7 @@ bool try_insert(World& w, int trip_id) {
     if (net_gap < 0.0) return false;
     const int leader = chosen_leader.slot;
     v = cf_insertion_follow_speed(p, v, net_gap, w.speed_mps[leader], w.type_of(leader).decel_mps2, v, dt);
-    // Krauss: also able to stop behind the leader should it brake at its own decel (Euler braking
-    // distances), SUMO's own Krauss insertion rule. IDM inserts at its insertionFollowSpeed only.
-    if (p.model == CarFollowModel::Krauss) {
-      const double leader_stop = brake_gap_euler(w.speed_mps[leader], w.type_of(leader).decel_mps2, 0.0, dt);
-      v = std::min(v, safe_stop_speed_euler(net_gap + leader_stop, type.decel_mps2, type.tau_s, dt));
-    }
-    // And, close behind a leader, survive its emergency stop with one step of reaction (our addition to
+    // Close behind a leader, also survive its emergency stop with one step of reaction (our addition to
     // SUMO's check: IDM leaders at the tail of a stop-and-go queue do brake at emergencyDecel, and an
     // insertion a few metres behind such a leader at its IDM secure gap could not avoid it).
     const double e_lead = w.type_of(leader).emergency_decel_mps2;

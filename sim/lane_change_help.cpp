@@ -13,13 +13,10 @@ namespace fastsim {
 namespace {
 
 constexpr double kUrgency = 2.0;                    // LC2013's URGENCY: remaining time is halved
-constexpr double kHelpOvertake_mps = 10.0 / 3.6;    // HELP_OVERTAKE
 constexpr double kMinFallBehind_mps2 = 7.0 / 3.6;   // MIN_FALLBEHIND: least decel to fall behind a leader
 constexpr double kHelpDecelFactor = 1.0;            // the follower helps with 1 s of its decel
 constexpr double kCutInLeftSpeed_mps = 27.0;        // CUT_IN_LEFT_SPEED_THRESHOLD
 constexpr double kMaxOnRampLength_m = 200.0;        // MAX_ONRAMP_LENGTH: longer lanes count as on-ramps
-constexpr double kCongestedSpeed_mps = 60.0 / 3.6;  // MSVehicle::congested
-constexpr double kPositionEps_m = 0.1;              // POSITION_EPS
 constexpr double kAdviceTolerance_mps = 1e-9;       // rounding slack when comparing with the braking floor
 constexpr double kStepsPerSecondConfusion = 0.001;  // STEPS2TIME applied to a value already in seconds
 

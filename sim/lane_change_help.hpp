@@ -9,6 +9,11 @@
 
 namespace fastsim {
 
+// LC2013 constants shared by the negotiation and the motivations.
+constexpr double kHelpOvertake_mps = 10.0 / 3.6;    // HELP_OVERTAKE
+constexpr double kCongestedSpeed_mps = 60.0 / 3.6;  // MSVehicle::congested(); no overtaking on the right above
+constexpr double kPositionEps_m = 0.1;              // POSITION_EPS
+
 struct UrgentChange {
   int dir = 0;                // -1 right, +1 left
   double left_space_m = 0.0;  // from the front to the end of the current lane's continuation

@@ -11,16 +11,15 @@
 namespace fastsim {
 namespace {
 
-constexpr double kSameContinuation_m = 0.5;       // lanes continuing within this count as equally good
-constexpr double kStrategicLookAhead_s = 10.0;    // LC2013: laDist = lookAheadSpeed * 10 s * lcStrategic ...
-constexpr double kLookAheadLeft = 2.0;            // lcLookaheadLeft
-constexpr double kSpeedGainThreshold = 0.2;       // change left when the gain probability exceeds 0.2 / lcSpeedGain
-constexpr double kSpeedGainRight = 0.1;           // lcSpeedGainRight: right threshold is (0.2 / 0.1) / lcSpeedGain
-constexpr double kKeepRightTime_s = 5.0;          // LC2013's KEEP_RIGHT_TIME
-constexpr double kSpeedGainMinAhead_s = 20.0;     // the target lane must continue this long at current speed
-constexpr double kMinSpeedForTime_mps = 0.1;      // SUMO's floor when dividing a distance by the speed
-constexpr double kRelGainMinSpeed_mps = 10.0;     // RELGAIN_NORMALIZATION_MIN_SPEED
-constexpr double kHelpOvertake_mps = 10.0 / 3.6;  // HELP_OVERTAKE
+constexpr double kSameContinuation_m = 0.5;     // lanes continuing within this count as equally good
+constexpr double kStrategicLookAhead_s = 10.0;  // LC2013: laDist = lookAheadSpeed * 10 s * lcStrategic ...
+constexpr double kLookAheadLeft = 2.0;          // lcLookaheadLeft
+constexpr double kSpeedGainThreshold = 0.2;     // change left when the gain probability exceeds 0.2 / lcSpeedGain
+constexpr double kSpeedGainRight = 0.1;         // lcSpeedGainRight: right threshold is (0.2 / 0.1) / lcSpeedGain
+constexpr double kKeepRightTime_s = 5.0;        // LC2013's KEEP_RIGHT_TIME
+constexpr double kSpeedGainMinAhead_s = 20.0;   // the target lane must continue this long at current speed
+constexpr double kMinSpeedForTime_mps = 0.1;    // SUMO's floor when dividing a distance by the speed
+constexpr double kRelGainMinSpeed_mps = 10.0;   // RELGAIN_NORMALIZATION_MIN_SPEED
 constexpr double kNumericalEps = 1e-6;
 constexpr double kRightSlowerTolerance_mps = 5.0 / 3.6;  // LC2013: the right lane counts as slower beyond this
 
@@ -70,6 +69,21 @@ double occupation(const World& w, int route, int lane) {
   return occ;
 }
 
+// LC2013's speed-gain thresholds: left 0.2 / lcSpeedGain, right (0.2 / lcSpeedGainRight) / lcSpeedGain.
+struct GainThresholds {
+  double left, right;
+};
+
+GainThresholds gain_thresholds(const VehicleType& t) {
+  const double gain = std::max(kNumericalEps, t.lc_speed_gain);
+  return {kSpeedGainThreshold / gain, (kSpeedGainThreshold / kSpeedGainRight) / gain};
+}
+
+// Whether lane l serves the route as far as the best lane does (SUMO: bestLaneOffset 0).
+bool is_best_lane(const World& w, int route, int best, int l) {
+  return l == best || w.routes.continuation(route, best) <= w.routes.continuation(route, l) + kSameContinuation_m;
+}
+
 }  // namespace
 
 int lc_neighbour(const World& w, int lane, int dir) {
@@ -115,8 +129,7 @@ Want strategic_want(const World& w, int i) {
   const VehicleType& t = w.type_of(i);
   if (t.lc_strategic < 0.0) return {};
   const int best = w.routes.best_lane(route, lane);
-  if (best == lane || w.routes.continuation(route, best) <= w.routes.continuation(route, lane) + kSameContinuation_m)
-    return {};
+  if (is_best_lane(w, route, best, lane)) return {};
   const int dir = w.net.lanes[best].index > w.net.lanes[lane].index ? 1 : -1;
   const int lanes_to_cross = std::abs(w.net.lanes[best].index - w.net.lanes[lane].index);
   const double left_space = w.routes.continuation(route, lane) - w.pos_m[i];
@@ -135,9 +148,7 @@ bool strategic_stay(const World& w, int i, int dir, int target) {
   if (t.lc_strategic < 0.0) return false;
   const int lane = w.lane[i], route = w.route[i];
   const int best = w.routes.best_lane(route, lane);
-  auto is_best = [&](int l) {
-    return l == best || w.routes.continuation(route, best) <= w.routes.continuation(route, l) + kSameContinuation_m;
-  };
+  auto is_best = [&](int l) { return is_best_lane(w, route, best, l); };
   // SUMO: between two best lanes the change counts as one towards the best lane.
   const int best_offset = !is_best(lane)    ? w.net.lanes[best].index - w.net.lanes[lane].index
                           : is_best(target) ? dir
@@ -168,8 +179,7 @@ OvertakeRight no_overtaking_on_the_right(World& w, int i, const Neighbour& lead)
   };
   const double v_follow = follow(lead.gap_m);
   double v_safe = v_follow >= v_max_decel ? v_follow : std::max(v_max_decel, v_l - kHelpOvertake_mps);
-  const double thr_left = kSpeedGainThreshold / std::max(kNumericalEps, t.lc_speed_gain);
-  if (w.speed_gain_prob[i] < thr_left) v_safe = std::max(v_safe, v_l);
+  if (w.speed_gain_prob[i] < gain_thresholds(t).left) v_safe = std::max(v_safe, v_l);
   advise_speed(w, i, v_safe);
   r.v_safe = v_safe;
   constexpr double kFutureGap_s = 8.0;  // LC2013: the gap lost over the next 8 s at the speed difference
@@ -191,9 +201,7 @@ Want tactical_want(World& w, int i, int dir, int n, const OvertakeRight& ovr, co
   LaneSpeeds s = lane_speeds(w, i, n, own_lead, neigh_lead, own);
   if (dir > 0) s.this_v = std::min(s.this_v, ovr.v_safe);
   const double rel_gain = (s.neigh_v - s.this_v) / std::max(s.neigh_v, kRelGainMinSpeed_mps);
-  const double gain_param = std::max(kNumericalEps, t.lc_speed_gain);
-  const double thr_left = kSpeedGainThreshold / gain_param;
-  const double thr_right = (kSpeedGainThreshold / kSpeedGainRight) / gain_param;
+  const GainThresholds thr = gain_thresholds(t);
   const double neigh_dist = w.routes.best_lanes_length(route, n);
   const bool long_enough = neigh_dist / std::max(kMinSpeedForTime_mps, v) > kSpeedGainMinAhead_s;
   double& sg = w.speed_gain_prob[i];
@@ -216,7 +224,7 @@ Want tactical_want(World& w, int i, int dir, int n, const OvertakeRight& ovr, co
         full_seconds = std::min(full_seconds, full_gap / (v_max - v_l));
       }
       // Not congested and a slower lane leader: overtaking it on the right is not allowed, stay.
-      if (v >= kOvertakeRightSpeed_mps && own_lead.slot >= 0 && w.max_speed(own_lead.slot) < v_max) {
+      if (v >= kCongestedSpeed_mps && own_lead.slot >= 0 && w.max_speed(own_lead.slot) < v_max) {
         full_gap = std::min(full_gap, own_lead.gap_m - t.min_gap_m);
         full_seconds = std::min(full_seconds, full_gap / (v_max - w.speed_mps[own_lead.slot]));
         sg += dt * (v_max - w.max_speed(own_lead.slot)) / std::max(v_max, kRelGainMinSpeed_mps);
@@ -224,7 +232,7 @@ Want tactical_want(World& w, int i, int dir, int n, const OvertakeRight& ovr, co
       w.keep_right_prob[i] += dt * (full_seconds / acceptance) / kKeepRightTime_s;
       if (t.lc_keep_right > 0.0 && w.keep_right_prob[i] * t.lc_keep_right > 1.0) return {-1, Reason::KeepRight, false};
     }
-    if (sg < -thr_right && long_enough) return {-1, Reason::SpeedGain, false};
+    if (sg < -thr.right && long_enough) return {-1, Reason::SpeedGain, false};
   } else {
     if (s.this_v > s.neigh_v) {
       if (sg > 0.0) sg *= std::pow(0.5, dt);
@@ -233,7 +241,7 @@ Want tactical_want(World& w, int i, int dir, int n, const OvertakeRight& ovr, co
     } else {
       sg += dt * rel_gain;
     }
-    if (sg > thr_left && (rel_gain > kNumericalEps || ovr.push_left) && long_enough)
+    if (sg > thr.left && (rel_gain > kNumericalEps || ovr.push_left) && long_enough)
       return {1, Reason::SpeedGain, false};
   }
   if (strategic_this_way && rel_gain >= 0.0 && (dir < 0 ? sg < 0.0 : sg > 0.0)) return {dir, Reason::Strategic, false};
@@ -249,10 +257,9 @@ Want cooperative_want(const World& w, int i) {
   const int target = lc_neighbour(w, lane, dir);
   if (target < 0 || !keeps_route(w, i, lane, target) || strategic_stay(w, i, dir, target)) return {};
   const VehicleType& t = w.type_of(i);
-  const double gain = std::max(kNumericalEps, t.lc_speed_gain);
-  const double thr_left = kSpeedGainThreshold / gain, thr_right = (kSpeedGainThreshold / kSpeedGainRight) / gain;
+  const GainThresholds thr = gain_thresholds(t);
   const double sg = w.speed_gain_prob[i];
-  const double inconvenience = std::min(1.0, dir < 0 ? sg / thr_right : -sg / thr_left);
+  const double inconvenience = std::min(1.0, dir < 0 ? sg / thr.right : -sg / thr.left);
   if (inconvenience > t.lc_cooperative) return {};
   return {dir, Reason::Cooperative, false};
 }

@@ -3,14 +3,14 @@
 // overtaking on the right. The lane-change phase (sim/change_lanes.cpp) orders vehicles, checks safety
 // and executes; the negotiation of a blocked urgent change is in sim/lane_change_help.hpp.
 #pragma once
+#include "sim/lane_change_help.hpp"
 #include "sim/neighbours.hpp"
 #include "sim/world.hpp"
 
 namespace fastsim {
 
-constexpr double kNeighbourLookAround_m = 200.0;        // how far leaders / followers are searched on a target lane
-constexpr double kLookAheadSpeedMemory = 0.9;           // LC2013's LOOK_AHEAD_SPEED_MEMORY
-constexpr double kOvertakeRightSpeed_mps = 60.0 / 3.6;  // no overtaking on the right above this speed
+constexpr double kNeighbourLookAround_m = 200.0;  // how far leaders / followers are searched on a target lane
+constexpr double kLookAheadSpeedMemory = 0.9;     // LC2013's LOOK_AHEAD_SPEED_MEMORY
 
 enum class Reason { None, Strategic, Command, Cooperative, SpeedGain, KeepRight };
 
