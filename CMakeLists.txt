@@ -14,6 +14,9 @@ option(FASTSIM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSaniti
 option(FASTSIM_BUILD_TESTS "Build the Catch2 test suite" ON)
 
 add_compile_options(-Wall -Wextra)
+# No fused multiply-adds behind our back: a -march=native build then computes the same trajectories,
+# bit for bit, as the portable one (GCC contracts a*b+c by default, differently per context).
+add_compile_options(-ffp-contract=off)
 add_compile_definitions(EIGEN_DONT_PARALLELIZE)
 if(FASTSIM_NATIVE)
   add_compile_options(-march=native)

@@ -15,6 +15,7 @@ add_library(fastsim_sim
   zipper.cpp
   lane_change_help.cpp
   lane_change_wants.cpp
+  lane_change_prepass.cpp
   move_vehicles.cpp
   change_lanes.cpp
   insert_vehicles.cpp

@@ -8,6 +8,7 @@
 #include <cmath>
 
 #include "sim/lane_change_help.hpp"
+#include "sim/lane_change_prepass.hpp"
 #include "sim/lane_change_wants.hpp"
 #include "sim/neighbours.hpp"
 #include "sim/phases.hpp"
@@ -57,6 +58,8 @@ void execute_change(World& w, int i, int target) {
   const size_t k0 = at - to.begin();
   to.insert(at, i);
   for (size_t k = k0; k < to.size(); ++k) w.rank[to[k]] = static_cast<int>(k);
+  w.lane_touched[w.lane[i]] = 1;
+  w.lane_touched[target] = 1;
   w.lane[i] = target;
   w.changed_lane[i] = 1;
   w.speed_gain_prob[i] = 0.0;
@@ -93,20 +96,19 @@ void consider_vehicle(World& w, int i) {
     const int target = lc_neighbour(w, lane, w.lc_request_dir[i]);
     if (target >= 0 && keeps_route(w, i, lane, target)) want = {w.lc_request_dir[i], Reason::Command, false};
   }
-  // Not urgently on the way left: no overtaking on the right (a rule every driver keeps).
-  // The left lane's leader serves the no-overtaking rule and the left wish (no lane changes between).
-  const int left_lane = lc_neighbour(w, lane, 1);
-  Neighbour left_lead;
-  bool left_lead_known = false;
-  auto neighbour_leader = [&](int n) {
-    if (n != left_lane) return leader_ahead(w, w.route[i], n, w.pos_m[i], kNeighbourLookAround_m, i);
-    if (!left_lead_known) left_lead = leader_ahead(w, w.route[i], n, w.pos_m[i], kNeighbourLookAround_m, i);
-    left_lead_known = true;
-    return left_lead;
+  // Leaders from the edge's pre-pass while neither lane has changed since (else searched now).
+  const LaneChangeView& view = w.lc_view[i];
+  const bool own_fresh = !w.lane_touched[lane];
+  auto fresh = [&](int n) { return own_fresh && !w.lane_touched[n]; };  // n: a neighbour of `lane`
+  auto neighbour_leader = [&](int d, int n) {  // d: 0 right, 1 left
+    if (fresh(n)) return Neighbour{view.lead[d], view.lead_gap_m[d]};
+    return leader_ahead(w, w.route[i], n, w.pos_m[i], kNeighbourLookAround_m, i);
   };
+  // Not urgently on the way left: no overtaking on the right (a rule every driver keeps).
+  const int left_lane = lc_neighbour(w, lane, 1);
   OvertakeRight ovr;
   if (!(want.urgent && want.dir > 0) && left_lane >= 0 && v >= kCongestedSpeed_mps)
-    ovr = no_overtaking_on_the_right(w, i, neighbour_leader(left_lane));
+    ovr = no_overtaking_on_the_right(w, i, neighbour_leader(1, left_lane));
   if (want.dir == 0 && !w.policy_controlled[i]) want = cooperative_want(w, i);
   // A strategic or commanded change shows its direction; otherwise the route's next turn.
   const int signal_dir =
@@ -138,18 +140,34 @@ void consider_vehicle(World& w, int i) {
   }
   // Tactical wishes, right first then left (MSLaneChanger). Policy-controlled AVs have none of their own,
   // only the pending strategic change when it costs no speed.
-  const Neighbour own_lead = own_lane_leader(w, i);
-  OwnLaneSpeed own;
-  for (int dir : {-1, 1}) {
+  const Neighbour own_lead = own_fresh ? Neighbour{view.own_lead, view.own_gap_m} : own_lane_leader(w, i);
+  // Both directions' candidates and leaders first (nothing changes before the right one executes).
+  int cand[2] = {-1, -1};
+  Neighbour lead[2];
+  bool all_fresh = true;
+  for (int d = 0; d < 2; ++d) {
+    const int dir = d == 0 ? -1 : 1;
     const int n = lc_neighbour(w, lane, dir);
     if (n < 0 || !keeps_route(w, i, lane, n) || strategic_stay(w, i, dir, n)) continue;
+    if (w.policy_controlled[i] && pending_strategic != dir) continue;
+    cand[d] = n;
+    lead[d] = neighbour_leader(d, n);
+    all_fresh = all_fresh && fresh(n);
+  }
+  LaneSpeeds ls[2];
+  if (all_fresh) {
+    for (int d = 0; d < 2; ++d) ls[d] = {view.this_v[d], view.neigh_v[d]};
+  } else {
+    lane_speeds(w, i, cand, own_lead, lead, ls);
+  }
+  for (int d = 0; d < 2; ++d) {
+    const int dir = d == 0 ? -1 : 1, n = cand[d];
+    if (n < 0) continue;
     Want wt;
     if (w.policy_controlled[i]) {
-      if (pending_strategic != dir) continue;
-      const LaneSpeeds ls = lane_speeds(w, i, n, own_lead, neighbour_leader(n), own);
-      if (ls.neigh_v >= ls.this_v) wt = {dir, Reason::Strategic, false};
+      if (ls[d].neigh_v >= ls[d].this_v) wt = {dir, Reason::Strategic, false};
     } else {
-      wt = tactical_want(w, i, dir, n, ovr, own_lead, neighbour_leader(n), own, pending_strategic == dir);
+      wt = tactical_want(w, i, dir, n, ovr, own_lead, lead[d], ls[d], pending_strategic == dir);
     }
     if (wt.dir != 0 && try_change(wt, check_change(w, i, n), n)) return;
   }
@@ -210,6 +228,7 @@ void change_lanes(World& w) {
         }
       continue;
     }
+    prepare_lane_changes(w, edge);
     downstream_order(w, edge, w.scratch);
     const std::vector<int>& order = w.scratch;
     for (int l : edge.lanes) w.lane_dens_m[l] = 0.0;

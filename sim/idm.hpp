@@ -51,20 +51,36 @@ inline double idm_accel(const IdmParams& p, double v, double v_lead, double gap_
   return p.accel_mps2 * (1.0 - free_term - (s_star * s_star) / (gap * gap));
 }
 
+// What one step of the integration needs besides the vehicle: the sub-step count and length for a step
+// length, and 1 / (2 sqrt(a b)). Computed once per vehicle type and world (car_follow_params).
+struct IdmStepConstants {
+  double dt = 0.0;  // the step length these were computed for
+  int iterations = 1;
+  double h = 0.0;
+  double inv_two_sqrt_ab = 0.0;
+};
+
+inline IdmStepConstants idm_step_constants(const IdmParams& p, double dt) {
+  IdmStepConstants k;
+  k.dt = dt;
+  k.iterations = std::max(1, static_cast<int>(dt / p.stepping_s + 0.5));
+  k.h = dt / k.iterations;
+  k.inv_two_sqrt_ab = 1.0 / two_sqrt_ab(p);
+  return k;
+}
+
 // SUMO's IDM _v: the speed after dt, integrated in sub-steps with the leader's speed held constant.
-inline double idm_next_speed(const IdmParams& p, double v, double v_lead, double gap_m, double v0, double dt,
-                             bool respect_min_gap = true) {
-  const int iterations = std::max(1, static_cast<int>(dt / p.stepping_s + 0.5));
-  const double h = dt / iterations;
-  const double inv_tsab = 1.0 / two_sqrt_ab(p);
+inline double idm_next_speed(const IdmParams& p, const IdmStepConstants& k, double v, double v_lead, double gap_m,
+                             double v0, bool respect_min_gap = true) {
   const double inv_v0 = 1.0 / std::max(kIdmNumericalEps, v0);
   const double s0 = respect_min_gap ? p.min_gap_m : 0.0;
   const bool free_road = std::isinf(gap_m);
+  const double h = k.h;
   double speed = v, gap = gap_m;
-  for (int i = 0; i < iterations; ++i) {
+  for (int i = 0; i < k.iterations; ++i) {
     double acc = 1.0 - pow_delta(speed * inv_v0, p.delta);
     if (!free_road) {
-      const double s_star = std::max(0.0, speed * p.tau_s + speed * (speed - v_lead) * inv_tsab) + s0;
+      const double s_star = std::max(0.0, speed * p.tau_s + speed * (speed - v_lead) * k.inv_two_sqrt_ab) + s0;
       const double ratio = s_star / std::max(kIdmNumericalEps, gap);
       acc -= ratio * ratio;
     }
@@ -74,17 +90,68 @@ inline double idm_next_speed(const IdmParams& p, double v, double v_lead, double
   return speed;
 }
 
+// idm_next_speed (minGap respected) for up to kIdmBatch independent cases of one vehicle type at once,
+// as one vector computation (GCC vector extensions: AVX with -march=native, SSE2 pairs otherwise): a
+// single integration is a chain of divisions, four of them cost about as much as one. Every result equals
+// the scalar call's bit for bit (same operations in the same order; v > 0 ? v : 0 is std::max(0.0, v)).
+constexpr int kIdmBatch = 8;
+inline void idm_next_speeds(const IdmParams& p, const IdmStepConstants& k, int n, const double* v,
+                            const double* v_lead, const double* gap_m, const double* v0, double* out) {
+  typedef double Vec __attribute__((vector_size(kIdmBatch * sizeof(double))));
+  Vec speed, lead, gap, inv_v0;
+  for (int j = 0; j < kIdmBatch; ++j) {
+    const int src = j < n ? j : 0;  // unused lanes repeat the first case
+    speed[j] = v[src];
+    lead[j] = v_lead[src];
+    gap[j] = gap_m[src];
+    inv_v0[j] = 1.0 / std::max(kIdmNumericalEps, v0[src]);
+  }
+  const Vec zero = {}, one = zero + 1.0, eps = zero + kIdmNumericalEps;
+  const Vec tau = zero + p.tau_s, inv_tsab = zero + k.inv_two_sqrt_ab, s0 = zero + p.min_gap_m;
+  const Vec accel = zero + p.accel_mps2, h = zero + k.h;
+  const bool delta4 = p.delta == 4.0;
+  for (int i = 0; i < k.iterations; ++i) {
+    Vec s_star = speed * tau + speed * (speed - lead) * inv_tsab;
+    s_star = (s_star > zero ? s_star : zero) + s0;
+    // An infinite gap (free road) makes the interaction term exactly 0, as the scalar call skips it.
+    const Vec ratio = s_star / (gap > eps ? gap : eps);
+    Vec free_term;
+    const Vec x = speed * inv_v0;
+    if (delta4) {
+      free_term = (x * x) * (x * x);
+    } else {
+      for (int j = 0; j < kIdmBatch; ++j) free_term[j] = std::pow(x[j], p.delta);
+    }
+    const Vec acc = (one - free_term) - ratio * ratio;
+    speed = speed + accel * acc * h;
+    speed = speed > zero ? speed : zero;
+    const Vec advance = (speed - lead) * h;
+    gap = gap - (advance > zero ? advance : zero);
+  }
+  for (int j = 0; j < n; ++j) out[j] = speed[j];
+}
+
+inline double idm_next_speed(const IdmParams& p, double v, double v_lead, double gap_m, double v0, double dt,
+                             bool respect_min_gap = true) {
+  return idm_next_speed(p, idm_step_constants(p, dt), v, v_lead, gap_m, v0, respect_min_gap);
+}
+
 // Free road: accelerate towards v0 (or decelerate towards it when faster).
+inline double idm_free_speed(const IdmParams& p, const IdmStepConstants& k, double v, double v0) {
+  return idm_next_speed(p, k, v, v0, kFreeRoadGap, v0, false);
+}
 inline double idm_free_speed(const IdmParams& p, double v, double v0, double dt) {
-  return idm_next_speed(p, v, v0, kFreeRoadGap, v0, dt, false);
+  return idm_free_speed(p, idm_step_constants(p, dt), v, v0);
 }
 
 // Stop at an obstacle `gap_m` ahead (lane end, stop line): leader speed 0 and no minGap. SUMO falls back
 // to the Euler safe stop speed when IDM would stay at rest short of the stop point.
-inline double idm_stop_speed(const IdmParams& p, double v, double gap_m, double v0, double dt, bool exact = true) {
+inline double idm_stop_speed(const IdmParams& p, const IdmStepConstants& k, double v, double gap_m, double v0,
+                             bool exact = true) {
+  const double dt = k.dt;
   constexpr double kStopReachedGap = 0.01;  // SUMO: a gap below 1 cm counts as arrived
   if (gap_m < kStopReachedGap) return 0.0;
-  const double vs = idm_next_speed(p, v, 0.0, gap_m, v0, dt, false);
+  const double vs = idm_next_speed(p, k, v, 0.0, gap_m, v0, false);
   constexpr double kAtRest = 0.01;
   const double v_stop =
       (v < kAtRest && vs < kAtRest) ? std::min(v0, safe_stop_speed_euler(gap_m, p.decel_mps2, dt, dt)) : vs;
@@ -93,6 +160,9 @@ inline double idm_stop_speed(const IdmParams& p, double v, double gap_m, double 
   // bound the step's travel by the gap: `exact`); at a link it rolls over the stop line into the
   // junction, as SUMO's IDM vehicles do at minor links.
   return exact ? std::min(v_stop, gap_m / dt) : v_stop;
+}
+inline double idm_stop_speed(const IdmParams& p, double v, double gap_m, double v0, double dt, bool exact = true) {
+  return idm_stop_speed(p, idm_step_constants(p, dt), v, gap_m, v0, exact);
 }
 
 // Net gap (beyond minGap) a follower at v needs behind a leader at v_lead (lane changes, insertion).
@@ -115,11 +185,12 @@ inline double idm_insertion_follow_speed(const IdmParams& p, double v_desired, d
                                          double dt) {
   constexpr int kMaxRefinements = 100;     // SUMO recurses without a bound; it converges in a few steps
   constexpr double kStationary_mps = 1.0;  // SUMO: stop refining when a step loses less than 1 m/s
+  const IdmStepConstants k = idm_step_constants(p, dt);
   double speed = v_desired;
-  for (int k = 0; k < kMaxRefinements; ++k) {
+  for (int r = 0; r < kMaxRefinements; ++r) {
     if (net_gap >= idm_secure_gap(p, speed, v_lead)) return speed;
-    const double speed2 = idm_next_speed(p, speed, v_lead, net_gap + p.min_gap_m, v0, dt, true);
-    const double speed3 = idm_next_speed(p, speed2, v_lead, net_gap + p.min_gap_m, v0, dt, true);
+    const double speed2 = idm_next_speed(p, k, speed, v_lead, net_gap + p.min_gap_m, v0, true);
+    const double speed3 = idm_next_speed(p, k, speed2, v_lead, net_gap + p.min_gap_m, v0, true);
     if (speed2 - speed3 < kStationary_mps) return speed2;
     speed = speed2;
   }

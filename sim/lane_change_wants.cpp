@@ -23,30 +23,6 @@ constexpr double kRelGainMinSpeed_mps = 10.0;   // RELGAIN_NORMALIZATION_MIN_SPE
 constexpr double kNumericalEps = 1e-6;
 constexpr double kRightSlowerTolerance_mps = 5.0 / 3.6;  // LC2013: the right lane counts as slower beyond this
 
-// LC2013's anticipateFollowSpeed: the speed next second behind `lead` (or on a free lane whose end is
-// `dist` away). The Euler safe speed (brake gaps, as Krauss) unless a leader accelerates; then the
-// model's own follow speed from SUMO's maxSpeed1s. Capped by the own lane's desired speed v_max.
-double anticipate_follow_speed(const World& w, int i, const Neighbour& lead, double dist, double v_max,
-                               bool accelerating) {
-  const CarFollowParams& p = w.cf_of(i);
-  const VehicleType& t = w.type_of(i);
-  const double dt = w.cfg.step_length_s;
-  double future;
-  if (accelerating) {
-    const double v1 = w.speed_mps[i] + t.accel_mps2 - t.accel_mps2 * dt;
-    future = lead.slot < 0 ? cf_follow_speed(p, v1, 0.0, 0.0, dist + t.min_gap_m, v_max, dt)
-                           : cf_follow_speed(p, v1, w.speed_mps[lead.slot], w.type_of(lead.slot).decel_mps2, lead.gap_m,
-                                             v_max, dt);
-  } else if (lead.slot < 0) {
-    future = safe_stop_speed_euler(dist, t.decel_mps2, t.tau_s, dt);
-  } else {
-    const double b = std::max(t.decel_mps2, w.type_of(lead.slot).decel_mps2);
-    future = safe_stop_speed_euler(lead.gap_m - t.min_gap_m + brake_gap_euler(w.speed_mps[lead.slot], b, 0.0, dt),
-                                   t.decel_mps2, t.tau_s, dt);
-  }
-  return std::min(v_max, future);
-}
-
 // LC2013's look-ahead distance for strategic decisions in direction dir.
 double strategic_lookahead(const World& w, int i, int dir) {
   const VehicleType& t = w.type_of(i);
@@ -90,22 +66,52 @@ int lc_neighbour(const World& w, int lane, int dir) {
   return dir < 0 ? w.net.lanes[lane].right : w.net.lanes[lane].left;
 }
 
-LaneSpeeds lane_speeds(const World& w, int i, int n, const Neighbour& own_lead, const Neighbour& neigh_lead,
-                       OwnLaneSpeed& own) {
-  const bool accelerating = (neigh_lead.slot >= 0 && w.accel_mps2[neigh_lead.slot] > 0.0) ||
-                            (own_lead.slot >= 0 && w.accel_mps2[own_lead.slot] > 0.0);
-  const double v_max = w.max_speed(i);
-  const int route = w.route[i];
-  LaneSpeeds s;
-  s.neigh_v = anticipate_follow_speed(w, i, neigh_lead, w.routes.best_lanes_length(route, n), v_max, accelerating);
-  const int k = accelerating ? 1 : 0;
-  if (!own.known[k]) {
-    own.v[k] =
-        anticipate_follow_speed(w, i, own_lead, w.routes.best_lanes_length(route, w.lane[i]), v_max, accelerating);
-    own.known[k] = true;
+void AnticipationQueue::add(int i, const Neighbour& lead, double dist, bool accelerating, double* out) {
+  const VehicleType& t = w_.type_of(i);
+  const double dt = w_.cfg.step_length_s;
+  const double v_max = w_.max_speed(i);
+  if (accelerating) {
+    const double v1 = w_.speed_mps[i] + t.accel_mps2 - t.accel_mps2 * dt;
+    if (lead.slot < 0) {
+      follow_.add(w_.kind[i], v1, 0.0, 0.0, dist + t.min_gap_m, v_max, out, v_max);
+    } else {
+      follow_.add(w_.kind[i], v1, w_.speed_mps[lead.slot], w_.type_of(lead.slot).decel_mps2, lead.gap_m, v_max, out,
+                  v_max);
+    }
+    return;
   }
-  s.this_v = own.v[k];
-  return s;
+  double future;
+  if (lead.slot < 0) {
+    future = safe_stop_speed_euler(dist, t.decel_mps2, t.tau_s, dt);
+  } else {
+    const double b = std::max(t.decel_mps2, w_.type_of(lead.slot).decel_mps2);
+    future = safe_stop_speed_euler(lead.gap_m - t.min_gap_m + brake_gap_euler(w_.speed_mps[lead.slot], b, 0.0, dt),
+                                   t.decel_mps2, t.tau_s, dt);
+  }
+  *out = std::min(v_max, future);
+}
+
+void lane_speeds(const World& w, int i, const int n[2], const Neighbour& own_lead, const Neighbour neigh_lead[2],
+                 LaneSpeeds out[2]) {
+  AnticipationQueue q(w);
+  const int route = w.route[i];
+  double own_v[2];  // per accelerating flag
+  bool own_queued[2] = {false, false}, acc_of[2] = {false, false};
+  for (int d = 0; d < 2; ++d) {
+    if (n[d] < 0) continue;
+    const Neighbour& nl = neigh_lead[d];
+    const bool accelerating =
+        (nl.slot >= 0 && w.accel_mps2[nl.slot] > 0.0) || (own_lead.slot >= 0 && w.accel_mps2[own_lead.slot] > 0.0);
+    acc_of[d] = accelerating;
+    q.add(i, nl, w.routes.best_lanes_length(route, n[d]), accelerating, &out[d].neigh_v);
+    if (!own_queued[accelerating]) {
+      q.add(i, own_lead, w.routes.best_lanes_length(route, w.lane[i]), accelerating, &own_v[accelerating]);
+      own_queued[accelerating] = true;
+    }
+  }
+  q.flush();
+  for (int d = 0; d < 2; ++d)
+    if (n[d] >= 0) out[d].this_v = own_v[acc_of[d]];
 }
 
 // On the own lane the leader is the next vehicle in the lane order (or found beyond the lane end).
@@ -193,12 +199,11 @@ OvertakeRight no_overtaking_on_the_right(World& w, int i, const Neighbour& lead)
 // LC2013's speed gain and keep right towards neighbour lane n in direction dir (right is looked at
 // first), and a pending non-urgent strategic change in that direction when it costs no speed.
 Want tactical_want(World& w, int i, int dir, int n, const OvertakeRight& ovr, const Neighbour& own_lead,
-                   const Neighbour& neigh_lead, OwnLaneSpeed& own, bool strategic_this_way) {
+                   const Neighbour& neigh_lead, LaneSpeeds s, bool strategic_this_way) {
   const VehicleType& t = w.type_of(i);
   const double dt = w.cfg.step_length_s;
   const double v = w.speed_mps[i];
   const int route = w.route[i], lane = w.lane[i];
-  LaneSpeeds s = lane_speeds(w, i, n, own_lead, neigh_lead, own);
   if (dir > 0) s.this_v = std::min(s.this_v, ovr.v_safe);
   const double rel_gain = (s.neigh_v - s.this_v) / std::max(s.neigh_v, kRelGainMinSpeed_mps);
   const GainThresholds thr = gain_thresholds(t);
@@ -207,7 +212,7 @@ Want tactical_want(World& w, int i, int dir, int n, const OvertakeRight& ovr, co
   double& sg = w.speed_gain_prob[i];
   if (dir < 0) {
     if (s.this_v - kRightSlowerTolerance_mps > s.neigh_v) {
-      if (sg < 0.0) sg *= std::pow(0.5, dt);
+      if (sg < 0.0) sg *= w.sg_decay;
     } else {
       // SUMO also lets a small loss on the right push the wish left here (sg -= a negative gain).
       if (sg < 0.0 || rel_gain > 0.0) sg -= dt * rel_gain;
@@ -235,9 +240,9 @@ Want tactical_want(World& w, int i, int dir, int n, const OvertakeRight& ovr, co
     if (sg < -thr.right && long_enough) return {-1, Reason::SpeedGain, false};
   } else {
     if (s.this_v > s.neigh_v) {
-      if (sg > 0.0) sg *= std::pow(0.5, dt);
+      if (sg > 0.0) sg *= w.sg_decay;
     } else if (s.this_v == s.neigh_v) {
-      if (sg > 0.0) sg *= std::pow(0.8, dt);
+      if (sg > 0.0) sg *= w.sg_decay_equal;
     } else {
       sg += dt * rel_gain;
     }

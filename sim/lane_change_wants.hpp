@@ -28,13 +28,6 @@ struct LaneSpeeds {
   double this_v = 0.0, neigh_v = 0.0;
 };
 
-// The own lane's anticipated speed depends on the neighbour only through the accelerating flag: kept
-// per flag for the two directions of one vehicle.
-struct OwnLaneSpeed {
-  double v[2] = {0.0, 0.0};
-  bool known[2] = {false, false};
-};
-
 // LC2013's ban on overtaking on the right while not congested: behind-and-right of a slower vehicle on
 // the left lane, stay behind it (speed advice, braking at most b) and build up the wish to move left.
 struct OvertakeRight {
@@ -55,11 +48,30 @@ bool strategic_stay(const World& w, int i, int dir, int target);
 OvertakeRight no_overtaking_on_the_right(World& w, int i, const Neighbour& lead);
 // A vehicle marked as blocking an urgent changer moves out of its way.
 Want cooperative_want(const World& w, int i);
-// Anticipated speeds on the own lane and on neighbour lane n.
-LaneSpeeds lane_speeds(const World& w, int i, int n, const Neighbour& own_lead, const Neighbour& neigh_lead,
-                       OwnLaneSpeed& own);
-// Speed gain and keep right towards n in direction dir, then a pending non-urgent strategic change.
+// LC2013's anticipateFollowSpeed for any number of vehicles: the speed next second behind `lead` (or on
+// a free lane whose end is `dist` ahead), capped by the own lane's desired speed. The Euler safe speed
+// (brake gaps, as Krauss) is written at once; when a leader accelerates it is the model's own follow
+// speed from SUMO's maxSpeed1s, queued per vehicle type and integrated kFollowBatch at a time. Every
+// result is in place once flush() has returned.
+class AnticipationQueue {
+ public:
+  explicit AnticipationQueue(const World& w) : w_(w), follow_(w.cf.data(), w.cfg.step_length_s) {}
+  void add(int i, const Neighbour& lead, double dist, bool accelerating, double* out);
+  void flush() { follow_.flush(); }
+
+ private:
+  const World& w_;
+  FollowQueue follow_;
+};
+
+// Anticipated speeds on the own lane and on the neighbour lanes n[0] (right) and n[1] (left), -1 where not
+// wanted, behind their leaders; the own lane's depends on a neighbour only through the accelerating flag.
+// The follow speeds of all of them integrate together.
+void lane_speeds(const World& w, int i, const int n[2], const Neighbour& own_lead, const Neighbour neigh_lead[2],
+                 LaneSpeeds out[2]);
+// Speed gain and keep right towards n in direction dir given the anticipated speeds, then a pending
+// non-urgent strategic change.
 Want tactical_want(World& w, int i, int dir, int n, const OvertakeRight& ovr, const Neighbour& own_lead,
-                   const Neighbour& neigh_lead, OwnLaneSpeed& own, bool strategic_this_way);
+                   const Neighbour& neigh_lead, LaneSpeeds s, bool strategic_this_way);
 
 }  // namespace fastsim

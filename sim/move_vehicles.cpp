@@ -35,9 +35,13 @@ void move_vehicles(World& w) {
       w.lane[i] = st.next_lane;
     }
   }
-  for (auto& lv : w.lane_vehicles) lv.clear();
-  for (int i = 0; i < w.capacity; ++i)
-    if (w.alive[i]) w.lane_vehicles[w.lane[i]].push_back(i);
+  // The new order from the old one (a vehicle that moved on joins its next lane in the order it had), so
+  // that sorting has next to nothing left to do. Vehicles never share a position on a lane (that is an
+  // overlap), so the sorted order is unique.
+  for (auto& lv : w.lane_vehicles_next) lv.clear();
+  for (const std::vector<int>& lv : w.lane_vehicles)
+    for (const int i : lv) w.lane_vehicles_next[w.lane[i]].push_back(i);
+  std::swap(w.lane_vehicles, w.lane_vehicles_next);
   for (size_t l = 0; l < w.lane_vehicles.size(); ++l) w.sort_lane(static_cast<int>(l));
   w.stats.collisions += count_overlaps(w);
 }

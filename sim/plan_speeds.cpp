@@ -57,10 +57,24 @@ double zipper_inside_speed(const World& w, int self, int link, double v_safe) {
   return v_safe;
 }
 
+// The car-following speed of every vehicle behind its lane leader, all integrated in batches first (the
+// one term nearly every vehicle has).
+void follow_lane_leaders(World& w) {
+  FollowQueue queue(w.cf.data(), w.cfg.step_length_s);
+  for (const std::vector<int>& on_lane : w.lane_vehicles)
+    for (size_t k = 0; k + 1 < on_lane.size(); ++k) {
+      const int i = on_lane[k], j = on_lane[k + 1];
+      queue.add(w.kind[i], w.speed_mps[i], w.speed_mps[j], w.type_of(j).decel_mps2,
+                w.pos_m[j] - w.length_m[j] - w.pos_m[i], w.follow_v0(i), &w.lane_leader_follow_mps[i]);
+    }
+  queue.flush();
+}
+
 }  // namespace
 
 void plan_speeds(World& w) {
   const double dt = w.cfg.step_length_s;
+  follow_lane_leaders(w);
   for (const std::vector<int>& on_lane : w.lane_vehicles)
     for (const int i : on_lane) {
       const VehicleType& type = w.type_of(i);
@@ -76,7 +90,8 @@ void plan_speeds(World& w) {
       double v_stop_at_link = kNoCap;
       int wait_link = -1;
       bool followed = false;  // an interaction term bounds the speed: the free road term cannot bind
-      auto follow = [&](double gap, int leader) {
+      // The speed behind `leader` at `gap`, given the model's follow speed behind it.
+      auto follow_given = [&](double gap, int leader, double follow_speed) {
         followed = true;
         const double v_lead = w.speed_mps[leader];
         // Our one addition to the models: end the step at least minGap / 2 behind the leader even if it
@@ -84,8 +99,11 @@ void plan_speeds(World& w) {
         // gap, where SUMO's IDM and Krauss can collide after a chain of emergency stops.
         const double v_survive = (gap - kLeaderStopMarginFactor * type.min_gap_m) / dt +
                                  std::max(0.0, v_lead - w.type_of(leader).emergency_decel_mps2 * dt);
-        return std::min(cf_follow_speed(p, v, v_lead, w.type_of(leader).decel_mps2, gap, v0, dt),
-                        std::max(0.0, v_survive));
+        return std::min(follow_speed, std::max(0.0, v_survive));
+      };
+      auto follow = [&](double gap, int leader) {
+        return follow_given(gap, leader,
+                            cf_follow_speed(p, v, w.speed_mps[leader], w.type_of(leader).decel_mps2, gap, v0, dt));
       };
 
       // The first link ahead that needs a decision (zipper, yield, occupied conflict lanes) is announced
@@ -119,7 +137,7 @@ void plan_speeds(World& w) {
       const bool has_lane_leader = k + 1 < static_cast<int>(lv.size());
       if (has_lane_leader) {
         const int j = lv[k + 1];
-        v_pass = std::min(v_pass, follow(w.pos_m[j] - w.length_m[j] - w.pos_m[i], j));
+        v_pass = std::min(v_pass, follow_given(w.pos_m[j] - w.length_m[j] - w.pos_m[i], j, w.lane_leader_follow_mps[i]));
         // The leader shields us from lane ends and links, but not from zipper foes that merge between us.
         const RouteStep& st = w.routes.step(w.route[i], lane);
         const double seen = w.net.lanes[lane].length_m - w.pos_m[i];

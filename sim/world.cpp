@@ -26,15 +26,19 @@ void check_step_length(double dt) {
 World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig c) : net(n), sc(s), routes(r), cfg(c) {
   check_step_length(cfg.step_length_s);
   types = vehicle_types(cfg.car_follow);
-  for (int k = 0; k < kNumVehicleKinds; ++k) cf[k] = car_follow_params(types[k]);
+  for (int k = 0; k < kNumVehicleKinds; ++k) cf[k] = car_follow_params(types[k], cfg.step_length_s);
+  sg_decay = std::pow(0.5, cfg.step_length_s);
+  sg_decay_equal = std::pow(0.8, cfg.step_length_s);
   // Vehicles never overlap, so no lane holds more than length / (shortest vehicle) of them.
   double min_length = types[0].length_m;
   for (const VehicleType& t : types) min_length = std::min(min_length, t.length_m);
   lane_vehicles.resize(net.lanes.size());
+  lane_vehicles_next.resize(net.lanes.size());
   double total = 0.0;
   for (size_t l = 0; l < net.lanes.size(); ++l) {
     const int cap_lane = static_cast<int>(net.lanes[l].length_m / min_length) + 2;
     lane_vehicles[l].reserve(cap_lane);
+    lane_vehicles_next[l].reserve(cap_lane);
     total += cap_lane;
   }
   capacity = std::max(sc.max_vehicles_C, static_cast<int>(total)) + 16;
@@ -70,6 +74,7 @@ World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig
   size(waiting_s, 0.0);
   size(route_signal, int8_t{0});
   size(v_next_mps, 0.0);
+  size(lane_leader_follow_mps, 0.0);
   size(coop_speed_mps, kNoCap);
   size(blocking_follower_dir, int8_t{0});
   size(speed_cap_mps, kNoCap);
@@ -82,6 +87,8 @@ World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig
   first_blocked.assign(net.lanes.size(), -1);
   lane_brutto_m.assign(net.lanes.size(), 0.0);
   lane_dens_m.assign(net.lanes.size(), 0.0);
+  lc_view.assign(capacity, LaneChangeView{});
+  lane_touched.assign(net.lanes.size(), 0);
   released_last_step.reserve(capacity);
   link_red.assign(net.links.size(), 0);
   entry_trips.resize(sc.entry_edges.size());

@@ -9,6 +9,7 @@
 
 #include "sim/car_following.hpp"
 #include "sim/demand.hpp"
+#include "sim/lane_change_view.hpp"
 #include "sim/network.hpp"
 #include "sim/rng.hpp"
 #include "sim/route_table.hpp"
@@ -60,6 +61,8 @@ struct World {
   std::array<VehicleType, kNumVehicleKinds> types;
   std::array<CarFollowParams, kNumVehicleKinds> cf;
   Rng rng;  // in-step randomness, reseeded by reset()
+  // LC2013's per-step decay of the speed-gain wish (0.5^dt, and 0.8^dt when both lanes are equally fast)
+  double sg_decay = 0.5, sg_decay_equal = 0.8;
 
   double time_s = 0.0;
   long long step_index = 0;
@@ -102,6 +105,7 @@ struct World {
   std::vector<double> waiting_s;            // consecutive time at <= 0.1 m/s (SUMO's waiting time, impatience)
   std::vector<int8_t> route_signal;         // the next turn of the route within signalling distance
   std::vector<double> v_next_mps;
+  std::vector<double> lane_leader_follow_mps;  // the car-following speed behind the lane leader (batched)
   // requests between vehicles, consumed by the next plan
   std::vector<double> coop_speed_mps;         // speed advice from lane-change negotiation, for the next step
   std::vector<int8_t> blocking_follower_dir;  // blocks an urgent changer going this way (this pass only)
@@ -113,6 +117,7 @@ struct World {
 
   // --- per lane: slots ordered by position, back of the lane first ---
   std::vector<std::vector<int>> lane_vehicles;
+  std::vector<std::vector<int>> lane_vehicles_next;  // the move phase rebuilds the order here, then swaps
   std::vector<int> rank;  // slot -> index in lane_vehicles[lane]
 
   // --- per link: a signal command (red = closed for everybody) ---
@@ -133,6 +138,10 @@ struct World {
   // per lane, during the lane-change pass: length + minGap of all its vehicles (brutto), and of those
   // already processed in this pass (downstream of the candidate; SUMO's changer "dens")
   std::vector<double> lane_brutto_m, lane_dens_m;
+  // per slot: leaders and anticipated speeds computed for a whole edge before its pass; per lane: a
+  // vehicle entered or left it in this pass (the views of vehicles on or next to it are stale)
+  std::vector<LaneChangeView> lc_view;
+  std::vector<uint8_t> lane_touched;
 
   const VehicleType& type_of(int slot) const { return types[kind[slot]]; }
   const CarFollowParams& cf_of(int slot) const { return cf[kind[slot]]; }
