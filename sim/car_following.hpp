@@ -59,7 +59,10 @@ struct FollowBatch {
   }
   void run(const CarFollowParams& c, double dt, double* out) const {
     if (n == 0) return;
-    if (c.model == CarFollowModel::Idm) return idm_next_speeds(c.idm, idm_step_for(c, dt), n, v, v_lead, gap, v0, out);
+    // A wide vector division has a longer latency than a scalar one: one or two cases go one by one.
+    constexpr int kScalarUpTo = 2;
+    if (c.model == CarFollowModel::Idm && n > kScalarUpTo)
+      return idm_next_speeds(c.idm, idm_step_for(c, dt), n, v, v_lead, gap, v0, out);
     for (int k = 0; k < n; ++k) out[k] = cf_follow_speed(c, v[k], v_lead[k], b_lead[k], gap[k], v0[k], dt);
   }
 };
@@ -116,7 +119,9 @@ inline double cf_free_speed(const CarFollowParams& c, double v, double v0, doubl
 // Net gap (beyond minGap) a follower at v needs behind a leader at v_lead (lane changes, zipper).
 inline double cf_secure_gap(const CarFollowParams& c, double v, double v_lead, double b_lead, double dt) {
   if (c.model == CarFollowModel::Krauss) return krauss_secure_gap(c.krauss, v, v_lead, b_lead, dt);
-  return idm_secure_gap(c.idm, v, v_lead);
+  // 2 sqrt(a b) does not depend on the step length: the precomputed one whenever there is one.
+  const double tsab = c.idm_step.dt > 0.0 ? c.idm_step.two_sqrt_ab : two_sqrt_ab(c.idm);
+  return idm_desired_gap(c.idm, v, v_lead, tsab, false);
 }
 
 // The highest speed at which a vehicle may be inserted `net_gap` behind a leader.

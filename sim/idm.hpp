@@ -57,6 +57,7 @@ struct IdmStepConstants {
   double dt = 0.0;  // the step length these were computed for
   int iterations = 1;
   double h = 0.0;
+  double two_sqrt_ab = 0.0;
   double inv_two_sqrt_ab = 0.0;
 };
 
@@ -65,7 +66,8 @@ inline IdmStepConstants idm_step_constants(const IdmParams& p, double dt) {
   k.dt = dt;
   k.iterations = std::max(1, static_cast<int>(dt / p.stepping_s + 0.5));
   k.h = dt / k.iterations;
-  k.inv_two_sqrt_ab = 1.0 / two_sqrt_ab(p);
+  k.two_sqrt_ab = two_sqrt_ab(p);
+  k.inv_two_sqrt_ab = 1.0 / k.two_sqrt_ab;
   return k;
 }
 

@@ -17,6 +17,13 @@ bool could_brake_for(double follow_dist, double leader_dist, double v_follow, do
   return follow_dist > leader_dist && follow_dist - leader_dist > v_follow - b_follow - v_leader;
 }
 
+// Whether vehicle f on `lane` may have announced the link at the lane's end: a zipper link is announced
+// only within the zipper visibility (plan_speeds, same distance expression), so going from the front
+// backwards every vehicle after the first one beyond it is too far as well.
+bool announced_within_visibility(const World& w, int f, int lane) {
+  return !(w.net.lanes[lane].length_m - w.pos_m[f] > w.cfg.zipper_visibility_m);
+}
+
 }  // namespace
 
 bool zipper_unsafe_after_change(const World& w, int self, int target) {
@@ -28,10 +35,15 @@ bool zipper_unsafe_after_change(const World& w, int self, int target) {
   const double v = w.speed_mps[self];
   if (seen >= w.cfg.zipper_visibility_m || seen >= v * v / (2.0 * t.decel_mps2)) return false;
   const int foe_link = w.net.links[link].foes.front();
-  for (int f : w.lane_vehicles[w.net.links[foe_link].from_lane])
+  const int foe_lane = w.net.links[foe_link].from_lane;
+  const std::vector<int>& on_foe_lane = w.lane_vehicles[foe_lane];
+  for (auto it = on_foe_lane.rbegin(); it != on_foe_lane.rend(); ++it) {
+    const int f = *it;
+    if (!announced_within_visibility(w, f, foe_lane)) break;
     if (f != self && w.approach_link[f] == foe_link && w.v_pass_mps[f] > 0.0 &&
         approach_windows_conflict(w, self, f, kZipperLookahead_s, true))
       return true;
+  }
   return false;
 }
 
@@ -52,6 +64,7 @@ double zipper_speed(const World& w, int self, int link, double dist, double v_sa
   const std::vector<int>& approaching = w.lane_vehicles[foe_lane];
   for (auto it = approaching.rbegin(); it != approaching.rend(); ++it) {
     const int f = *it;
+    if (!announced_within_visibility(w, f, foe_lane)) break;
     // Only foes that announced an approach to the other link and request to pass (planned speed > 0).
     if (w.arrived[f] || w.approach_link[f] != foe_link || w.v_pass_mps[f] <= 0.0) continue;
     const VehicleType& ft = w.type_of(f);
