@@ -139,9 +139,9 @@ int main(int argc, char** argv) {
   bool json = false;
   std::string dir;
   app.add_option("--maps", maps, "Maps to measure (default: every map in the maps directory)");
-  app.add_option("--envs", envs, "Environments per measurement")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--envs", envs, "Environments per measurement")->check(positive_number())->capture_default_str();
   app.add_option("--duration", duration_s, "Simulated seconds per environment")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
   app.add_option("--seed", seed, "Random seed of the episodes")->capture_default_str();
   app.add_flag("--json", json, "Print one JSON array of rows (keys: map, threads, vehicle_steps_per_s, ...)");

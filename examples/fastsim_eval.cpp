@@ -35,7 +35,7 @@ int main(int argc, char** argv) {
   app.add_option("--cf", car_follow, "Car-following model: idm or krauss (default: the policy's, or idm)")
       ->check(CLI::IsMember({"idm", "krauss"}));
   app.add_flag("--json", json, "Print JSON (one object per rate) instead of a table");
-  app.add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  app.add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(non_negative_number());
   app.add_option("--maps-dir", dir, "Directory holding the maps");
   return run_cli(app, argc, argv, [&]() {
     if (threads > 0) omp_set_num_threads(threads);

@@ -129,13 +129,13 @@ int main(int argc, char** argv) {
   app.add_option("--map", o.map, "Map name: a folder of the maps directory (lane_drop, on_ramp, ...)")->required();
   app.add_option("--demand", o.demand_vph, "Total input flow over all entries, veh/h (>= 0)")
       ->required()
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   app.add_option("--seed", o.seed, "Random seed; episode k uses the stream (seed, k)")->capture_default_str();
   app.add_option("--episodes", o.episodes, "Number of episodes, run in parallel")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
   app.add_option("--duration", o.duration_s, "Seconds of arrivals and of simulation per episode")
-      ->check(CLI::PositiveNumber)
+      ->check(positive_number())
       ->capture_default_str();
   app.add_option("--av-share", o.av_share, "Fraction of vehicles that are AVs, in [0, 1]")
       ->check(CLI::Range(0.0, 1.0))
@@ -161,7 +161,7 @@ int main(int argc, char** argv) {
   app.add_option("--maps-dir", o.maps_dir,
                  "Directory holding the maps (default: $FASTSIM_MAPS_DIR or the source tree)");
   app.add_option("--threads", o.threads, "OpenMP threads for the episodes (0 = all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
 
   return run_cli(app, argc, argv, [&]() {
     check_step_length(o.step_length_s);

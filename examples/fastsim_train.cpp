@@ -83,7 +83,7 @@ int main(int argc, char** argv) {
   app.add_option("--heads", c.model.heads, "Attention heads")->capture_default_str();
   app.add_option("--out", out, "Run directory (default: runs/<map>-<variant>-<AV %>-<range>-s<seed>)");
   app.add_option("--resume", resume, "Continue the run in this directory from its last checkpoint");
-  app.add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(CLI::NonNegativeNumber);
+  app.add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(non_negative_number());
   app.add_option("--maps-dir", dir, "Directory holding the maps");
   return run_cli(app, argc, argv, [&]() {
     if (threads > 0) omp_set_num_threads(threads);

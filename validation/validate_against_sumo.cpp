@@ -91,11 +91,11 @@ int main(int argc, char** argv) {
   app.add_option("--map", o.map, "A map name, or all (every map of the maps directory)")->capture_default_str();
   app.add_option("--demand", o.demands, "Input rates, veh/h, comma separated (default: the map's four levels)")
       ->delimiter(',')
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   app.add_option("--episodes", o.episodes, "Evaluation episodes per input rate (1..20)")
       ->check(CLI::Range(1, 20))
       ->capture_default_str();
-  app.add_option("--duration", o.duration_s, "Seconds per episode")->check(CLI::PositiveNumber)->capture_default_str();
+  app.add_option("--duration", o.duration_s, "Seconds per episode")->check(positive_number())->capture_default_str();
   app.add_option("--step-length", o.step_length_s, "Step length in both simulators: 1, 0.5, 0.25 or 0.1")
       ->capture_default_str();
   app.add_option("--cf", o.car_follow, "Car-following model in both: idm or krauss")
@@ -105,7 +105,7 @@ int main(int argc, char** argv) {
   app.add_option("--out", o.out, "Report directory (created; its cases/ keeps every .rou.xml and log)")
       ->capture_default_str();
   app.add_option("--jobs", o.jobs, "Parallel SUMO processes and fastsim threads (0 = all cores)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(non_negative_number());
   app.add_option("--maps-dir", o.maps_dir,
                  "Directory holding the maps (default: $FASTSIM_MAPS_DIR or the source tree)");
   app.add_flag("--no-plots", o.no_plots, "Skip the plots (python3-matplotlib)");
