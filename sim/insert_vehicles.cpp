@@ -23,7 +23,6 @@ bool try_insert(World& w, int trip_id) {
   const VehicleType& type = w.types[static_cast<int>(spec.kind)];
   const CarFollowParams& p = w.cf[static_cast<int>(spec.kind)];
   const double dt = w.cfg.step_length_s;
-  constexpr double kSameContinuation_m = 0.5;
   double best_cont = -1.0;
   for (int l : w.net.edges[edge].lanes) best_cont = std::max(best_cont, w.routes.continuation(route, l));
   int chosen = -1;

@@ -11,7 +11,6 @@
 namespace fastsim {
 namespace {
 
-constexpr double kSameContinuation_m = 0.5;     // lanes continuing within this count as equally good
 constexpr double kStrategicLookAhead_s = 10.0;  // LC2013: laDist = lookAheadSpeed * 10 s * lcStrategic ...
 constexpr double kLookAheadLeft = 2.0;          // lcLookaheadLeft
 constexpr double kSpeedGainThreshold = 0.2;     // change left when the gain probability exceeds 0.2 / lcSpeedGain
@@ -62,9 +61,6 @@ bool is_best_lane(const World& w, int route, int best, int l) {
 
 }  // namespace
 
-int lc_neighbour(const World& w, int lane, int dir) {
-  return dir < 0 ? w.net.lanes[lane].right : w.net.lanes[lane].left;
-}
 
 void AnticipationQueue::add(int i, const Neighbour& lead, double dist, bool accelerating, double* out) {
   const VehicleType& t = w_.type_of(i);
@@ -112,22 +108,6 @@ void lane_speeds(const World& w, int i, const int n[2], const Neighbour& own_lea
   q.flush();
   for (int d = 0; d < 2; ++d)
     if (n[d] >= 0) out[d].this_v = own_v[acc_of[d]];
-}
-
-// On the own lane the leader is the next vehicle in the lane order (or found beyond the lane end).
-Neighbour own_lane_leader(const World& w, int i) {
-  const std::vector<int>& lv = w.lane_vehicles[w.lane[i]];
-  const int k = w.rank[i];
-  if (k + 1 < static_cast<int>(lv.size())) {
-    const int j = lv[k + 1];
-    return {j, w.pos_m[j] - w.length_m[j] - w.pos_m[i]};
-  }
-  return leader_ahead(w, w.route[i], w.lane[i], w.pos_m[i], kNeighbourLookAround_m, i);
-}
-
-// Whether `target` keeps the route at least as well as `from` (no lane that ends or leads elsewhere).
-bool keeps_route(const World& w, int i, int from, int target) {
-  return w.routes.continuation(w.route[i], target) >= w.routes.continuation(w.route[i], from) - kSameContinuation_m;
 }
 
 Want strategic_want(const World& w, int i) {

@@ -35,11 +35,24 @@ struct OvertakeRight {
   bool push_left = false;  // it would have to brake for it soon: change left instead
 };
 
-int lc_neighbour(const World& w, int lane, int dir);  // -1 right, +1 left; -1 if none
+// The neighbour lane in direction dir (-1 right, +1 left); -1 if none.
+inline int lc_neighbour(const World& w, int lane, int dir) {
+  return dir < 0 ? w.net.lanes[lane].right : w.net.lanes[lane].left;
+}
 // On the own lane the leader is the next vehicle in the lane order (or found beyond the lane end).
-Neighbour own_lane_leader(const World& w, int i);
+inline Neighbour own_lane_leader(const World& w, int i) {
+  const std::vector<int>& lv = w.lane_vehicles[w.lane[i]];
+  const int k = w.rank[i];
+  if (k + 1 < static_cast<int>(lv.size())) {
+    const int j = lv[k + 1];
+    return {j, w.pos_m[j] - w.length_m[j] - w.pos_m[i]};
+  }
+  return leader_ahead(w, w.route[i], w.lane[i], w.pos_m[i], kNeighbourLookAround_m, i);
+}
 // Whether `target` keeps the route at least as well as `from` (no lane that ends or leads elsewhere).
-bool keeps_route(const World& w, int i, int from, int target);
+inline bool keeps_route(const World& w, int i, int from, int target) {
+  return w.routes.continuation(w.route[i], target) >= w.routes.continuation(w.route[i], from) - kSameContinuation_m;
+}
 // The strategic wish towards the route's best lane (urgent or not; dir 0 if on a best lane).
 Want strategic_want(const World& w, int i);
 // LC2013's strategic stay rules for a non-urgent change towards `target`.

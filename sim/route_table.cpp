@@ -7,7 +7,6 @@
 namespace fastsim {
 
 int RouteTable::best_lane(const Network& net, int route, int edge, int from_lane) const {
-  constexpr double kSameContinuation_m = 0.5;  // lanes within half a metre count as equally good
   double best = -1.0;
   for (int l : net.edges[edge].lanes) best = std::fmax(best, continuation(route, l));
   int chosen = -1;

@@ -12,6 +12,7 @@ constexpr int kRouteExit = -2;               // the lane is on the route's last 
 constexpr int kRouteDeadEnd = -1;            // no link continues the route: the vehicle must change lanes first
 constexpr int kOffRoute = -3;                // the lane's edge is not on the route
 constexpr double kExitContinuation_m = 1e6;  // continuation credited beyond a route's exit
+constexpr double kSameContinuation_m = 0.5;  // lanes whose continuations differ by less serve a route equally
 
 struct RouteStep {
   int next_lane = kOffRoute;
