@@ -70,11 +70,41 @@ void follow_lane_leaders(World& w) {
   queue.flush();
 }
 
+// SUMO announces an approach with the speed planned up to the link: the free-road speed, bounded by
+// the leaders before the link (beyond it and the junction decision not yet applied). The free-road
+// speeds of all announcing vehicles integrate together (an infinite gap is IDM's free road exactly).
+void announce_approaches(World& w, const std::vector<int>& announcing) {
+  const double dt = w.cfg.step_length_s;
+  FollowQueue queue(w.cf.data(), dt);
+  for (const int i : announcing) {
+    const CarFollowParams& p = w.cf_of(i);
+    const double v = w.speed_mps[i], v0 = std::min(w.max_speed(i), w.speed_cap_mps[i]);
+    if (p.model == CarFollowModel::Idm) {
+      queue.add(w.kind[i], v, v0, 0.0, kFreeRoadGap, v0, &w.scratch_mps[i]);
+    } else {
+      w.scratch_mps[i] = cf_free_speed(p, v, v0, dt);
+    }
+  }
+  queue.flush();
+  for (const int i : announcing) {
+    const VehicleType& type = w.type_of(i);
+    const double approach_cap = w.approach_cap_mps[i];
+    const double v_link = std::min(approach_cap, w.scratch_mps[i]);
+    const double floor_v = std::max(0.0, w.speed_mps[i] - type.emergency_decel_mps2 * dt);
+    // A cautious approach to a minor link caps the announced arrival speed (SUMO's slowedDownForMinor).
+    const bool cautious =
+        w.net.links[w.approach_link[i]].state == LinkState::Minor && w.approach_dist_m[i] > kMinorVisibility_m;
+    announce_approach(w, i, std::max(v_link, floor_v),
+                      cautious ? std::min(approach_cap, minor_arrival_speed(type, dt)) : approach_cap);
+  }
+}
+
 }  // namespace
 
 void plan_speeds(World& w) {
   const double dt = w.cfg.step_length_s;
   follow_lane_leaders(w);
+  w.scratch.clear();  // the vehicles that announce an approach
   for (const std::vector<int>& on_lane : w.lane_vehicles)
     for (const int i : on_lane) {
       const VehicleType& type = w.type_of(i);
@@ -238,18 +268,11 @@ void plan_speeds(World& w) {
       w.approach_link[i] = approach_link;
       w.approach_dist_m[i] = approach_dist;
       w.approach_v_stop_mps[i] = std::max(approach_v_stop, floor_v);
-      if (approach_link >= 0) {
-        // SUMO announces the approach with the speed planned up to the link (leaders beyond it and the
-        // junction decision not yet applied).
-        const double v_link = std::min(approach_cap, cf_free_speed(p, v, std::min(v_max, cap), dt));
-        // A cautious approach to a minor link caps the announced arrival speed (SUMO's slowedDownForMinor).
-        const bool cautious =
-            w.net.links[approach_link].state == LinkState::Minor && approach_dist > kMinorVisibility_m;
-        announce_approach(w, i, std::max(v_link, floor_v),
-                          cautious ? std::min(approach_cap, minor_arrival_speed(type, dt)) : approach_cap);
-      }
+      w.approach_cap_mps[i] = approach_cap;
+      if (approach_link >= 0) w.scratch.push_back(i);  // announced below, all at once
       w.route_signal[i] = route_turn_signal(w, i);
     }
+  announce_approaches(w, w.scratch);
 }
 
 }  // namespace fastsim

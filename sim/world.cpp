@@ -70,6 +70,7 @@ World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig
   size(approach_arrival_speed_mps, 0.0);
   size(approach_leave_speed_mps, 0.0);
   size(approach_v_stop_mps, 0.0);
+  size(approach_cap_mps, kNoCap);
   size(approach_can_stop, uint8_t{0});
   size(waiting_s, 0.0);
   size(route_signal, int8_t{0});
@@ -83,6 +84,7 @@ World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig
   size(rank, -1);
   free_slots.reserve(capacity);
   scratch.reserve(capacity);
+  scratch_mps.assign(capacity, 0.0);
   last_blocked.assign(net.lanes.size(), -1);
   first_blocked.assign(net.lanes.size(), -1);
   lane_brutto_m.assign(net.lanes.size(), 0.0);

@@ -101,6 +101,7 @@ struct World {
   std::vector<double> approach_arrival_speed_mps;
   std::vector<double> approach_leave_speed_mps;
   std::vector<double> approach_v_stop_mps;  // the speed that stops at that link's stop line
+  std::vector<double> approach_cap_mps;     // leaders before the link bound the announced arrival speed
   std::vector<uint8_t> approach_can_stop;   // it could still stop before that link (SUMO: arrivalSpeedBraking 0)
   std::vector<double> waiting_s;            // consecutive time at <= 0.1 m/s (SUMO's waiting time, impatience)
   std::vector<int8_t> route_signal;         // the next turn of the route within signalling distance
@@ -130,8 +131,9 @@ struct World {
   // trips that left the map in the last step (for rewards), capacity reserved
   std::vector<int> released_last_step;
 
-  // scratch for the lane-change phase (no allocation per step)
+  // scratch for the phases (no allocation per step)
   std::vector<int> scratch;
+  std::vector<double> scratch_mps;
   // per lane, during the lane-change pass: the latest and the first vehicle whose urgent change onto
   // this lane was blocked (LC2013's lastBlocked / firstBlocked), -1 if none
   std::vector<int> last_blocked, first_blocked;
