@@ -9,6 +9,7 @@ add_executable(fastsim_tests
   sim/test_idm.cpp
   sim/test_net_reader.cpp
   sim/test_lane_change.cpp
+  sim/test_lane_change_prepass.cpp
   sim/test_zipper.cpp
   sim/test_insertion.cpp
   sim/test_invariants.cpp

@@ -83,3 +83,28 @@ TEST_CASE("secure gap and insertion speed are inverse", "[unit][idm]") {
   CHECK(idm_secure_gap(p, 20.0, 15.0) == Approx(34.6176).margin(kHand));
   CHECK(idm_insertion_speed(p, idm_secure_gap(p, 20.0, 15.0), 15.0) == Approx(20.0).margin(1e-9));
 }
+
+TEST_CASE("batched IDM integrations equal the scalar ones bit for bit", "[unit][idm]") {
+  // The batch runs the scalar operations in the same order as vectors; any reordering would show here.
+  Rng rng(7, 1);
+  const IdmParams p;
+  for (double dt : {1.0, 0.5, 0.25, 0.1}) {
+    const IdmStepConstants k = idm_step_constants(p, dt);
+    for (int trial = 0; trial < 2000; ++trial) {
+      const int n = 1 + trial % kIdmBatch;
+      double v[kIdmBatch], vl[kIdmBatch], gap[kIdmBatch], v0[kIdmBatch], out[kIdmBatch];
+      for (int j = 0; j < n; ++j) {
+        v[j] = 35.0 * rng.uniform();
+        vl[j] = 35.0 * rng.uniform();
+        // Gaps from overlapping (negative) to far, and the free road.
+        gap[j] = rng.uniform() < 0.1 ? kFreeRoadGap : 120.0 * rng.uniform() - 2.0;
+        v0[j] = rng.uniform() < 0.05 ? 0.0 : 30.0 * rng.uniform();
+      }
+      idm_next_speeds(p, k, n, v, vl, gap, v0, out);
+      for (int j = 0; j < n; ++j) {
+        INFO("dt " << dt << " v " << v[j] << " vL " << vl[j] << " gap " << gap[j] << " v0 " << v0[j]);
+        REQUIRE(out[j] == idm_next_speed(p, v[j], vl[j], gap[j], v0[j], dt));
+      }
+    }
+  }
+}
