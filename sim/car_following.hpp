@@ -119,9 +119,7 @@ inline double cf_free_speed(const CarFollowParams& c, double v, double v0, doubl
 // Net gap (beyond minGap) a follower at v needs behind a leader at v_lead (lane changes, zipper).
 inline double cf_secure_gap(const CarFollowParams& c, double v, double v_lead, double b_lead, double dt) {
   if (c.model == CarFollowModel::Krauss) return krauss_secure_gap(c.krauss, v, v_lead, b_lead, dt);
-  // 2 sqrt(a b) does not depend on the step length: the precomputed one whenever there is one.
-  const double tsab = c.idm_step.dt > 0.0 ? c.idm_step.two_sqrt_ab : two_sqrt_ab(c.idm);
-  return idm_desired_gap(c.idm, v, v_lead, tsab, false);
+  return idm_secure_gap(c.idm, idm_step_for(c, dt), v, v_lead);
 }
 
 // The highest speed at which a vehicle may be inserted `net_gap` behind a leader.

@@ -156,7 +156,7 @@ void consider_vehicle(World& w, int i) {
   }
   LaneSpeeds ls[2];
   if (all_fresh) {
-    for (int d = 0; d < 2; ++d) ls[d] = {view.this_v[d], view.neigh_v[d]};
+    for (int d = 0; d < 2; ++d) ls[d] = view.speeds[d];
   } else {
     lane_speeds(w, i, cand, own_lead, lead, ls);
   }

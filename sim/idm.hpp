@@ -168,6 +168,9 @@ inline double idm_stop_speed(const IdmParams& p, double v, double gap_m, double 
 }
 
 // Net gap (beyond minGap) a follower at v needs behind a leader at v_lead (lane changes, insertion).
+inline double idm_secure_gap(const IdmParams& p, const IdmStepConstants& k, double v, double v_lead) {
+  return idm_desired_gap(p, v, v_lead, k.two_sqrt_ab, false);
+}
 inline double idm_secure_gap(const IdmParams& p, double v, double v_lead) {
   return idm_desired_gap(p, v, v_lead, two_sqrt_ab(p), false);
 }

@@ -87,27 +87,31 @@ void AnticipationQueue::add(int i, const Neighbour& lead, double dist, bool acce
   *out = std::min(v_max, future);
 }
 
-void lane_speeds(const World& w, int i, const int n[2], const Neighbour& own_lead, const Neighbour neigh_lead[2],
-                 LaneSpeeds out[2]) {
-  AnticipationQueue q(w);
+bool queue_lane_speeds(AnticipationQueue& q, const World& w, int i, const int n[2], const Neighbour& own_lead,
+                       const Neighbour neigh_lead[2], LaneSpeeds out[2]) {
   const int route = w.route[i];
-  double own_v[2];  // per accelerating flag
-  bool own_queued[2] = {false, false}, acc_of[2] = {false, false};
+  const bool own_accelerating = own_lead.slot >= 0 && w.accel_mps2[own_lead.slot] > 0.0;
+  bool own_queued[2] = {false, false}, acc_of[2] = {false, false};  // own lane: per accelerating flag
   for (int d = 0; d < 2; ++d) {
     if (n[d] < 0) continue;
     const Neighbour& nl = neigh_lead[d];
-    const bool accelerating =
-        (nl.slot >= 0 && w.accel_mps2[nl.slot] > 0.0) || (own_lead.slot >= 0 && w.accel_mps2[own_lead.slot] > 0.0);
+    const bool accelerating = (nl.slot >= 0 && w.accel_mps2[nl.slot] > 0.0) || own_accelerating;
     acc_of[d] = accelerating;
     q.add(i, nl, w.routes.best_lanes_length(route, n[d]), accelerating, &out[d].neigh_v);
     if (!own_queued[accelerating]) {
-      q.add(i, own_lead, w.routes.best_lanes_length(route, w.lane[i]), accelerating, &own_v[accelerating]);
+      q.add(i, own_lead, w.routes.best_lanes_length(route, w.lane[i]), accelerating, &out[d].this_v);
       own_queued[accelerating] = true;
     }
   }
+  return n[0] >= 0 && n[1] >= 0 && acc_of[0] == acc_of[1];
+}
+
+void lane_speeds(const World& w, int i, const int n[2], const Neighbour& own_lead, const Neighbour neigh_lead[2],
+                 LaneSpeeds out[2]) {
+  AnticipationQueue q(w);
+  const bool left_shares_own_v = queue_lane_speeds(q, w, i, n, own_lead, neigh_lead, out);
   q.flush();
-  for (int d = 0; d < 2; ++d)
-    if (n[d] >= 0) out[d].this_v = own_v[acc_of[d]];
+  if (left_shares_own_v) out[1].this_v = out[0].this_v;
 }
 
 Want strategic_want(const World& w, int i) {

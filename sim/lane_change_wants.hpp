@@ -22,12 +22,6 @@ struct Want {
   int lanes_to_cross = 1;
 };
 
-// Anticipated speeds on the own lane and on neighbour lane n (LC2013: "acceleratingLeader" when either
-// leader accelerates). Lengths are SUMO's bestLanes lengths from the lane start.
-struct LaneSpeeds {
-  double this_v = 0.0, neigh_v = 0.0;
-};
-
 // LC2013's ban on overtaking on the right while not congested: behind-and-right of a slower vehicle on
 // the left lane, stay behind it (speed advice, braking at most b) and build up the wish to move left.
 struct OvertakeRight {
@@ -82,6 +76,11 @@ class AnticipationQueue {
 // The follow speeds of all of them integrate together.
 void lane_speeds(const World& w, int i, const int n[2], const Neighbour& own_lead, const Neighbour neigh_lead[2],
                  LaneSpeeds out[2]);
+// The same requests queued on `q` (results in `out` once it is flushed). Returns whether the left
+// direction shares the right one's own-lane speed (same accelerating flag): then out[1].this_v gets no
+// request and is to be copied from out[0].this_v after the flush.
+bool queue_lane_speeds(AnticipationQueue& q, const World& w, int i, const int n[2], const Neighbour& own_lead,
+                       const Neighbour neigh_lead[2], LaneSpeeds out[2]);
 // Speed gain and keep right towards n in direction dir given the anticipated speeds, then a pending
 // non-urgent strategic change.
 Want tactical_want(World& w, int i, int dir, int n, const OvertakeRight& ovr, const Neighbour& own_lead,

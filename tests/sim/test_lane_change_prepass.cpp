@@ -48,8 +48,8 @@ TEST_CASE("pre-pass leaders and anticipated speeds equal the vehicle's own compu
             lane_speeds(*w, i, n, own, lead, speeds);
             for (int d = 0; d < 2; ++d) {
               if (n[d] < 0) continue;
-              REQUIRE(view.this_v[d] == speeds[d].this_v);
-              REQUIRE(view.neigh_v[d] == speeds[d].neigh_v);
+              REQUIRE(view.speeds[d].this_v == speeds[d].this_v);
+              REQUIRE(view.speeds[d].neigh_v == speeds[d].neigh_v);
               ++compared;
             }
           }
