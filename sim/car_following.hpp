@@ -57,12 +57,21 @@ struct FollowBatch {
     v0[n] = desired;
     return n++;
   }
-  void run(const CarFollowParams& c, double dt, double* out) const {
+  // Writes the n results to out (room for kFollowBatch).
+  void run(const CarFollowParams& c, double dt, double* out) {
     if (n == 0) return;
     // A wide vector division has a longer latency than a scalar one: one or two cases go one by one.
     constexpr int kScalarUpTo = 2;
-    if (c.model == CarFollowModel::Idm && n > kScalarUpTo)
-      return idm_next_speeds(c.idm, idm_step_for(c, dt), n, v, v_lead, gap, v0, out);
+    if (c.model == CarFollowModel::Idm && n > kScalarUpTo) {
+      for (int k = n; k < kFollowBatch; ++k) {  // padding: copies of the first case
+        v[k] = v[0];
+        v_lead[k] = v_lead[0];
+        gap[k] = gap[0];
+        v0[k] = v0[0];
+      }
+      idm_next_speeds(c.idm, idm_step_for(c, dt), v, v_lead, gap, v0, out);
+      return;
+    }
     for (int k = 0; k < n; ++k) out[k] = cf_follow_speed(c, v[k], v_lead[k], b_lead[k], gap[k], v0[k], dt);
   }
 };

@@ -3,6 +3,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
 #include "sim/braking.hpp"
@@ -92,45 +93,51 @@ inline double idm_next_speed(const IdmParams& p, const IdmStepConstants& k, doub
   return speed;
 }
 
-// idm_next_speed (minGap respected) for up to kIdmBatch independent cases of one vehicle type at once,
-// as one vector computation (GCC vector extensions: AVX with -march=native, SSE2 pairs otherwise): a
-// single integration is a chain of divisions, four of them cost about as much as one. Every result equals
-// the scalar call's bit for bit (same operations in the same order; v > 0 ? v : 0 is std::max(0.0, v)).
-constexpr int kIdmBatch = 8;
-inline void idm_next_speeds(const IdmParams& p, const IdmStepConstants& k, int n, const double* v,
-                            const double* v_lead, const double* gap_m, const double* v0, double* out) {
-  typedef double Vec __attribute__((vector_size(kIdmBatch * sizeof(double))));
-  Vec speed, lead, gap, inv_v0;
-  for (int j = 0; j < kIdmBatch; ++j) {
-    const int src = j < n ? j : 0;  // unused lanes repeat the first case
-    speed[j] = v[src];
-    lead[j] = v_lead[src];
-    gap[j] = gap_m[src];
-    inv_v0[j] = 1.0 / std::max(kIdmNumericalEps, v0[src]);
+// idm_next_speed (minGap respected) for kIdmBatch independent cases of one vehicle type at once, as one
+// vector computation (GCC vector extensions: AVX-512/AVX with -march=native, SSE2 pairs otherwise): a
+// single integration is a chain of divisions, several chains side by side cost about as much as one.
+// Every array holds kIdmBatch cases (callers pad unused ones with a copy of a real case). Every result
+// equals the scalar call's bit for bit (same operations in the same order; v > 0 ? v : 0 is
+// std::max(0.0, v)).
+constexpr int kIdmVecWidth = 8;  // one AVX-512 register of doubles (GCC splits it for narrower targets)
+constexpr int kIdmChains = 2;    // independent vectors in flight: their division latencies overlap
+constexpr int kIdmBatch = kIdmVecWidth * kIdmChains;
+inline void idm_next_speeds(const IdmParams& p, const IdmStepConstants& k, const double* v, const double* v_lead,
+                            const double* gap_m, const double* v0, double* out) {
+  if (p.delta != 4.0) {  // pow() has no vector form: one by one
+    for (int j = 0; j < kIdmBatch; ++j) out[j] = idm_next_speed(p, k, v[j], v_lead[j], gap_m[j], v0[j], true);
+    return;
   }
+  typedef double Vec __attribute__((vector_size(kIdmVecWidth * sizeof(double))));
   const Vec zero = {}, one = zero + 1.0, eps = zero + kIdmNumericalEps;
   const Vec tau = zero + p.tau_s, inv_tsab = zero + k.inv_two_sqrt_ab, s0 = zero + p.min_gap_m;
   const Vec accel = zero + p.accel_mps2, h = zero + k.h;
-  const bool delta4 = p.delta == 4.0;
-  for (int i = 0; i < k.iterations; ++i) {
-    Vec s_star = speed * tau + speed * (speed - lead) * inv_tsab;
-    s_star = (s_star > zero ? s_star : zero) + s0;
-    // An infinite gap (free road) makes the interaction term exactly 0, as the scalar call skips it.
-    const Vec ratio = s_star / (gap > eps ? gap : eps);
-    Vec free_term;
-    const Vec x = speed * inv_v0;
-    if (delta4) {
-      free_term = (x * x) * (x * x);
-    } else {
-      for (int j = 0; j < kIdmBatch; ++j) free_term[j] = std::pow(x[j], p.delta);
-    }
-    const Vec acc = (one - free_term) - ratio * ratio;
-    speed = speed + accel * acc * h;
-    speed = speed > zero ? speed : zero;
-    const Vec advance = (speed - lead) * h;
-    gap = gap - (advance > zero ? advance : zero);
+  Vec speed[kIdmChains], lead[kIdmChains], gap[kIdmChains], inv_v0[kIdmChains];
+  for (int c = 0; c < kIdmChains; ++c) {
+    const int at = c * kIdmVecWidth;
+    Vec desired;
+    std::memcpy(&speed[c], v + at, sizeof(Vec));
+    std::memcpy(&lead[c], v_lead + at, sizeof(Vec));
+    std::memcpy(&gap[c], gap_m + at, sizeof(Vec));
+    std::memcpy(&desired, v0 + at, sizeof(Vec));
+    inv_v0[c] = one / (desired > eps ? desired : eps);
   }
-  for (int j = 0; j < n; ++j) out[j] = speed[j];
+  for (int i = 0; i < k.iterations; ++i) {
+    for (int c = 0; c < kIdmChains; ++c) {
+      Vec s_star = speed[c] * tau + speed[c] * (speed[c] - lead[c]) * inv_tsab;
+      s_star = (s_star > zero ? s_star : zero) + s0;
+      // An infinite gap (free road) makes the interaction term exactly 0, as the scalar call skips it.
+      const Vec ratio = s_star / (gap[c] > eps ? gap[c] : eps);
+      const Vec x = speed[c] * inv_v0[c];
+      const Vec acc = (one - (x * x) * (x * x)) - ratio * ratio;
+      Vec next = speed[c] + accel * acc * h;
+      next = next > zero ? next : zero;
+      const Vec advance = (next - lead[c]) * h;
+      gap[c] = gap[c] - (advance > zero ? advance : zero);
+      speed[c] = next;
+    }
+  }
+  for (int c = 0; c < kIdmChains; ++c) std::memcpy(out + c * kIdmVecWidth, &speed[c], sizeof(Vec));
 }
 
 inline double idm_next_speed(const IdmParams& p, double v, double v_lead, double gap_m, double v0, double dt,

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "sim/braking.hpp"
+#include "sim/car_following.hpp"
 #include "sim/idm.hpp"
 #include "sim/rng.hpp"
 
@@ -86,24 +87,31 @@ TEST_CASE("secure gap and insertion speed are inverse", "[unit][idm]") {
 
 TEST_CASE("batched IDM integrations equal the scalar ones bit for bit", "[unit][idm]") {
   // The batch runs the scalar operations in the same order as vectors; any reordering would show here.
+  // FollowBatch pads a partial batch: every fill level is checked through it as well.
   Rng rng(7, 1);
   const IdmParams p;
+  VehicleType type;
   for (double dt : {1.0, 0.5, 0.25, 0.1}) {
     const IdmStepConstants k = idm_step_constants(p, dt);
+    const CarFollowParams c = car_follow_params(type, dt);
     for (int trial = 0; trial < 2000; ++trial) {
       const int n = 1 + trial % kIdmBatch;
-      double v[kIdmBatch], vl[kIdmBatch], gap[kIdmBatch], v0[kIdmBatch], out[kIdmBatch];
-      for (int j = 0; j < n; ++j) {
+      double v[kIdmBatch], vl[kIdmBatch], gap[kIdmBatch], v0[kIdmBatch], out[kIdmBatch], out_batch[kFollowBatch];
+      FollowBatch batch;
+      for (int j = 0; j < kIdmBatch; ++j) {
         v[j] = 35.0 * rng.uniform();
         vl[j] = 35.0 * rng.uniform();
         // Gaps from overlapping (negative) to far, and the free road.
         gap[j] = rng.uniform() < 0.1 ? kFreeRoadGap : 120.0 * rng.uniform() - 2.0;
         v0[j] = rng.uniform() < 0.05 ? 0.0 : 30.0 * rng.uniform();
+        if (j < n) batch.add(v[j], vl[j], type.decel_mps2, gap[j], v0[j]);
       }
-      idm_next_speeds(p, k, n, v, vl, gap, v0, out);
-      for (int j = 0; j < n; ++j) {
+      idm_next_speeds(p, k, v, vl, gap, v0, out);
+      batch.run(c, dt, out_batch);
+      for (int j = 0; j < kIdmBatch; ++j) {
         INFO("dt " << dt << " v " << v[j] << " vL " << vl[j] << " gap " << gap[j] << " v0 " << v0[j]);
         REQUIRE(out[j] == idm_next_speed(p, v[j], vl[j], gap[j], v0[j], dt));
+        if (j < n) REQUIRE(out_batch[j] == out[j]);
       }
     }
   }
