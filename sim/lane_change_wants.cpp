@@ -144,10 +144,11 @@ bool strategic_stay(const World& w, int i, int dir, int target) {
                           : is_best(target) ? dir
                                             : 0;
   const bool to_best = (dir < 0 && best_offset < 0) || (dir > 0 && best_offset > 0);
+  if (to_best) return false;  // both rules below need a change that is not towards the best lane
   const double max_jam = std::max(occupation(w, route, target), occupation(w, route, lane));
   const double neigh_left_place = std::max(0.0, w.routes.best_lanes_length(route, target) - w.pos_m[i] - max_jam);
   const double la_dist = strategic_lookahead(w, i, dir);
-  if (!to_best && neigh_left_place / (std::abs(best_offset) + 2) < la_dist) return true;
+  if (neigh_left_place / (std::abs(best_offset) + 2) < la_dist) return true;
   return best_offset == 0 && neigh_left_place * 2.0 < la_dist;
 }
 
