@@ -1,10 +1,12 @@
 // fastsim-bench: speed of the simulator (SPEC §11). Vehicle-steps per second per map at the map's
 // highest (congested) input, with one thread and with all threads stepping many environments, after
-// checking that the timed run is correct (no collisions, no dead-end overruns, vehicles conserved).
+// checking that the timed run is correct (no collisions, no dead-end overruns, vehicles conserved); and
+// the time per vehicle-step of each phase of the step.
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <memory>
@@ -17,6 +19,7 @@
 #include "rl/vec_env.hpp"
 #include "sim/episode.hpp"
 #include "sim/error.hpp"
+#include "sim/phases.hpp"
 #include "sim/route_table.hpp"
 #include "sim/scenario.hpp"
 #include "sim/step.hpp"
@@ -86,40 +89,95 @@ BenchRow bench_env(const Map& map, const RouteTable& routes, int threads, int en
   return row;
 }
 
-BenchRow bench_map(const Map& map, const RouteTable& routes, int threads, int envs, double duration_s, uint64_t seed) {
-  BenchRow row;
-  row.map = map.scenario.name;
-  row.demand_vph = *std::max_element(map.scenario.demand_levels_vph.begin(), map.scenario.demand_levels_vph.end());
-  row.threads = threads;
-  row.envs = envs;
+double highest_demand(const Map& map) {
+  return *std::max_element(map.scenario.demand_levels_vph.begin(), map.scenario.demand_levels_vph.end());
+}
+
+// The benchmark's environments: episodes of the map's highest input, trips drawn before any clock starts.
+std::vector<std::unique_ptr<World>> make_worlds(const Map& map, const RouteTable& routes, int envs, double duration_s,
+                                                uint64_t seed) {
   std::vector<std::unique_ptr<World>> worlds;
   for (int e = 0; e < envs; ++e) {
     SimConfig sim;
     sim.car_follow = g_car_follow;
     worlds.push_back(std::make_unique<World>(map.net, map.scenario, routes, sim));
     EpisodeSpec spec;
-    spec.demand.demand_vph = row.demand_vph;
+    spec.demand.demand_vph = highest_demand(map);
     spec.demand.duration_s = duration_s;
     spec.demand.av_share = 0.2;
     spec.seed = seed;
     spec.episode = e;
-    start_episode(*worlds[e], spec);  // trips drawn before the clock starts
+    start_episode(*worlds[e], spec);
   }
+  return worlds;
+}
+
+// A timed run counts only if it was correct; returns its vehicle-steps.
+long long checked_vehicle_steps(const std::vector<std::unique_ptr<World>>& worlds, const std::string& map) {
+  long long vehicle_steps = 0;
+  for (const auto& w : worlds) {
+    if (w->stats.collisions != 0 || w->stats.dead_end_overruns != 0)
+      throw InvariantError("benchmark run of " + map + " is not correct: " + std::to_string(w->stats.collisions) +
+                           " collisions, " + std::to_string(w->stats.dead_end_overruns) + " dead-end overruns");
+    check_conservation(*w);
+    vehicle_steps += w->stats.vehicle_steps;
+  }
+  return vehicle_steps;
+}
+
+BenchRow bench_map(const Map& map, const RouteTable& routes, int threads, int envs, double duration_s, uint64_t seed) {
+  BenchRow row;
+  row.map = map.scenario.name;
+  row.demand_vph = highest_demand(map);
+  row.threads = threads;
+  row.envs = envs;
+  std::vector<std::unique_ptr<World>> worlds = make_worlds(map, routes, envs, duration_s, seed);
   omp_set_num_threads(threads);
   const auto t0 = std::chrono::steady_clock::now();
 #pragma omp parallel for schedule(dynamic, 1)
   for (int e = 0; e < envs; ++e) run_until(*worlds[e], duration_s);
   row.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  for (const auto& w : worlds) {
-    if (w->stats.collisions != 0 || w->stats.dead_end_overruns != 0)
-      throw InvariantError("benchmark run of " + row.map + " is not correct: " + std::to_string(w->stats.collisions) +
-                           " collisions, " + std::to_string(w->stats.dead_end_overruns) + " dead-end overruns");
-    check_conservation(*w);
-    row.vehicle_steps += w->stats.vehicle_steps;
-  }
+  row.vehicle_steps = checked_vehicle_steps(worlds, row.map);
   row.vehicle_steps_per_s = row.vehicle_steps / row.wall_s;
   row.mean_vehicles = static_cast<double>(row.vehicle_steps) / (envs * duration_s / worlds[0]->cfg.step_length_s);
   return row;
+}
+
+// Where a step's time goes: the sim row's run on one thread, each phase of every step timed on its own
+// (the clock reads add about 1 ns per vehicle-step).
+struct PhaseRow {
+  std::string map, phase;
+  double wall_s = 0.0, ns_per_vehicle_step = 0.0, share_pct = 0.0;
+};
+
+std::vector<PhaseRow> bench_phases(const Map& map, const RouteTable& routes, int envs, double duration_s,
+                                   uint64_t seed) {
+  using Clock = std::chrono::steady_clock;
+  std::vector<std::unique_ptr<World>> worlds = make_worlds(map, routes, envs, duration_s, seed);
+  std::array<double, kStepPhases.size()> seconds{};
+  for (const auto& w : worlds)
+    while (w->time_s < duration_s - 1e-9) {
+      for (size_t k = 0; k < kStepPhases.size(); ++k) {
+        const auto t0 = Clock::now();
+        kStepPhases[k].run(*w);
+        seconds[k] += std::chrono::duration<double>(Clock::now() - t0).count();
+      }
+      advance_clock(*w);
+    }
+  const long long vehicle_steps = checked_vehicle_steps(worlds, map.scenario.name);
+  double total = 0.0;
+  for (double s : seconds) total += s;
+  std::vector<PhaseRow> rows;
+  for (size_t k = 0; k <= kStepPhases.size(); ++k) {
+    PhaseRow r;
+    r.map = map.scenario.name;
+    r.phase = k < kStepPhases.size() ? kStepPhases[k].name : "step";
+    r.wall_s = k < kStepPhases.size() ? seconds[k] : total;
+    r.ns_per_vehicle_step = 1e9 * r.wall_s / static_cast<double>(vehicle_steps);
+    r.share_pct = 100.0 * r.wall_s / total;
+    rows.push_back(r);
+  }
+  return rows;
 }
 
 }  // namespace
@@ -129,8 +187,9 @@ int main(int argc, char** argv) {
       "Speed (SPEC 11). Per map: the simulator's vehicle-steps per second at the map's highest input, and\n"
       "the RL environment's env-steps per second (1 s of traffic with masks, features and reward, 20 % AVs\n"
       "holding speed actions) on the evaluation episodes of its second input rate; each with one thread and\n"
-      "with all threads (environments stepped in parallel with OpenMP). Timed runs are checked first\n"
-      "(collisions, dead-end overruns, vehicle conservation).",
+      "with all threads (environments stepped in parallel with OpenMP); and where the simulator's time goes:\n"
+      "nanoseconds per vehicle-step in each phase of the step (the sim run, one thread). Timed runs are\n"
+      "checked first (collisions, dead-end overruns, vehicle conservation).",
       "fastsim-bench"};
   std::vector<std::string> maps;
   int envs = 8;
@@ -151,9 +210,10 @@ int main(int argc, char** argv) {
   app.add_option("--cf", car_follow, "Car-following model of the sim and env rows: idm or krauss")
       ->check(CLI::IsMember({"idm", "krauss"}))
       ->capture_default_str();
-  app.add_option("--only", only, "Measure only these parts: sim, env, nn (default: all)")
+  app.add_option("--only", only,
+                 "Measure only these parts: sim, env, nn, phases (time per step phase, one thread) (default: all)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"sim", "env", "nn"}));
+      ->check(CLI::IsMember({"sim", "env", "nn", "phases"}));
   return run_cli(app, argc, argv, [&]() {
     g_car_follow = parse_car_follow(car_follow);
     const std::string root = maps_dir(dir);
@@ -164,8 +224,9 @@ int main(int argc, char** argv) {
       return only.empty() || std::find(only.begin(), only.end(), part) != only.end();
     };
     std::vector<BenchRow> rows;
+    std::vector<PhaseRow> phase_rows;
     for (const std::string& name : maps) {
-      if (!wanted("sim") && !wanted("env")) break;
+      if (!wanted("sim") && !wanted("env") && !wanted("phases")) break;
       const Map map = load_map(name, root);
       const RouteTable routes = build_route_table(map.net, map.scenario);
       std::vector<int> thread_counts = {1};
@@ -179,6 +240,14 @@ int main(int argc, char** argv) {
               "sim %-10s %6.0f veh/h  threads %d  envs %d  mean %.0f vehicles  %.3f s  %.2f M vehicle-steps/s\n",
               r.map.c_str(), r.demand_vph, r.threads, r.envs, r.mean_vehicles, r.wall_s, r.vehicle_steps_per_s / 1e6);
         }
+      }
+      if (wanted("phases")) {
+        const std::vector<PhaseRow> pr = bench_phases(map, routes, envs, duration_s, seed);
+        phase_rows.insert(phase_rows.end(), pr.begin(), pr.end());
+        if (!json)
+          for (const PhaseRow& r : pr)
+            std::printf("phase %-10s %-16s %7.1f ns per vehicle-step  %5.1f %%\n", r.map.c_str(), r.phase.c_str(),
+                        r.ns_per_vehicle_step, r.share_pct);
       }
       const auto& levels = map.scenario.demand_levels_vph;
       const double env_demand = levels.size() > 1 ? levels[1] : levels.front();
@@ -231,6 +300,15 @@ int main(int argc, char** argv) {
                        {"mean_vehicles", r.mean_vehicles},
                        {"vehicle_steps_per_s", r.vehicle_steps_per_s},
                        {"env_steps_per_s", r.env_steps_per_s},
+                       {"car_follow_model", car_follow}});
+      for (const PhaseRow& r : phase_rows)
+        out.push_back({{"kind", "phase"},
+                       {"map", r.map},
+                       {"phase", r.phase},
+                       {"threads", 1},
+                       {"wall_s", r.wall_s},
+                       {"ns_per_vehicle_step", r.ns_per_vehicle_step},
+                       {"share_pct", r.share_pct},
                        {"car_follow_model", car_follow}});
       std::printf("%s\n", out.dump(2).c_str());
     }

@@ -1,6 +1,8 @@
 // The phases of one simulation step, in SUMO's order. Each is a free function in its own file:
 //   plan_speeds -> decide_junctions -> move_vehicles -> change_lanes -> insert_vehicles -> remove_arrived
 #pragma once
+#include <array>
+
 #include "sim/world.hpp"
 
 namespace fastsim {
@@ -18,6 +20,18 @@ void change_lanes(World& w);
 void insert_vehicles(World& w);
 // Vehicles that passed their route's end leave; their exit time is recorded.
 void remove_arrived(World& w);
+
+// The step's phases in order, by name: step() runs them; fastsim-bench times them one by one.
+struct StepPhase {
+  const char* name;
+  void (*run)(World&);
+};
+inline constexpr std::array<StepPhase, 6> kStepPhases = {{{"plan_speeds", plan_speeds},
+                                                          {"decide_junctions", decide_junctions},
+                                                          {"move_vehicles", move_vehicles},
+                                                          {"change_lanes", change_lanes},
+                                                          {"insert_vehicles", insert_vehicles},
+                                                          {"remove_arrived", remove_arrived}}};
 
 // Counts overlapping pairs on every lane and across lane ends (into w.stats.collisions).
 long long count_overlaps(const World& w);

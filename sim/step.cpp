@@ -6,12 +6,11 @@
 namespace fastsim {
 
 void step(World& w) {
-  plan_speeds(w);
-  decide_junctions(w);
-  move_vehicles(w);
-  change_lanes(w);
-  insert_vehicles(w);
-  remove_arrived(w);
+  for (const StepPhase& phase : kStepPhases) phase.run(w);
+  advance_clock(w);
+}
+
+void advance_clock(World& w) {
   ++w.step_index;
   // Time from the step count, so that 0.1 s steps do not accumulate rounding.
   w.time_s = static_cast<double>(w.step_index) * w.cfg.step_length_s;
