@@ -62,29 +62,33 @@ bool is_best_lane(const World& w, int route, int best, int l) {
 }  // namespace
 
 
-void AnticipationQueue::add(int i, const Neighbour& lead, double dist, bool accelerating, double* out) {
-  const VehicleType& t = w_.type_of(i);
-  const double dt = w_.cfg.step_length_s;
-  const double v_max = w_.max_speed(i);
+void AnticipationQueue::begin(int i) {
+  type_ = &w_.type_of(i);
+  kind_ = w_.kind[i];
+  v_max_ = w_.max_speed(i);
+  max_speed_1s_ = w_.speed_mps[i] + type_->accel_mps2 - type_->accel_mps2 * dt_;  // SUMO's maxSpeed1s
+}
+
+void AnticipationQueue::add(const Neighbour& lead, double dist, bool accelerating, double* out) {
+  const VehicleType& t = *type_;
   if (accelerating) {
-    const double v1 = w_.speed_mps[i] + t.accel_mps2 - t.accel_mps2 * dt;
     if (lead.slot < 0) {
-      follow_.add(w_.kind[i], v1, 0.0, 0.0, dist + t.min_gap_m, v_max, out, v_max);
+      follow_.add(kind_, max_speed_1s_, 0.0, 0.0, dist + t.min_gap_m, v_max_, out, v_max_);
     } else {
-      follow_.add(w_.kind[i], v1, w_.speed_mps[lead.slot], w_.type_of(lead.slot).decel_mps2, lead.gap_m, v_max, out,
-                  v_max);
+      follow_.add(kind_, max_speed_1s_, w_.speed_mps[lead.slot], w_.type_of(lead.slot).decel_mps2, lead.gap_m, v_max_,
+                  out, v_max_);
     }
     return;
   }
   double future;
   if (lead.slot < 0) {
-    future = safe_stop_speed_euler(dist, t.decel_mps2, t.tau_s, dt);
+    future = safe_stop_speed_euler(dist, t.decel_mps2, t.tau_s, dt_);
   } else {
     const double b = std::max(t.decel_mps2, w_.type_of(lead.slot).decel_mps2);
-    future = safe_stop_speed_euler(lead.gap_m - t.min_gap_m + brake_gap_euler(w_.speed_mps[lead.slot], b, 0.0, dt),
-                                   t.decel_mps2, t.tau_s, dt);
+    future = safe_stop_speed_euler(lead.gap_m - t.min_gap_m + brake_gap_euler(w_.speed_mps[lead.slot], b, 0.0, dt_),
+                                   t.decel_mps2, t.tau_s, dt_);
   }
-  *out = std::min(v_max, future);
+  *out = std::min(v_max_, future);
 }
 
 bool queue_lane_speeds(AnticipationQueue& q, const World& w, int i, const int n[2], const Neighbour& own_lead,
@@ -92,14 +96,15 @@ bool queue_lane_speeds(AnticipationQueue& q, const World& w, int i, const int n[
   const int route = w.route[i];
   const bool own_accelerating = own_lead.slot >= 0 && w.accel_mps2[own_lead.slot] > 0.0;
   bool own_queued[2] = {false, false}, acc_of[2] = {false, false};  // own lane: per accelerating flag
+  q.begin(i);
   for (int d = 0; d < 2; ++d) {
     if (n[d] < 0) continue;
     const Neighbour& nl = neigh_lead[d];
     const bool accelerating = (nl.slot >= 0 && w.accel_mps2[nl.slot] > 0.0) || own_accelerating;
     acc_of[d] = accelerating;
-    q.add(i, nl, w.routes.best_lanes_length(route, n[d]), accelerating, &out[d].neigh_v);
+    q.add(nl, w.routes.best_lanes_length(route, n[d]), accelerating, &out[d].neigh_v);
     if (!own_queued[accelerating]) {
-      q.add(i, own_lead, w.routes.best_lanes_length(route, w.lane[i]), accelerating, &out[d].this_v);
+      q.add(own_lead, w.routes.best_lanes_length(route, w.lane[i]), accelerating, &out[d].this_v);
       own_queued[accelerating] = true;
     }
   }

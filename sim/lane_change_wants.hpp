@@ -62,13 +62,20 @@ Want cooperative_want(const World& w, int i);
 // result is in place once flush() has returned.
 class AnticipationQueue {
  public:
-  explicit AnticipationQueue(const World& w) : w_(w), follow_(w.cf.data(), w.cfg.step_length_s) {}
-  void add(int i, const Neighbour& lead, double dist, bool accelerating, double* out);
+  explicit AnticipationQueue(const World& w)
+      : w_(w), follow_(w.cf.data(), w.cfg.step_length_s), dt_(w.cfg.step_length_s) {}
+  // The requests that follow are vehicle i's (its type, speeds and desired speed are read once here).
+  void begin(int i);
+  void add(const Neighbour& lead, double dist, bool accelerating, double* out);
   void flush() { follow_.flush(); }
 
  private:
   const World& w_;
   FollowQueue follow_;
+  const double dt_;
+  const VehicleType* type_ = nullptr;
+  int kind_ = 0;
+  double v_max_ = 0.0, max_speed_1s_ = 0.0;
 };
 
 // Anticipated speeds on the own lane and on the neighbour lanes n[0] (right) and n[1] (left), -1 where not
