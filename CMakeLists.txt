@@ -17,6 +17,8 @@ add_compile_options(-Wall -Wextra)
 # No fused multiply-adds behind our back: a -march=native build then computes the same trajectories,
 # bit for bit, as the portable one (GCC contracts a*b+c by default, differently per context).
 add_compile_options(-ffp-contract=off)
+# errno is never read: sqrt() then compiles to one instruction (and may vectorize), same results.
+add_compile_options(-fno-math-errno)
 add_compile_definitions(EIGEN_DONT_PARALLELIZE)
 if(FASTSIM_NATIVE)
   add_compile_options(-march=native)

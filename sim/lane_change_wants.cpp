@@ -198,7 +198,8 @@ Want tactical_want(World& w, int i, int dir, int n, const OvertakeRight& ovr, co
   const double rel_gain = (s.neigh_v - s.this_v) / std::max(s.neigh_v, kRelGainMinSpeed_mps);
   const GainThresholds thr = gain_thresholds(t);
   const double neigh_dist = w.routes.best_lanes_length(route, n);
-  const bool long_enough = neigh_dist / std::max(kMinSpeedForTime_mps, v) > kSpeedGainMinAhead_s;
+  // Evaluated only where a speed-gain change is otherwise due (a division on every call otherwise).
+  auto long_enough = [&] { return neigh_dist / std::max(kMinSpeedForTime_mps, v) > kSpeedGainMinAhead_s; };
   double& sg = w.speed_gain_prob[i];
   if (dir < 0) {
     if (s.this_v - kRightSlowerTolerance_mps > s.neigh_v) {
@@ -227,7 +228,7 @@ Want tactical_want(World& w, int i, int dir, int n, const OvertakeRight& ovr, co
       w.keep_right_prob[i] += dt * (full_seconds / acceptance) / kKeepRightTime_s;
       if (t.lc_keep_right > 0.0 && w.keep_right_prob[i] * t.lc_keep_right > 1.0) return {-1, Reason::KeepRight, false};
     }
-    if (sg < -thr.right && long_enough) return {-1, Reason::SpeedGain, false};
+    if (sg < -thr.right && long_enough()) return {-1, Reason::SpeedGain, false};
   } else {
     if (s.this_v > s.neigh_v) {
       if (sg > 0.0) sg *= w.sg_decay;
@@ -236,7 +237,7 @@ Want tactical_want(World& w, int i, int dir, int n, const OvertakeRight& ovr, co
     } else {
       sg += dt * rel_gain;
     }
-    if (sg > thr.left && (rel_gain > kNumericalEps || ovr.push_left) && long_enough)
+    if (sg > thr.left && (rel_gain > kNumericalEps || ovr.push_left) && long_enough())
       return {1, Reason::SpeedGain, false};
   }
   if (strategic_this_way && rel_gain >= 0.0 && (dir < 0 ? sg < 0.0 : sg > 0.0)) return {dir, Reason::Strategic, false};
