@@ -1,5 +1,5 @@
-// Approach announcements and time-window conflicts at junction links (SUMO's setApproaching,
-// getMinimalArrivalTime, MSLink::blockedByFoe).
+// Approach announcements at junction links (SUMO's setApproaching, getMinimalArrivalTime); the time-window
+// conflict test (MSLink::blockedByFoe) is inline in sim/approach.hpp.
 #include "sim/approach.hpp"
 
 #include <algorithm>
@@ -10,16 +10,10 @@
 namespace fastsim {
 namespace {
 
-constexpr double kHaltingSpeed_mps = 0.1;        // SUMO_const_haltingSpeed: the slowest assumed cruise
-constexpr double kBrakingArrivalDelay_s = 30.0;  // SUMO: arrivalTimeBraking of a foe that can stop
+constexpr double kHaltingSpeed_mps = 0.1;  // SUMO_const_haltingSpeed: the slowest assumed cruise
 
 // SUMO keeps times in milliseconds (TIME2STEPS rounds): ties between announced times matter.
 double to_ms(double t_s) { return std::floor(t_s * 1000.0 + 0.5) / 1000.0; }
-
-// SUMO's unsafeMergeSpeeds: the follower could not stop behind a leader braking from its speed.
-bool unsafe_merge(double leader_speed, double follower_speed, double leader_decel, double follower_decel) {
-  return leader_speed * leader_speed / leader_decel <= follower_speed * follower_speed / follower_decel;
-}
 
 }  // namespace
 
@@ -48,27 +42,6 @@ void announce_approach(World& w, int self, double v_link, double link_cap) {
   w.approach_leave_speed_mps[self] = leave_speed;
   w.approach_leave_s[self] =
       to_ms(arrival + (via_len + w.length_m[self]) / std::max(kIdmNumericalEps, 0.5 * (arrival_speed + leave_speed)));
-}
-
-bool approach_windows_conflict(const World& w, int self, int f, double lookahead_s, bool same_target,
-                               double impatience) {
-  const VehicleType &t = w.type_of(self), &ft = w.type_of(f);
-  const double t_ego = w.approach_arrival_s[self], ego_leave = w.approach_leave_s[self];
-  const double foe_leave = w.approach_leave_s[f];
-  double t_foe = w.approach_arrival_s[f];
-  // An impatient driver counts on a foe that can still stop to brake for it (SUMO: a foe that can stop
-  // arrives 30 s later when braking).
-  if (impatience > 0.0 && t_ego < t_foe)
-    t_foe = (1.0 - impatience) * t_foe + impatience * (w.approach_can_stop[f] ? t_foe + kBrakingArrivalDelay_s : t_foe);
-  if (foe_leave < t_ego)  // we would follow it
-    return same_target && (t_ego - foe_leave < lookahead_s ||
-                           unsafe_merge(w.approach_leave_speed_mps[f], w.approach_arrival_speed_mps[self],
-                                        ft.decel_mps2, t.decel_mps2));
-  if (t_foe > ego_leave + lookahead_s)  // we would lead: unsafe only if it could not stop behind us
-    return same_target &&
-           unsafe_merge(w.approach_leave_speed_mps[self],
-                        w.approach_can_stop[f] ? 0.0 : w.approach_arrival_speed_mps[f], t.decel_mps2, ft.decel_mps2);
-  return true;  // the windows overlap
 }
 
 }  // namespace fastsim

@@ -16,11 +16,36 @@ double minimal_arrival_time_s(double dist, double v, double arrival_speed, doubl
 // pace), the minimal arrival time, and leave time and speed over the internal lane.
 void announce_approach(World& w, int self, double v_link, double link_cap);
 
+// SUMO's unsafeMergeSpeeds: the follower could not stop behind a leader braking from its speed.
+inline bool unsafe_merge(double leader_speed, double follower_speed, double leader_decel, double follower_decel) {
+  return leader_speed * leader_speed / leader_decel <= follower_speed * follower_speed / follower_decel;
+}
+
 // SUMO's blockedByFoe: whether foe f's announced window conflicts with self's, given the junction's
 // look-ahead (1 s at priority links, 4 s at zipper links); following or leading a foe only conflicts
 // when both enter the same lane (then within the look-ahead or at speeds that could not be braked for).
 // `impatience` in [0, 1] (SUMO: waiting time / 180 s) makes the foe's arrival later if it could stop.
-bool approach_windows_conflict(const World& w, int self, int f, double lookahead_s, bool same_target,
-                               double impatience = 0.0);
+// Inline: the zipper and priority decisions call it for every foe in sight.
+inline bool approach_windows_conflict(const World& w, int self, int f, double lookahead_s, bool same_target,
+                                      double impatience = 0.0) {
+  constexpr double kBrakingArrivalDelay_s = 30.0;  // SUMO: arrivalTimeBraking of a foe that can stop
+  const VehicleType &t = w.type_of(self), &ft = w.type_of(f);
+  const double t_ego = w.approach_arrival_s[self], ego_leave = w.approach_leave_s[self];
+  const double foe_leave = w.approach_leave_s[f];
+  double t_foe = w.approach_arrival_s[f];
+  // An impatient driver counts on a foe that can still stop to brake for it (SUMO: a foe that can stop
+  // arrives 30 s later when braking).
+  if (impatience > 0.0 && t_ego < t_foe)
+    t_foe = (1.0 - impatience) * t_foe + impatience * (w.approach_can_stop[f] ? t_foe + kBrakingArrivalDelay_s : t_foe);
+  if (foe_leave < t_ego)  // we would follow it
+    return same_target && (t_ego - foe_leave < lookahead_s ||
+                           unsafe_merge(w.approach_leave_speed_mps[f], w.approach_arrival_speed_mps[self],
+                                        ft.decel_mps2, t.decel_mps2));
+  if (t_foe > ego_leave + lookahead_s)  // we would lead: unsafe only if it could not stop behind us
+    return same_target &&
+           unsafe_merge(w.approach_leave_speed_mps[self],
+                        w.approach_can_stop[f] ? 0.0 : w.approach_arrival_speed_mps[f], t.decel_mps2, ft.decel_mps2);
+  return true;  // the windows overlap
+}
 
 }  // namespace fastsim
