@@ -61,7 +61,6 @@ bool is_best_lane(const World& w, int route, int best, int l) {
 
 }  // namespace
 
-
 void AnticipationQueue::begin(int i) {
   type_ = &w_.type_of(i);
   kind_ = w_.kind[i];

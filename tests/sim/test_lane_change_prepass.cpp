@@ -57,8 +57,7 @@ TEST_CASE("pre-pass leaders and anticipated speeds equal the vehicle's own compu
       change_lanes(*w);
       insert_vehicles(*w);
       remove_arrived(*w);
-      ++w->step_index;
-      w->time_s = static_cast<double>(w->step_index) * w->cfg.step_length_s;
+      advance_clock(*w);
     }
     INFO(map);
     CHECK(compared > 10000);  // the scene had queues on several lanes
