@@ -23,7 +23,7 @@ int main(int argc, char** argv) {
   std::string checkpoint, map_name, controller, dir, demand_list, car_follow;
   int episodes = 20, threads = 0;
   double av_share = -1.0, obs_range = -1.0;
-  bool json = false;
+  bool json = false, sample = false;
   app.add_option("--checkpoint", checkpoint, "Policy or checkpoint file written by fastsim-train");
   app.add_option("--map", map_name, "Map (default: the map the policy was trained on)");
   app.add_option("--demand", demand_list, "Comma-separated input rates, veh/h (default: the map's four rates)");
@@ -34,6 +34,9 @@ int main(int argc, char** argv) {
   app.add_option("--obs-range", obs_range, "Observation range, m (default: the policy's)");
   app.add_option("--cf", car_follow, "Car-following model: idm or krauss (default: the policy's, or idm)")
       ->check(CLI::IsMember({"idm", "krauss"}));
+  app.add_flag("--sample", sample,
+               "Sample the policy's actions (each episode's own random stream) instead of taking the most "
+               "probable one (greedy, the default)");
   app.add_flag("--json", json, "Print JSON (one object per rate) instead of a table");
   app.add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(non_negative_number());
   app.add_option("--maps-dir", dir, "Directory holding the maps");
@@ -77,15 +80,24 @@ int main(int argc, char** argv) {
     nn::ActorCritic<float> model(ckpt.params.empty() ? nn::ModelConfig{} : ckpt.model);
     if (controller == "policy") nn::check_matches(ckpt, checkpoint, ckpt.model, model.layout());
     PolicyRef policy;
-    if (controller == "policy") policy = {&model, ckpt.params.data()};
+    if (controller == "policy") policy = {&model, ckpt.params.data(), sample};
+    if (sample && controller != "policy") throw InputError("--sample needs a policy (--checkpoint)");
     nlohmann::json out = nlohmann::json::array();
     if (!json)
-      std::printf("%s on %s, %.0f %% AVs, %s, %d evaluation episodes per rate\n  %8s %10s %9s %9s %9s %9s %9s %6s\n",
-                  controller == "nc" ? "no control" : checkpoint.c_str(), map_name.c_str(), env.av_share * 100,
-                  car_follow_name(env.sim.car_follow), episodes, "veh/h", "through %", "T_wait s", "tt q25", "tt med",
-                  "tt q75", "out veh/h", "coll");
+      std::printf("%s%s on %s, %.0f %% AVs, %s, %d evaluation episodes per rate\n  %8s %10s %9s %9s %9s %9s %9s %6s%s\n",
+                  controller == "nc" ? "no control" : checkpoint.c_str(),
+                  controller == "nc" ? "" : (sample ? " (sampled actions)" : " (greedy actions)"), map_name.c_str(),
+                  env.av_share * 100, car_follow_name(env.sim.car_follow), episodes, "veh/h", "through %", "T_wait s",
+                  "tt q25", "tt med", "tt q75", "out veh/h", "coll",
+                  controller == "nc" ? "" : "   left right   v=0 v=.33 v=.66   v=1 (% of AV decisions)");
     for (double d : demands) {
-      const Metrics m = evaluate(map, routes, env, d, episodes, policy);
+      const Evaluation ev = evaluate(map, routes, env, d, episodes, policy);
+      const Metrics& m = ev.metrics;
+      static const char* const kActionNames[kActions] = {"left", "right", "speed_0", "speed_033", "speed_066",
+                                                         "speed_1"};
+      nlohmann::json shares = nlohmann::json::object();
+      for (int a = 0; a < kActions; ++a)
+        shares[kActionNames[a]] = ev.decisions() > 0 ? static_cast<double>(ev.action_counts[a]) / ev.decisions() : 0.0;
       nlohmann::json j = {{"map", map_name},
                           {"controller", controller},
                           {"demand_vph", d},
@@ -100,10 +112,20 @@ int main(int argc, char** argv) {
                           {"outflow_vph", m.outflow_vph},
                           {"mean_speed_mps", m.mean_speed_mps},
                           {"collisions", m.collisions}};
+      if (controller == "policy") {
+        j["actions"] = sample ? "sampled" : "greedy";
+        j["av_decisions"] = ev.decisions();
+        j["action_share"] = shares;
+      }
       out.push_back(j);
-      if (!json)
-        std::printf("  %8.0f %10.1f %9.1f %9.1f %9.1f %9.1f %9.0f %6lld\n", d, m.throughput_pct, m.t_wait_s,
+      if (!json) {
+        std::printf("  %8.0f %10.1f %9.1f %9.1f %9.1f %9.1f %9.0f %6lld", d, m.throughput_pct, m.t_wait_s,
                     m.travel_time_s.q25, m.travel_time_s.median, m.travel_time_s.q75, m.outflow_vph, m.collisions);
+        if (controller == "policy")
+          for (int a = 0; a < kActions; ++a)
+            std::printf(" %5.1f", ev.decisions() > 0 ? 100.0 * ev.action_counts[a] / ev.decisions() : 0.0);
+        std::printf("\n");
+      }
     }
     if (json) std::printf("%s\n", out.dump(2).c_str());
     return 0;

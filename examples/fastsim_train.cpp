@@ -35,12 +35,15 @@ int main(int argc, char** argv) {
   CLI::App app{
       "PPO training of the attention actor-critic (DVC or CVC) that drives the activated AVs of a map.\n"
       "Writes run.json, train.csv, checkpoint.bin (every few iterations, where all episodes have just\n"
-      "ended) and policy.bin into the run directory; --resume continues a run exactly.",
+      "ended) and policy.bin into the run directory; --resume continues a run exactly.\n"
+      "Exit status 3: the collapse guard stopped the run (the policy made the training episodes' traffic\n"
+      "much worse than no control); the message names the last good checkpoint.",
       "fastsim-train"};
   // A repeated option takes its last value, so that scripts can pass defaults and users override them.
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   TrainConfig c;
-  std::string variant = "dvc", reward_form = "per_vehicle", out, resume, dir, car_follow = "idm";
+  std::string variant = "dvc", reward_form = "per_vehicle", out, resume, dir, car_follow = "idm", ratio = "per_av";
+  std::string guard = "on";
   int threads = 0;
   app.add_option("--map", c.map, "Map to train on")->capture_default_str();
   app.add_option("--av-share", c.env.av_share, "Fraction of vehicles that are AVs, in (0, 1]")->capture_default_str();
@@ -65,6 +68,29 @@ int main(int argc, char** argv) {
   app.add_option("--vf-coef", c.ppo.value_coef, "Value-loss coefficient")->capture_default_str();
   app.add_option("--ent-coef", c.ppo.entropy_coef, "Entropy coefficient")->capture_default_str();
   app.add_option("--max-grad-norm", c.adam.max_grad_norm, "Global gradient-norm clip")->capture_default_str();
+  app.add_option("--ratio", ratio,
+                 "PPO probability ratio: per_av (each activated AV's own ratio is clipped) or joint (the "
+                 "product over all activated AVs, one clip per sample)")
+      ->check(CLI::IsMember({"per_av", "joint"}))
+      ->capture_default_str();
+  app.add_flag("--value-norm,!--no-value-norm", c.value_norm,
+               "The critic predicts returns normalised by their running mean and std (default on)");
+  app.add_option("--target-kl", c.target_kl,
+                 "Per-AV approx. KL from the rollout policy at which an iteration stops updating (at 1.5x); "
+                 "0 = never")
+      ->capture_default_str();
+  app.add_option("--init-full-speed-prob", c.init_full_speed_prob,
+                 "Initial probability of the full-speed action: the first policy drives like no control")
+      ->capture_default_str();
+  app.add_option("--collapse-guard", guard,
+                 "on: stop when the training episodes' throughput stays below no control on the same episodes "
+                 "by more than --collapse-margin for --collapse-patience rounds of episodes; off: never")
+      ->check(CLI::IsMember({"on", "off"}))
+      ->capture_default_str();
+  app.add_option("--collapse-margin", c.collapse.margin_pct, "Collapse guard margin, throughput points")
+      ->capture_default_str();
+  app.add_option("--collapse-patience", c.collapse.patience, "Collapse guard patience, rounds of episodes")
+      ->capture_default_str();
   app.add_option("--eta-b", c.env.eta_b, "Reward per released vehicle")->capture_default_str();
   app.add_option("--eta-a", c.env.eta_a, "Reward per second of a released vehicle's travel time")
       ->capture_default_str();
@@ -109,6 +135,8 @@ int main(int argc, char** argv) {
       c.model.variant = variant == "cvc" ? nn::ActorVariant::CVC : nn::ActorVariant::DVC;
       c.env.reward_form = reward_form == "paper" ? RewardForm::Paper : RewardForm::PerVehicle;
       c.env.sim.car_follow = parse_car_follow(car_follow);
+      c.ppo.ratio = ratio == "joint" ? nn::RatioForm::Joint : nn::RatioForm::PerAv;
+      c.collapse.on = guard == "on";
       if (out.empty())
         out = "runs/" + c.map + "-" + variant + "-" + std::to_string(static_cast<int>(c.env.av_share * 100 + 0.5)) +
               "-" + std::to_string(static_cast<int>(c.env.obs_range_m)) + "-s" + std::to_string(c.seed);
@@ -122,22 +150,30 @@ int main(int argc, char** argv) {
                  c.model.variant == nn::ActorVariant::DVC ? "DVC" : "CVC", static_cast<int>(c.env.av_share * 100 + 0.5),
                  c.env.obs_range_m, static_cast<unsigned long long>(c.seed), out.c_str(),
                  resuming ? "resuming at iteration" : "iterations", trainer.iteration(), c.iterations);
-    const int first = trainer.iteration();
-    trainer.run(
+    const RunOutcome outcome = trainer.run(
         [&](const IterationLog& log) {
           const double per_it = log.wall_s / std::max(1, log.iteration);
-          const double left = per_it * (c.iterations - log.iteration) * (first > 0 ? 1.0 : 1.0);
-          char tp[32] = "   -  ";
-          if (log.episode_throughput_pct >= 0) std::snprintf(tp, sizeof tp, "%5.1f %%", log.episode_throughput_pct);
+          const double left = per_it * (c.iterations - log.iteration);
+          char tp[64] = "   -  ";
+          if (log.episode_throughput_pct >= 0 && log.nc_throughput_pct >= 0)
+            std::snprintf(tp, sizeof tp, "%5.1f %% (NC %5.1f %%)", log.episode_throughput_pct, log.nc_throughput_pct);
+          else if (log.episode_throughput_pct >= 0)
+            std::snprintf(tp, sizeof tp, "%5.1f %%", log.episode_throughput_pct);
           std::fprintf(stderr,
-                       "iter %4d/%d  env-steps %8lld  %6.0f steps/s  reward/step %.4f  episode throughput %s  "
-                       "entropy %.3f  kl %.4f  left %s\n",
+                       "iter %4d/%d  env-steps %8lld  %6.0f steps/s  reward/step %.4f  episodes %s  "
+                       "entropy/AV %.3f  KL/AV %.4f  full speed %4.1f %%  left %s\n",
                        log.iteration, c.iterations, log.env_steps, log.env_steps_per_s, log.mean_reward, tp,
-                       log.entropy, log.approx_kl, duration_text(left).c_str());
+                       log.entropy_per_av, log.kl_per_av, 100.0 * log.action_share[kFullSpeedAction],
+                       duration_text(left).c_str());
         },
         &g_stop);
-    std::fprintf(stderr, "fastsim-train: %s after %d iterations; policy %s\n", g_stop ? "stopped" : "done",
-                 trainer.iteration(), trainer.policy_path().c_str());
-    return g_stop ? 130 : 0;
+    if (outcome == RunOutcome::Collapsed) {
+      std::fprintf(stderr, "fastsim-train: %s\n", trainer.collapse_message().c_str());
+      return 3;
+    }
+    std::fprintf(stderr, "fastsim-train: %s after %d iterations; policy %s\n",
+                 outcome == RunOutcome::Stopped ? "stopped" : "done", trainer.iteration(),
+                 trainer.policy_path().c_str());
+    return outcome == RunOutcome::Stopped ? 130 : 0;
   });
 }

@@ -11,6 +11,7 @@ add_subdirectory(nn)
 # PPO trainer and evaluator.
 add_library(fastsim_ppo
   ppo/train_config.cpp
+  ppo/train_log.cpp
   ppo/trainer.cpp
   ppo/evaluate.cpp
 )

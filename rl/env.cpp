@@ -38,18 +38,20 @@ void Env::reset_to(const EpisodeId& id) {
   std::fill(vehicle_slot_.begin(), vehicle_slot_.end(), -1);
 }
 
-void Env::reset_next() {
-  if (!world_.trips.spec.empty()) {
-    EpisodeSummary sum;
-    sum.valid = true;
-    for (size_t t = 0; t < world_.trips.spec.size(); ++t) {
-      if (world_.trips.spec[t].scheduled_s > world_.time_s) continue;
-      ++sum.scheduled;
-      if (world_.trips.exit_s[t] >= 0.0) ++sum.released;
-    }
-    sum.throughput_pct = sum.scheduled > 0 ? 100.0 * sum.released / sum.scheduled : 0.0;
-    last_episode_ = sum;
+EpisodeSummary summarize_episode(const World& w) {
+  EpisodeSummary sum;
+  sum.valid = true;
+  for (size_t t = 0; t < w.trips.spec.size(); ++t) {
+    if (w.trips.spec[t].scheduled_s > w.time_s) continue;
+    ++sum.scheduled;
+    if (w.trips.exit_s[t] >= 0.0) ++sum.released;
   }
+  sum.throughput_pct = sum.scheduled > 0 ? 100.0 * sum.released / sum.scheduled : 0.0;
+  return sum;
+}
+
+void Env::reset_next() {
+  if (!world_.trips.spec.empty()) last_episode_ = summarize_episode(world_);
   if (cfg_.split == EpisodeSplit::Train) {
     const int size = cfg_.episodes.train_size;
     const int index =
@@ -134,6 +136,7 @@ void Env::update_activation() {
     slot_vehicle_[s] = -1;
     slot_trip_[s] = -1;
   }
+  if (!cfg_.control_avs) return;
   // Activate AVs that entered a zone, in lane order, into the lowest free slots.
   int free_slot = 0;
   for (const std::vector<int>& on_lane : w.lane_vehicles)

@@ -33,6 +33,9 @@ struct EpisodeSummary {
   double throughput_pct = 0.0;
 };
 
+// Vehicles scheduled so far and released, of the episode the world is running.
+EpisodeSummary summarize_episode(const World& w);
+
 struct StepResult {
   double reward = 0.0;
   int released = 0;

@@ -10,6 +10,7 @@ namespace fastsim::rl {
 constexpr int kFeatures = 8;  // (x, y, sin a, cos a, v, l, c, t) per vehicle
 constexpr int kActions = 6;   // change left, change right, target speed 0, 0.33, 0.66, 1 x limit
 constexpr int kActionLeft = 0, kActionRight = 1, kFirstSpeedAction = 2;
+constexpr int kFullSpeedAction = kFirstSpeedAction + 3;  // target speed = the limit
 constexpr double kSpeedActionFractions[4] = {0.0, 0.33, 0.66, 1.0};
 constexpr double kTravelTimeScale_s = 300.0;  // feature t = AV travel time / 300
 
@@ -26,6 +27,9 @@ struct EnvConfig {
   RewardForm reward_form = RewardForm::PerVehicle;
   double decision_interval_s = 1.0;
   double lane_change_request_s = 5.0;
+  // false: no AV is ever activated, so every vehicle follows the driver model (no control, NC); AVs
+  // with policy_controlled set would lose their speed-gain and keep-right changes even without actions.
+  bool control_avs = true;
   EpisodeSplit split = EpisodeSplit::Train;
   double eval_condition_vph = 0.0;  // the input rate of the evaluation episodes (split eval)
   EpisodeSetConfig episodes;        // seed, duration, variation (av_share / conservative copied in)

@@ -177,7 +177,9 @@ void ActorCritic<T>::forward(const T* p, const SampleView& s, SampleCache<T>& c)
   c.pooled = RowVec<T>::Zero(d);
   if (nt > 0) {
     layernorm_forward(c.x_final, c.ln_critic, c.x_out, G(p, critic_final_), Bn(p, critic_final_));
-    c.pooled = c.x_final.colwise().sum();
+    // Sum pooling, divided by the state's capacity C: V still grows with the number of vehicles, but
+    // its gradient no longer does (a plain sum over ~100 tokens gave gradient norms of 10^2-10^3).
+    c.pooled = c.x_final.colwise().sum() / static_cast<T>(s.C);
   }
   c.value = (c.pooled * W(p, value_))(0, 0) + p[value_.b];
 }
@@ -185,7 +187,6 @@ void ActorCritic<T>::forward(const T* p, const SampleView& s, SampleCache<T>& c)
 template <class T>
 void ActorCritic<T>::backward(const T* p, T* g, const SampleView& s, const SampleCache<T>& c, const Mat<T>& dlogits,
                               T dvalue) const {
-  (void)s;
   const int d = cfg_.d;
   const int nt = static_cast<int>(c.token_row.size()), nq = static_cast<int>(c.query_slot.size());
   Mat<T> dX0 = Mat<T>::Zero(nt, d);
@@ -233,8 +234,8 @@ void ActorCritic<T>::backward(const T* p, T* g, const SampleView& s, const Sampl
   g[value_.b] += dvalue;
   MatMap<T>(g + value_.W, d, 1) += c.pooled.transpose() * dvalue;
   if (nt > 0) {
-    // pooled = sum over tokens of x_final
-    const Mat<T> dx_final = (CMatMap<T>(p + value_.W, 1, d) * dvalue).replicate(nt, 1);
+    // pooled = sum over tokens of x_final / C
+    const Mat<T> dx_final = (CMatMap<T>(p + value_.W, 1, d) * (dvalue / static_cast<T>(s.C))).replicate(nt, 1);
     Mat<T> dx;
     RowMap<T> dgc = dG(g, critic_final_), dbc = dBn(g, critic_final_);
     layernorm_backward(dx, dgc, dbc, dx_final, c.ln_critic, G(p, critic_final_));

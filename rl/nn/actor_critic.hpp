@@ -3,7 +3,7 @@
 // activated AVs (queries) to the embedded tokens (keys/values, never updated): AVs do not communicate
 // and each AV's logits depend only on what it observes. The CVC actor sees everything and updates the
 // AV tokens inside the key/value set with the queries every layer. The critic runs self-attention over
-// all existing vehicles, sum-pools and maps to V(s). Blocks are pre-LN with residuals.
+// all existing vehicles, sum-pools (divided by C) and maps to V(s). Blocks are pre-LN with residuals.
 // Cost follows the real counts: only existing vehicles and activated AVs are computed.
 #pragma once
 #include <cstdint>

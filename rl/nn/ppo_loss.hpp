@@ -1,30 +1,46 @@
-// The PPO loss of one sample (clipped surrogate on the joint log-probability of the activated AVs'
-// actions, squared value error, entropy bonus) and its gradient with respect to the logits and V.
+// The PPO loss of one sample (clipped surrogate, squared value error, entropy bonus) and its gradient
+// with respect to the logits and V. The surrogate is taken per activated AV by default: each AV's own
+// probability ratio is clipped, as in PPO with a shared policy over many agents (MAPPO). The joint
+// ratio over all activated AVs (a product of ~20 ratios) leaves the clip range after a tiny change of
+// each AV's policy, so its clipping either stops all learning on a sample or, from the other side,
+// lets the joint KL run away (the collapse of issue 15); it is kept as an option for comparison.
 #pragma once
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <utility>
+#include <vector>
 
 #include "rl/nn/actor_critic.hpp"
 #include "rl/nn/categorical.hpp"
 
 namespace fastsim::nn {
 
+enum class RatioForm : uint8_t { PerAv = 0, Joint = 1 };
+
 struct PpoCoefficients {
   double clip = 0.2;
   double value_coef = 0.5;
-  double entropy_coef = 0.01;
+  double entropy_coef = 0.001;  // 0.01 (SPEC §7's start) drifts the prior to uniform: A/B in issue 15's note
+  RatioForm ratio = RatioForm::PerAv;
 };
 
 struct PpoTarget {
   const int32_t* actions = nullptr;  // [N] action taken per AV slot
   double old_logp = 0.0;             // joint log-probability when the action was sampled
   double advantage = 0.0;
-  double value_target = 0.0;
+  double value_target = 0.0;            // in the critic's (normalised) units
+  const double* old_logp_av = nullptr;  // [N] each slot's log-probability when sampled (PerAv)
 };
 
 struct PpoTerms {
-  double policy = 0.0, value = 0.0, entropy = 0.0, logp = 0.0, ratio = 1.0;
+  double policy = 0.0;   // surrogate term (summed over AVs for PerAv)
+  double value = 0.0;    // squared value error
+  double entropy = 0.0;  // summed over the activated AVs
+  double logp = 0.0, ratio = 1.0;  // joint
+  double kl_av = 0.0;    // sum over AVs of (r - 1) - log r, the per-AV approximate KL(old || new)
+  int clipped_avs = 0;   // AVs whose clipped branch was taken (PerAv), or all of them (Joint)
+  int num_avs = 0;
   bool clipped = false;
 };
 
@@ -45,24 +61,53 @@ void joint_logp_entropy(const SampleCache<T>& c, const SampleView& s, const int3
   if (per_av_logp) *per_av_logp = lp;
 }
 
-// loss = scale * (-min(r A, clip(r) A) + c_v (V - R)^2 - c_e H); writes dlogits and dvalue.
+// loss = policy_scale * (surrogate - c_e H) + value_scale * c_v (V - R)^2, with
+//   PerAv: surrogate = sum_i -min(r_i A, clip(r_i) A), r_i = pi(a_i) / pi_old(a_i) per activated AV i;
+//   Joint: surrogate = -min(r A, clip(r) A), r = prod_i r_i.
+// Writes dlogits and dvalue.
 template <class T>
 double ppo_loss(const SampleCache<T>& c, const SampleView& s, const PpoTarget& tgt, const PpoCoefficients& k,
-                int num_actions, double scale, Mat<T>* dlogits, T* dvalue, PpoTerms* terms = nullptr) {
+                int num_actions, double policy_scale, double value_scale, Mat<T>* dlogits, T* dvalue,
+                PpoTerms* terms = nullptr) {
   const int nq = static_cast<int>(c.query_slot.size());
   double logp = 0.0, entropy = 0.0;
   Mat<T> lp;
   joint_logp_entropy(c, s, tgt.actions, num_actions, &logp, &entropy, &lp);
-  const double ratio = std::exp(logp - tgt.old_logp);
-  const double surr1 = ratio * tgt.advantage;
-  const double surr2 = std::clamp(ratio, 1.0 - k.clip, 1.0 + k.clip) * tgt.advantage;
-  const double policy = -std::min(surr1, surr2);
+  const double A = tgt.advantage;
+  PpoTerms t;
+  t.num_avs = nq;
+  t.entropy = entropy;
+  t.logp = logp;
+  // d(surrogate)/d(logp_i) per AV: the unclipped branch carries -A r, the clipped one nothing.
+  std::vector<double> dlogp(nq, 0.0);
+  auto clipped_term = [&](double ratio, double* d) {
+    const double surr1 = ratio * A, surr2 = std::clamp(ratio, 1.0 - k.clip, 1.0 + k.clip) * A;
+    *d = surr1 <= surr2 ? -A * ratio : 0.0;
+    return std::make_pair(-std::min(surr1, surr2), surr2 < surr1);
+  };
+  for (int i = 0; i < nq; ++i) {
+    const double old_i = tgt.old_logp_av ? tgt.old_logp_av[c.query_slot[i]] : 0.0;
+    const double lr = static_cast<double>(lp(i, tgt.actions[c.query_slot[i]])) - old_i;
+    t.kl_av += std::expm1(lr) - lr;
+    if (k.ratio != RatioForm::PerAv) continue;
+    const auto [term, clipped] = clipped_term(std::exp(lr), &dlogp[i]);
+    t.policy += term;
+    t.clipped_avs += clipped ? 1 : 0;
+  }
+  t.ratio = std::exp(logp - tgt.old_logp);
+  if (k.ratio == RatioForm::Joint) {
+    double d = 0.0;
+    const auto [term, clipped] = clipped_term(t.ratio, &d);
+    t.policy = term;
+    t.clipped = clipped;
+    t.clipped_avs = clipped ? nq : 0;
+    std::fill(dlogp.begin(), dlogp.end(), d);
+  }
   const double verr = static_cast<double>(c.value) - tgt.value_target;
-  const double loss = scale * (policy + k.value_coef * verr * verr - k.entropy_coef * entropy);
-  if (terms) *terms = {policy, verr * verr, entropy, logp, ratio, surr2 < surr1};
+  t.value = verr * verr;
+  const double loss = policy_scale * (t.policy - k.entropy_coef * entropy) + value_scale * k.value_coef * t.value;
+  if (terms) *terms = t;
   if (dlogits) {
-    // d(-min(surr1, surr2))/dlogp: the unclipped branch carries -A r, the clipped one nothing.
-    const double dlogp = surr1 <= surr2 ? -tgt.advantage * ratio : 0.0;
     dlogits->setZero(nq, num_actions);
     for (int i = 0; i < nq; ++i) {
       const float* mask = s.action_mask + c.query_slot[i] * num_actions;
@@ -77,11 +122,11 @@ double ppo_loss(const SampleCache<T>& c, const SampleView& s, const PpoTarget& t
         const double d_logp = (a == a_taken ? 1.0 : 0.0) - pi;
         // H_i = -sum pi log pi  =>  dH_i/dlogit_a = -pi_a (log pi_a + H_i)
         const double d_ent = -pi * (static_cast<double>(lp(i, a)) + h);
-        (*dlogits)(i, a) = static_cast<T>(scale * (dlogp * d_logp - k.entropy_coef * d_ent));
+        (*dlogits)(i, a) = static_cast<T>(policy_scale * (dlogp[i] * d_logp - k.entropy_coef * d_ent));
       }
     }
   }
-  if (dvalue) *dvalue = static_cast<T>(scale * 2.0 * k.value_coef * verr);
+  if (dvalue) *dvalue = static_cast<T>(value_scale * 2.0 * k.value_coef * verr);
   return loss;
 }
 

@@ -2,25 +2,29 @@
 #include "rl/ppo/evaluate.hpp"
 
 #include <memory>
+#include <numeric>
 
-#include "rl/env.hpp"
 #include "rl/ppo/policy.hpp"
 #include "rl/vec_env.hpp"
 #include "sim/error.hpp"
 
 namespace fastsim::rl {
 
-Metrics evaluate(const Map& map, const RouteTable& routes, const EnvConfig& base, double demand_vph, int episodes,
-                 const PolicyRef& policy) {
+long long Evaluation::decisions() const { return std::accumulate(action_counts.begin(), action_counts.end(), 0LL); }
+
+Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& base, double demand_vph, int episodes,
+                    const PolicyRef& policy) {
   EnvConfig cfg = base;
   cfg.split = EpisodeSplit::Eval;
   cfg.eval_condition_vph = demand_vph;
+  cfg.control_avs = policy.model != nullptr;
   if (episodes < 1 || episodes > cfg.episodes.eval_size)
     throw InputError("the number of evaluation episodes must be within [1, " + std::to_string(cfg.episodes.eval_size) +
                      "]");
   std::vector<std::unique_ptr<Env>> envs;
   for (int e = 0; e < episodes; ++e) envs.push_back(std::make_unique<Env>(map, routes, cfg, e, episodes));
   std::vector<std::string> errors(episodes);
+  std::vector<std::array<long long, kActions>> counts(episodes);
 #pragma omp parallel for schedule(dynamic, 1)
   for (int e = 0; e < episodes; ++e) {
     try {
@@ -28,12 +32,17 @@ Metrics evaluate(const Map& map, const RouteTable& routes, const EnvConfig& base
       BatchBuffers obs(1, env.C(), env.N());
       std::vector<int32_t> actions(env.N(), -1);
       nn::SampleCache<float> cache;
+      // The episode's own policy stream: the same episode samples the same way at any thread count.
+      Rng rng(cfg.episodes.seed, episode_stream(env.episode()) ^ 0xE7A1);
+      counts[e].fill(0);
       bool done = false;
       while (!done) {
         if (policy.model) {
           env.observe(obs.view().at(0));
-          act(*policy.model, policy.params, sample_view(obs.view().at(0), env.C(), env.N()), cache, nullptr,
-              actions.data());
+          act(*policy.model, policy.params, sample_view(obs.view().at(0), env.C(), env.N()), cache,
+              policy.sample ? &rng : nullptr, actions.data());
+          for (int32_t a : actions)
+            if (a >= 0) ++counts[e][a];
         }
         done = env.step(actions.data()).truncated;
       }
@@ -43,9 +52,24 @@ Metrics evaluate(const Map& map, const RouteTable& routes, const EnvConfig& base
   }
   for (const std::string& err : errors)
     if (!err.empty()) throw InvariantError("evaluation: " + err);
+  Evaluation out;
   MetricsAccumulator acc;
   for (const auto& env : envs) acc.add(env->world(), cfg.episodes.duration_s);
-  return acc.result();
+  out.metrics = acc.result();
+  for (int e = 0; e < episodes; ++e)
+    for (int a = 0; a < kActions; ++a) out.action_counts[a] += counts[e][a];
+  return out;
+}
+
+EpisodeSummary run_uncontrolled(const Map& map, const RouteTable& routes, const EnvConfig& base, const EpisodeId& id) {
+  EnvConfig cfg = base;
+  cfg.control_avs = false;
+  Env env(map, routes, cfg);
+  env.reset_to(id);
+  std::vector<int32_t> none(env.N(), -1);
+  while (!env.step(none.data()).truncated) {
+  }
+  return summarize_episode(env.world());
 }
 
 }  // namespace fastsim::rl

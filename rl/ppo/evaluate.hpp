@@ -1,10 +1,12 @@
 // Evaluation on the fixed evaluation episodes of a condition: every episode runs to its end with a
-// controller (no control, or a trained policy acting greedily on the activated AVs); the metrics of
-// §8 over all episodes.
+// controller (no control, or a trained policy acting greedily or sampling on the activated AVs); the
+// metrics of §8 over all episodes, and which actions the policy took.
 #pragma once
+#include <array>
 #include <string>
 #include <vector>
 
+#include "rl/env.hpp"
 #include "rl/env_config.hpp"
 #include "rl/nn/actor_critic.hpp"
 #include "sim/metrics.hpp"
@@ -15,9 +17,20 @@ namespace fastsim::rl {
 struct PolicyRef {
   const nn::ActorCritic<float>* model = nullptr;  // nullptr: no control (NC)
   const float* params = nullptr;
+  bool sample = false;  // false: the most probable action (greedy); true: sampled with the episode's own RNG
 };
 
-Metrics evaluate(const Map& map, const RouteTable& routes, const EnvConfig& cfg, double demand_vph, int episodes,
-                 const PolicyRef& policy);
+struct Evaluation {
+  Metrics metrics;
+  std::array<long long, kActions> action_counts{};  // decisions of activated AVs per action
+  long long decisions() const;                      // their sum
+};
+
+Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& cfg, double demand_vph, int episodes,
+                    const PolicyRef& policy);
+
+// One episode without control (no AV activated): what doing nothing achieves on it, the reference of
+// the trainer's collapse guard.
+EpisodeSummary run_uncontrolled(const Map& map, const RouteTable& routes, const EnvConfig& cfg, const EpisodeId& id);
 
 }  // namespace fastsim::rl

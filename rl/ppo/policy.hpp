@@ -17,10 +17,13 @@ struct Decision {
 };
 
 // actions[N] is written: -1 for slots without an activated AV. rng == nullptr acts greedily.
+// logp_av[N], when given, receives each activated slot's log-probability of its action (0 elsewhere).
 inline Decision act(const nn::ActorCritic<float>& model, const float* params, const nn::SampleView& s,
-                    nn::SampleCache<float>& cache, Rng* rng, int32_t* actions) {
+                    nn::SampleCache<float>& cache, Rng* rng, int32_t* actions, double* logp_av = nullptr) {
   model.forward(params, s, cache);
   for (int k = 0; k < s.N; ++k) actions[k] = -1;
+  if (logp_av)
+    for (int k = 0; k < s.N; ++k) logp_av[k] = 0.0;
   Decision d;
   d.value = cache.value;
   d.num_avs = static_cast<int>(cache.query_slot.size());
@@ -38,6 +41,7 @@ inline Decision act(const nn::ActorCritic<float>& model, const float* params, co
     }
     actions[slot] = a;
     d.logp += lp[a];
+    if (logp_av) logp_av[slot] = lp[a];
   }
   return d;
 }

@@ -7,6 +7,7 @@ namespace fastsim::rl {
 
 nlohmann::json to_json(const TrainConfig& c) {
   nlohmann::json j;
+  j["format"] = kRunFormat;
   j["map"] = c.map;
   j["seed"] = c.seed;
   j["iterations"] = c.iterations;
@@ -17,6 +18,11 @@ nlohmann::json to_json(const TrainConfig& c) {
   j["gamma"] = c.gamma;
   j["lambda"] = c.lambda;
   j["checkpoint_every"] = c.checkpoint_every;
+  j["value_norm"] = c.value_norm;
+  j["target_kl"] = c.target_kl;
+  j["init_full_speed_prob"] = c.init_full_speed_prob;
+  j["collapse_guard"] = {
+      {"on", c.collapse.on}, {"margin_pct", c.collapse.margin_pct}, {"patience", c.collapse.patience}};
   j["env"] = {{"av_share", c.env.av_share},
               {"conservative_avs", c.env.conservative_avs},
               {"obs_range_m", c.env.obs_range_m},
@@ -41,13 +47,20 @@ nlohmann::json to_json(const TrainConfig& c) {
                {"beta2", c.adam.beta2},
                {"eps", c.adam.eps},
                {"max_grad_norm", c.adam.max_grad_norm}};
-  j["ppo"] = {{"clip", c.ppo.clip}, {"value_coef", c.ppo.value_coef}, {"entropy_coef", c.ppo.entropy_coef}};
+  j["ppo"] = {{"clip", c.ppo.clip},
+              {"value_coef", c.ppo.value_coef},
+              {"entropy_coef", c.ppo.entropy_coef},
+              {"ratio", c.ppo.ratio == nn::RatioForm::PerAv ? "per_av" : "joint"}};
   return j;
 }
 
 TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& src) {
   TrainConfig c;
   try {
+    if (!j.contains("format") || j.at("format") != kRunFormat)
+      throw InputError(src + ": written by another version of fastsim-train (run format " +
+                       (j.contains("format") ? j.at("format").dump() : std::string("1")) + ", this one reads " +
+                       std::to_string(kRunFormat) + "); start a new run");
     c.map = j.at("map").get<std::string>();
     c.seed = j.at("seed").get<uint64_t>();
     c.iterations = j.at("iterations").get<int>();
@@ -58,6 +71,13 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
     c.gamma = j.at("gamma").get<double>();
     c.lambda = j.at("lambda").get<double>();
     c.checkpoint_every = j.at("checkpoint_every").get<int>();
+    c.value_norm = j.at("value_norm").get<bool>();
+    c.target_kl = j.at("target_kl").get<double>();
+    c.init_full_speed_prob = j.at("init_full_speed_prob").get<double>();
+    const auto& g = j.at("collapse_guard");
+    c.collapse.on = g.at("on").get<bool>();
+    c.collapse.margin_pct = g.at("margin_pct").get<double>();
+    c.collapse.patience = g.at("patience").get<int>();
     const auto& e = j.at("env");
     c.env.av_share = e.at("av_share").get<double>();
     c.env.conservative_avs = e.at("conservative_avs").get<bool>();
@@ -89,6 +109,7 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
     c.ppo.clip = p.at("clip").get<double>();
     c.ppo.value_coef = p.at("value_coef").get<double>();
     c.ppo.entropy_coef = p.at("entropy_coef").get<double>();
+    c.ppo.ratio = p.at("ratio").get<std::string>() == "joint" ? nn::RatioForm::Joint : nn::RatioForm::PerAv;
   } catch (const nlohmann::json::exception& e) {
     throw InputError(src + ": malformed run description: " + e.what());
   }

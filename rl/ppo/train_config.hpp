@@ -11,6 +11,17 @@
 
 namespace fastsim::rl {
 
+// Stops a run whose policy makes the training episodes' traffic much worse than no control on the
+// same episodes (issue 15): margin in throughput points, patience in rounds of finished episodes.
+struct CollapseGuard {
+  bool on = true;
+  double margin_pct = 5.0;
+  int patience = 3;
+};
+
+// Version of run.json / the trainer state; a run of another version is not resumed.
+constexpr int kRunFormat = 2;
+
 struct TrainConfig {
   std::string map = "lane_drop";
   uint64_t seed = 8715736;  // the first of the paper's seeds
@@ -22,6 +33,13 @@ struct TrainConfig {
   double gamma = 0.98;
   double lambda = 0.95;
   int checkpoint_every = 4;  // iterations; checkpoints are taken where every episode just ended
+  bool value_norm = true;    // the critic predicts returns normalised by their running mean and std
+  double target_kl = 0.02;   // per-AV approx. KL at which an iteration's updates stop (1.5x); <= 0: never
+  // Initial probability of the full-speed action (the default driver's speed) for an AV with all six
+  // actions allowed: the first policy drives like no control and explores around it. The head starts
+  // at 1 % of its Xavier scale so that this prior, not random weights, sets the first policy.
+  double init_full_speed_prob = 0.95;
+  CollapseGuard collapse;
   EnvConfig env;             // AV share, observation range, reward, episodes
   nn::ModelConfig model;
   nn::AdamConfig adam;

@@ -2,6 +2,7 @@
 #include "rl/ppo/trainer.hpp"
 
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -12,6 +13,7 @@
 #include "rl/nn/batch_grad.hpp"
 #include "rl/nn/checkpoint.hpp"
 #include "rl/nn/ppo_loss.hpp"
+#include "rl/ppo/evaluate.hpp"
 #include "rl/ppo/policy.hpp"
 #include "sim/atomic_file.hpp"
 #include "sim/error.hpp"
@@ -19,9 +21,13 @@
 namespace fastsim::rl {
 namespace {
 
-constexpr const char* kCsvHeader =
-    "iteration,env_steps,wall_s,env_steps_per_s,mean_reward,episodes_finished,episode_throughput_pct,policy_loss,"
-    "value_loss,entropy,approx_kl,clip_fraction,grad_norm,decisions_with_avs";
+// The head's weights start at this fraction of their Xavier scale (so that the prior sets the first
+// policy); the value head too, so that the first values are near 0 in normalised units instead of
+// O(number of vehicles) through the sum pooling.
+constexpr double kOutputInitScale = 0.01;
+// A minibatch whose per-AV KL from the rollout policy exceeds this multiple of the target stops the
+// iteration's updates (as Stable-Baselines3 does).
+constexpr double kKlStopFactor = 1.5;
 
 template <class V>
 void copy_into(V& dst, size_t at, const typename V::value_type* src, size_t n) {
@@ -53,6 +59,10 @@ void validate(const TrainConfig& c, const Map& map) {
   if (!(c.env.av_share > 0 && c.env.av_share <= 1)) fail("--av-share must be in (0, 1]: the policy needs AVs");
   if (!(c.env.obs_range_m > 0)) fail("--obs-range must be positive");
   if (c.model.d % c.model.heads != 0) fail("the embedding size must be a multiple of the number of heads");
+  if (!(c.init_full_speed_prob > 0 && c.init_full_speed_prob < 1)) fail("--init-full-speed-prob must be in (0, 1)");
+  if (!std::isfinite(c.target_kl)) fail("--target-kl must be a number");
+  if (!(c.collapse.margin_pct >= 0 && c.collapse.margin_pct <= 100) || c.collapse.patience < 1)
+    fail("--collapse-margin must be in [0, 100] points and --collapse-patience positive");
   const double episode_steps = c.env.episodes.duration_s / c.env.decision_interval_s;
   const double per_ckpt = static_cast<double>(c.steps) * c.checkpoint_every;
   if (c.checkpoint_every < 1 || std::fmod(per_ckpt, episode_steps) != 0.0)
@@ -64,8 +74,23 @@ void validate(const TrainConfig& c, const Map& map) {
 
 }  // namespace
 
+void ReturnStats::add(const std::vector<double>& x) {
+  if (x.empty()) return;
+  double m = 0.0, v = 0.0;
+  for (double r : x) m += r;
+  m /= x.size();
+  for (double r : x) v += (r - m) * (r - m);
+  v /= x.size();
+  // Chan et al.'s parallel combination of (mean, var, count) with the batch's.
+  const double n = static_cast<double>(x.size()), total = count + n, delta = m - mean;
+  mean += delta * n / total;
+  var = (var * count + v * n + delta * delta * count * n / total) / total;
+  count = total;
+}
+
 Trainer::Trainer(const Map& map, const RouteTable& routes, TrainConfig cfg, std::string out_dir, bool resume)
     : map_(map),
+      routes_(routes),
       cfg_(std::move(cfg)),
       out_dir_(std::move(out_dir)),
       model_(cfg_.model),
@@ -86,6 +111,7 @@ Trainer::Trainer(const Map& map, const RouteTable& routes, TrainConfig cfg, std:
   params_.resize(model_.num_params());
   grads_.resize(model_.num_params());
   model_.init(params_.data(), cfg_.seed);
+  init_policy_prior();
   adam_.resize(model_.num_params());
   for (int b = 0; b < cfg_.envs; ++b) policy_rngs_.emplace_back(cfg_.seed, 0xAC7000 + static_cast<uint64_t>(b));
   const size_t n = static_cast<size_t>(cfg_.envs) * cfg_.steps, C = venv_.C(), N = venv_.N();
@@ -95,6 +121,7 @@ Trainer::Trainer(const Map& map, const RouteTable& routes, TrainConfig cfg, std:
   s_obs_mask_.resize(n * N * C);
   s_action_mask_.resize(n * N * kActions);
   s_av_row_.resize(n * N);
+  s_logp_av_.assign(n * N, 0.0);
   s_actions_.resize(n * N);
   for (auto* v : {&s_logp_, &s_value_, &s_reward_, &s_final_value_, &s_adv_, &s_ret_}) v->assign(n, 0.0);
   s_trunc_.assign(n, 0);
@@ -107,12 +134,25 @@ Trainer::Trainer(const Map& map, const RouteTable& routes, TrainConfig cfg, std:
   } else {
     AtomicFile f(out_dir_ + "/run.json");
     nlohmann::json run = to_json(cfg_);
-    run["version"] = "0.1.0";
+    run["version"] = "0.2.0";
     run["resume_rule"] = "checkpoints are taken where every episode has just ended; --resume continues exactly";
     f.stream() << run.dump(2) << "\n";
     f.commit();
   }
   venv_.observe(obs_.view());
+}
+
+void Trainer::init_policy_prior() {
+  for (const nn::TensorSpec& t : model_.layout().tensors()) {
+    float* p = params_.data() + t.offset;
+    if (t.name == "actor.head.W" || t.name == "critic.value.W")
+      for (size_t k = 0; k < t.size(); ++k) p[k] *= static_cast<float>(kOutputInitScale);
+    if (t.name == "actor.head.b") {
+      // P(full speed) = e^b / (e^b + 5) with the other five logits at 0.
+      const double q = cfg_.init_full_speed_prob;
+      p[kFullSpeedAction] = static_cast<float>(std::log(q * (kActions - 1) / (1.0 - q)));
+    }
+  }
 }
 
 nn::SampleView Trainer::stored(int i) const {
@@ -133,8 +173,13 @@ void Trainer::rollout(IterationLog& log) {
   std::vector<uint8_t> trunc(B);
   std::vector<int32_t> actions(static_cast<size_t>(B) * N);
   std::vector<nn::SampleCache<float>> caches(B);
+  std::vector<EpisodeId> running(B), finished;
+  // The critic predicts normalised returns; GAE works in the returns' own units.
+  const double v_shift = cfg_.value_norm ? returns_.mean : 0.0, v_scale = cfg_.value_norm ? returns_.std() : 1.0;
   double reward_sum = 0.0, throughput_sum = 0.0;
   int with_avs = 0;
+  long long av_decisions = 0;
+  std::array<long long, kActions> counts{};
   for (int t = 0; t < T; ++t) {
 #pragma omp parallel for schedule(static)
     for (int b = 0; b < B; ++b) {
@@ -146,12 +191,14 @@ void Trainer::rollout(IterationLog& log) {
       copy_into(s_av_row_, i, o.av_row, N);
       copy_into(s_obs_mask_, i, o.obs_mask, static_cast<size_t>(N) * C);
       copy_into(s_action_mask_, i, o.action_mask, static_cast<size_t>(N) * kActions);
-      const Decision d = act(model_, params_.data(), stored(i), caches[b], &policy_rngs_[b], &actions[b * N]);
+      const Decision d = act(model_, params_.data(), stored(i), caches[b], &policy_rngs_[b], &actions[b * N],
+                             &s_logp_av_[static_cast<size_t>(i) * N]);
       std::copy(&actions[b * N], &actions[b * N] + N, s_actions_.begin() + static_cast<long>(i) * N);
       s_logp_[i] = d.logp;
-      s_value_[i] = d.value;
+      s_value_[i] = v_shift + v_scale * d.value;
       s_num_avs_[i] = d.num_avs;
     }
+    for (int b = 0; b < B; ++b) running[b] = venv_.env(b).episode();
     const BatchView fin = final_obs_.view();
     venv_.step(actions.data(), rewards.data(), trunc.data(), obs_.view(), &fin);
 #pragma omp parallel for schedule(static)
@@ -162,15 +209,20 @@ void Trainer::rollout(IterationLog& log) {
       s_final_value_[i] = 0.0;
       if (trunc[b]) {
         model_.forward(params_.data(), sample_view(fin.at(b), C, N), caches[b]);
-        s_final_value_[i] = caches[b].value;
+        s_final_value_[i] = v_shift + v_scale * caches[b].value;
       }
     }
     for (int b = 0; b < B; ++b) {
+      const int i = t * B + b;
       reward_sum += rewards[b];
-      with_avs += s_num_avs_[t * B + b] > 0;
+      with_avs += s_num_avs_[i] > 0;
+      av_decisions += s_num_avs_[i];
+      for (int k = 0; k < N; ++k)
+        if (s_actions_[static_cast<size_t>(i) * N + k] >= 0) ++counts[s_actions_[static_cast<size_t>(i) * N + k]];
       if (trunc[b] && venv_.env(b).last_episode().valid) {
         throughput_sum += venv_.env(b).last_episode().throughput_pct;
         ++log.episodes_finished;
+        finished.push_back(running[b]);
       }
     }
   }
@@ -180,7 +232,7 @@ void Trainer::rollout(IterationLog& log) {
 #pragma omp parallel for schedule(static)
   for (int b = 0; b < B; ++b) {
     model_.forward(params_.data(), sample_view(obs_.view().at(b), C, N), caches[b]);
-    boot[b] = caches[b].value;
+    boot[b] = v_shift + v_scale * caches[b].value;
   }
   for (int b = 0; b < B; ++b) {
     double next_value = boot[b], gae = 0.0;
@@ -197,6 +249,23 @@ void Trainer::rollout(IterationLog& log) {
       next_value = s_value_[i];
     }
   }
+  // How much of the returns' variance the rollout's values explained (1: all, 0: no better than the mean).
+  {
+    double mr = 0.0, md = 0.0;
+    for (int i = 0; i < B * T; ++i) {
+      mr += s_ret_[i];
+      md += s_ret_[i] - s_value_[i];
+    }
+    mr /= B * T;
+    md /= B * T;
+    double vr = 0.0, vd = 0.0;
+    for (int i = 0; i < B * T; ++i) {
+      vr += (s_ret_[i] - mr) * (s_ret_[i] - mr);
+      vd += (s_ret_[i] - s_value_[i] - md) * (s_ret_[i] - s_value_[i] - md);
+    }
+    log.explained_variance = vr > 0 ? 1.0 - vd / vr : 0.0;
+  }
+  if (cfg_.value_norm) returns_.add(s_ret_);
   // Normalise advantages over the decisions of activated AVs.
   double mean = 0.0, sq = 0.0;
   int n = 0;
@@ -216,29 +285,101 @@ void Trainer::rollout(IterationLog& log) {
   log.mean_reward = reward_sum / (B * T);
   log.episode_throughput_pct = log.episodes_finished > 0 ? throughput_sum / log.episodes_finished : -1.0;
   log.decisions_with_avs = static_cast<double>(with_avs) / (B * T);
+  log.avs_per_decision = static_cast<double>(av_decisions) / (B * T);
+  for (int a = 0; a < kActions; ++a)
+    log.action_share[a] = av_decisions > 0 ? static_cast<double>(counts[a]) / av_decisions : 0.0;
   env_steps_ += static_cast<long long>(B) * T;
+  episodes_total_ += log.episodes_finished;
+  log.episodes_total = episodes_total_;
+  if (cfg_.collapse.on) uncontrolled_reference(finished, log);
+}
+
+void Trainer::uncontrolled_reference(const std::vector<EpisodeId>& finished, IterationLog& log) const {
+  if (finished.empty()) return;
+  EnvConfig e = cfg_.env;
+  e.episodes.seed = cfg_.seed;
+  std::vector<double> tp(finished.size());
+#pragma omp parallel for schedule(dynamic, 1)
+  for (size_t k = 0; k < finished.size(); ++k)
+    tp[k] = run_uncontrolled(map_, routes_, e, finished[k]).throughput_pct;
+  double sum = 0.0;
+  for (double x : tp) sum += x;  // fixed order: the same figure at any thread count
+  log.nc_throughput_pct = sum / static_cast<double>(tp.size());
+}
+
+void Trainer::check_collapse(const IterationLog& log) {
+  if (!cfg_.collapse.on || log.episodes_finished == 0) return;
+  const double gap = log.nc_throughput_pct - log.episode_throughput_pct;
+  bad_rounds_ = gap > cfg_.collapse.margin_pct ? bad_rounds_ + 1 : 0;
+  if (bad_rounds_ < cfg_.collapse.patience) return;
+  char buf[512];
+  std::snprintf(buf, sizeof buf,
+                "stopped at iteration %d by the collapse guard: for %d rounds of training episodes the policy's "
+                "throughput stayed more than %.1f points below no control on the same episodes (last round: "
+                "policy %.1f %%, NC %.1f %%)",
+                iteration_, bad_rounds_, cfg_.collapse.margin_pct, log.episode_throughput_pct,
+                log.nc_throughput_pct);
+  collapse_message_ = buf;
+  if (good_iteration_ >= 0)
+    collapse_message_ += "; the last good checkpoint is " + good_checkpoint_path() + " (iteration " +
+                         std::to_string(good_iteration_) + ") and " + policy_path() + " now holds its policy";
+  else
+    collapse_message_ += "; no checkpoint was within the margin, so no policy was written";
+  collapse_message_ += " (--collapse-guard off trains on regardless)";
 }
 
 void Trainer::update(IterationLog& log) {
-  const int n = cfg_.envs * cfg_.steps;
+  const int n = cfg_.envs * cfg_.steps, N = venv_.N();
+  const bool per_av = cfg_.ppo.ratio == nn::RatioForm::PerAv;
+  const double v_shift = cfg_.value_norm ? returns_.mean : 0.0, v_scale = cfg_.value_norm ? returns_.std() : 1.0;
   std::vector<int> order(n);
   std::vector<nn::PpoTerms> terms(n);
-  double pol = 0.0, val = 0.0, ent = 0.0, kl = 0.0, clipped = 0.0, gnorm = 0.0;
-  int counted = 0, policy_counted = 0, updates = 0;
-  for (int epoch = 0; epoch < cfg_.epochs; ++epoch) {
+  double pol = 0.0, val = 0.0, ent = 0.0, clipped = 0.0, gnorm = 0.0, kl_last_epoch = 0.0;
+  long long counted = 0, av_counted = 0, av_last_epoch = 0;
+  int updates = 0;
+  bool stop = false;
+  for (int epoch = 0; epoch < cfg_.epochs && !stop; ++epoch) {
+    kl_last_epoch = 0.0;
+    av_last_epoch = 0;
     for (int i = 0; i < n; ++i) order[i] = i;
     for (int i = n - 1; i > 0; --i) std::swap(order[i], order[static_cast<int>(shuffle_rng_.uniform() * (i + 1))]);
-    for (int mb = 0; mb < cfg_.minibatches; ++mb) {
+    for (int mb = 0; mb < cfg_.minibatches && !stop; ++mb) {
       const int begin = mb * n / cfg_.minibatches, end = (mb + 1) * n / cfg_.minibatches;
       const int size = end - begin;
+      long long avs = 0;
+      for (int k = begin; k < end; ++k) avs += s_num_avs_[order[k]];
+      // Per AV: every AV decision weighs the same; joint: every sample does.
+      const double policy_scale = per_av ? (avs > 0 ? 1.0 / avs : 0.0) : 1.0 / size;
       const double loss = nn::batch_gradient<float>(
           model_, params_.data(), size, [&](int k) { return stored(order[begin + k]); },
           [&](int k, const nn::SampleCache<float>& c, nn::Mat<float>& dl, float& dv) {
             const int i = order[begin + k];
-            const nn::PpoTarget tgt{&s_actions_[static_cast<size_t>(i) * venv_.N()], s_logp_[i], s_adv_[i], s_ret_[i]};
-            return nn::ppo_loss<float>(c, stored(i), tgt, cfg_.ppo, kActions, 1.0 / size, &dl, &dv, &terms[i]);
+            const nn::PpoTarget tgt{&s_actions_[static_cast<size_t>(i) * N], s_logp_[i], s_adv_[i],
+                                    (s_ret_[i] - v_shift) / v_scale, &s_logp_av_[static_cast<size_t>(i) * N]};
+            return nn::ppo_loss<float>(c, stored(i), tgt, cfg_.ppo, kActions, policy_scale, 1.0 / size, &dl, &dv,
+                                       &terms[i]);
           },
           grads_.data());
+      double kl_mb = 0.0;
+      for (int k = begin; k < end; ++k) {
+        const int i = order[k];
+        const nn::PpoTerms& t = terms[i];
+        val += t.value;
+        ++counted;
+        kl_mb += t.kl_av;
+        if (t.num_avs == 0) continue;
+        pol += t.policy;
+        ent += t.entropy;
+        clipped += t.clipped_avs;
+        av_counted += t.num_avs;
+      }
+      kl_last_epoch += kl_mb;
+      av_last_epoch += avs;
+      // The policy has moved far enough from the rollout's: no further steps on this batch.
+      if (cfg_.target_kl > 0 && avs > 0 && kl_mb / avs > kKlStopFactor * cfg_.target_kl) {
+        stop = true;
+        break;
+      }
       const double norm = nn::clip_grad_norm(grads_.data(), grads_.size(), cfg_.adam.max_grad_norm);
       if (!std::isfinite(loss) || !std::isfinite(norm)) {
         const bool have = std::filesystem::exists(checkpoint_path());
@@ -249,31 +390,20 @@ void Trainer::update(IterationLog& log) {
       nn::adam_update(params_.data(), grads_.data(), grads_.size(), adam_, cfg_.adam);
       gnorm += norm;
       ++updates;
-      for (int k = begin; k < end; ++k) {
-        const int i = order[k];
-        const nn::PpoTerms& t = terms[i];
-        val += t.value;
-        ++counted;
-        if (s_num_avs_[i] == 0) continue;
-        pol += t.policy;
-        ent += t.entropy;
-        kl += s_logp_[i] - t.logp;
-        clipped += t.clipped ? 1.0 : 0.0;
-        ++policy_counted;
-      }
     }
   }
   for (float p : params_)
     if (!std::isfinite(p))
       throw InputError("training diverged at iteration " + std::to_string(iteration_ + 1) + " (NaN/Inf parameters)");
   log.value_loss = counted ? val / counted : 0.0;
-  if (policy_counted) {
-    log.policy_loss = pol / policy_counted;
-    log.entropy = ent / policy_counted;
-    log.approx_kl = kl / policy_counted;
-    log.clip_fraction = clipped / policy_counted;
+  if (av_counted) {
+    log.policy_loss = pol / av_counted;
+    log.entropy_per_av = ent / av_counted;
+    log.clip_fraction = clipped / av_counted;
   }
+  log.kl_per_av = av_last_epoch ? kl_last_epoch / av_last_epoch : 0.0;
   log.grad_norm = updates ? gnorm / updates : 0.0;
+  log.updates = updates;
 }
 
 IterationLog Trainer::iterate() {
@@ -288,35 +418,48 @@ IterationLog Trainer::iterate() {
   log.env_steps_per_s = cfg_.envs * cfg_.steps / dt;
   wall_before_s_ += dt;
   log.wall_s = wall_before_s_;
-  std::ostringstream row;
-  row.precision(8);
-  row << log.iteration << ',' << log.env_steps << ',' << log.wall_s << ',' << log.env_steps_per_s << ','
-      << log.mean_reward << ',' << log.episodes_finished << ',' << log.episode_throughput_pct << ',' << log.policy_loss
-      << ',' << log.value_loss << ',' << log.entropy << ',' << log.approx_kl << ',' << log.clip_fraction << ','
-      << log.grad_norm << ',' << log.decisions_with_avs;
-  csv_rows_.push_back(row.str());
+  csv_rows_.push_back(csv_row(log));
+  check_collapse(log);
   return log;
 }
 
-void Trainer::run(const std::function<void(const IterationLog&)>& progress, const std::atomic<bool>* stop) {
+RunOutcome Trainer::run(const std::function<void(const IterationLog&)>& progress, const std::atomic<bool>* stop) {
   while (iteration_ < cfg_.iterations) {
     const IterationLog log = iterate();
     write_csv();
-    if (iteration_ % cfg_.checkpoint_every == 0) save_checkpoint();
+    if (iteration_ % cfg_.checkpoint_every == 0) {
+      // A checkpoint whose last round of episodes was within the margin is also kept as the good one.
+      if (cfg_.collapse.on && bad_rounds_ == 0) {
+        good_iteration_ = iteration_;
+        save_checkpoint(good_checkpoint_path());
+      }
+      save_checkpoint(checkpoint_path());
+    }
     if (progress) progress(log);
-    if (stop && stop->load()) break;
+    if (!collapse_message_.empty()) {
+      if (good_iteration_ >= 0) {
+        const nn::Checkpoint good = nn::load_checkpoint(good_checkpoint_path());
+        save_policy(good.params, good_iteration_);
+      }
+      return RunOutcome::Collapsed;
+    }
+    if (stop && stop->load()) {
+      save_policy(params_, iteration_);
+      return RunOutcome::Stopped;
+    }
   }
-  save_policy();
+  save_policy(params_, iteration_);
+  return RunOutcome::Done;
 }
 
 void Trainer::write_csv() const {
   AtomicFile f(out_dir_ + "/train.csv");
-  f.stream() << kCsvHeader << "\n";
+  f.stream() << kTrainCsvHeader << "\n";
   for (const std::string& r : csv_rows_) f.stream() << r << "\n";
   f.commit();
 }
 
-void Trainer::save_checkpoint() const {
+void Trainer::save_checkpoint(const std::string& path) const {
   for (int b = 0; b < cfg_.envs; ++b)
     if (venv_.env(b).world().time_s != 0.0)
       throw InvariantError("checkpoint taken while an episode is running (steps x checkpoint_every misaligned)");
@@ -332,13 +475,16 @@ void Trainer::save_checkpoint() const {
   state["wall_s"] = wall_before_s_;
   state["csv_rows"] = csv_rows_;
   state["shuffle_rng"] = rng_json(shuffle_rng_);
+  state["return_stats"] = {returns_.mean, returns_.var, returns_.count};
+  state["episodes_total"] = episodes_total_;
+  state["collapse"] = {{"bad_rounds", bad_rounds_}, {"good_iteration", good_iteration_}};
   nlohmann::json envs = nlohmann::json::array();
   for (int b = 0; b < cfg_.envs; ++b)
     envs.push_back({{"cursor", venv_.env(b).episode_cursor()}, {"rng", rng_json(policy_rngs_[b])}});
   state["envs"] = envs;
   const std::string text = state.dump();
   c.extra.assign(text.begin(), text.end());
-  nn::save_checkpoint(checkpoint_path(), c);
+  nn::save_checkpoint(path, c);
 }
 
 void Trainer::load_checkpoint() {
@@ -358,6 +504,11 @@ void Trainer::load_checkpoint() {
     wall_before_s_ = state.at("wall_s").get<double>();
     csv_rows_ = state.at("csv_rows").get<std::vector<std::string>>();
     rng_from_json(shuffle_rng_, state.at("shuffle_rng"));
+    const auto& rs = state.at("return_stats");
+    returns_ = {rs.at(0).get<double>(), rs.at(1).get<double>(), rs.at(2).get<double>()};
+    episodes_total_ = state.at("episodes_total").get<long long>();
+    bad_rounds_ = state.at("collapse").at("bad_rounds").get<int>();
+    good_iteration_ = state.at("collapse").at("good_iteration").get<int>();
     const auto& envs = state.at("envs");
     if (static_cast<int>(envs.size()) != cfg_.envs) throw InputError(path + ": environment count mismatch");
     for (int b = 0; b < cfg_.envs; ++b) {
@@ -372,14 +523,15 @@ void Trainer::load_checkpoint() {
   if (adam_.m.size() != params_.size()) throw InputError(path + ": checkpoint has no optimiser state");
 }
 
-void Trainer::save_policy() const {
+void Trainer::save_policy(const std::vector<float>& params, int iteration) const {
   nn::Checkpoint c;
   c.model = cfg_.model;
   c.tensors = model_.layout().tensors();
-  c.params = params_;
+  c.params = params;
   nlohmann::json info;
   info["run"] = to_json(cfg_);
-  info["iteration"] = iteration_;
+  info["iteration"] = iteration;
+  info["return_stats"] = {returns_.mean, returns_.var, returns_.count};
   const std::string text = info.dump();
   c.extra.assign(text.begin(), text.end());
   nn::save_checkpoint(policy_path(), c);

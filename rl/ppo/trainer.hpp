@@ -4,6 +4,7 @@
 // episode has just ended, so that a resumed run continues exactly), policy.bin.
 #pragma once
 #include <atomic>
+#include <cmath>
 #include <functional>
 #include <string>
 #include <vector>
@@ -11,21 +12,22 @@
 #include "rl/nn/actor_critic.hpp"
 #include "rl/nn/adam.hpp"
 #include "rl/ppo/train_config.hpp"
+#include "rl/ppo/train_log.hpp"
 #include "rl/vec_env.hpp"
 #include "sim/rng.hpp"
 
 namespace fastsim::rl {
 
-struct IterationLog {
-  int iteration = 0;
-  long long env_steps = 0;
-  double wall_s = 0.0, env_steps_per_s = 0.0;
-  double mean_reward = 0.0;  // per env-step
-  int episodes_finished = 0;
-  double episode_throughput_pct = -1;  // mean over episodes finished in this iteration (-1: none)
-  double policy_loss = 0.0, value_loss = 0.0, entropy = 0.0, approx_kl = 0.0, clip_fraction = 0.0, grad_norm = 0.0;
-  double decisions_with_avs = 0.0;  // fraction of samples with at least one activated AV
+// Running mean and variance of the returns (all samples so far): the critic predicts
+// (return - mean) / std, so the value loss stays O(1) whatever the scale of the reward (returns of
+// 50-80 gave value losses of 10^3 and gradient norms of 10^5 against a clip of 0.5).
+struct ReturnStats {
+  double mean = 0.0, var = 1.0, count = 0.0;
+  double std() const { return std::sqrt(var) + 1e-8; }
+  void add(const std::vector<double>& x);
 };
+
+enum class RunOutcome { Done, Stopped, Collapsed };
 
 class Trainer {
  public:
@@ -33,8 +35,10 @@ class Trainer {
   Trainer(const Map& map, const RouteTable& routes, TrainConfig cfg, std::string out_dir, bool resume);
 
   // Trains up to cfg.iterations; progress is called after every iteration. A set stop flag ends the
-  // run after the current iteration.
-  void run(const std::function<void(const IterationLog&)>& progress, const std::atomic<bool>* stop = nullptr);
+  // run after the current iteration (Stopped). Collapsed: the collapse guard stopped the run;
+  // collapse_message() says why and where the last good checkpoint is (policy.bin then holds its policy).
+  RunOutcome run(const std::function<void(const IterationLog&)>& progress, const std::atomic<bool>* stop = nullptr);
+  const std::string& collapse_message() const { return collapse_message_; }
 
   const TrainConfig& config() const { return cfg_; }
   const std::vector<float>& params() const { return params_; }
@@ -42,17 +46,24 @@ class Trainer {
   int iteration() const { return iteration_; }
   std::string checkpoint_path() const { return out_dir_ + "/checkpoint.bin"; }
   std::string policy_path() const { return out_dir_ + "/policy.bin"; }
+  // The newest checkpoint taken while the training episodes were within the guard's margin of NC.
+  std::string good_checkpoint_path() const { return out_dir_ + "/checkpoint-good.bin"; }
+  const ReturnStats& return_stats() const { return returns_; }
 
  private:
   IterationLog iterate();
   void rollout(IterationLog& log);
   void update(IterationLog& log);
-  void save_checkpoint() const;
+  void init_policy_prior();
+  void uncontrolled_reference(const std::vector<EpisodeId>& finished, IterationLog& log) const;
+  void check_collapse(const IterationLog& log);
+  void save_checkpoint(const std::string& path) const;
   void load_checkpoint();
   void write_csv() const;
-  void save_policy() const;
+  void save_policy(const std::vector<float>& params, int iteration) const;
 
   const Map& map_;
+  const RouteTable& routes_;
   TrainConfig cfg_;
   std::string out_dir_;
   nn::ActorCritic<float> model_;
@@ -65,11 +76,17 @@ class Trainer {
   long long env_steps_ = 0;
   double wall_before_s_ = 0.0;  // wall time of earlier sessions of this run
   std::vector<std::string> csv_rows_;
+  ReturnStats returns_;
+  long long episodes_total_ = 0;
+  int bad_rounds_ = 0;        // consecutive rounds of episodes below NC by more than the margin
+  int good_iteration_ = -1;   // iteration of checkpoint-good.bin (-1: none yet)
+  std::string collapse_message_;
 
   // rollout storage, [T x B] samples
   BatchBuffers obs_, next_obs_, final_obs_;
   std::vector<float> s_state_mask_, s_features_, s_av_mask_, s_obs_mask_, s_action_mask_;
   std::vector<int32_t> s_av_row_, s_actions_;
+  std::vector<double> s_logp_av_;  // [T x B x N] each slot's log-probability when sampled
   std::vector<double> s_logp_, s_value_, s_reward_, s_final_value_, s_adv_, s_ret_;
   std::vector<uint8_t> s_trunc_;
   std::vector<int> s_num_avs_;

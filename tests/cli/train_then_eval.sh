@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # usage: train_then_eval.sh FASTSIM_TRAIN FASTSIM_EVAL — a tiny training run through the programs,
-# then its policy and the no-control baseline on two evaluation episodes (JSON keys checked).
+# then its policy (greedy and sampled) and the no-control baseline on two evaluation episodes (JSON
+# keys checked; train.csv has the per-AV and NC columns).
 set -eu
 train=$1; eval=$2
 dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
@@ -8,8 +9,12 @@ dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
          --d 16 --heads 2 --out "$dir/run" 2>"$dir/log"
 grep -q "iter    2/2" "$dir/log"
 test -s "$dir/run/policy.bin" && test -s "$dir/run/train.csv" && test -s "$dir/run/run.json"
+head -1 "$dir/run/train.csv" | grep -q "nc_throughput_pct,.*explained_variance,entropy_per_av,kl_per_av,.*share_speed_1"
 for c in policy nc; do
   "$eval" --checkpoint "$dir/run/policy.bin" --controller $c --demand 2000 --episodes 2 --json > "$dir/$c.json"
   for key in demand_vph throughput_pct t_wait_s travel_time_median_s; do grep -q "\"$key\"" "$dir/$c.json"; done
 done
+grep -q '"actions": "greedy"' "$dir/policy.json" && grep -q '"speed_1"' "$dir/policy.json"
+"$eval" --checkpoint "$dir/run/policy.bin" --sample --demand 2000 --episodes 2 --json > "$dir/sampled.json"
+grep -q '"actions": "sampled"' "$dir/sampled.json"
 echo ok

@@ -81,8 +81,6 @@ TEST_CASE("PPO loss gradient end to end", "[gradcheck][nn][ppo]") {
   std::vector<RandomSample> batch = {RandomSample(10, 4, 7, 3, 21), RandomSample(10, 4, 5, 2, 22),
                                      RandomSample(10, 4, 6, 0, 23)};
   std::vector<std::vector<int32_t>> actions;
-  std::vector<PpoTarget> targets;
-  Rng rng(9);
   for (const RandomSample& rs : batch) {
     std::vector<int32_t> a(rs.N, 0);
     for (int k = 0; k < rs.N; ++k)
@@ -90,39 +88,104 @@ TEST_CASE("PPO loss gradient end to end", "[gradcheck][nn][ppo]") {
         if (rs.action_mask[k * 6 + x] > 0) a[k] = x;  // the last allowed action
     actions.push_back(a);
   }
-  // Old log-probs near the current ones (ratio inside the clip range) for two samples, far for one.
+  // Old log-probs near the current ones (ratio inside the clip range) for two samples, far for one;
+  // per AV, the offsets alternate inside and outside the clip range (both branches of the min).
   const double offsets[3] = {0.05, -0.1, 1.0};
+  const double av_offsets[4] = {0.05, -0.5, -0.1, 0.6};
+  std::vector<std::vector<double>> old_av(batch.size());
+  std::vector<PpoTarget> targets;
+  int outside_clip = 0;
   for (size_t b = 0; b < batch.size(); ++b) {
     SampleCache<double> c;
     model.forward(p.data(), batch[b].view(), c);
     double logp, ent;
-    joint_logp_entropy(c, batch[b].view(), actions[b].data(), 6, &logp, &ent);
-    targets.push_back({actions[b].data(), logp + offsets[b], b == 1 ? -0.8 : 1.3, 0.5 * (b + 1)});
+    Mat<double> lp;
+    joint_logp_entropy(c, batch[b].view(), actions[b].data(), 6, &logp, &ent, &lp);
+    old_av[b].assign(batch[b].N, 0.0);
+    for (size_t i = 0; i < c.query_slot.size(); ++i) {
+      const int slot = c.query_slot[i];
+      old_av[b][slot] = lp(i, actions[b][slot]) + av_offsets[slot % 4];
+      outside_clip += std::fabs(av_offsets[slot % 4]) > 0.2;
+    }
+    targets.push_back({actions[b].data(), logp + offsets[b], b == 1 ? -0.8 : 1.3, 0.5 * (b + 1), old_av[b].data()});
   }
-  const PpoCoefficients k;
-  auto total_loss = [&]() {
-    double l = 0.0;
+  REQUIRE(outside_clip > 0);
+  for (RatioForm form : {RatioForm::PerAv, RatioForm::Joint}) {
+    PpoCoefficients k;
+    k.ratio = form;
+    auto total_loss = [&]() {
+      double l = 0.0;
+      for (size_t b = 0; b < batch.size(); ++b) {
+        SampleCache<double> c;
+        model.forward(p.data(), batch[b].view(), c);
+        l += ppo_loss<double>(c, batch[b].view(), targets[b], k, 6, 0.3, 1.0 / batch.size(), nullptr, nullptr);
+      }
+      return l;
+    };
+    std::vector<double> g(model.num_params(), 0.0);
     for (size_t b = 0; b < batch.size(); ++b) {
       SampleCache<double> c;
       model.forward(p.data(), batch[b].view(), c);
-      l += ppo_loss<double>(c, batch[b].view(), targets[b], k, 6, 1.0 / batch.size(), nullptr, nullptr);
+      Mat<double> dlogits;
+      double dv = 0.0;
+      ppo_loss<double>(c, batch[b].view(), targets[b], k, 6, 0.3, 1.0 / batch.size(), &dlogits, &dv);
+      model.backward(p.data(), g.data(), batch[b].view(), c, dlogits, dv);
     }
-    return l;
-  };
-  std::vector<double> g(model.num_params(), 0.0);
-  for (size_t b = 0; b < batch.size(); ++b) {
-    SampleCache<double> c;
-    model.forward(p.data(), batch[b].view(), c);
-    Mat<double> dlogits;
-    double dv = 0.0;
-    ppo_loss<double>(c, batch[b].view(), targets[b], k, 6, 1.0 / batch.size(), &dlogits, &dv);
-    model.backward(p.data(), g.data(), batch[b].view(), c, dlogits, dv);
+    for (size_t i = 0; i < p.size(); ++i) {
+      const double num = finite_difference(total_loss, p[i], kFdEps);
+      INFO((form == RatioForm::PerAv ? "per-AV" : "joint") << " ratio, parameter " << i << " analytic " << g[i]
+                                                              << " numeric " << num);
+      REQUIRE(grad_close(g[i], num));
+    }
   }
-  for (size_t i = 0; i < p.size(); ++i) {
-    const double num = finite_difference(total_loss, p[i], kFdEps);
-    INFO("parameter " << i << " analytic " << g[i] << " numeric " << num);
-    REQUIRE(grad_close(g[i], num));
+}
+
+TEST_CASE("the per-AV surrogate clips each AV, the joint one the product of all", "[unit][nn][ppo]") {
+  // 20 activated AVs whose policies each moved by a log-ratio of 0.05 (inside the clip range of 0.2):
+  // the joint ratio is e^1 = 2.7, far outside it.
+  ActorCritic<double> model(small(ActorVariant::DVC));
+  std::vector<double> p(model.num_params());
+  model.init(p.data(), 4);
+  const RandomSample rs(30, 20, 30, 20, 41);
+  SampleCache<double> c;
+  model.forward(p.data(), rs.view(), c);
+  const int nq = static_cast<int>(c.query_slot.size());
+  REQUIRE(nq >= 15);
+  std::vector<int32_t> actions(rs.N, 0);
+  for (int k = 0; k < rs.N; ++k)
+    for (int x = 0; x < 6; ++x)
+      if (rs.action_mask[k * 6 + x] > 0) actions[k] = x;
+  double logp, ent;
+  Mat<double> lp;
+  joint_logp_entropy(c, rs.view(), actions.data(), 6, &logp, &ent, &lp);
+  constexpr double kMoved = 0.05;
+  std::vector<double> old_av(rs.N, 0.0);
+  for (int i = 0; i < nq; ++i) old_av[c.query_slot[i]] = lp(i, actions[c.query_slot[i]]) - kMoved;
+  const PpoTarget tgt{actions.data(), logp - kMoved * nq, 1.0, 0.0, old_av.data()};
+  PpoCoefficients per_av, joint;
+  joint.ratio = RatioForm::Joint;
+  PpoTerms tp, tj;
+  Mat<double> dp, dj;
+  double dv;
+  ppo_loss<double>(c, rs.view(), tgt, per_av, 6, 1.0, 1.0, &dp, &dv, &tp);
+  ppo_loss<double>(c, rs.view(), tgt, joint, 6, 1.0, 1.0, &dj, &dv, &tj);
+  constexpr double kSumTol = 1e-9;  // sums of nq exact terms
+  CHECK(tp.clipped_avs == 0);
+  CHECK(tj.clipped);  // positive advantage, ratio 2.7 > 1.2: the joint surrogate gives no gradient
+  CHECK(tp.policy == Approx(-nq * std::exp(kMoved)).epsilon(kSumTol));
+  CHECK(tj.policy == Approx(-1.2).epsilon(kSumTol));
+  // per-AV approx. KL: sum of (r - 1) - log r at r = e^0.05
+  CHECK(tp.kl_av == Approx(nq * (std::expm1(kMoved) - kMoved)).epsilon(kSumTol));
+  // The joint gradient is the entropy bonus's only; the per-AV one pushes every taken action up
+  // (where the AV has a choice: with one allowed action both are 0).
+  int pushed = 0;
+  for (int i = 0; i < nq; ++i) {
+    const int a = actions[c.query_slot[i]];
+    if (!(lp(i, a) < 0)) continue;
+    CHECK(dp(i, a) < dj(i, a));
+    ++pushed;
   }
+  CHECK(pushed > nq / 2);
 }
 
 TEST_CASE("masked actions have probability 0 and are never sampled", "[unit][nn]") {
@@ -248,8 +311,10 @@ TEST_CASE("a batched update is bit-identical with 1 and 2 threads", "[property][
       batch_gradient<float>(
           model, p.data(), static_cast<int>(batch.size()), [&](int i) { return batch[i].view(); },
           [&](int i, const SampleCache<float>& c, Mat<float>& dl, float& dv) {
-            PpoTarget t{actions[i].data(), -1.0, i % 2 ? 1.0 : -1.0, 0.3};
-            return ppo_loss<float>(c, batch[i].view(), t, PpoCoefficients{}, 6, 1.0 / batch.size(), &dl, &dv);
+            const std::vector<double> old_av(8, -1.0);
+            PpoTarget t{actions[i].data(), -1.0, i % 2 ? 1.0 : -1.0, 0.3, old_av.data()};
+            return ppo_loss<float>(c, batch[i].view(), t, PpoCoefficients{}, 6, 1.0 / batch.size(),
+                                   1.0 / batch.size(), &dl, &dv);
           },
           g.data());
       clip_grad_norm(g.data(), g.size(), 0.5);

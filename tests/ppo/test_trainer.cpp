@@ -53,11 +53,12 @@ TEST_CASE("a tiny training run writes its outputs and a usable policy", "[scenar
   const std::string dir = fresh_dir("train");
   Trainer t(m.map, m.routes, tiny(), dir, false);
   int calls = 0;
-  t.run([&](const IterationLog& log) {
+  const RunOutcome outcome = t.run([&](const IterationLog& log) {
     ++calls;
     CHECK(log.env_steps == calls * 20);
     CHECK(std::isfinite(log.policy_loss));
   });
+  CHECK(outcome == RunOutcome::Done);
   CHECK(calls == 4);
   CHECK(std::filesystem::exists(dir + "/run.json"));
   CHECK(std::filesystem::exists(dir + "/checkpoint.bin"));
@@ -68,7 +69,7 @@ TEST_CASE("a tiny training run writes its outputs and a usable policy", "[scenar
   // The policy drives the AVs of an evaluation episode without collisions.
   nn::ActorCritic<float> model(policy.model);
   EnvConfig env = tiny().env;
-  const Metrics metrics = evaluate(m.map, m.routes, env, 2000.0, 2, PolicyRef{&model, policy.params.data()});
+  const Metrics metrics = evaluate(m.map, m.routes, env, 2000.0, 2, PolicyRef{&model, policy.params.data()}).metrics;
   CHECK(metrics.collisions == 0);
   CHECK(metrics.scheduled > 0);
 }
@@ -108,4 +109,77 @@ TEST_CASE("NaN or Inf in training stops the run with the iteration named", "[uni
   c.adam.max_grad_norm = 0.0;  // no clipping
   Trainer t(m.map, m.routes, c, fresh_dir("nan"), false);
   CHECK_THROWS_WITH(t.run(nullptr), Catch::Contains("diverged at iteration"));
+}
+
+namespace {
+
+// Two-minute episodes: long enough for vehicles to cross the map (so that throughput means
+// something), short enough for a test.
+TrainConfig guard_config(double full_speed_prob, double av_share) {
+  TrainConfig c = tiny();
+  c.iterations = 4;
+  c.steps = 60;
+  c.env.episodes.duration_s = 120.0;
+  c.env.av_share = av_share;
+  c.init_full_speed_prob = full_speed_prob;
+  c.collapse.margin_pct = 5.0;
+  c.collapse.patience = 1;
+  return c;
+}
+
+}  // namespace
+
+TEST_CASE("the collapse guard stops a policy that blocks the road, not one that drives", "[scenario][ppo]") {
+  const test::LoadedMap& m = test::loaded_map("lane_drop");
+  SECTION("AVs that almost never drive at full speed") {
+    const std::string dir = fresh_dir("collapse");
+    Trainer t(m.map, m.routes, guard_config(0.001, 0.8), dir, false);
+    std::vector<IterationLog> logs;
+    CHECK(t.run([&](const IterationLog& l) { logs.push_back(l); }) == RunOutcome::Collapsed);
+    REQUIRE(logs.size() == 2);  // the first round of episodes ends at iteration 2
+    CHECK(logs.back().nc_throughput_pct > logs.back().episode_throughput_pct + 5.0);
+    CHECK_THAT(t.collapse_message(), Catch::Contains("collapse guard") && Catch::Contains("no checkpoint"));
+    CHECK_FALSE(std::filesystem::exists(dir + "/policy.bin"));
+  }
+  SECTION("the default prior at the main job's 20 % AVs: the first policy drives like no control") {
+    const std::string dir = fresh_dir("no_collapse");
+    Trainer t(m.map, m.routes, guard_config(TrainConfig{}.init_full_speed_prob, 0.2), dir, false);
+    std::vector<IterationLog> logs;
+    CHECK(t.run([&](const IterationLog& l) { logs.push_back(l); }) == RunOutcome::Done);
+    for (const IterationLog& l : logs)
+      if (l.episodes_finished > 0) CHECK(l.episode_throughput_pct > l.nc_throughput_pct - 5.0);
+    CHECK(std::filesystem::exists(dir + "/checkpoint-good.bin"));
+  }
+}
+
+TEST_CASE("large returns: the value loss stays O(1) and the policy's per-AV KL bounded", "[scenario][ppo]") {
+  // The cause of issue 15 in miniature: returns in the hundreds (eta_b = 10) and many activated AVs.
+  // Unnormalised, the squared value error is in the thousands and sets the gradient's scale.
+  const test::LoadedMap& m = test::loaded_map("lane_drop");
+  TrainConfig c = guard_config(TrainConfig{}.init_full_speed_prob, 0.8);
+  c.collapse.on = false;
+  c.env.eta_b = 10.0;
+  c.adam.lr = 3e-3;  // ten times the default: a step large enough to leave the trust region
+  constexpr double kMaxNormalisedValueLoss = 10.0;  // targets have unit variance; the first values are ~0
+  // The KL is measured before each minibatch's step and a step is refused above 1.5 x target: the last
+  // epoch's KL can exceed the stop level only by the minibatches that ran before the stop.
+  const double kMaxKl = 2.0 * c.target_kl;
+  std::vector<IterationLog> logs;
+  Trainer t(m.map, m.routes, c, fresh_dir("large_returns"), false);
+  t.run([&](const IterationLog& l) { logs.push_back(l); });
+  double max_value_loss = 0.0;
+  for (const IterationLog& l : logs) {
+    max_value_loss = std::max(max_value_loss, l.value_loss);
+    CHECK(l.kl_per_av < kMaxKl);
+  }
+  CHECK(max_value_loss < kMaxNormalisedValueLoss);
+  CHECK(t.return_stats().mean > 50.0);  // the returns really are large
+  // Without normalisation the same run's value loss is far above that: the test sees the cause.
+  c.value_norm = false;
+  logs.clear();
+  Trainer raw(m.map, m.routes, c, fresh_dir("large_returns_raw"), false);
+  raw.run([&](const IterationLog& l) { logs.push_back(l); });
+  double raw_max = 0.0;
+  for (const IterationLog& l : logs) raw_max = std::max(raw_max, l.value_loss);
+  CHECK(raw_max > 100.0 * kMaxNormalisedValueLoss);
 }
