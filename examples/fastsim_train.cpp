@@ -115,6 +115,12 @@ int main(int argc, char** argv) {
     if (threads > 0) omp_set_num_threads(threads);
     const bool resuming = !resume.empty();
     if (resuming) {
+      // The run continues as run.json describes it: another value would silently be ignored.
+      for (const CLI::Option* o : app.get_options())
+        if (o->count() > 0 && o->get_name() != "--resume" && o->get_name() != "--iterations" &&
+            o->get_name() != "--threads" && o->get_name() != "--maps-dir")
+          throw InputError(o->get_name() + ": --resume continues the run as " + resume +
+                           "/run.json describes it; only --iterations, --threads and --maps-dir may be given");
       const std::string run_json = resume + "/run.json";
       std::ifstream in(run_json);
       if (!in) throw InputError(run_json + ": cannot open (is " + resume + " a run directory?)");
@@ -140,6 +146,11 @@ int main(int argc, char** argv) {
       if (out.empty())
         out = "runs/" + c.map + "-" + variant + "-" + std::to_string(static_cast<int>(c.env.av_share * 100 + 0.5)) +
               "-" + std::to_string(static_cast<int>(c.env.obs_range_m)) + "-s" + std::to_string(c.seed);
+      // A new run never overwrites another one's description or checkpoints.
+      for (const char* f : {"/run.json", "/checkpoint.bin", "/policy.bin"})
+        if (std::filesystem::exists(out + f))
+          throw InputError(out + ": holds a run already (" + std::string(f + 1) + "); continue it with --resume " +
+                           out + " or choose another --out");
     }
     const Map map = load_map(c.map, maps_dir(dir));
     const RouteTable routes = build_route_table(map.net, map.scenario);

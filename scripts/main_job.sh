@@ -1,23 +1,30 @@
 #!/usr/bin/env bash
 # The main job: install what is missing, build (optimised for this machine), train a DVC policy on the
 # lane drop (20 % AVs, 100 m observation range), then print no control vs the trained policy on the
-# fixed evaluation episodes of the four input rates, and plot the learning curve.
-# Re-running continues the same run from its last checkpoint. Extra arguments go to fastsim-train.
+# fixed evaluation episodes of the four input rates (the policy greedy and sampled), and plot the
+# learning curve. Re-running continues the same run from its last checkpoint. Extra arguments go to
+# fastsim-train. If the collapse guard stops the training (exit 3: the policy made the training
+# episodes much worse than no control), the evaluation below uses the last good policy it kept.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 BUILD_DIR=build-native CMAKE_ARGS="-DFASTSIM_NATIVE=ON -DFASTSIM_BUILD_TESTS=OFF" bash scripts/build.sh
 bin=build-native/examples
 run=runs/main-lane_drop
+status=0
 if [ -f "$run/checkpoint.bin" ]; then
-  "$bin/fastsim-train" --resume "$run" "$@"
+  "$bin/fastsim-train" --resume "$run" "$@" || status=$?
 else
   "$bin/fastsim-train" --map lane_drop --av-share 0.2 --obs-range 100 --variant dvc \
-                       --iterations 40 --epochs 2 --out "$run" "$@"
+                       --iterations 40 --epochs 2 --out "$run" "$@" || status=$?
 fi
+[ "$status" -eq 0 ] || [ "$status" -eq 3 ] || exit "$status"
+[ -f "$run/policy.bin" ] || { echo "main_job: no policy to evaluate in $run" >&2; exit 1; }
 echo
 "$bin/fastsim-eval" --map lane_drop --controller nc --av-share 0.2
 echo
 "$bin/fastsim-eval" --checkpoint "$run/policy.bin"
+echo
+"$bin/fastsim-eval" --checkpoint "$run/policy.bin" --sample
 # Debian's python3 (where python3-matplotlib is installed), whatever python3 comes first on PATH.
 /usr/bin/python3 scripts/plot_training.py "$run/train.csv" "$run/learning_curve.png"

@@ -1,8 +1,10 @@
 // Forward and hand-written backward of the actor-critic.
 #include "rl/nn/actor_critic.hpp"
 
+#include <algorithm>
 #include <cmath>
 
+#include "sim/error.hpp"
 #include "sim/rng.hpp"
 
 namespace fastsim::nn {
@@ -14,8 +16,26 @@ struct AllAllowed {
 
 }  // namespace
 
+std::string model_config_problem(const ModelConfig& m) {
+  // Far above any model this trainer can train in reasonable time, far below sizes that overflow.
+  constexpr int kMaxWidth = 4096, kMaxLayers = 64, kMaxIo = 1024;
+  auto within = [](int v, int hi) { return v >= 1 && v <= hi; };
+  if (!within(m.d, kMaxWidth)) return "--d must be in [1, " + std::to_string(kMaxWidth) + "], got " + std::to_string(m.d);
+  if (!within(m.heads, m.d) || m.d % m.heads != 0)
+    return "--heads must be a positive divisor of --d (" + std::to_string(m.d) + "), got " + std::to_string(m.heads);
+  if (!within(m.ff, 16 * kMaxWidth))
+    return "--ff must be in [1, " + std::to_string(16 * kMaxWidth) + "], got " + std::to_string(m.ff);
+  if (!within(m.layers, kMaxLayers))
+    return "--layers must be in [1, " + std::to_string(kMaxLayers) + "], got " + std::to_string(m.layers);
+  if (!within(m.features, kMaxIo) || !within(m.actions, kMaxIo))
+    return "features and actions must be in [1, " + std::to_string(kMaxIo) + "], got " + std::to_string(m.features) +
+           " and " + std::to_string(m.actions);
+  return "";
+}
+
 template <class T>
 ActorCritic<T>::ActorCritic(const ModelConfig& cfg) : cfg_(cfg) {
+  if (const std::string problem = model_config_problem(cfg); !problem.empty()) throw InputError("model: " + problem);
   emb1_ = add_linear("embed.fc1", cfg.features, cfg.d);
   emb2_ = add_linear("embed.fc2", cfg.d, cfg.d);
   for (int l = 0; l < cfg.layers; ++l) actor_.push_back(add_block("actor.layer" + std::to_string(l), true));
@@ -135,6 +155,17 @@ void ActorCritic<T>::forward(const T* p, const SampleView& s, SampleCache<T>& c)
     for (int t = 0; t < nt; ++t)
       c.allowed(i, t) =
           cfg_.variant == ActorVariant::CVC || s.obs_mask[c.query_slot[i] * s.C + c.token_row[t]] > 0 ? 1 : 0;
+  // Preconditions of the masked softmaxes (an empty row would give NaN): every AV sees itself and has
+  // an allowed action; the env guarantees both, a malformed sample is a bug.
+  for (int i = 0; i < nq; ++i) {
+    if (!c.allowed(i, c.query_tok[i]))
+      throw InvariantError("ActorCritic::forward: the AV of slot " + std::to_string(c.query_slot[i]) +
+                           " does not observe itself");
+    const float* am = s.action_mask + c.query_slot[i] * cfg_.actions;
+    if (std::none_of(am, am + cfg_.actions, [](float m) { return m > 0; }))
+      throw InvariantError("ActorCritic::forward: the AV of slot " + std::to_string(c.query_slot[i]) +
+                           " has no allowed action");
+  }
   Mat<T> q(nq, d);
   for (int i = 0; i < nq; ++i) q.row(i) = c.X0.row(c.query_tok[i]);
   for (int l = 0; l < cfg_.layers && nq > 0; ++l) {

@@ -27,6 +27,10 @@ struct ModelConfig {
   ActorVariant variant = ActorVariant::DVC;
 };
 
+// Why a model cannot be built from cfg ("" if it can): every size positive and bounded, the heads
+// dividing the embedding. Names the options of fastsim-train.
+std::string model_config_problem(const ModelConfig& cfg);
+
 // One sample (one environment state) in the env's layout: state_mask [C], features [C x 8],
 // av_mask [N], av_row [N], obs_mask [N x C], action_mask [N x 6].
 struct SampleView {
@@ -82,7 +86,7 @@ struct SampleCache {
 template <class T>
 class ActorCritic {
  public:
-  explicit ActorCritic(const ModelConfig& cfg);
+  explicit ActorCritic(const ModelConfig& cfg);  // throws InputError if model_config_problem(cfg) says why
   const ModelConfig& config() const { return cfg_; }
   const ParamLayout& layout() const { return layout_; }
   size_t num_params() const { return layout_.total(); }

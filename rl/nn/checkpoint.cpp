@@ -124,6 +124,8 @@ Checkpoint load_checkpoint(const std::string& path) {
   const uint32_t variant = r.u32();
   if (variant > 1) throw InputError(path + ": unknown actor variant " + std::to_string(variant));
   c.model.variant = static_cast<ActorVariant>(variant);
+  if (const std::string problem = model_config_problem(c.model); !problem.empty())
+    throw InputError(path + ": checkpoint of an impossible model: " + problem);
   const uint32_t n_tensors = r.u32();
   size_t offset = 0;
   for (uint32_t k = 0; k < n_tensors; ++k) {

@@ -58,7 +58,6 @@ void validate(const TrainConfig& c, const Map& map) {
   if (!(c.adam.lr > 0)) fail("--lr must be positive");
   if (!(c.env.av_share > 0 && c.env.av_share <= 1)) fail("--av-share must be in (0, 1]: the policy needs AVs");
   if (!(c.env.obs_range_m > 0)) fail("--obs-range must be positive");
-  if (c.model.d % c.model.heads != 0) fail("the embedding size must be a multiple of the number of heads");
   if (!(c.init_full_speed_prob > 0 && c.init_full_speed_prob < 1)) fail("--init-full-speed-prob must be in (0, 1)");
   if (!std::isfinite(c.target_kl)) fail("--target-kl must be a number");
   if (!(c.collapse.margin_pct >= 0 && c.collapse.margin_pct <= 100) || c.collapse.patience < 1)

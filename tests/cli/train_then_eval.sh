@@ -8,6 +8,11 @@ dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
 "$train" --map lane_drop --iterations 2 --envs 2 --steps 10 --checkpoint-every 2 --episode-duration 20 \
          --d 16 --heads 2 --out "$dir/run" 2>"$dir/log"
 grep -q "iter    2/2" "$dir/log"
+# The run directory is never overwritten, and a resumed run refuses options that would be ignored.
+here=$(dirname "$0")
+"$here/expect_error.sh" "holds a run already" "$train" --map lane_drop --iterations 2 --envs 2 --steps 10 \
+    --checkpoint-every 2 --episode-duration 20 --d 16 --heads 2 --out "$dir/run"
+"$here/expect_error.sh" "--lr: --resume continues the run" "$train" --resume "$dir/run" --lr 0.5
 test -s "$dir/run/policy.bin" && test -s "$dir/run/train.csv" && test -s "$dir/run/run.json"
 head -1 "$dir/run/train.csv" | grep -q "nc_throughput_pct,.*explained_variance,entropy_per_av,kl_per_av,.*share_speed_1"
 for c in policy nc; do
