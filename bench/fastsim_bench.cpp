@@ -28,7 +28,7 @@ using namespace fastsim;
 
 namespace {
 
-CarFollowModel g_car_follow = CarFollowModel::Idm;  // --cf, for every row
+CarFollowModel g_car_follow = CarFollowModel::Krauss;  // --cf, for every row
 
 struct BenchRow {
   std::string kind = "sim";  // "sim": the simulator alone; "env": RL env steps with observations and reward
@@ -206,8 +206,8 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "Print one JSON array of rows (keys: map, threads, vehicle_steps_per_s, ...)");
   app.add_option("--maps-dir", dir, "Directory holding the maps");
   std::vector<std::string> only;
-  std::string car_follow = "idm";
-  app.add_option("--cf", car_follow, "Car-following model of the sim and env rows: idm or krauss")
+  std::string car_follow = "krauss";
+  app.add_option("--cf", car_follow, "Car-following model of the sim and env rows: krauss (SUMO's default) or idm")
       ->check(CLI::IsMember({"idm", "krauss"}))
       ->capture_default_str();
   app.add_option("--only", only,

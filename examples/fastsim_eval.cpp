@@ -32,7 +32,7 @@ int main(int argc, char** argv) {
   app.add_option("--episodes", episodes, "Evaluation episodes per rate (at most 20)")->capture_default_str();
   app.add_option("--av-share", av_share, "AV share (default: the policy's, or 0.2)");
   app.add_option("--obs-range", obs_range, "Observation range, m (default: the policy's)");
-  app.add_option("--cf", car_follow, "Car-following model: idm or krauss (default: the policy's, or idm)")
+  app.add_option("--cf", car_follow, "Car-following model: krauss or idm (default: the policy's, or krauss)")
       ->check(CLI::IsMember({"idm", "krauss"}));
   app.add_flag("--sample", sample,
                "Sample the policy's actions (each episode's own random stream) instead of taking the most "

@@ -35,7 +35,7 @@ struct RunOptions {
   bool json = false;
   std::string maps_dir;
   int threads = 0;
-  std::string car_follow = "idm";
+  std::string car_follow = "krauss";
 };
 
 std::string path_for(const std::string& base, int episode, int episodes) {
@@ -154,7 +154,7 @@ int main(int argc, char** argv) {
                  "Write the episodes as SUMO .rou.xml to this file (with several episodes: FILE_ep<k>.xml)");
   app.add_option("--fcd-out", o.fcd_out,
                  "Write trajectories as SUMO FCD XML to this file (with several episodes: FILE_ep<k>.xml)");
-  app.add_option("--cf", o.car_follow, "Car-following model of every vehicle: idm or krauss (SUMO's default)")
+  app.add_option("--cf", o.car_follow, "Car-following model of every vehicle: krauss (SUMO's default) or idm")
       ->check(CLI::IsMember({"idm", "krauss"}))
       ->capture_default_str();
   app.add_flag("--json", o.json, "Print one JSON object instead of the table");

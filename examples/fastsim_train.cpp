@@ -42,7 +42,7 @@ int main(int argc, char** argv) {
   // A repeated option takes its last value, so that scripts can pass defaults and users override them.
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   TrainConfig c;
-  std::string variant = "dvc", reward_form = "per_vehicle", out, resume, dir, car_follow = "idm", ratio = "per_av";
+  std::string variant = "dvc", reward_form = "per_vehicle", out, resume, dir, car_follow = "krauss", ratio = "per_av";
   std::string guard = "on";
   int threads = 0;
   app.add_option("--map", c.map, "Map to train on")->capture_default_str();
@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
                  "per_vehicle: sum_i (eta_b + eta_a tau_i); paper: eta_b + eta_a sum_i tau_i")
       ->check(CLI::IsMember({"per_vehicle", "paper"}))
       ->capture_default_str();
-  app.add_option("--cf", car_follow, "Car-following model: idm or krauss (SUMO's default)")
+  app.add_option("--cf", car_follow, "Car-following model: krauss (SUMO's default) or idm")
       ->check(CLI::IsMember({"idm", "krauss"}))
       ->capture_default_str();
   app.add_option("--episode-duration", c.env.episodes.duration_s, "Seconds per episode")->capture_default_str();

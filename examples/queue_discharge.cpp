@@ -1,7 +1,7 @@
 // queue-discharge: how fast a standing queue empties on the lane drop, in fastsim, with the same scene
 // written as a SUMO .rou.xml for comparison (sumo -n maps/lane_drop/lane_drop.net.xml -r FILE
-// --tripinfo-output trips.xml). Scenes: "single" (36 vehicles 7.5 m apart on e1_0) and "zipper"
-// (two queues of 20 side by side on e2, 8 m apart, merging into e1).
+// --tripinfo-output trips.xml). Scenes: "single" (20 vehicles 7.5 m apart on the 1-lane edge 5) and
+// "zipper" (two queues of 20 side by side on the 2-lane edge 4, 8 m apart, merging into edge 5).
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
@@ -29,18 +29,20 @@ int main(int argc, char** argv) {
   return run_cli(app, argc, argv, [&]() {
     const Map map = load_map("lane_drop", maps_dir(dir));
     const RouteTable routes = build_route_table(map.net, map.scenario);
-    World w(map.net, map.scenario, routes);
+    SimConfig cfg;
+    cfg.car_follow = CarFollowModel::Idm;  // deterministic: the scene is compared trajectory for trajectory
+    World w(map.net, map.scenario, routes, cfg);
     struct Placed {
       std::string lane;
       double pos;
     };
     std::vector<Placed> placed;
     if (scene == "single")
-      for (int k = 0; k < 36; ++k) placed.push_back({"e1_0", 290.0 - 7.5 * k});
+      for (int k = 0; k < 20; ++k) placed.push_back({"5_0", 150.0 - 7.5 * k});
     else
       for (int k = 0; k < 20; ++k) {
-        placed.push_back({"e2_0", 185.0 - 8.0 * k});
-        placed.push_back({"e2_1", 185.0 - 8.0 * k});
+        placed.push_back({"4_0", 275.0 - 8.0 * k});
+        placed.push_back({"4_1", 275.0 - 8.0 * k});
       }
     for (const Placed& p : placed)
       w.spawn_vehicle(0, VehicleKind::Human, map.net.lane_by_id.at(p.lane), p.pos, 0.0, 1.0);
@@ -56,12 +58,15 @@ int main(int argc, char** argv) {
     std::sort(exits.begin(), exits.end());
     std::printf("exit times (s):");
     for (double e : exits) std::printf(" %.0f", e);
-    std::printf("\nfastsim discharge over exits 6..30: %.0f veh/h\n", 3600.0 * 24 / (exits[30] - exits[6]));
+    // Past the first few (still accelerating) and before the last few (no one behind them).
+    const size_t first = 6, last = exits.size() - 6;
+    std::printf("\nfastsim discharge over exits %zu..%zu: %.0f veh/h\n", first, last,
+                3600.0 * (last - first) / (exits[last] - exits[first]));
     if (!rou_out.empty()) {
       std::ofstream out(rou_out);
       if (!out) throw InputError(rou_out + ": cannot create output file");
       out << "<routes>\n  <vType id=\"car\" vClass=\"passenger\" carFollowModel=\"IDM\" speedDev=\"0\"/>\n"
-          << "  <route id=\"r\" edges=\"" << (scene == "single" ? "e1" : "e2 e1") << "\"/>\n";
+          << "  <route id=\"r\" edges=\"" << (scene == "single" ? "5" : "4 5") << "\"/>\n";
       std::sort(placed.begin(), placed.end(), [](const Placed& a, const Placed& b) { return a.pos < b.pos; });
       for (size_t k = 0; k < placed.size(); ++k)
         out << "  <vehicle id=\"v" << k << "\" type=\"car\" route=\"r\" depart=\"0\" departPos=\"" << placed[k].pos

@@ -4,7 +4,9 @@
 set -euo pipefail
 pkgs=(build-essential cmake libeigen3-dev libcli11-dev catch2 libpugixml-dev nlohmann-json3-dev
       python3-matplotlib python3-numpy)
-[ "${WITH_SUMO:-0}" = 1 ] && pkgs+=(sumo)
+# sumo-tools holds /usr/share/sumo (SUMO_HOME: the CMake config that finds libsumo, data, tools); sumo only
+# recommends it, and without it the build finds no SUMO and the sumo tests are skipped.
+[ "${WITH_SUMO:-0}" = 1 ] && pkgs+=(sumo sumo-tools)
 missing=()
 for p in "${pkgs[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done
 if [ ${#missing[@]} -gt 0 ]; then

@@ -17,7 +17,7 @@ enum class VehicleKind : uint8_t { Human = 0, Av = 1, ConservativeAv = 2 };
 struct VehicleType {
   std::string id;
   VehicleKind kind = VehicleKind::Human;
-  CarFollowModel car_follow = CarFollowModel::Idm;
+  CarFollowModel car_follow = CarFollowModel::Krauss;
   double length_m = 5.0;
   double min_gap_m = 2.5;
   double accel_mps2 = 2.6;
@@ -64,7 +64,7 @@ inline VehicleType conservative_av_type() {
 constexpr int kNumVehicleKinds = 3;
 
 // The types of a world, indexed by VehicleKind.
-inline std::array<VehicleType, kNumVehicleKinds> vehicle_types(CarFollowModel model = CarFollowModel::Idm) {
+inline std::array<VehicleType, kNumVehicleKinds> vehicle_types(CarFollowModel model = CarFollowModel::Krauss) {
   std::array<VehicleType, kNumVehicleKinds> t = {human_type(), av_type(), conservative_av_type()};
   for (VehicleType& v : t) v.car_follow = model;
   return t;

@@ -21,6 +21,12 @@ const LoadedMap& loaded_map(const std::string& name) {
   return *slot;
 }
 
+SimConfig idm_config() {
+  SimConfig c;
+  c.car_follow = CarFollowModel::Idm;
+  return c;
+}
+
 std::unique_ptr<World> empty_world(const std::string& map, SimConfig cfg) {
   const LoadedMap& m = loaded_map(map);
   return std::make_unique<World>(m.map.net, m.map.scenario, m.routes, cfg);

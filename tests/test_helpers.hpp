@@ -17,6 +17,10 @@ struct LoadedMap {
 // The committed map `name` (cached for the whole test run).
 const LoadedMap& loaded_map(const std::string& name);
 
+// IDM for every vehicle: scenes whose expected figures come from SUMO's IDM trajectories (deterministic
+// with speed factor 1, unlike Krauss's dawdling).
+SimConfig idm_config();
+
 // A fresh world on a committed map with no scheduled trips.
 std::unique_ptr<World> empty_world(const std::string& map, SimConfig cfg = {});
 

@@ -15,7 +15,7 @@ constexpr double kQueueSpeedMps = 2.0;
 struct CaseSpec {
   std::string map;
   std::string maps_dir;
-  std::string car_follow = "idm";
+  std::string car_follow = "krauss";
   double demand_vph = 0.0;
   int episode = 0;
   double duration_s = 1200.0;

@@ -35,7 +35,7 @@ struct Options {
   int episodes = 10;
   double duration_s = 1200.0;
   double step_length_s = 1.0;
-  std::string car_follow = "idm";
+  std::string car_follow = "krauss";
   uint64_t seed = 1;
   std::string out = "validation-report";
   int jobs = 0;
@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
   app.add_option("--duration", o.duration_s, "Seconds per episode")->check(positive_number())->capture_default_str();
   app.add_option("--step-length", o.step_length_s, "Step length in both simulators: 1, 0.5, 0.25 or 0.1")
       ->capture_default_str();
-  app.add_option("--cf", o.car_follow, "Car-following model in both: idm or krauss")
+  app.add_option("--cf", o.car_follow, "Car-following model in both: krauss (SUMO's default) or idm")
       ->check(CLI::IsMember({"idm", "krauss"}))
       ->capture_default_str();
   app.add_option("--seed", o.seed, "Seed of the evaluation episode set (and of SUMO)")->capture_default_str();

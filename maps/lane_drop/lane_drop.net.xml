@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
 
-<!-- generated on 2026-12-13 18:13:09 by Eclipse SUMO netconvert Version 1.15.0
+<!-- generated on 2026-12-15 19:24:46 by Eclipse SUMO netconvert Version 1.15.0
 <configuration xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/netconvertConfiguration.xsd">
 
     <input>
@@ -26,58 +26,110 @@
 
 <net version="1.9" junctionCornerDetail="5" limitTurnSpeed="5.50" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/net_file.xsd">
 
-    <location netOffset="0.00,0.00" convBoundary="0.00,0.00,900.00,0.00" origBoundary="0.00,0.00,900.00,0.00" projParameter="!"/>
+    <location netOffset="0.00,0.00" convBoundary="0.00,0.00,985.00,0.00" origBoundary="0.00,0.00,985.00,0.00" projParameter="!"/>
 
-    <edge id=":Z1_0" function="internal">
-        <lane id=":Z1_0_0" index="0" speed="27.78" length="9.12" shape="396.00,-11.20 398.69,-10.20 400.00,-8.00 401.31,-5.80 404.00,-4.80"/>
-        <lane id=":Z1_0_1" index="1" speed="27.78" length="9.12" shape="396.00,-8.00 398.46,-7.50 400.00,-6.40 401.54,-5.30 404.00,-4.80"/>
-        <lane id=":Z1_0_2" index="2" speed="27.78" length="9.12" shape="396.00,-4.80 398.46,-4.30 400.00,-3.20 401.54,-2.10 404.00,-1.60"/>
-        <lane id=":Z1_0_3" index="3" speed="27.78" length="9.12" shape="396.00,-1.60 404.00,-1.60"/>
+    <edge id=":2_0" function="internal">
+        <lane id=":2_0_0" index="0" speed="23.00" length="0.10" shape="100.00,-4.80 100.00,-4.80"/>
+        <lane id=":2_0_1" index="1" speed="23.00" length="0.10" shape="100.00,-1.60 100.00,-1.60"/>
+        <lane id=":2_0_2" index="2" speed="23.00" length="0.10" shape="100.00,1.60 100.00,1.60"/>
+        <lane id=":2_0_3" index="3" speed="23.00" length="0.10" shape="100.00,4.80 100.00,4.80"/>
     </edge>
-    <edge id=":Z2_0" function="internal">
-        <lane id=":Z2_0_0" index="0" speed="27.78" length="8.40" shape="596.00,-4.80 598.46,-4.30 600.00,-3.20 601.54,-2.10 604.00,-1.60"/>
-        <lane id=":Z2_0_1" index="1" speed="27.78" length="8.40" shape="596.00,-1.60 604.00,-1.60"/>
+    <edge id=":3_0" function="internal">
+        <lane id=":3_0_0" index="0" speed="23.00" length="0.10" shape="410.00,-4.80 410.00,-4.80"/>
+        <lane id=":3_0_1" index="1" speed="23.00" length="0.10" shape="410.00,-1.60 410.00,-1.60"/>
+        <lane id=":3_0_2" index="2" speed="23.00" length="0.10" shape="410.00,1.60 410.00,1.60"/>
+        <lane id=":3_0_3" index="3" speed="23.00" length="0.10" shape="410.00,4.80 410.00,4.80"/>
     </edge>
-
-    <edge id="e1" from="Z2" to="B" priority="-1">
-        <lane id="e1_0" index="0" speed="27.78" length="296.00" shape="604.00,-1.60 900.00,-1.60"/>
+    <edge id=":4_0" function="internal">
+        <lane id=":4_0_0" index="0" speed="23.00" length="40.06" shape="530.00,-4.80 570.00,-1.60"/>
+        <lane id=":4_0_1" index="1" speed="23.00" length="40.06" shape="530.00,-1.60 570.00,-1.60"/>
+        <lane id=":4_0_2" index="2" speed="23.00" length="40.06" shape="530.00,1.60 570.00,1.60"/>
+        <lane id=":4_0_3" index="3" speed="23.00" length="40.06" shape="530.00,4.80 570.00,1.60"/>
     </edge>
-    <edge id="e2" from="Z1" to="Z2" priority="-1">
-        <lane id="e2_0" index="0" speed="27.78" length="192.00" shape="404.00,-4.80 596.00,-4.80"/>
-        <lane id="e2_1" index="1" speed="27.78" length="192.00" shape="404.00,-1.60 596.00,-1.60"/>
-    </edge>
-    <edge id="e4" from="A" to="Z1" priority="-1">
-        <lane id="e4_0" index="0" speed="27.78" length="396.00" shape="0.00,-11.20 396.00,-11.20"/>
-        <lane id="e4_1" index="1" speed="27.78" length="396.00" shape="0.00,-8.00 396.00,-8.00"/>
-        <lane id="e4_2" index="2" speed="27.78" length="396.00" shape="0.00,-4.80 396.00,-4.80"/>
-        <lane id="e4_3" index="3" speed="27.78" length="396.00" shape="0.00,-1.60 396.00,-1.60"/>
+    <edge id=":5_0" function="internal">
+        <lane id=":5_0_0" index="0" speed="23.00" length="40.03" shape="810.00,-1.60 850.00,0.00"/>
+        <lane id=":5_0_1" index="1" speed="23.00" length="40.03" shape="810.00,1.60 850.00,0.00"/>
     </edge>
 
-    <junction id="A" type="dead_end" x="0.00" y="0.00" incLanes="" intLanes="" shape="0.00,0.00 0.00,-12.80"/>
-    <junction id="B" type="dead_end" x="900.00" y="0.00" incLanes="e1_0" intLanes="" shape="900.00,-3.20 900.00,0.00"/>
-    <junction id="Z1" type="zipper" x="400.00" y="0.00" incLanes="e4_0 e4_1 e4_2 e4_3" intLanes=":Z1_0_0 :Z1_0_1 :Z1_0_2 :Z1_0_3" shape="404.00,0.00 404.00,-6.40 401.98,-6.87 400.79,-8.06 399.21,-11.14 398.02,-12.33 396.00,-12.80 396.00,0.00">
+    <edge id="1" from="1" to="2" priority="-1" spreadType="center" length="100.00">
+        <lane id="1_0" index="0" speed="23.00" length="100.00" shape="0.00,-4.80 100.00,-4.80"/>
+        <lane id="1_1" index="1" speed="23.00" length="100.00" shape="0.00,-1.60 100.00,-1.60"/>
+        <lane id="1_2" index="2" speed="23.00" length="100.00" shape="0.00,1.60 100.00,1.60"/>
+        <lane id="1_3" index="3" speed="23.00" length="100.00" shape="0.00,4.80 100.00,4.80"/>
+    </edge>
+    <edge id="2" from="2" to="3" priority="-1" spreadType="center" length="310.00">
+        <lane id="2_0" index="0" speed="23.00" length="310.00" shape="100.00,-4.80 410.00,-4.80"/>
+        <lane id="2_1" index="1" speed="23.00" length="310.00" shape="100.00,-1.60 410.00,-1.60"/>
+        <lane id="2_2" index="2" speed="23.00" length="310.00" shape="100.00,1.60 410.00,1.60"/>
+        <lane id="2_3" index="3" speed="23.00" length="310.00" shape="100.00,4.80 410.00,4.80"/>
+    </edge>
+    <edge id="3" from="3" to="4" priority="-1" spreadType="center" length="140.00">
+        <lane id="3_0" index="0" speed="23.00" length="140.00" shape="410.00,-4.80 530.00,-4.80"/>
+        <lane id="3_1" index="1" speed="23.00" length="140.00" shape="410.00,-1.60 530.00,-1.60"/>
+        <lane id="3_2" index="2" speed="23.00" length="140.00" shape="410.00,1.60 530.00,1.60"/>
+        <lane id="3_3" index="3" speed="23.00" length="140.00" shape="410.00,4.80 530.00,4.80"/>
+    </edge>
+    <edge id="4" from="4" to="5" priority="-1" spreadType="center" length="280.00">
+        <lane id="4_0" index="0" speed="23.00" length="280.00" shape="570.00,-1.60 810.00,-1.60"/>
+        <lane id="4_1" index="1" speed="23.00" length="280.00" shape="570.00,1.60 810.00,1.60"/>
+    </edge>
+    <edge id="5" from="5" to="6" priority="-1" spreadType="center" length="155.00">
+        <lane id="5_0" index="0" speed="23.00" length="155.00" shape="850.00,0.00 985.00,0.00"/>
+    </edge>
+
+    <junction id="1" type="dead_end" x="0.00" y="0.00" incLanes="" intLanes="" shape="0.00,6.40 0.00,-6.40"/>
+    <junction id="2" type="priority" x="100.00" y="0.00" incLanes="1_0 1_1 1_2 1_3" intLanes=":2_0_0 :2_0_1 :2_0_2 :2_0_3" shape="100.00,6.40 100.00,-6.40 100.00,6.40">
+        <request index="0" response="0000" foes="0000" cont="0"/>
+        <request index="1" response="0000" foes="0000" cont="0"/>
+        <request index="2" response="0000" foes="0000" cont="0"/>
+        <request index="3" response="0000" foes="0000" cont="0"/>
+    </junction>
+    <junction id="3" type="priority" x="410.00" y="0.00" incLanes="2_0 2_1 2_2 2_3" intLanes=":3_0_0 :3_0_1 :3_0_2 :3_0_3" shape="410.00,6.40 410.00,-6.40 410.00,6.40">
+        <request index="0" response="0000" foes="0000" cont="0"/>
+        <request index="1" response="0000" foes="0000" cont="0"/>
+        <request index="2" response="0000" foes="0000" cont="0"/>
+        <request index="3" response="0000" foes="0000" cont="0"/>
+    </junction>
+    <junction id="4" type="zipper" x="550.00" y="0.00" incLanes="3_0 3_1 3_2 3_3" intLanes=":4_0_0 :4_0_1 :4_0_2 :4_0_3" shape="570.00,3.20 570.00,-3.20 530.00,-6.40 530.00,6.40" radius="20.00">
         <request index="0" response="0010" foes="0010" cont="0"/>
         <request index="1" response="0001" foes="0001" cont="0"/>
         <request index="2" response="1000" foes="1000" cont="0"/>
         <request index="3" response="0100" foes="0100" cont="0"/>
     </junction>
-    <junction id="Z2" type="zipper" x="600.00" y="0.00" incLanes="e2_0 e2_1" intLanes=":Z2_0_0 :Z2_0_1" shape="604.00,0.00 604.00,-3.20 600.97,-4.03 599.03,-5.57 597.79,-6.16 596.00,-6.40 596.00,0.00">
+    <junction id="5" type="zipper" x="830.00" y="0.00" incLanes="4_0 4_1" intLanes=":5_0_0 :5_0_1" shape="850.00,1.60 850.00,-1.60 810.00,-3.20 810.00,3.20" radius="20.00">
         <request index="0" response="10" foes="10" cont="0"/>
         <request index="1" response="01" foes="01" cont="0"/>
     </junction>
+    <junction id="6" type="dead_end" x="985.00" y="0.00" incLanes="5_0" intLanes="" shape="985.00,-1.60 985.00,1.60"/>
 
-    <connection from="e2" to="e1" fromLane="0" toLane="0" via=":Z2_0_0" dir="s" state="Z"/>
-    <connection from="e2" to="e1" fromLane="1" toLane="0" via=":Z2_0_1" dir="s" state="Z"/>
-    <connection from="e4" to="e2" fromLane="0" toLane="0" via=":Z1_0_0" dir="s" state="Z"/>
-    <connection from="e4" to="e2" fromLane="1" toLane="0" via=":Z1_0_1" dir="s" state="Z"/>
-    <connection from="e4" to="e2" fromLane="2" toLane="1" via=":Z1_0_2" dir="s" state="Z"/>
-    <connection from="e4" to="e2" fromLane="3" toLane="1" via=":Z1_0_3" dir="s" state="Z"/>
+    <connection from="1" to="2" fromLane="0" toLane="0" via=":2_0_0" dir="s" state="M"/>
+    <connection from="1" to="2" fromLane="1" toLane="1" via=":2_0_1" dir="s" state="M"/>
+    <connection from="1" to="2" fromLane="2" toLane="2" via=":2_0_2" dir="s" state="M"/>
+    <connection from="1" to="2" fromLane="3" toLane="3" via=":2_0_3" dir="s" state="M"/>
+    <connection from="2" to="3" fromLane="0" toLane="0" via=":3_0_0" dir="s" state="M"/>
+    <connection from="2" to="3" fromLane="1" toLane="1" via=":3_0_1" dir="s" state="M"/>
+    <connection from="2" to="3" fromLane="2" toLane="2" via=":3_0_2" dir="s" state="M"/>
+    <connection from="2" to="3" fromLane="3" toLane="3" via=":3_0_3" dir="s" state="M"/>
+    <connection from="3" to="4" fromLane="0" toLane="0" via=":4_0_0" dir="s" state="Z"/>
+    <connection from="3" to="4" fromLane="1" toLane="0" via=":4_0_1" dir="s" state="Z"/>
+    <connection from="3" to="4" fromLane="2" toLane="1" via=":4_0_2" dir="s" state="Z"/>
+    <connection from="3" to="4" fromLane="3" toLane="1" via=":4_0_3" dir="s" state="Z"/>
+    <connection from="4" to="5" fromLane="0" toLane="0" via=":5_0_0" dir="s" state="Z"/>
+    <connection from="4" to="5" fromLane="1" toLane="0" via=":5_0_1" dir="s" state="Z"/>
 
-    <connection from=":Z1_0" to="e2" fromLane="0" toLane="0" dir="s" state="M"/>
-    <connection from=":Z1_0" to="e2" fromLane="1" toLane="0" dir="s" state="M"/>
-    <connection from=":Z1_0" to="e2" fromLane="2" toLane="1" dir="s" state="M"/>
-    <connection from=":Z1_0" to="e2" fromLane="3" toLane="1" dir="s" state="M"/>
-    <connection from=":Z2_0" to="e1" fromLane="0" toLane="0" dir="s" state="M"/>
-    <connection from=":Z2_0" to="e1" fromLane="1" toLane="0" dir="s" state="M"/>
+    <connection from=":2_0" to="2" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":2_0" to="2" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":2_0" to="2" fromLane="2" toLane="2" dir="s" state="M"/>
+    <connection from=":2_0" to="2" fromLane="3" toLane="3" dir="s" state="M"/>
+    <connection from=":3_0" to="3" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":3_0" to="3" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":3_0" to="3" fromLane="2" toLane="2" dir="s" state="M"/>
+    <connection from=":3_0" to="3" fromLane="3" toLane="3" dir="s" state="M"/>
+    <connection from=":4_0" to="4" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":4_0" to="4" fromLane="1" toLane="0" dir="s" state="M"/>
+    <connection from=":4_0" to="4" fromLane="2" toLane="1" dir="s" state="M"/>
+    <connection from=":4_0" to="4" fromLane="3" toLane="1" dir="s" state="M"/>
+    <connection from=":5_0" to="5" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":5_0" to="5" fromLane="1" toLane="0" dir="s" state="M"/>
 
 </net>

@@ -1,8 +1,10 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- Lane drop 4 -> 2 -> 1: zipper merges at Z1 (pairs 0,1 and 2,3) and Z2 (pair 0,1). -->
+<!-- Flow's BottleneckNetwork (flow/networks/bottleneck.py, scaling 1): 4 lanes -> 2 -> 1 with zipper merges. -->
 <nodes>
-    <node id="A"  x="0.0"   y="0.0"/>
-    <node id="Z1" x="400.0" y="0.0" type="zipper"/>
-    <node id="Z2" x="600.0" y="0.0" type="zipper"/>
-    <node id="B"  x="900.0" y="0.0"/>
+    <node id="1" x="0.0"   y="0.0"/>
+    <node id="2" x="100.0" y="0.0"/>
+    <node id="3" x="410.0" y="0.0"/>
+    <node id="4" x="550.0" y="0.0" type="zipper" radius="20"/>
+    <node id="5" x="830.0" y="0.0" type="zipper" radius="20"/>
+    <node id="6" x="985.0" y="0.0"/>
 </nodes>

@@ -18,7 +18,7 @@ sed -i 's/type="zipper"/type="traffic_light"/' "$tmp/traffic_light/lane_drop.net
 expect traffic_light "is a traffic light"
 
 make_map bad_number
-sed -i 's/length="192.00"/length="abc"/' "$tmp/bad_number/lane_drop.net.xml"
+sed -i 's/length="280.00"/length="abc"/' "$tmp/bad_number/lane_drop.net.xml"
 expect bad_number "is not a number"
 
 make_map bad_json
@@ -26,8 +26,8 @@ printf '{"map": "x", "net_file": "lane_drop.net.xml", "routes": [' > "$tmp/bad_j
 expect bad_json "scenario.json: malformed JSON"
 
 make_map unknown_edge
-sed -i 's/"e4", "e2", "e1"/"e4", "e9", "e1"/' "$tmp/unknown_edge/scenario.json"
-expect unknown_edge "unknown edge 'e9'"
+sed -i 's/"3", "4", "5"/"3", "9", "5"/' "$tmp/unknown_edge/scenario.json"
+expect unknown_edge "unknown edge '9'"
 
 make_map missing_net
 rm "$tmp/missing_net/lane_drop.net.xml"

@@ -35,11 +35,12 @@ struct Scene {
       set_speed_cap(w, s, 0.0);  // hold the scene still
       return s;
     };
-    av1 = put("e2_0", 50.0, VehicleKind::Av);      // (454, -4.8), in the zone
-    hv1 = put("e2_0", 110.0, VehicleKind::Human);  // 60 m ahead of av1
-    av2 = put("e2_1", 120.0, VehicleKind::Av);     // (524, -1.6), 70.1 m from av1
-    hv2 = put("e4_0", 100.0, VehicleKind::Human);  // far upstream
-    av3 = put("e4_1", 100.0, VehicleKind::Av);     // outside the zone (e4 zone starts at 246 m)
+    // Edge 4 is 280 m long on a 240 m shape (570..810): positions scale by 6/7 onto it.
+    av1 = put("4_0", 50.0, VehicleKind::Av);      // (612.86, -1.6), in the zone
+    hv1 = put("4_0", 110.0, VehicleKind::Human);  // (664.29, -1.6): 51.4 m ahead of av1
+    av2 = put("4_1", 120.0, VehicleKind::Av);     // (672.86, 1.6): 60.1 m from av1
+    hv2 = put("2_0", 100.0, VehicleKind::Human);  // far upstream
+    av3 = put("2_1", 100.0, VehicleKind::Av);     // outside the zones (edges 3, 4 and the start of 5)
     std::vector<int32_t> none(env.N(), -1);
     env.step(none.data());
     buffers = std::make_unique<BatchBuffers>(1, env.C(), env.N());
@@ -49,8 +50,8 @@ struct Scene {
     for (int r = 0; r < env.C(); ++r) {
       const float* f = &buffers->features[r * kFeatures];
       const Point p = env.world().net.position_at(env.world().lane[slot], env.world().pos_m[slot]);
-      if (buffers->state_mask[r] > 0 && std::fabs(f[0] * 900.0 - p.x) < 1e-3 &&
-          std::fabs(f[1] * 30.0 - 20.0 - p.y) < 1e-3)
+      if (buffers->state_mask[r] > 0 && std::fabs(f[0] * 985.0 - p.x) < 1e-3 &&
+          std::fabs(f[1] * 16.0 - 8.0 - p.y) < 1e-3)
         return r;
     }
     return -1;
@@ -71,8 +72,8 @@ TEST_CASE("features of a hand-built scene", "[unit][env]") {
   const int r1 = s.row_of(s.av1);
   REQUIRE(r1 >= 0);
   const float* f = &b.features[r1 * kFeatures];
-  CHECK(f[0] == Approx(454.0 / 900.0).margin(kFeatTol));         // x normalised by the box [0, 900]
-  CHECK(f[1] == Approx((-4.8 + 20.0) / 30.0).margin(kFeatTol));  // y by [-20, 10]
+  CHECK(f[0] == Approx((570.0 + 50.0 * 6.0 / 7.0) / 985.0).margin(kFeatTol));  // x by the box [0, 985]
+  CHECK(f[1] == Approx((-1.6 + 8.0) / 16.0).margin(kFeatTol));                  // y by [-8, 8]
   CHECK(f[2] == Approx(0.0).margin(kFeatTol));                   // heading east: sin 0, cos 1
   CHECK(f[3] == Approx(1.0).margin(kFeatTol));
   CHECK(f[4] == Approx(0.0).margin(kFeatTol));          // standing
@@ -92,17 +93,17 @@ TEST_CASE("AV slots, observation masks at 100 m and 50 m, action masks", "[unit]
     int active = 0;
     for (float m : b.av_mask) active += m > 0;
     CHECK(active == 2);              // av1 and av2; av3 is outside the zones
-    const int slot1 = 0, slot2 = 1;  // lane order: e2_0 before e2_1
+    const int slot1 = 0, slot2 = 1;  // lane order: 4_0 before 4_1
     REQUIRE(s.env.slot_vehicle(slot1) == s.av1);
     REQUIRE(s.env.slot_vehicle(slot2) == s.av2);
     const float* see1 = &b.obs_mask[slot1 * C];
     const float* see2 = &b.obs_mask[slot2 * C];
     CHECK(see1[s.row_of(s.av1)] == 1.0f);  // sees itself
-    CHECK(see1[s.row_of(s.hv1)] == (range >= 60.0 ? 1.0f : 0.0f));
-    CHECK(see1[s.row_of(s.av2)] == (range >= 70.1 ? 1.0f : 0.0f));
+    CHECK(see1[s.row_of(s.hv1)] == (range >= 51.5 ? 1.0f : 0.0f));
+    CHECK(see1[s.row_of(s.av2)] == (range >= 60.1 ? 1.0f : 0.0f));
     CHECK(see1[s.row_of(s.hv2)] == 0.0f);
-    CHECK(see2[s.row_of(s.hv1)] == 1.0f);  // 14.4 m
-    // Action masks: e2_0 has no lane to its right, e2_1 none to its left; speeds always allowed.
+    CHECK(see2[s.row_of(s.hv1)] == 1.0f);  // 9.2 m
+    // Action masks: 4_0 has no lane to its right, 4_1 none to its left; speeds always allowed.
     const float* am1 = &b.action_mask[slot1 * kActions];
     const float* am2 = &b.action_mask[slot2 * kActions];
     CHECK(am1[kActionLeft] == 1.0f);
@@ -117,7 +118,7 @@ TEST_CASE("AV slots, observation masks at 100 m and 50 m, action masks", "[unit]
 TEST_CASE("a speed action of 0 stops an AV comfortably", "[scenario][env]") {
   Env env(test::loaded_map("lane_drop").map, test::loaded_map("lane_drop").routes, quiet_config());
   World& w = env.world();
-  const int av = w.spawn_vehicle(0, VehicleKind::Av, test::lane_index(w, "e2_0"), 20.0, 20.0);
+  const int av = w.spawn_vehicle(0, VehicleKind::Av, test::lane_index(w, "4_0"), 20.0, 20.0);
   std::vector<int32_t> actions(env.N(), -1);
   env.step(actions.data());  // activates it
   REQUIRE(env.slot_vehicle(0) == av);
@@ -135,17 +136,17 @@ TEST_CASE("a speed action of 0 stops an AV comfortably", "[scenario][env]") {
 TEST_CASE("a lane action changes lane when a gap exists and expires otherwise", "[scenario][env]") {
   Env env(test::loaded_map("lane_drop").map, test::loaded_map("lane_drop").routes, quiet_config());
   World& w = env.world();
-  const int av = w.spawn_vehicle(0, VehicleKind::Av, test::lane_index(w, "e2_0"), 20.0, 10.0);
+  const int av = w.spawn_vehicle(0, VehicleKind::Av, test::lane_index(w, "4_0"), 20.0, 10.0);
   std::vector<int32_t> actions(env.N(), -1);
   env.step(actions.data());
   actions[0] = kActionLeft;
   env.step(actions.data());
-  CHECK(w.lane[av] == test::lane_index(w, "e2_1"));
+  CHECK(w.lane[av] == test::lane_index(w, "4_1"));
 
   Env boxed_env(test::loaded_map("lane_drop").map, test::loaded_map("lane_drop").routes, quiet_config());
   World& b = boxed_env.world();
-  const int ego = b.spawn_vehicle(0, VehicleKind::Av, test::lane_index(b, "e2_0"), 20.0, 10.0);
-  const int beside = b.spawn_vehicle(0, VehicleKind::Human, test::lane_index(b, "e2_1"), 21.0, 10.0);
+  const int ego = b.spawn_vehicle(0, VehicleKind::Av, test::lane_index(b, "4_0"), 20.0, 10.0);
+  const int beside = b.spawn_vehicle(0, VehicleKind::Human, test::lane_index(b, "4_1"), 21.0, 10.0);
   set_speed_cap(b, beside, 10.0);
   std::vector<int32_t> act(boxed_env.N(), -1);
   boxed_env.step(act.data());
@@ -154,7 +155,7 @@ TEST_CASE("a lane action changes lane when a gap exists and expires otherwise", 
   boxed_env.step(act.data());
   act[0] = -1;
   for (int t = 0; t < 6; ++t) {
-    CHECK(b.lane[ego] == test::lane_index(b, "e2_0"));
+    CHECK(b.lane[ego] == test::lane_index(b, "4_0"));
     boxed_env.step(act.data());
   }
   CHECK(b.lc_request_dir[ego] == 0);  // the 5 s request expired

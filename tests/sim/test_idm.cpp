@@ -91,6 +91,7 @@ TEST_CASE("batched IDM integrations equal the scalar ones bit for bit", "[unit][
   Rng rng(7, 1);
   const IdmParams p;
   VehicleType type;
+  type.car_follow = CarFollowModel::Idm;
   for (double dt : {1.0, 0.5, 0.25, 0.1}) {
     const IdmStepConstants k = idm_step_constants(p, dt);
     const CarFollowParams c = car_follow_params(type, dt);

@@ -14,17 +14,17 @@ TEST_CASE("insertion uses the freest lane at the highest safe speed", "[scenario
   trips[0].scheduled_s = 0.0;
   trips[0].speed_factor = 1.0;
   w->reset(trips);
-  // Lanes 0..2 of e4 hold a slow vehicle near the start; lane 3 is free.
+  // Lanes 0..2 of the first edge hold a slow vehicle near the start; lane 3 is free.
   for (int l = 0; l < 3; ++l)
-    w->spawn_vehicle(route, VehicleKind::Human, w->net.edges[w->net.edge_index("e4")].lanes[l], 30.0, 5.0);
+    w->spawn_vehicle(route, VehicleKind::Human, w->net.edges[w->net.edge_index("1")].lanes[l], 30.0, 5.0);
   step(*w);
   REQUIRE(w->trips.inserted_s[0] == 0.0);
   int slot = -1;
   for (int i = 0; i < w->capacity; ++i)
     if (w->alive[i] && w->trip[i] == 0) slot = i;
   REQUIRE(slot >= 0);
-  CHECK(w->lane[slot] == test::lane_index(*w, "e4_3"));
-  CHECK(w->speed_mps[slot] == Approx(27.78));  // departSpeed="max": speed limit x speedFactor 1
+  CHECK(w->lane[slot] == test::lane_index(*w, "1_3"));
+  CHECK(w->speed_mps[slot] == Approx(23.0));  // departSpeed="max": speed limit x speedFactor 1
 }
 
 TEST_CASE("a blocked entry keeps a FIFO backlog and counts the waiting in travel time", "[scenario][insertion]") {

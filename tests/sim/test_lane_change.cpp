@@ -1,5 +1,6 @@
 // Lane changing on scripted scenes of the on_ramp map: assertiveness, speed gain, strategic changes
-// before the dead-end acceleration lane, and lane-change commands.
+// before the dead-end acceleration lane, and lane-change commands. IDM: the reference trajectories are
+// SUMO's IDM runs of the same scenes.
 #include <catch2/catch.hpp>
 
 #include "sim/step.hpp"
@@ -11,7 +12,7 @@ using test::route_index;
 
 TEST_CASE("a conservative AV rejects a merge gap an assertive driver takes", "[scenario][lane_change]") {
   for (VehicleKind kind : {VehicleKind::Human, VehicleKind::ConservativeAv}) {
-    auto w = test::empty_world("on_ramp");
+    auto w = test::empty_world("on_ramp", test::idm_config());
     // Follower on the target lane 30 m (net of minGap) behind the merger's back, both at 20 m/s:
     // more than the follower's secure gap (~22 m after one step), less than ten times it.
     const int ego = w->spawn_vehicle(route_index(*w, "ramp"), kind, lane_index(*w, "merge_0"), 100.0, 20.0);
@@ -27,7 +28,7 @@ TEST_CASE("a conservative AV rejects a merge gap an assertive driver takes", "[s
 
 TEST_CASE("speed-gain changes vanish with lcSpeedGain 0", "[scenario][lane_change]") {
   for (VehicleKind kind : {VehicleKind::Human, VehicleKind::ConservativeAv}) {
-    auto w = test::empty_world("on_ramp");
+    auto w = test::empty_world("on_ramp", test::idm_config());
     const int route = route_index(*w, "freeway");
     const int slow = w->spawn_vehicle(route, VehicleKind::Human, lane_index(*w, "main_in_0"), 120.0, 5.0);
     set_speed_cap(*w, slow, 5.0);
@@ -43,7 +44,7 @@ TEST_CASE("speed-gain changes vanish with lcSpeedGain 0", "[scenario][lane_chang
 }
 
 TEST_CASE("a ramp vehicle changes lane before the acceleration lane ends", "[scenario][lane_change]") {
-  auto w = test::empty_world("on_ramp");
+  auto w = test::empty_world("on_ramp", test::idm_config());
   const int acc = lane_index(*w, "merge_0");
   const int merge_edge = w->net.edge_index("merge");
   const int ego = w->spawn_vehicle(route_index(*w, "ramp"), VehicleKind::Human, lane_index(*w, "ramp_0"), 10.0, 15.0);
@@ -70,7 +71,7 @@ TEST_CASE("a ramp vehicle changes lane before the acceleration lane ends", "[sce
 constexpr double kSumoFcdTolerance = 0.011;  // SUMO prints 2 decimals; ours agree to rounding
 
 TEST_CASE("a blocked merger stops short of the dead end where SUMO does and waits", "[scenario][lane_change]") {
-  auto w = test::empty_world("on_ramp");
+  auto w = test::empty_world("on_ramp", test::idm_config());
   const int target = lane_index(*w, "merge_1");
   const int route = route_index(*w, "freeway");
   // A standing column on the target lane (vehicles 7.5 m apart, held by speed caps of 0; as in the SUMO
@@ -98,7 +99,7 @@ TEST_CASE("a blocked merger stops short of the dead end where SUMO does and wait
 }
 
 TEST_CASE("a merger into a moving stream changes where and when SUMO does", "[scenario][lane_change]") {
-  auto w = test::empty_world("on_ramp");
+  auto w = test::empty_world("on_ramp", test::idm_config());
   const int m1 = lane_index(*w, "merge_1"), in0 = lane_index(*w, "main_in_0");
   const int route = route_index(*w, "freeway");
   // A platoon at 8 m/s, 16 m apart, on the target lane and upstream of it; its head is held at 8 m/s.
@@ -121,7 +122,7 @@ TEST_CASE("a merger into a moving stream changes where and when SUMO does", "[sc
 }
 
 TEST_CASE("a lane-change command is executed when safe and expires otherwise", "[scenario][lane_change]") {
-  auto w = test::empty_world("on_ramp");
+  auto w = test::empty_world("on_ramp", test::idm_config());
   const int route = route_index(*w, "freeway");
   const int l0 = lane_index(*w, "main_in_0"), l1 = lane_index(*w, "main_in_1");
   const int free_ego = w->spawn_vehicle(route, VehicleKind::Av, l0, 50.0, 20.0);

@@ -18,18 +18,27 @@ std::string write_temp(const std::string& name, const std::string& text) {
 }
 }  // namespace
 
-TEST_CASE("lane_drop net: lanes, zipper links and their foes", "[unit][net]") {
+TEST_CASE("lane_drop net: Flow's lanes, lengths, zipper links and their foes", "[unit][net]") {
   const Network& n = test::loaded_map("lane_drop").map.net;
-  const int e4 = n.edge_index("e4"), e2 = n.edge_index("e2"), e1 = n.edge_index("e1");
-  REQUIRE(e4 >= 0);
-  CHECK(n.edges[e4].lanes.size() == 4);
-  CHECK(n.edges[e2].lanes.size() == 2);
-  CHECK(n.edges[e1].lanes.size() == 1);
-  CHECK(n.lanes[n.lane_by_id.at("e4_0")].length_m == Approx(396.0));
-  CHECK(n.lanes[n.lane_by_id.at("e4_1")].right == n.lane_by_id.at("e4_0"));
-  CHECK(n.lanes[n.lane_by_id.at("e4_0")].left == n.lane_by_id.at("e4_1"));
-  // e4_0 and e4_1 merge into e2_0 through zipper links that are each other's only foe.
-  const int l0 = n.link_towards(n.lane_by_id.at("e4_0"), e2), l1 = n.link_towards(n.lane_by_id.at("e4_1"), e2);
+  const int e1 = n.edge_index("1"), e3 = n.edge_index("3"), e4 = n.edge_index("4"), e5 = n.edge_index("5");
+  REQUIRE(e1 >= 0);
+  REQUIRE(e3 >= 0);
+  CHECK(n.edges[e1].lanes.size() == 4);
+  CHECK(n.edges[e3].lanes.size() == 4);
+  CHECK(n.edges[e4].lanes.size() == 2);
+  CHECK(n.edges[e5].lanes.size() == 1);
+  // Flow's lengths (the `length` attributes, not the geometry the zipper radii shorten).
+  constexpr double kLengthTol = 0.01;  // netconvert writes two decimals
+  CHECK(n.lanes[n.lane_by_id.at("1_0")].length_m == Approx(100.0).margin(kLengthTol));
+  CHECK(n.lanes[n.lane_by_id.at("2_0")].length_m == Approx(310.0).margin(kLengthTol));
+  CHECK(n.lanes[n.lane_by_id.at("3_0")].length_m == Approx(140.0).margin(kLengthTol));
+  CHECK(n.lanes[n.lane_by_id.at("4_0")].length_m == Approx(280.0).margin(kLengthTol));
+  CHECK(n.lanes[n.lane_by_id.at("5_0")].length_m == Approx(155.0).margin(kLengthTol));
+  CHECK(n.lanes[n.lane_by_id.at("5_0")].speed_mps == Approx(23.0));
+  CHECK(n.lanes[n.lane_by_id.at("3_1")].right == n.lane_by_id.at("3_0"));
+  CHECK(n.lanes[n.lane_by_id.at("3_0")].left == n.lane_by_id.at("3_1"));
+  // Lanes 3_0 and 3_1 merge into 4_0 through zipper links that are each other's only foe (i -> i / 2).
+  const int l0 = n.link_towards(n.lane_by_id.at("3_0"), e4), l1 = n.link_towards(n.lane_by_id.at("3_1"), e4);
   REQUIRE(l0 >= 0);
   REQUIRE(l1 >= 0);
   CHECK(n.links[l0].state == LinkState::Zipper);
@@ -37,9 +46,17 @@ TEST_CASE("lane_drop net: lanes, zipper links and their foes", "[unit][net]") {
   CHECK(n.links[l0].foes[0] == l1);
   CHECK(n.links[l1].foes[0] == l0);
   CHECK(n.lanes[n.links[l0].next_lane].internal);
-  // Lanes 2 and 3 pair up separately.
-  const int l2 = n.link_towards(n.lane_by_id.at("e4_2"), e2);
-  CHECK(n.links[l2].foes[0] == n.link_towards(n.lane_by_id.at("e4_3"), e2));
+  // Lanes 2 and 3 pair up separately, and edge 4's two lanes merge into edge 5.
+  const int l2 = n.link_towards(n.lane_by_id.at("3_2"), e4);
+  CHECK(n.links[l2].foes[0] == n.link_towards(n.lane_by_id.at("3_3"), e4));
+  const int m0 = n.link_towards(n.lane_by_id.at("4_0"), e5), m1 = n.link_towards(n.lane_by_id.at("4_1"), e5);
+  REQUIRE(m0 >= 0);
+  CHECK(n.links[m0].state == LinkState::Zipper);
+  CHECK(n.links[m0].foes[0] == m1);
+  // The nodes before the merges are plain pass-throughs: no foes.
+  const int p0 = n.link_towards(n.lane_by_id.at("2_0"), e3);
+  REQUIRE(p0 >= 0);
+  CHECK(n.links[p0].foes.empty());
 }
 
 TEST_CASE("on_ramp net: the acceleration lane is a dead end", "[unit][net]") {

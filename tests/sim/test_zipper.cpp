@@ -1,4 +1,6 @@
-// Zipper merging on the lane_drop map: two standing queues discharge into one lane taking turns.
+// Zipper merging on the lane_drop map (node 5: edge 4's two lanes into edge 5): two standing queues
+// discharge into one lane taking turns. IDM with speed factor 1, so that SUMO's run of the same scene
+// is deterministic and comparable.
 #include <algorithm>
 #include <cmath>
 #include <catch2/catch.hpp>
@@ -15,16 +17,16 @@ using test::lane_index;
 
 namespace {
 
-// Spawns two queues on e2 (side by side, or staggered by `offset_m`) and returns the origin lane of
-// each vehicle in the order they enter e1.
+// Spawns two queues on edge 4 (side by side, or staggered by `offset_m`) and returns the origin lane
+// of each vehicle in the order they enter edge 5.
 std::vector<int> merge_order(double offset_m, int per_lane) {
-  auto w = test::empty_world("lane_drop");
+  auto w = test::empty_world("lane_drop", test::idm_config());
   const int route = test::route_index(*w, "through");
-  const int l0 = lane_index(*w, "e2_0"), l1 = lane_index(*w, "e2_1"), out = lane_index(*w, "e1_0");
+  const int l0 = lane_index(*w, "4_0"), l1 = lane_index(*w, "4_1"), out = lane_index(*w, "5_0");
   std::map<int, int> origin;
   for (int k = 0; k < per_lane; ++k) {
-    origin[w->spawn_vehicle(route, VehicleKind::Human, l0, 185.0 - 8.0 * k, 0.0)] = 0;
-    origin[w->spawn_vehicle(route, VehicleKind::Human, l1, 185.0 - offset_m - 8.0 * k, 0.0)] = 1;
+    origin[w->spawn_vehicle(route, VehicleKind::Human, l0, 275.0 - 8.0 * k, 0.0)] = 0;
+    origin[w->spawn_vehicle(route, VehicleKind::Human, l1, 275.0 - offset_m - 8.0 * k, 0.0)] = 1;
   }
   std::vector<int> order;
   std::set<int> seen;
@@ -76,22 +78,23 @@ TEST_CASE("minimal arrival time: SUMO's getMinimalArrivalTime by hand", "[unit][
 }
 
 TEST_CASE("zipper: two standing queues discharge at SUMO's rate", "[scenario][zipper]") {
-  // The queue-discharge scene (two queues of 20, side by side 8 m apart on e2): SUMO 1.15 empties it
-  // at 1838 veh/h over exits 6..30 (examples/queue-discharge --rou-out, then sumo), a single-lane queue at
-  // 2107 veh/h. Before queued vehicles announced their arrival at their current pace (as SUMO does), our
-  // zipper serialised both queues into one virtual queue and discharged at 1571 veh/h.
-  constexpr double kSumoDischargeVph = 1838.0;
-  constexpr double kDischargeTolRel = 0.03;  // a vehicle-second of rounding over 24 headways
-  auto w = test::empty_world("lane_drop");
+  // The queue-discharge scene (two queues of 20, side by side 8 m apart on edge 4): SUMO 1.15 empties
+  // it at 1768 veh/h over exits 6..34 (examples/queue-discharge --rou-out, then sumo -n ... -r ...
+  // --tripinfo-output), a single-lane queue at 2057 veh/h. Before queued vehicles announced their
+  // arrival at their current pace (as SUMO does), our zipper serialised both queues into one virtual
+  // queue and discharged ~15 % slower.
+  constexpr double kSumoDischargeVph = 1768.0;
+  constexpr double kDischargeTolRel = 0.03;  // a vehicle-second of rounding over 28 headways
+  auto w = test::empty_world("lane_drop", test::idm_config());
   const int route = test::route_index(*w, "through");
   for (int k = 0; k < 20; ++k) {
-    w->spawn_vehicle(route, VehicleKind::Human, lane_index(*w, "e2_0"), 185.0 - 8.0 * k, 0.0);
-    w->spawn_vehicle(route, VehicleKind::Human, lane_index(*w, "e2_1"), 185.0 - 8.0 * k, 0.0);
+    w->spawn_vehicle(route, VehicleKind::Human, lane_index(*w, "4_0"), 275.0 - 8.0 * k, 0.0);
+    w->spawn_vehicle(route, VehicleKind::Human, lane_index(*w, "4_1"), 275.0 - 8.0 * k, 0.0);
   }
   run_until(*w, 200.0);
   std::vector<double> exits = w->trips.exit_s;
   std::sort(exits.begin(), exits.end());
   REQUIRE(exits.front() >= 0.0);
   CHECK(w->stats.collisions == 0);
-  CHECK(3600.0 * 24 / (exits[30] - exits[6]) == Approx(kSumoDischargeVph).epsilon(kDischargeTolRel));
+  CHECK(3600.0 * 28 / (exits[34] - exits[6]) == Approx(kSumoDischargeVph).epsilon(kDischargeTolRel));
 }
