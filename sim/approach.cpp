@@ -30,7 +30,10 @@ void announce_approach(World& w, int self, double v_link, double link_cap) {
   const VehicleType& t = w.type_of(self);
   const Link& lk = w.net.links[w.approach_link[self]];
   const double dist = w.approach_dist_m[self];
-  const double via_len = w.net.lanes[lk.next_lane].length_m;
+  // The window lasts until the vehicle has left the whole junction: a split left turn crosses its foes
+  // on its second internal lane, beyond the first one (a minor vehicle let in behind the first part
+  // met it there).
+  const double via_len = w.net.internal_length(w.approach_link[self]);
   const double lane_max = w.net.lanes[lk.from_lane].speed_mps * w.speed_factor[self];
   const double arrival_speed = std::min({speed_after_distance(dist, v_link, t.accel_mps2), lane_max, link_cap});
   const double arrival = to_ms(minimal_arrival_time_s(dist, v_link, arrival_speed, t.accel_mps2, t.decel_mps2));

@@ -1,6 +1,8 @@
 // Poisson arrivals per second and route.
 #include "sim/demand.hpp"
 
+#include <cmath>
+
 #include "sim/error.hpp"
 
 namespace fastsim {
@@ -32,6 +34,29 @@ std::vector<TripSpec> constant_demand(const Scenario& sc, const ConstantDemand& 
   draw_arrivals(
       sc, [&](int r, int) { return d.demand_vph * sc.routes[r].share; }, d.duration_s, d.av_share, d.conservative_avs,
       rng, trips);
+  return trips;
+}
+
+std::vector<TripSpec> uniform_demand(const Scenario& sc, const ConstantDemand& d, Rng& rng) {
+  if (!(d.demand_vph > 0.0 && std::isfinite(d.demand_vph))) throw InputError("demand must be positive and finite");
+  if (!(d.av_share >= 0.0 && d.av_share <= 1.0)) throw InputError("AV share must be within [0, 1]");
+  const VehicleType human = human_type();
+  const double headway_s = 3600.0 / d.demand_vph;
+  std::vector<TripSpec> trips;
+  for (double t = rng.uniform() * headway_s; t < d.duration_s; t += headway_s) {
+    TripSpec trip;
+    trip.scheduled_s = std::floor(t);
+    double u = rng.uniform(), acc = 0.0;
+    trip.route = static_cast<int>(sc.routes.size()) - 1;
+    for (int r = 0; r < static_cast<int>(sc.routes.size()); ++r)
+      if (u < (acc += sc.routes[r].share)) {
+        trip.route = r;
+        break;
+      }
+    if (rng.uniform() < d.av_share) trip.kind = d.conservative_avs ? VehicleKind::ConservativeAv : VehicleKind::Av;
+    trip.speed_factor = rng.truncated_normal(human.speed_factor_mean, human.speed_factor_dev, 0.2, 2.0);
+    trips.push_back(trip);
+  }
   return trips;
 }
 

@@ -36,4 +36,8 @@ void draw_arrivals(const Scenario& sc, const RouteRate& rate_vph, double duratio
 // Constant-rate arrivals with the scenario's route shares.
 std::vector<TripSpec> constant_demand(const Scenario& sc, const ConstantDemand& d, Rng& rng);
 
+// Evenly spaced arrivals (one every 3600 / rate s, from a random phase, on whole seconds) with routes
+// drawn by the scenario's shares: the uniform arrivals a capacity measurement uses (SUMO's "period").
+std::vector<TripSpec> uniform_demand(const Scenario& sc, const ConstantDemand& d, Rng& rng);
+
 }  // namespace fastsim

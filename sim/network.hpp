@@ -90,6 +90,17 @@ struct Network {
       if (links[l].to_edge == to_edge) return l;
     return -1;
   }
+  // Length of a link's internal lanes up to the normal lane it leads to (both parts of a split left turn).
+  double internal_length(int link) const {
+    double len = 0.0;
+    int lane = links[link].next_lane;
+    for (int guard = 0; guard < 8 && lanes[lane].internal; ++guard) {
+      len += lanes[lane].length_m;
+      if (lanes[lane].links.empty()) break;
+      lane = links[lanes[lane].links.front()].next_lane;
+    }
+    return len;
+  }
   // Position and heading (radians, mathematical: 0 = +x, counter-clockwise) at `pos_m` along a lane.
   Point position_at(int lane, double pos_m, double* heading_rad = nullptr) const;
 };

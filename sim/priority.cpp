@@ -31,18 +31,6 @@ int lane_target(const Network& net, int lane) {
   return net.lanes[lane].internal ? net.links[net.lanes[lane].entered_by_link].target_lane : lane;
 }
 
-// Length of a link's internal lanes up to the lane it leads to.
-double internal_length(const Network& net, int link) {
-  double len = 0.0;
-  int lane = net.links[link].next_lane;
-  for (int guard = 0; guard < 8 && net.lanes[lane].internal; ++guard) {
-    len += net.lanes[lane].length_m;
-    if (net.lanes[lane].links.empty()) break;
-    lane = net.links[net.lanes[lane].links.front()].next_lane;
-  }
-  return len;
-}
-
 }  // namespace
 
 double minor_arrival_speed(const VehicleType& t, double dt) {
@@ -93,6 +81,15 @@ bool priority_link_open(const World& w, int self, int link) {
   if (lk.state != LinkState::Minor) return true;
   const double impatience = std::min(1.0, w.waiting_s[self] / kTimeToImpatience_s);
   for (int fl : lk.must_yield) {
+    // A split left turn waiting at its internal junction (first internal lane) has not reached the
+    // conflict lane yet but may move on in this very step: the minor link yields to it as to a vehicle
+    // inside the junction (else both enter crossing lanes at once).
+    for (int lane = w.net.links[fl].next_lane; w.net.lanes[lane].internal && !w.net.lanes[lane].links.empty();) {
+      const int next = w.net.links[w.net.lanes[lane].links.front()].next_lane;
+      if (!w.net.lanes[next].internal) break;
+      if (lane_occupied(w, lane, self)) return false;
+      lane = next;
+    }
     const bool same_target = w.net.links[fl].target_lane == target;
     for (int f : w.lane_vehicles[w.net.links[fl].from_lane])
       if (f != self && w.approach_link[f] == fl && w.v_pass_mps[f] > 0.0 &&
@@ -108,7 +105,7 @@ double priority_speed(const World& w, int self, double v_safe) {
   // Junction leaders: vehicles inside the junction on lanes merging into our target lane are followed
   // by their distance to the merge point (SUMO's link leaders).
   const int target = w.net.links[link].target_lane;
-  const double my_merge = w.approach_dist_m[self] + internal_length(w.net, link);
+  const double my_merge = w.approach_dist_m[self] + w.net.internal_length(link);
   for (int lane : w.net.links[link].blocking_lanes) {
     if (!merges_into(w.net, lane, target) || w.lane_vehicles[lane].empty()) continue;
     const int f = w.lane_vehicles[lane].front();  // the rearmost one

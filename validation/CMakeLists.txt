@@ -2,7 +2,7 @@
 # program still builds and says at run time that SUMO is missing; the rest of the project never needs it.
 find_package(SUMO CONFIG QUIET PATHS /usr/share/sumo/cmake)
 
-add_library(fastsim_validation case.cpp fastsim_side.cpp figures.cpp report.cpp child_processes.cpp)
+add_library(fastsim_validation case.cpp capacity.cpp fastsim_side.cpp figures.cpp report.cpp child_processes.cpp)
 target_link_libraries(fastsim_validation PUBLIC fastsim_sim)
 
 add_executable(validate-against-sumo validate_against_sumo.cpp)

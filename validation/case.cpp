@@ -40,6 +40,7 @@ void write_case_spec(const std::string& path, const CaseSpec& c) {
                     {"duration_s", c.duration_s},
                     {"step_length_s", c.step_length_s},
                     {"seed", c.seed},
+                    {"arrivals", c.arrivals},
                     {"rou_file", c.rou_file},
                     {"result_file", c.result_file}});
 }
@@ -56,6 +57,8 @@ CaseSpec read_case_spec(const std::string& path) {
     c.duration_s = j.at("duration_s");
     c.step_length_s = j.at("step_length_s");
     c.seed = j.at("seed");
+    c.arrivals = j.at("arrivals");
+    if (c.arrivals != "episode" && c.arrivals != "uniform") throw InputError(path + ": unknown arrivals '" + c.arrivals + "'");
     c.rou_file = j.at("rou_file");
     c.result_file = j.at("result_file");
   } catch (const json::exception& e) {

@@ -21,6 +21,9 @@ struct CaseSpec {
   double duration_s = 1200.0;
   double step_length_s = 1.0;
   uint64_t seed = 1;
+  // "episode": evaluation episode `episode` of the rate (SPEC 4); "uniform": evenly spaced arrivals at
+  // the rate, random stream `episode` (the capacity measurement).
+  std::string arrivals = "episode";
   std::string rou_file;  // the episode as SUMO routes (written by the parent)
   std::string result_file;
 };

@@ -15,6 +15,7 @@
 #include "sim/rou_writer.hpp"
 #include "sim/route_table.hpp"
 #include "sim/scenario.hpp"
+#include "validation/capacity.hpp"
 #include "validation/child_processes.hpp"
 #include "validation/report.hpp"
 #include "validation/simulators.hpp"
@@ -29,6 +30,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
+constexpr double kCapacityDurationS = 900.0;  // issue 16: "passes for 900 s without a queue"
+
 struct Options {
   std::string map = "all";
   std::vector<double> demands;
@@ -41,10 +44,19 @@ struct Options {
   int jobs = 0;
   std::string maps_dir;
   bool no_plots = false;
+  bool capacity = false;
   std::string worker_case;  // hidden: run one SUMO case (in a child process)
 };
 
 std::vector<TripSpec> case_trips(const Scenario& sc, const CaseSpec& c) {
+  if (c.arrivals == "uniform") {
+    Rng rng(c.seed, 0xCA9AC17ULL + static_cast<uint64_t>(c.episode));
+    ConstantDemand d;
+    d.demand_vph = c.demand_vph;
+    d.duration_s = c.duration_s;
+    d.av_share = 0.0;
+    return uniform_demand(sc, d, rng);
+  }
   EpisodeSetConfig set;
   set.seed = c.seed;
   set.duration_s = c.duration_s;
@@ -109,12 +121,17 @@ int main(int argc, char** argv) {
   app.add_option("--maps-dir", o.maps_dir,
                  "Directory holding the maps (default: $FASTSIM_MAPS_DIR or the source tree)");
   app.add_flag("--no-plots", o.no_plots, "Skip the plots (python3-matplotlib)");
+  app.add_flag("--capacity", o.capacity,
+               "Capacity mode: uniform arrivals at each --demand rate (default: the map's levels), --episodes "
+               "random streams each, --duration (default 900 s here); writes capacity.md / capacity.csv: "
+               "breakdowns per rate, free-flow capacity, congested discharge and capacity drop per bottleneck");
   app.add_option("--sumo-case", o.worker_case, "(internal) run one SUMO case file in this process")->group("");
 
   return run_cli(app, argc, argv, [&]() -> int {
     if (!o.worker_case.empty()) return run_worker(o.worker_case);
     if (!sumo_available()) throw InputError("SUMO is " + sumo_version());
     check_step_length(o.step_length_s);
+    if (o.capacity && app.count("--duration") == 0) o.duration_s = kCapacityDurationS;
     parse_car_follow(o.car_follow);
     const int jobs = o.jobs > 0 ? o.jobs : omp_get_num_procs();
     const std::string dir = maps_dir(o.maps_dir);
@@ -152,7 +169,7 @@ int main(int argc, char** argv) {
         condition_map.push_back(static_cast<int>(m));
         for (int e = 0; e < o.episodes; ++e) {
           char name[128];
-          std::snprintf(name, sizeof name, "%s_%g_ep%d", sc.name.c_str(), d, e);
+          std::snprintf(name, sizeof name, "%s_%g_%s%d", sc.name.c_str(), d, o.capacity ? "u" : "ep", e);
           Job j{static_cast<int>(m), (cases / name).string(), {}, {}, {}, {}};
           j.spec = {sc.name,
                     dir,
@@ -162,6 +179,7 @@ int main(int argc, char** argv) {
                     o.duration_s,
                     o.step_length_s,
                     o.seed,
+                    o.capacity ? "uniform" : "episode",
                     j.base + ".rou.xml",
                     j.base + ".sumo.json"};
           j.trips = case_trips(sc, j.spec);
@@ -198,6 +216,23 @@ int main(int argc, char** argv) {
       throw InputError(std::to_string(failed.size()) + " SUMO case(s) failed, first: see " +
                        children[failed.front()].log_file);
     for (Job& j : work) j.sumo = read_case_result(j.spec.result_file);
+
+    if (o.capacity) {
+      std::vector<Scenario> scenarios;
+      for (const Map& m : maps) scenarios.push_back(m.scenario);
+      std::vector<CapacityRun> runs;
+      for (const Job& j : work) runs.push_back({j.map, j.spec.demand_vph, &j.fastsim, &j.sumo});
+      const std::vector<CapacityFigures> figs = write_capacity_report(
+          out.string(), join_command(argc, argv), scenarios, runs, o.step_length_s, o.duration_s, o.car_follow);
+      std::printf("  %-10s %-28s %22s %22s %16s\n", "map", "bottleneck", "free-flow fast/SUMO", "discharge fast/SUMO",
+                  "drop % fast/SUMO");
+      for (const CapacityFigures& f : figs)
+        std::printf("  %-10s %-28s %10.0f / %-9.0f %10.0f / %-9.0f %7.1f / %-6.1f\n", f.map.c_str(),
+                    f.bottleneck.c_str(), f.free_flow_vph[0], f.free_flow_vph[1], f.discharge_vph[0],
+                    f.discharge_vph[1], f.drop_pct(0), f.drop_pct(1));
+      std::printf("  report: %s/capacity.md\n", out.c_str());
+      return 0;
+    }
 
     // Figures per condition, speed per map.
     std::vector<ConditionReport> reports;
