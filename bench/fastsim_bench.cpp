@@ -202,7 +202,8 @@ int main(int argc, char** argv) {
   app.add_option("--duration", duration_s, "Simulated seconds per environment")
       ->check(positive_number())
       ->capture_default_str();
-  app.add_option("--seed", seed, "Random seed of the episodes")->capture_default_str();
+  app.add_option("--seed", seed, "Random seed of the episodes")
+      ->check(non_negative_number())->capture_default_str();
   app.add_flag("--json", json, "Print one JSON array of rows (keys: map, threads, vehicle_steps_per_s, ...)");
   app.add_option("--maps-dir", dir, "Directory holding the maps");
   std::vector<std::string> only;

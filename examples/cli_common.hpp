@@ -2,6 +2,7 @@
 #pragma once
 #include <CLI/CLI.hpp>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
@@ -21,13 +22,30 @@ inline CLI::Validator number_at_least(double lower, bool strict) {
         char* end = nullptr;
         errno = 0;
         const double x = std::strtod(text.c_str(), &end);
-        const bool parsed = !text.empty() && end == text.c_str() + text.size() && errno == 0;
-        if (!parsed || !(strict ? x > lower : x >= lower)) return "must be a number " + bound + ", got '" + text + "'";
+        const bool parsed = !text.empty() && end == text.c_str() + text.size() && errno == 0 && std::isfinite(x);
+        if (!parsed || !(strict ? x > lower : x >= lower))
+          return "must be a finite number " + bound + ", got '" + text + "'";
         return {};
       },
       "NUMBER " + bound);
 }
 inline CLI::Validator non_negative_number() { return number_at_least(0.0, false); }
+// A finite number in [lower, upper]: "must be a finite number in [1, 10000], got '1e9'".
+inline CLI::Validator number_within(double lower, double upper) {
+  const std::string range = "[" + CLI::detail::to_string(lower) + ", " + CLI::detail::to_string(upper) + "]";
+  return CLI::Validator(
+      [lower, upper, range](std::string& text) -> std::string {
+        char* end = nullptr;
+        errno = 0;
+        const double x = std::strtod(text.c_str(), &end);
+        const bool parsed = !text.empty() && end == text.c_str() + text.size() && errno == 0 && std::isfinite(x);
+        if (!parsed || !(x >= lower && x <= upper)) return "must be a finite number in " + range + ", got '" + text + "'";
+        return {};
+      },
+      "NUMBER in " + range);
+}
+// Durations of an episode: at most ~116 days, so that the step count stays far below 2^31 at 0.1 s.
+constexpr double kMaxDurationS = 1e7;
 inline CLI::Validator positive_number() { return number_at_least(0.0, true); }
 
 // Parses and runs `body`, turning every error into one line on stderr and exit status 1

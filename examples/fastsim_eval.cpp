@@ -2,6 +2,7 @@
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
       "fastsim-eval"};
   std::string checkpoint, map_name, controller, dir, demand_list, car_follow;
   int episodes = 20, threads = 0;
+  double duration_s = EpisodeSetConfig{}.duration_s;
   double av_share = -1.0, obs_range = -1.0;
   bool json = false, sample = false;
   app.add_option("--checkpoint", checkpoint, "Policy or checkpoint file written by fastsim-train");
@@ -30,6 +32,10 @@ int main(int argc, char** argv) {
   app.add_option("--controller", controller, "policy (needs --checkpoint) or nc (no control)")
       ->check(CLI::IsMember({"policy", "nc"}));
   app.add_option("--episodes", episodes, "Evaluation episodes per rate (at most 20)")->capture_default_str();
+  app.add_option("--episode-duration", duration_s,
+                 "Seconds per evaluation episode (SPEC 4's evaluation set: 1200, whatever the policy trained on)")
+      ->check(number_within(1, kMaxDurationS))
+      ->capture_default_str();
   app.add_option("--av-share", av_share, "AV share (default: the policy's, or 0.2)");
   app.add_option("--obs-range", obs_range, "Observation range, m (default: the policy's)");
   app.add_option("--cf", car_follow, "Car-following model: krauss or idm (default: the policy's, or krauss)")
@@ -58,9 +64,16 @@ int main(int argc, char** argv) {
     }
     if (map_name.empty()) throw InputError("give --map (or --checkpoint of a policy trained on one)");
     EnvConfig env = run.env;
+    env.episodes.duration_s = duration_s;
     if (checkpoint.empty()) env.av_share = 0.2;
-    if (av_share >= 0) env.av_share = av_share;
-    if (obs_range > 0) env.obs_range_m = obs_range;
+    if (app.count("--av-share")) {
+      if (!(av_share >= 0 && av_share <= 1)) throw InputError("--av-share must be within [0, 1]");
+      env.av_share = av_share;
+    }
+    if (app.count("--obs-range")) {
+      if (!(obs_range > 0 && std::isfinite(obs_range))) throw InputError("--obs-range must be a finite number > 0");
+      env.obs_range_m = obs_range;
+    }
     if (!car_follow.empty()) env.sim.car_follow = parse_car_follow(car_follow);
     if (!(env.av_share >= 0 && env.av_share <= 1)) throw InputError("--av-share must be within [0, 1]");
     const Map map = load_map(map_name, maps_dir(dir));
@@ -89,10 +102,10 @@ int main(int argc, char** argv) {
     if (sample && controller != "policy") throw InputError("--sample needs a policy (--checkpoint)");
     nlohmann::json out = nlohmann::json::array();
     if (!json)
-      std::printf("%s%s on %s, %.0f %% AVs, %s, %d evaluation episodes per rate\n  %8s %10s %9s %9s %9s %9s %9s %6s%s\n",
+      std::printf("%s%s on %s, %.0f %% AVs, %s, %d evaluation episodes of %.0f s per rate\n  %8s %10s %9s %9s %9s %9s %9s %6s%s\n",
                   controller == "nc" ? "no control" : checkpoint.c_str(),
                   controller == "nc" ? "" : (sample ? " (sampled actions)" : " (greedy actions)"), map_name.c_str(),
-                  env.av_share * 100, car_follow_name(env.sim.car_follow), episodes, "veh/h", "through %", "T_wait s",
+                  env.av_share * 100, car_follow_name(env.sim.car_follow), episodes, duration_s, "veh/h", "through %", "T_wait s",
                   "tt q25", "tt med", "tt q75", "out veh/h", "coll",
                   controller == "nc" ? "" : "   left right   v=0 v=.33 v=.66   v=1 (% of AV decisions)");
     for (double d : demands) {
@@ -107,6 +120,7 @@ int main(int argc, char** argv) {
                           {"controller", controller},
                           {"demand_vph", d},
                           {"episodes", episodes},
+                          {"episode_duration_s", duration_s},
                           {"av_share", env.av_share},
                           {"car_follow_model", car_follow_name(env.sim.car_follow)},
                           {"throughput_pct", m.throughput_pct},

@@ -130,12 +130,14 @@ int main(int argc, char** argv) {
   app.add_option("--demand", o.demand_vph, "Total input flow over all entries, veh/h (>= 0)")
       ->required()
       ->check(non_negative_number());
-  app.add_option("--seed", o.seed, "Random seed; episode k uses the stream (seed, k)")->capture_default_str();
-  app.add_option("--episodes", o.episodes, "Number of episodes, run in parallel")
-      ->check(positive_number())
+  app.add_option("--seed", o.seed, "Random seed; episode k uses the stream (seed, k)")
+      ->check(non_negative_number())
+      ->capture_default_str();
+  app.add_option("--episodes", o.episodes, "Number of episodes, run in parallel (each holds a world in memory)")
+      ->check(number_within(1, 10000))
       ->capture_default_str();
   app.add_option("--duration", o.duration_s, "Seconds of arrivals and of simulation per episode")
-      ->check(positive_number())
+      ->check(number_within(1e-9, kMaxDurationS))
       ->capture_default_str();
   app.add_option("--av-share", o.av_share, "Fraction of vehicles that are AVs, in [0, 1]")
       ->check(CLI::Range(0.0, 1.0))

@@ -54,6 +54,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"dvc", "cvc"}))
       ->capture_default_str();
   app.add_option("--seed", c.seed, "Random seed (paper: 8715736, 21320071, 27631279, 38961730, 88104531)")
+      ->check(non_negative_number())
       ->capture_default_str();
   app.add_option("--iterations", c.iterations, "PPO iterations (each: rollout of envs x steps, then updates)")
       ->capture_default_str();

@@ -113,7 +113,8 @@ int main(int argc, char** argv) {
   app.add_option("--cf", o.car_follow, "Car-following model in both: krauss (SUMO's default) or idm")
       ->check(CLI::IsMember({"idm", "krauss"}))
       ->capture_default_str();
-  app.add_option("--seed", o.seed, "Seed of the evaluation episode set (and of SUMO)")->capture_default_str();
+  app.add_option("--seed", o.seed, "Seed of the evaluation episode set (and of SUMO)")
+      ->check(non_negative_number())->capture_default_str();
   app.add_option("--out", o.out, "Report directory (created; its cases/ keeps every .rou.xml and log)")
       ->capture_default_str();
   app.add_option("--jobs", o.jobs, "Parallel SUMO processes and fastsim threads (0 = all cores)")

@@ -84,7 +84,14 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
     c.env.obs_range_m = e.at("obs_range_m").get<double>();
     c.env.eta_b = e.at("eta_b").get<double>();
     c.env.eta_a = e.at("eta_a").get<double>();
-    c.env.reward_form = e.at("reward_form").get<std::string>() == "paper" ? RewardForm::Paper : RewardForm::PerVehicle;
+    auto one_of = [&](const nlohmann::json& obj, const char* key, std::initializer_list<const char*> allowed) {
+      const std::string v = obj.at(key).get<std::string>();
+      for (const char* a : allowed)
+        if (v == a) return v;
+      throw InputError(src + ": unknown " + key + " '" + v + "'");
+    };
+    c.env.reward_form = one_of(e, "reward_form", {"per_vehicle", "paper"}) == "paper" ? RewardForm::Paper
+                                                                                      : RewardForm::PerVehicle;
     c.env.decision_interval_s = e.at("decision_interval_s").get<double>();
     c.env.lane_change_request_s = e.at("lane_change_request_s").get<double>();
     c.env.episodes.duration_s = e.at("episode_duration_s").get<double>();
@@ -98,7 +105,7 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
     c.model.heads = m.at("heads").get<int>();
     c.model.ff = m.at("ff").get<int>();
     c.model.layers = m.at("layers").get<int>();
-    c.model.variant = m.at("variant").get<std::string>() == "cvc" ? nn::ActorVariant::CVC : nn::ActorVariant::DVC;
+    c.model.variant = one_of(m, "variant", {"dvc", "cvc"}) == "cvc" ? nn::ActorVariant::CVC : nn::ActorVariant::DVC;
     const auto& a = j.at("adam");
     c.adam.lr = a.at("lr").get<double>();
     c.adam.beta1 = a.at("beta1").get<double>();
@@ -109,7 +116,7 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
     c.ppo.clip = p.at("clip").get<double>();
     c.ppo.value_coef = p.at("value_coef").get<double>();
     c.ppo.entropy_coef = p.at("entropy_coef").get<double>();
-    c.ppo.ratio = p.at("ratio").get<std::string>() == "joint" ? nn::RatioForm::Joint : nn::RatioForm::PerAv;
+    c.ppo.ratio = one_of(p, "ratio", {"per_av", "joint"}) == "joint" ? nn::RatioForm::Joint : nn::RatioForm::PerAv;
   } catch (const nlohmann::json::exception& e) {
     throw InputError(src + ": malformed run description: " + e.what());
   }

@@ -46,20 +46,36 @@ void rng_from_json(Rng& r, const nlohmann::json& j) {
   r.set_state(s);
 }
 
-void validate(const TrainConfig& c, const Map& map) {
+// Checked before anything is built (the environments and buffers are sized from it) or written.
+TrainConfig validated(TrainConfig c) {
   auto fail = [](const std::string& m) { throw InputError(m); };
+  // Bounds far beyond any sensible run, far below sizes that overflow or exhaust memory.
+  constexpr int kMaxEnvs = 1024, kMaxSteps = 1000000;
   if (c.iterations < 1) fail("--iterations must be positive");
-  if (c.envs < 1) fail("--envs must be positive");
-  if (c.steps < 1) fail("--steps must be positive");
+  if (c.envs < 1 || c.envs > kMaxEnvs) fail("--envs must be in [1, " + std::to_string(kMaxEnvs) + "]");
+  if (c.steps < 1 || c.steps > kMaxSteps) fail("--steps must be in [1, " + std::to_string(kMaxSteps) + "]");
+  const double dur = c.env.episodes.duration_s;
+  if (!(std::isfinite(dur) && dur >= c.env.decision_interval_s && dur <= 1e7))
+    fail("--episode-duration must be a finite number of seconds in [one decision (" +
+         std::to_string(c.env.decision_interval_s) + " s), 1e7], got " + std::to_string(dur));
+  if (!(c.ppo.clip > 0 && c.ppo.clip < 1)) fail("--clip must be in (0, 1)");
+  if (!(c.adam.max_grad_norm >= 0 && std::isfinite(c.adam.max_grad_norm)))
+    fail("--max-grad-norm must be a finite number >= 0 (0: no clipping)");
+  if (!(c.ppo.value_coef >= 0 && std::isfinite(c.ppo.value_coef)) ||
+      !(c.ppo.entropy_coef >= 0 && std::isfinite(c.ppo.entropy_coef)))
+    fail("--vf-coef and --ent-coef must be finite numbers >= 0");
+  if (!std::isfinite(c.env.eta_a) || !std::isfinite(c.env.eta_b)) fail("--eta-a and --eta-b must be finite numbers");
+  if (!(c.adam.beta1 >= 0 && c.adam.beta1 < 1 && c.adam.beta2 >= 0 && c.adam.beta2 < 1 && c.adam.eps > 0))
+    fail("Adam needs beta1, beta2 in [0, 1) and eps > 0");
   if (c.epochs < 1 || c.minibatches < 1) fail("--epochs and --minibatches must be positive");
   if (c.minibatches > c.envs * c.steps) fail("more minibatches than samples per iteration");
   if (!(c.gamma > 0 && c.gamma <= 1) || !(c.lambda >= 0 && c.lambda <= 1))
     fail("gamma must be in (0, 1], lambda in [0, 1]");
-  if (!(c.adam.lr > 0)) fail("--lr must be positive");
+  if (!(c.adam.lr > 0 && std::isfinite(c.adam.lr))) fail("--lr must be a finite number > 0");
   if (!(c.env.av_share > 0 && c.env.av_share <= 1)) fail("--av-share must be in (0, 1]: the policy needs AVs");
   if (!(c.env.obs_range_m > 0)) fail("--obs-range must be positive");
   if (!(c.init_full_speed_prob > 0 && c.init_full_speed_prob < 1)) fail("--init-full-speed-prob must be in (0, 1)");
-  if (!std::isfinite(c.target_kl)) fail("--target-kl must be a number");
+  if (!(std::isfinite(c.target_kl) && c.target_kl >= 0)) fail("--target-kl must be a finite number >= 0 (0: never)");
   if (!(c.collapse.margin_pct >= 0 && c.collapse.margin_pct <= 100) || c.collapse.patience < 1)
     fail("--collapse-margin must be in [0, 100] points and --collapse-patience positive");
   const double episode_steps = c.env.episodes.duration_s / c.env.decision_interval_s;
@@ -68,7 +84,7 @@ void validate(const TrainConfig& c, const Map& map) {
     fail("--checkpoint-every x --steps (" + std::to_string(static_cast<long long>(per_ckpt)) +
          ") must be a multiple of the episode length (" + std::to_string(static_cast<long long>(episode_steps)) +
          " decisions), so that checkpoints fall where every episode has just ended");
-  (void)map;
+  return c;
 }
 
 }  // namespace
@@ -90,7 +106,7 @@ void ReturnStats::add(const std::vector<double>& x) {
 Trainer::Trainer(const Map& map, const RouteTable& routes, TrainConfig cfg, std::string out_dir, bool resume)
     : map_(map),
       routes_(routes),
-      cfg_(std::move(cfg)),
+      cfg_(validated(std::move(cfg))),
       out_dir_(std::move(out_dir)),
       model_(cfg_.model),
       venv_(
@@ -106,7 +122,6 @@ Trainer::Trainer(const Map& map, const RouteTable& routes, TrainConfig cfg, std:
       obs_(cfg_.envs, venv_.C(), venv_.N()),
       next_obs_(cfg_.envs, venv_.C(), venv_.N()),
       final_obs_(cfg_.envs, venv_.C(), venv_.N()) {
-  validate(cfg_, map);
   params_.resize(model_.num_params());
   grads_.resize(model_.num_params());
   model_.init(params_.data(), cfg_.seed);
