@@ -26,4 +26,13 @@ for m in lane_drop on_ramp; do
     { echo "FAIL: $m: speed row"; fail=1; }
   cat "$out/$m/report.md" | grep -E "^\| (throughput_pct|discharge)" || true
 done
+# Capacity mode: uniform arrivals below and far above the lane drop's capacity, both simulators.
+"$bin" --capacity --map lane_drop --demand 1200,3000 --episodes 1 --duration 600 --out "$out/capacity" >/dev/null
+rc=$?
+if [ $rc -ne 0 ]; then echo "FAIL: capacity: exit status $rc"; fail=1; fi
+grep -q "^lane_drop,node 5 zipper 2->1 lanes,1200,1,0,0," "$out/capacity/capacity.csv" ||
+  { echo "FAIL: capacity: 1200 veh/h should pass without a breakdown in both"; fail=1; }
+grep -q "^lane_drop,node 5 zipper 2->1 lanes,3000,1,1,1," "$out/capacity/capacity.csv" ||
+  { echo "FAIL: capacity: 3000 veh/h should break down in both"; fail=1; }
+grep -q "capacity drop" "$out/capacity/capacity.md" || { echo "FAIL: capacity.md"; fail=1; }
 exit $fail

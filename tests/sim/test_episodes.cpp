@@ -108,3 +108,29 @@ TEST_CASE("an exported .rou.xml lists the same vehicles", "[unit][episodes]") {
   CHECK(k == trips.size());
   std::remove(path.c_str());
 }
+
+TEST_CASE("uniform arrivals: the rate's count, even whole-second headways, the route shares", "[unit][episodes]") {
+  const Scenario& sc = test::loaded_map("three_way").map.scenario;
+  for (double rate : {600.0, 1750.0, 3600.0}) {
+    Rng rng(3, 1);
+    ConstantDemand d;
+    d.demand_vph = rate;
+    d.duration_s = 3600.0;
+    const std::vector<TripSpec> trips = uniform_demand(sc, d, rng);
+    INFO("rate " << rate);
+    // One vehicle per 3600 / rate s from a phase in [0, headway): rate or rate - 1 in an hour.
+    CHECK(std::abs(static_cast<double>(trips.size()) - rate) <= 1.0);
+    const double h = 3600.0 / rate;
+    for (size_t k = 1; k < trips.size(); ++k) {
+      const double gap = trips[k].scheduled_s - trips[k - 1].scheduled_s;
+      CHECK(gap >= std::floor(h));
+      CHECK(gap <= std::ceil(h));
+      CHECK(trips[k].scheduled_s == std::floor(trips[k].scheduled_s));
+    }
+    std::vector<int> per_route(sc.routes.size(), 0);
+    for (const TripSpec& t : trips) ++per_route[t.route];
+    // Binomial spread at the smallest count: 600 x 0.105 = 63 vehicles, sd 7.5; four sd.
+    for (size_t r = 0; r < sc.routes.size(); ++r)
+      CHECK(std::abs(per_route[r] - sc.routes[r].share * trips.size()) <= 4.0 * std::sqrt(trips.size() * 0.25) + 1.0);
+  }
+}
