@@ -13,40 +13,43 @@
 
 namespace fastsim {
 
+// The whole text as a finite number (strtod's own forms; no trailing characters, no inf or nan).
+inline bool parse_finite(const std::string& text, double* x) {
+  char* end = nullptr;
+  errno = 0;
+  *x = std::strtod(text.c_str(), &end);
+  return !text.empty() && end == text.c_str() + text.size() && errno == 0 && std::isfinite(*x);
+}
+
 // A number check with a readable message (CLI11's NonNegativeNumber and PositiveNumber print the
-// largest double in full): "must be a number >= 0, got '-5'".
+// largest double in full): "must be a finite number >= 0, got '-5'".
 inline CLI::Validator number_at_least(double lower, bool strict) {
   const std::string bound = std::string(strict ? "> " : ">= ") + CLI::detail::to_string(lower);
   return CLI::Validator(
       [lower, strict, bound](std::string& text) -> std::string {
-        char* end = nullptr;
-        errno = 0;
-        const double x = std::strtod(text.c_str(), &end);
-        const bool parsed = !text.empty() && end == text.c_str() + text.size() && errno == 0 && std::isfinite(x);
-        if (!parsed || !(strict ? x > lower : x >= lower))
+        double x = 0.0;
+        if (!parse_finite(text, &x) || !(strict ? x > lower : x >= lower))
           return "must be a finite number " + bound + ", got '" + text + "'";
         return {};
       },
       "NUMBER " + bound);
 }
 inline CLI::Validator non_negative_number() { return number_at_least(0.0, false); }
+inline CLI::Validator positive_number() { return number_at_least(0.0, true); }
 // A finite number in [lower, upper]: "must be a finite number in [1, 10000], got '1e9'".
 inline CLI::Validator number_within(double lower, double upper) {
   const std::string range = "[" + CLI::detail::to_string(lower) + ", " + CLI::detail::to_string(upper) + "]";
   return CLI::Validator(
       [lower, upper, range](std::string& text) -> std::string {
-        char* end = nullptr;
-        errno = 0;
-        const double x = std::strtod(text.c_str(), &end);
-        const bool parsed = !text.empty() && end == text.c_str() + text.size() && errno == 0 && std::isfinite(x);
-        if (!parsed || !(x >= lower && x <= upper)) return "must be a finite number in " + range + ", got '" + text + "'";
+        double x = 0.0;
+        if (!parse_finite(text, &x) || !(x >= lower && x <= upper))
+          return "must be a finite number in " + range + ", got '" + text + "'";
         return {};
       },
       "NUMBER in " + range);
 }
 // Durations of an episode: at most ~116 days, so that the step count stays far below 2^31 at 0.1 s.
 constexpr double kMaxDurationS = 1e7;
-inline CLI::Validator positive_number() { return number_at_least(0.0, true); }
 
 // Parses and runs `body`, turning every error into one line on stderr and exit status 1
 // (2 for bad command-line usage). --help prints the help and exits 0.
