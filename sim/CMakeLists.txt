@@ -7,6 +7,8 @@ add_library(fastsim_sim
   episodes.cpp
   rou_writer.cpp
   world.cpp
+  signals.cpp
+  induction_loop.cpp
   neighbours.cpp
   plan_speeds.cpp
   decide_junctions.cpp

@@ -1,6 +1,6 @@
 // Phase 2: junction decisions, on the plans of all vehicles (synchronous). Zipper merging adapts each
 // approaching vehicle to the foes of the other merging link; at priority junctions a vehicle waits at
-// the stop line while its link is closed (sim/priority.hpp); a closed link ahead (signal command) makes
+// the stop line while its link is closed (sim/priority.hpp); a signal that stops the vehicle (red, or yellow while it can still stop) makes
 // the vehicle use its wait speed.
 #include <algorithm>
 
@@ -22,7 +22,7 @@ void decide_junctions(World& w) {
         v = priority_speed(w, i, v);
       }
       const int link = w.wait_link[i];
-      if (link >= 0 && w.link_red[link]) v = std::min(v, w.v_wait_mps[i]);
+      if (link >= 0) v = std::min(v, w.v_wait_mps[i]);  // its signal stops us (plan_speeds decided)
       const double floor_v = std::max(0.0, w.speed_mps[i] - w.type_of(i).emergency_decel_mps2 * dt);
       v = std::max(v, floor_v);
       // Krauss dawdling comes after every safety bound, so it can only slow a vehicle down. The draws

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "sim/error.hpp"
+#include "sim/signals.hpp"
 
 namespace fastsim {
 namespace {
@@ -76,14 +77,17 @@ JunctionType junction_type(const Reader& r, const pugi::xml_node& j) {
   if (t == "priority") return JunctionType::Priority;
   if (t == "zipper") return JunctionType::Zipper;
   if (t == "internal") return JunctionType::Internal;
+  if (t == "traffic_light") return JunctionType::TrafficLight;
   if (t.rfind("traffic_light", 0) == 0)
-    r.fail("junction '" + std::string(j.attribute("id").value()) + "' is a traffic light (type '" + t +
-           "'), which fastsim does not model yet");
+    r.fail("junction '" + std::string(j.attribute("id").value()) + "' is a traffic light of type '" + t +
+           "', which fastsim does not model (only 'traffic_light')");
   r.fail("junction '" + std::string(j.attribute("id").value()) + "' has unsupported type '" + t + "'");
 }
 
 LinkState link_state(const Reader& r, const pugi::xml_node& c) {
   const std::string s = r.attr(c, "state");
+  // A signalised link: its light decides (the letter in the net is only the state at build time).
+  if (c.attribute("tl")) return LinkState::Major;
   if (s == "M") return LinkState::Major;
   if (s == "Z") return LinkState::Zipper;
   if (s == "m") return LinkState::Minor;
@@ -108,7 +112,65 @@ void finish_lane_geometry(Lane& lane) {
   }
 }
 
+// Static programs (<tlLogic type="static" offset="0">) and the links they control (connections with
+// tl/linkIndex). Signal states letters are checked here, once.
+void read_traffic_lights(const Reader& r, const pugi::xml_node& net, Network& nw) {
+  for (pugi::xml_node t : net.children("tlLogic")) {
+    TrafficLight tl;
+    tl.id = r.attr(t, "id");
+    const std::string where = "<tlLogic id='" + tl.id + "'>";
+    if (nw.traffic_light_index(tl.id) >= 0) r.fail(where + " appears twice (one program per light is modelled)");
+    if (std::string(t.attribute("type").value()) != "static")
+      r.fail(where + " has type '" + t.attribute("type").value() + "'; only static programs are modelled");
+    if (t.attribute("offset") && r.number(t, "offset") != 0.0)
+      r.fail(where + " has a non-zero offset, which fastsim does not model");
+    for (pugi::xml_node ph : t.children("phase")) {
+      SignalPhase phase;
+      phase.duration_s = r.number(ph, "duration");
+      phase.state = r.attr(ph, "state");
+      if (!(phase.duration_s > 0.0)) r.fail(where + ": a phase has a non-positive duration");
+      if (!tl.phases.empty() && phase.state.size() != tl.phases.front().state.size())
+        r.fail(where + ": phases have state strings of different lengths");
+      for (char c : phase.state) {
+        try {
+          signal_state_of(c, where);
+        } catch (const InputError& e) {
+          r.fail(e.what());
+        }
+      }
+      tl.phases.push_back(phase);
+    }
+    if (tl.phases.empty()) r.fail(where + " has no <phase>");
+    tl.links.assign(tl.phases.front().state.size(), -1);
+    nw.traffic_lights.push_back(std::move(tl));
+  }
+  int li = 0;
+  for (pugi::xml_node c : net.children("connection")) {
+    const int link = li++;
+    if (!c.attribute("tl")) continue;
+    const std::string id = c.attribute("tl").value();
+    const int tl = nw.traffic_light_index(id);
+    const std::string where = "<connection from='" + std::string(c.attribute("from").value()) + "' to='" +
+                              c.attribute("to").value() + "'>";
+    if (tl < 0) r.fail(where + " names traffic light '" + id + "', which has no <tlLogic>");
+    const int index = r.integer(c, "linkIndex");
+    TrafficLight& light = nw.traffic_lights[tl];
+    if (index >= static_cast<int>(light.links.size()))
+      r.fail(where + ": linkIndex " + std::to_string(index) + " is beyond the state strings of light '" + id + "'");
+    if (light.links[index] >= 0) r.fail(where + ": linkIndex " + std::to_string(index) + " of light '" + id + "' is used twice");
+    light.links[index] = link;
+    nw.links[link].signal = tl;
+    nw.links[link].signal_index = index;
+  }
+}
+
 }  // namespace
+
+int Network::traffic_light_index(const std::string& id) const {
+  for (size_t i = 0; i < traffic_lights.size(); ++i)
+    if (traffic_lights[i].id == id) return static_cast<int>(i);
+  return -1;
+}
 
 int Network::edge_index(const std::string& id) const {
   const auto it = edge_by_id.find(id);
@@ -140,7 +202,6 @@ Network read_net_xml(const std::string& path) {
   }
   const pugi::xml_node net = doc.child("net");
   if (!net) r.fail("no <net> root element (is this a SUMO .net.xml?)");
-  if (net.child("tlLogic")) r.fail("contains <tlLogic> (traffic lights), which fastsim does not model yet");
 
   Network nw;
   nw.source_file = path;
@@ -280,6 +341,7 @@ Network read_net_xml(const std::string& path) {
     if (nw.lanes[link.next_lane].internal) nw.lanes[link.next_lane].entered_by_link = lidx;
     nw.links.push_back(link);
   }
+  read_traffic_lights(r, net, nw);
   // Request index of each junction link: its via lane, or for a left turn split by an internal junction
   // the later internal lane of the chain, is the junction's intLane at that index.
   for (size_t li = 0; li < nw.links.size(); ++li) {
@@ -325,12 +387,13 @@ Network read_net_xml(const std::string& path) {
           nw.links[li].foes.push_back(junc.request_links[k]);
       if (nw.links[li].state == LinkState::Zipper && nw.links[li].foes.size() != 1)
         r.fail("junction '" + junc.id + "': a zipper link must have exactly one foe (two lanes merging into one)");
-      if (junc.type != JunctionType::Priority) continue;
+      if (junc.type != JunctionType::Priority && junc.type != JunctionType::TrafficLight) continue;
       // Priority junctions: yield per the response bits; blocked while a foe's conflict lane is occupied.
       const std::string& resp = response_of[j][i];
       // A link with an internal junction (cont="1", a main-road left turn) enters without yielding and
       // yields at its waiting point inside the junction.
-      for (size_t k = 0; k < resp.size() && !cont_of[j][i]; ++k)
+      // (At a traffic light the signal gives the right of way: nobody yields, see read_traffic_lights.)
+      for (size_t k = 0; k < resp.size() && !cont_of[j][i] && junc.type == JunctionType::Priority; ++k)
         if (resp[resp.size() - 1 - k] == '1' && junc.request_links[k] >= 0)
           nw.links[li].must_yield.push_back(junc.request_links[k]);
       for (int f : nw.links[li].foes) {

@@ -22,7 +22,25 @@ enum class LinkState : uint8_t {
 // The turn a link makes (its `dir`), for turn signals.
 enum class TurnDir : uint8_t { Straight, Right, Left };
 
-enum class JunctionType : uint8_t { DeadEnd, Priority, Zipper, Internal };
+enum class JunctionType : uint8_t { DeadEnd, Priority, Zipper, Internal, TrafficLight };
+
+// What a traffic light shows a link (SUMO's link state letters): G green (go, no yielding), y/Y
+// yellow (stop if still able to, else go), r/u red (stop at the stop line), O/o off (the link's own
+// right of way). SUMO's 'g' (green that yields) and 's' (stop sign) are not modelled.
+enum class SignalState : uint8_t { Off, Green, Yellow, Red };
+
+// One phase of a static signal program.
+struct SignalPhase {
+  double duration_s = 0.0;
+  std::string state;  // one letter per controlled link, by link index
+};
+
+// A SUMO tlLogic (static program, offset 0) and the links it controls.
+struct TrafficLight {
+  std::string id;
+  std::vector<SignalPhase> phases;
+  std::vector<int> links;  // network link by the tlLogic's link index
+};
 
 struct Lane {
   std::string id;
@@ -56,6 +74,8 @@ struct Link {
   int request_index = -1;  // index in the junction's request table, -1 for links out of internal lanes
   LinkState state = LinkState::Major;
   TurnDir dir = TurnDir::Straight;
+  int signal = -1;        // the traffic light controlling this link, -1 if none
+  int signal_index = -1;  // its index in that light's state strings
   std::vector<int> foes;  // links whose vehicles conflict with this one (zipper: the other merging link)
   // Right of way at priority junctions (SUMO's MSLink::opened). A minor link yields to the vehicles
   // approaching its must-yield links (the junction's response bits; for a left turn waiting inside the
@@ -79,11 +99,13 @@ struct Network {
   std::vector<Edge> edges;
   std::vector<Link> links;
   std::vector<Junction> junctions;
+  std::vector<TrafficLight> traffic_lights;
   std::unordered_map<std::string, int> edge_by_id;
   std::unordered_map<std::string, int> lane_by_id;
   double min_x = 0, min_y = 0, max_x = 0, max_y = 0;  // bounding box of all lane shapes
 
-  int edge_index(const std::string& id) const;  // -1 when absent
+  int edge_index(const std::string& id) const;           // -1 when absent
+  int traffic_light_index(const std::string& id) const;  // -1 when absent
   // The link from `lane` to normal edge `to_edge`, -1 when the lane does not lead there.
   int link_towards(int lane, int to_edge) const {
     for (int l : lanes[lane].links)

@@ -1,12 +1,14 @@
 // The phases of one simulation step, in SUMO's order. Each is a free function in its own file:
-//   plan_speeds -> decide_junctions -> move_vehicles -> change_lanes -> insert_vehicles -> remove_arrived
+//   switch_signals -> plan_speeds -> decide_junctions -> move_vehicles -> change_lanes -> insert_vehicles -> remove_arrived
 #pragma once
 #include <array>
 
+#include "sim/signals.hpp"
 #include "sim/world.hpp"
 
 namespace fastsim {
 
+// (switch_signals, sim/signals.hpp: static signal programs advance to the current time.)
 // Every vehicle plans its next speed from the previous state: car following (leaders across lane
 // ends), stops at dead ends and closed links, zipper merging, cooperation requests, commands.
 void plan_speeds(World& w);
@@ -26,7 +28,8 @@ struct StepPhase {
   const char* name;
   void (*run)(World&);
 };
-inline constexpr std::array<StepPhase, 6> kStepPhases = {{{"plan_speeds", plan_speeds},
+inline constexpr std::array<StepPhase, 7> kStepPhases = {{{"switch_signals", switch_signals},
+                                                          {"plan_speeds", plan_speeds},
                                                           {"decide_junctions", decide_junctions},
                                                           {"move_vehicles", move_vehicles},
                                                           {"change_lanes", change_lanes},

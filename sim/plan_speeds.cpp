@@ -4,6 +4,7 @@
 
 #include "sim/phases.hpp"
 #include "sim/priority.hpp"
+#include "sim/signals.hpp"
 #include "sim/zipper.hpp"
 
 namespace fastsim {
@@ -172,6 +173,11 @@ void plan_speeds(World& w) {
         const RouteStep& st = w.routes.step(w.route[i], lane);
         const double seen = w.net.lanes[lane].length_m - w.pos_m[i];
         if (st.link >= 0 && w.net.links[st.link].needs_decision()) announce(st.link, seen);
+        // A signal closes the link for us even when the leader still passes it (yellow).
+        if (st.link >= 0 && signal_stops(w, i, st.link, seen)) {
+          wait_link = st.link;
+          v_stop_at_link = cf_stop_speed(p, v, seen - kStoplineGap_m, v0, dt);
+        }
         if (st.next_lane >= 0) {
           const double v_lim_next = w.net.lanes[st.next_lane].speed_mps * w.speed_factor[i];
           if (v_lim_next < v_max) v_pass = std::min(v_pass, slower_lane_speed(v_lim_next, type.decel_mps2, seen, dt));
@@ -205,7 +211,7 @@ void plan_speeds(World& w) {
               if (w.pos_m[j] - w.length_m[j] < 0.0)
                 v_pass = std::min(v_pass, follow(seen + w.pos_m[j] - w.length_m[j], j));
             }
-          if (w.link_red[st.link] && wait_link < 0) {
+          if (wait_link < 0 && signal_stops(w, i, st.link, seen)) {
             wait_link = st.link;
             v_stop_at_link = cf_stop_speed(p, v, seen - kStoplineGap_m, v0, dt);
           }

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "sim/error.hpp"
+#include "sim/signals.hpp"
 
 namespace fastsim {
 
@@ -92,7 +93,11 @@ World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig
   lc_view.assign(capacity, LaneChangeView{});
   lane_touched.assign(net.lanes.size(), 0);
   released_last_step.reserve(capacity);
-  link_red.assign(net.links.size(), 0);
+  link_signal.assign(net.links.size(), SignalState::Off);
+  signal_phase.assign(net.traffic_lights.size(), 0);
+  signal_phase_end_s.assign(net.traffic_lights.size(), 0.0);
+  signal_external.assign(net.traffic_lights.size(), 0);
+  signal_state.assign(net.traffic_lights.size(), std::string());
   entry_trips.resize(sc.entry_edges.size());
   entry_cursor.assign(sc.entry_edges.size(), 0);
   reset({});
@@ -111,7 +116,7 @@ void World::reset(const std::vector<TripSpec>& new_trips, uint64_t rng_seed) {
   free_slots.clear();
   for (int s = capacity - 1; s >= 0; --s) free_slots.push_back(s);
   for (auto& l : lane_vehicles) l.clear();
-  std::fill(link_red.begin(), link_red.end(), 0);
+  reset_signals(*this);
   for (auto& e : entry_trips) e.clear();
   std::fill(entry_cursor.begin(), entry_cursor.end(), 0);
   for (size_t t = 0; t < new_trips.size(); ++t) {
@@ -223,11 +228,6 @@ void request_lane_change(World& w, int slot, int dir, double duration_s) {
   if (dir != -1 && dir != 1) throw InputError("lane-change direction must be -1 (right) or +1 (left)");
   w.lc_request_dir[slot] = static_cast<int8_t>(dir);
   w.lc_request_until_s[slot] = w.time_s + duration_s;
-}
-
-void set_link_signal(World& w, int link, bool red) {
-  if (link < 0 || link >= static_cast<int>(w.link_red.size())) throw InputError("unknown link index");
-  w.link_red[link] = red ? 1 : 0;
 }
 
 }  // namespace fastsim

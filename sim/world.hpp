@@ -5,6 +5,7 @@
 #include <array>
 #include <cstdint>
 #include <limits>
+#include <string>
 #include <vector>
 
 #include "sim/car_following.hpp"
@@ -123,8 +124,12 @@ struct World {
   std::vector<std::vector<int>> lane_vehicles_next;  // the move phase rebuilds the order here, then swaps
   std::vector<int> rank;  // slot -> index in lane_vehicles[lane]
 
-  // --- per link: a signal command (red = closed for everybody) ---
-  std::vector<uint8_t> link_red;
+  // --- signals (sim/signals.hpp): per link what its light shows; per light its program position ---
+  std::vector<SignalState> link_signal;
+  std::vector<int> signal_phase;          // current phase of each light's static program
+  std::vector<double> signal_phase_end_s; // when that phase ends
+  std::vector<uint8_t> signal_external;   // a controller set the state: the program no longer runs
+  std::vector<std::string> signal_state;  // the state string each light shows
 
   // --- per entry: trips in scheduled order and the next one to insert ---
   std::vector<std::vector<int>> entry_trips;
@@ -170,6 +175,5 @@ struct World {
 // Commands, the only way controllers act on the world.
 void set_speed_cap(World& w, int slot, double cap_mps);                    // kNoCap clears
 void request_lane_change(World& w, int slot, int dir, double duration_s);  // dir -1 right, +1 left
-void set_link_signal(World& w, int link, bool red);
 
 }  // namespace fastsim

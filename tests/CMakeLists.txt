@@ -11,6 +11,7 @@ add_executable(fastsim_tests
   sim/test_lane_change.cpp
   sim/test_lane_change_prepass.cpp
   sim/test_zipper.cpp
+  sim/test_signals.cpp
   sim/test_insertion.cpp
   sim/test_invariants.cpp
   sim/test_episodes.cpp

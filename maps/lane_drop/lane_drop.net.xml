@@ -1,12 +1,13 @@
 <?xml version="1.0" encoding="UTF-8"?>
 
-<!-- generated on 2026-12-15 19:24:46 by Eclipse SUMO netconvert Version 1.15.0
+<!-- generated on 2026-12-15 22:05:06 by Eclipse SUMO netconvert Version 1.15.0
 <configuration xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/netconvertConfiguration.xsd">
 
     <input>
         <node-files value="lane_drop.nod.xml"/>
         <edge-files value="lane_drop.edg.xml"/>
         <connection-files value="lane_drop.con.xml"/>
+        <tllogic-files value="lane_drop.tll.xml"/>
     </input>
 
     <output>
@@ -77,6 +78,10 @@
         <lane id="5_0" index="0" speed="23.00" length="155.00" shape="850.00,0.00 985.00,0.00"/>
     </edge>
 
+    <tlLogic id="3" type="static" programID="0" offset="0">
+        <phase duration="3600" state="GGGG"/>
+    </tlLogic>
+
     <junction id="1" type="dead_end" x="0.00" y="0.00" incLanes="" intLanes="" shape="0.00,6.40 0.00,-6.40"/>
     <junction id="2" type="priority" x="100.00" y="0.00" incLanes="1_0 1_1 1_2 1_3" intLanes=":2_0_0 :2_0_1 :2_0_2 :2_0_3" shape="100.00,6.40 100.00,-6.40 100.00,6.40">
         <request index="0" response="0000" foes="0000" cont="0"/>
@@ -84,7 +89,7 @@
         <request index="2" response="0000" foes="0000" cont="0"/>
         <request index="3" response="0000" foes="0000" cont="0"/>
     </junction>
-    <junction id="3" type="priority" x="410.00" y="0.00" incLanes="2_0 2_1 2_2 2_3" intLanes=":3_0_0 :3_0_1 :3_0_2 :3_0_3" shape="410.00,6.40 410.00,-6.40 410.00,6.40">
+    <junction id="3" type="traffic_light" x="410.00" y="0.00" incLanes="2_0 2_1 2_2 2_3" intLanes=":3_0_0 :3_0_1 :3_0_2 :3_0_3" shape="410.00,6.40 410.00,-6.40 410.00,6.40">
         <request index="0" response="0000" foes="0000" cont="0"/>
         <request index="1" response="0000" foes="0000" cont="0"/>
         <request index="2" response="0000" foes="0000" cont="0"/>
@@ -106,10 +111,10 @@
     <connection from="1" to="2" fromLane="1" toLane="1" via=":2_0_1" dir="s" state="M"/>
     <connection from="1" to="2" fromLane="2" toLane="2" via=":2_0_2" dir="s" state="M"/>
     <connection from="1" to="2" fromLane="3" toLane="3" via=":2_0_3" dir="s" state="M"/>
-    <connection from="2" to="3" fromLane="0" toLane="0" via=":3_0_0" dir="s" state="M"/>
-    <connection from="2" to="3" fromLane="1" toLane="1" via=":3_0_1" dir="s" state="M"/>
-    <connection from="2" to="3" fromLane="2" toLane="2" via=":3_0_2" dir="s" state="M"/>
-    <connection from="2" to="3" fromLane="3" toLane="3" via=":3_0_3" dir="s" state="M"/>
+    <connection from="2" to="3" fromLane="0" toLane="0" via=":3_0_0" tl="3" linkIndex="0" dir="s" state="O"/>
+    <connection from="2" to="3" fromLane="1" toLane="1" via=":3_0_1" tl="3" linkIndex="1" dir="s" state="O"/>
+    <connection from="2" to="3" fromLane="2" toLane="2" via=":3_0_2" tl="3" linkIndex="2" dir="s" state="O"/>
+    <connection from="2" to="3" fromLane="3" toLane="3" via=":3_0_3" tl="3" linkIndex="3" dir="s" state="O"/>
     <connection from="3" to="4" fromLane="0" toLane="0" via=":4_0_0" dir="s" state="Z"/>
     <connection from="3" to="4" fromLane="1" toLane="0" via=":4_0_1" dir="s" state="Z"/>
     <connection from="3" to="4" fromLane="2" toLane="1" via=":4_0_2" dir="s" state="Z"/>

@@ -13,9 +13,21 @@ make_map truncated_xml
 head -c 2000 "$maps/lane_drop/lane_drop.net.xml" > "$tmp/truncated_xml/lane_drop.net.xml"
 expect truncated_xml "lane_drop.net.xml: malformed XML"
 
-make_map traffic_light
-sed -i 's/type="zipper"/type="traffic_light"/' "$tmp/traffic_light/lane_drop.net.xml"
-expect traffic_light "is a traffic light"
+make_map actuated_light
+sed -i 's/type="static"/type="actuated"/' "$tmp/actuated_light/lane_drop.net.xml"
+expect actuated_light "only static programs are modelled"
+
+make_map yielding_green
+sed -i 's/state="GGGG"/state="GGgG"/' "$tmp/yielding_green/lane_drop.net.xml"
+expect yielding_green "signal state letter 'g' is not modelled"
+
+make_map right_on_red
+sed -i 's/type="traffic_light"/type="traffic_light_right_on_red"/' "$tmp/right_on_red/lane_drop.net.xml"
+expect right_on_red "only 'traffic_light'"
+
+make_map unknown_light
+sed -i 's/tl="3" linkIndex="2"/tl="9" linkIndex="2"/' "$tmp/unknown_light/lane_drop.net.xml"
+expect unknown_light "names traffic light '9', which has no <tlLogic>"
 
 make_map bad_number
 sed -i 's/length="280.00"/length="abc"/' "$tmp/bad_number/lane_drop.net.xml"

@@ -5,7 +5,7 @@ set -eu
 out=$("$1" --only phases --maps lane_drop --envs 1 --duration 120)
 echo "$out"
 names=$(echo "$out" | awk '$1 == "phase" {printf "%s ", $3}')
-expected="plan_speeds decide_junctions move_vehicles change_lanes insert_vehicles remove_arrived step "
+expected="switch_signals plan_speeds decide_junctions move_vehicles change_lanes insert_vehicles remove_arrived step "
 [ "$names" = "$expected" ] || { echo "phases: got '$names', expected '$expected'"; exit 1; }
 # Fields: phase MAP NAME NS "ns per vehicle-step" SHARE %
 echo "$out" | awk '$1 == "phase" && $3 != "step" {ns += $4; share += $8}

@@ -78,8 +78,8 @@ TEST_CASE("malformed and unsupported networks are rejected with the file named",
       "tls.net.xml",
       R"(<net><edge id="a" from="J0" to="J1"><lane id="a_0" index="0" speed="10" length="10" shape="0,0 10,0"/></edge>
 <junction id="J0" type="dead_end" x="0" y="0" incLanes="" intLanes=""/>
-<junction id="J1" type="traffic_light" x="10" y="0" incLanes="a_0" intLanes=""/></net>)");
-  CHECK_THROWS_WITH(read_net_xml(tls), Catch::Contains("traffic light"));
+<junction id="J1" type="traffic_light_unregulated" x="10" y="0" incLanes="a_0" intLanes=""/></net>)");
+  CHECK_THROWS_WITH(read_net_xml(tls), Catch::Contains("is a traffic light of type 'traffic_light_unregulated'"));
   const std::string shape =
       write_temp("shape.net.xml",
                  R"(<net><edge id="a"><lane id="a_0" index="0" speed="10" length="10" shape="0,0 x,1"/></edge></net>)");
