@@ -37,6 +37,7 @@ find_package(CLI11 REQUIRED)
 set(FASTSIM_MAPS_DIR "${CMAKE_SOURCE_DIR}/maps")
 
 add_subdirectory(sim)
+add_subdirectory(control)
 add_subdirectory(rl)
 add_subdirectory(examples)
 add_subdirectory(bench)

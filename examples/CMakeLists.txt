@@ -1,6 +1,6 @@
 # Thin command-line mains over the libraries.
 add_executable(fastsim-run fastsim_run.cpp)
-target_link_libraries(fastsim-run PRIVATE fastsim_sim CLI11::CLI11)
+target_link_libraries(fastsim-run PRIVATE fastsim_control CLI11::CLI11)
 add_executable(fastsim-train fastsim_train.cpp)
 target_link_libraries(fastsim-train PRIVATE fastsim_ppo CLI11::CLI11)
 add_executable(fastsim-eval fastsim_eval.cpp)

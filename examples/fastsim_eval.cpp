@@ -7,6 +7,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "control/meter.hpp"
+#include "examples/alinea_options.hpp"
 #include "examples/cli_common.hpp"
 #include "rl/nn/checkpoint.hpp"
 #include "rl/ppo/evaluate.hpp"
@@ -29,8 +31,11 @@ int main(int argc, char** argv) {
   app.add_option("--checkpoint", checkpoint, "Policy or checkpoint file written by fastsim-train");
   app.add_option("--map", map_name, "Map (default: the map the policy was trained on)");
   app.add_option("--demand", demand_list, "Comma-separated input rates, veh/h (default: the map's four rates)");
-  app.add_option("--controller", controller, "policy (needs --checkpoint) or nc (no control)")
-      ->check(CLI::IsMember({"policy", "nc"}));
+  app.add_option("--controller", controller,
+                 "policy (needs --checkpoint), nc (no control) or alinea (ALINEA meters the map's meter light)")
+      ->check(CLI::IsMember({"policy", "nc", "alinea"}));
+  AlineaOptions alinea;
+  add_alinea_options(app, alinea);
   app.add_option("--episodes", episodes, "Evaluation episodes per rate (at most 20)")->capture_default_str();
   app.add_option("--episode-duration", duration_s,
                  "Seconds per evaluation episode (SPEC 4's evaluation set: 1200, whatever the policy trained on)")
@@ -50,6 +55,8 @@ int main(int argc, char** argv) {
     if (threads > 0) omp_set_num_threads(threads);
     if (controller.empty()) controller = checkpoint.empty() ? "nc" : "policy";
     if (controller == "policy" && checkpoint.empty()) throw InputError("--controller policy needs --checkpoint FILE");
+    if (controller == "alinea" && !checkpoint.empty())
+      throw InputError("--controller alinea runs without a policy; leave out --checkpoint");
     TrainConfig run;
     nn::Checkpoint ckpt;
     if (!checkpoint.empty()) {
@@ -100,16 +107,21 @@ int main(int argc, char** argv) {
     PolicyRef policy;
     if (controller == "policy") policy = {&model, ckpt.params.data(), sample};
     if (sample && controller != "policy") throw InputError("--sample needs a policy (--checkpoint)");
+    MeterRef meter;
+    if (controller == "alinea") {
+      meter = {&alinea.params, alinea.detector_edge, alinea.detector_pos_m};
+      control::AlineaMeter check(map, alinea.params, env.sim.step_length_s, alinea.detector_edge, alinea.detector_pos_m);  // errors now
+    }
     nlohmann::json out = nlohmann::json::array();
     if (!json)
       std::printf("%s%s on %s, %.0f %% AVs, %s, %d evaluation episodes of %.0f s per rate\n  %8s %10s %9s %9s %9s %9s %9s %6s%s\n",
-                  controller == "nc" ? "no control" : checkpoint.c_str(),
-                  controller == "nc" ? "" : (sample ? " (sampled actions)" : " (greedy actions)"), map_name.c_str(),
+                  controller == "nc" ? "no control" : controller == "alinea" ? "ALINEA" : checkpoint.c_str(),
+                  controller != "policy" ? "" : (sample ? " (sampled actions)" : " (greedy actions)"), map_name.c_str(),
                   env.av_share * 100, car_follow_name(env.sim.car_follow), episodes, duration_s, "veh/h", "through %", "T_wait s",
                   "tt q25", "tt med", "tt q75", "out veh/h", "coll",
-                  controller == "nc" ? "" : "   left right   v=0 v=.33 v=.66   v=1 (% of AV decisions)");
+                  controller != "policy" ? "" : "   left right   v=0 v=.33 v=.66   v=1 (% of AV decisions)");
     for (double d : demands) {
-      const Evaluation ev = evaluate(map, routes, env, d, episodes, policy);
+      const Evaluation ev = evaluate(map, routes, env, d, episodes, policy, meter);
       const Metrics& m = ev.metrics;
       static const char* const kActionNames[kActions] = {"left", "right", "speed_0", "speed_033", "speed_066",
                                                          "speed_1"};
@@ -131,6 +143,20 @@ int main(int argc, char** argv) {
                           {"outflow_vph", m.outflow_vph},
                           {"mean_speed_mps", m.mean_speed_mps},
                           {"collisions", m.collisions}};
+      if (controller == "alinea") {
+        const control::AlineaParams& p = alinea.params;
+        j["alinea"] = {{"gain_vph", p.gain_vph},
+                       {"target_occupancy_pct", p.target_occupancy_pct},
+                       {"green_s", p.green_s},
+                       {"yellow_s", p.yellow_s},
+                       {"released_per_green", p.released_per_green},
+                       {"min_cycle_s", p.min_cycle_s},
+                       {"max_cycle_s", p.max_cycle_s},
+                       {"initial_rate_vph", p.initial_rate_vph},
+                       {"detector_edge", control::check_meter_edge(map, alinea.detector_edge)},
+                       {"detector_pos_m", alinea.detector_pos_m < 0 ? map.scenario.meter.detector_pos_m
+                                                                    : alinea.detector_pos_m}};
+      }
       if (controller == "policy") {
         j["actions"] = sample ? "sampled" : "greedy";
         j["av_decisions"] = ev.decisions();

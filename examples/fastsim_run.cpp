@@ -3,11 +3,14 @@
 
 #include <CLI/CLI.hpp>
 #include <algorithm>
+#include <memory>
 #include <cstdio>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
+#include "control/meter.hpp"
+#include "examples/alinea_options.hpp"
 #include "examples/cli_common.hpp"
 #include "sim/episode.hpp"
 #include "sim/episodes.hpp"
@@ -36,6 +39,8 @@ struct RunOptions {
   std::string maps_dir;
   int threads = 0;
   std::string car_follow = "krauss";
+  std::string controller = "nc";
+  AlineaOptions alinea;
 };
 
 std::string path_for(const std::string& base, int episode, int episodes) {
@@ -57,6 +62,7 @@ nlohmann::json to_json(const RunOptions& o, const Metrics& m) {
   j["av_share"] = o.av_share;
   j["conservative_avs"] = o.conservative_avs;
   j["car_follow_model"] = o.car_follow;
+  j["controller"] = o.controller;
   j["split"] = o.split;
   j["demand_model"] = o.split == "constant" ? "constant-rate Poisson arrivals per second and route"
                                             : "episode set of SPEC 4 (time-varying inflow, random route split)";
@@ -96,8 +102,8 @@ std::string levels_text(const Scenario& sc) {
 }
 
 void print_table(const RunOptions& o, const Metrics& m) {
-  std::printf("map %s, demand %.0f veh/h, %d %s episode(s) of %.0f s, seed %llu, AV share %.2f%s, dt %.2f s, %s\n",
-              o.map.c_str(), o.demand_vph, o.episodes, o.split.c_str(), o.duration_s,
+  std::printf("map %s, %s, demand %.0f veh/h, %d %s episode(s) of %.0f s, seed %llu, AV share %.2f%s, dt %.2f s, %s\n",
+              o.map.c_str(), o.controller == "alinea" ? "ALINEA" : "no control", o.demand_vph, o.episodes, o.split.c_str(), o.duration_s,
               static_cast<unsigned long long>(o.seed), o.av_share, o.conservative_avs ? " (conservative)" : "",
               o.step_length_s, o.car_follow == "krauss" ? "Krauss" : "IDM");
   std::printf("  %-28s %10.1f %%  (%lld of %lld scheduled)\n", "throughput", m.throughput_pct, m.released, m.scheduled);
@@ -159,6 +165,10 @@ int main(int argc, char** argv) {
   app.add_option("--cf", o.car_follow, "Car-following model of every vehicle: krauss (SUMO's default) or idm")
       ->check(CLI::IsMember({"idm", "krauss"}))
       ->capture_default_str();
+  app.add_option("--controller", o.controller, "nc (no control) or alinea (ALINEA meters the map's meter light)")
+      ->check(CLI::IsMember({"nc", "alinea"}))
+      ->capture_default_str();
+  add_alinea_options(app, o.alinea);
   app.add_flag("--json", o.json, "Print one JSON object instead of the table");
   app.add_option("--maps-dir", o.maps_dir,
                  "Directory holding the maps (default: $FASTSIM_MAPS_DIR or the source tree)");
@@ -201,11 +211,17 @@ int main(int argc, char** argv) {
     std::vector<World> worlds;
     worlds.reserve(o.episodes);
     for (int e = 0; e < o.episodes; ++e) worlds.emplace_back(map.net, map.scenario, routes, cfg);
+    std::vector<std::unique_ptr<control::AlineaMeter>> meters(o.episodes);
+    if (o.controller == "alinea")
+      for (auto& m : meters)
+        m = std::make_unique<control::AlineaMeter>(map, o.alinea.params, cfg.step_length_s, o.alinea.detector_edge,
+                                                  o.alinea.detector_pos_m);
     std::vector<std::string> errors(o.episodes);
 #pragma omp parallel for schedule(dynamic)
     for (int e = 0; e < o.episodes; ++e) {
       try {
-        run_trips(worlds[e], trips[e], o.duration_s, path_for(o.fcd_out, e, o.episodes), episode_rng_seed(o.seed, e));
+        run_trips(worlds[e], trips[e], o.duration_s, path_for(o.fcd_out, e, o.episodes), episode_rng_seed(o.seed, e),
+                  meters[e].get());
       } catch (const std::exception& ex) {
         errors[e] = ex.what();
       }

@@ -15,4 +15,4 @@ add_library(fastsim_ppo
   ppo/trainer.cpp
   ppo/evaluate.cpp
 )
-target_link_libraries(fastsim_ppo PUBLIC fastsim_rl fastsim_nn)
+target_link_libraries(fastsim_ppo PUBLIC fastsim_rl fastsim_nn fastsim_control)

@@ -36,6 +36,7 @@ void Env::reset_to(const EpisodeId& id) {
   std::fill(slot_vehicle_.begin(), slot_vehicle_.end(), -1);
   std::fill(slot_trip_.begin(), slot_trip_.end(), -1);
   std::fill(vehicle_slot_.begin(), vehicle_slot_.end(), -1);
+  if (hooks_) hooks_->reset();
 }
 
 EpisodeSummary summarize_episode(const World& w) {
@@ -104,7 +105,9 @@ StepResult Env::step(const int32_t* actions) {
   const int steps = static_cast<int>(std::lround(cfg_.decision_interval_s / cfg_.sim.step_length_s));
   double tau_sum = 0.0;
   for (int k = 0; k < steps; ++k) {
+    if (hooks_) hooks_->before_step(world_);
     fastsim::step(world_);
+    if (hooks_) hooks_->after_step(world_);
     for (int t : world_.released_last_step) {
       tau_sum += world_.trips.exit_s[t] - world_.trips.spec[t].scheduled_s;
       ++r.released;

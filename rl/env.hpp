@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "sim/episode.hpp"
 #include "rl/activation.hpp"
 #include "rl/env_config.hpp"
 #include "sim/route_table.hpp"
@@ -57,6 +58,9 @@ class Env {
   // simulates one decision interval.
   StepResult step(const int32_t* actions);
   void observe(const ObsView& out) const;
+  // A controller acting around every simulation step (a signal meter such as ALINEA); it is reset with
+  // every episode. nullptr detaches it. Not owned.
+  void attach_step_hooks(StepHooks* hooks) { hooks_ = hooks; }
 
   const World& world() const { return world_; }
   World& world() { return world_; }
@@ -86,6 +90,7 @@ class Env {
   std::vector<int> slot_trip_;     // [N] trip of that vehicle (slots of world vehicles are recycled)
   std::vector<int> vehicle_slot_;  // [capacity] AV slot of a world slot, -1 none
   EpisodeSummary last_episode_;
+  StepHooks* hooks_ = nullptr;
   mutable std::vector<Point> row_xy_;  // [C] scratch of observe(): positions of the state's rows
 };
 

@@ -17,13 +17,16 @@ void start_episode(World& w, const EpisodeSpec& spec) {
 }
 
 void run_trips(World& w, const std::vector<TripSpec>& trips, double duration_s, const std::string& fcd_path,
-               uint64_t rng_seed) {
+               uint64_t rng_seed, StepHooks* hooks) {
   w.reset(trips, rng_seed);
+  if (hooks) hooks->reset();
   std::unique_ptr<FcdWriter> fcd;
   if (!fcd_path.empty()) fcd = std::make_unique<FcdWriter>(fcd_path);
   while (w.time_s < duration_s - 1e-9) {
     const double t = w.time_s;
+    if (hooks) hooks->before_step(w);
     step(w);
+    if (hooks) hooks->after_step(w);
     if (fcd) fcd->write_step(w, t);
   }
   if (fcd) fcd->finish();

@@ -9,6 +9,15 @@
 
 namespace fastsim {
 
+// Something that acts around every simulation step through the world's commands and detectors (a
+// signal controller): reset at the start of each episode, then called before and after each step.
+struct StepHooks {
+  virtual ~StepHooks() = default;
+  virtual void reset() {}
+  virtual void before_step(World&) {}
+  virtual void after_step(const World&) {}
+};
+
 struct EpisodeSpec {
   ConstantDemand demand;
   uint64_t seed = 1;
@@ -23,7 +32,7 @@ void run_episode(World& w, const EpisodeSpec& spec, const std::string& fcd_path 
 
 // Resets the world with `trips` and steps to duration_s (FCD trajectories when fcd_path is non-empty).
 void run_trips(World& w, const std::vector<TripSpec>& trips, double duration_s, const std::string& fcd_path = "",
-               uint64_t rng_seed = 0);
+               uint64_t rng_seed = 0, StepHooks* hooks = nullptr);
 
 // The in-step random seed of episode `episode` of a run with `seed` (fastsim-run, validation: the same
 // episode gets the same Krauss dawdling wherever it runs).

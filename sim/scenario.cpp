@@ -148,6 +148,14 @@ Scenario read_scenario(const std::string& path, const Network& net) {
       sc.bottlenecks.push_back(std::move(b));
     }
   }
+  if (j.contains("meter")) {
+    const json& m = j.at("meter");
+    const std::string tl = f.str(m, "traffic_light", "meter");
+    sc.meter.traffic_light = net.traffic_light_index(tl);
+    if (sc.meter.traffic_light < 0) f.fail("meter: the network has no traffic light '" + tl + "'");
+    sc.meter.detector_edge = f.edge(net, f.str(m, "detector_edge", "meter"), "meter");
+    sc.meter.detector_pos_m = f.num(m, "detector_pos_m", "meter");
+  }
   return sc;
 }
 

@@ -30,6 +30,15 @@ struct Bottleneck {
   std::vector<int> queue_edges;
 };
 
+// Where a metering controller (ALINEA, SPEC 8) acts: a traffic light of the net that it switches, and
+// point detectors on every lane of `detector_edge` at `detector_pos_m` whose mean occupancy it holds at
+// its target.
+struct MeterSpec {
+  int traffic_light = -1;  // -1: the map has no meter
+  int detector_edge = -1;
+  double detector_pos_m = 0.0;
+};
+
 struct Scenario {
   std::string name;
   std::string source_file;
@@ -41,6 +50,7 @@ struct Scenario {
   int max_vehicles_C = 0;
   int max_avs_N = 0;
   std::vector<Bottleneck> bottlenecks;  // optional; validation needs at least one
+  MeterSpec meter;                      // optional ("meter" in scenario.json)
 
   int entry_of_route(int route) const;  // index into entry_edges
 };

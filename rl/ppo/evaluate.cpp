@@ -4,6 +4,7 @@
 #include <memory>
 #include <numeric>
 
+#include "control/meter.hpp"
 #include "rl/ppo/policy.hpp"
 #include "rl/vec_env.hpp"
 #include "sim/error.hpp"
@@ -13,7 +14,7 @@ namespace fastsim::rl {
 long long Evaluation::decisions() const { return std::accumulate(action_counts.begin(), action_counts.end(), 0LL); }
 
 Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& base, double demand_vph, int episodes,
-                    const PolicyRef& policy) {
+                    const PolicyRef& policy, const MeterRef& meter) {
   EnvConfig cfg = base;
   cfg.split = EpisodeSplit::Eval;
   cfg.eval_condition_vph = demand_vph;
@@ -22,7 +23,16 @@ Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& b
     throw InputError("the number of evaluation episodes must be within [1, " + std::to_string(cfg.episodes.eval_size) +
                      "]");
   std::vector<std::unique_ptr<Env>> envs;
-  for (int e = 0; e < episodes; ++e) envs.push_back(std::make_unique<Env>(map, routes, cfg, e, episodes));
+  std::vector<std::unique_ptr<control::AlineaMeter>> meters;
+  for (int e = 0; e < episodes; ++e) {
+    envs.push_back(std::make_unique<Env>(map, routes, cfg, e, episodes));
+    if (meter.params) {
+      meters.push_back(
+          std::make_unique<control::AlineaMeter>(map, *meter.params, cfg.sim.step_length_s, meter.detector_edge,
+                                                meter.detector_pos_m));
+      envs.back()->attach_step_hooks(meters.back().get());
+    }
+  }
   std::vector<std::string> errors(episodes);
   std::vector<std::array<long long, kActions>> counts(episodes);
 #pragma omp parallel for schedule(dynamic, 1)

@@ -6,6 +6,7 @@
 #include <string>
 #include <vector>
 
+#include "control/alinea.hpp"
 #include "rl/env.hpp"
 #include "rl/env_config.hpp"
 #include "rl/nn/actor_critic.hpp"
@@ -20,6 +21,14 @@ struct PolicyRef {
   bool sample = false;  // false: the most probable action (greedy); true: sampled with the episode's own RNG
 };
 
+// ALINEA metering the map's meter light during evaluation (the AVs then drive uncontrolled, unless a
+// policy is given too).
+struct MeterRef {
+  const control::AlineaParams* params = nullptr;  // nullptr: no meter
+  std::string detector_edge;                      // empty: the map's
+  double detector_pos_m = -1.0;                   // < 0: the map's detector position
+};
+
 struct Evaluation {
   Metrics metrics;
   std::array<long long, kActions> action_counts{};  // decisions of activated AVs per action
@@ -27,7 +36,7 @@ struct Evaluation {
 };
 
 Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& cfg, double demand_vph, int episodes,
-                    const PolicyRef& policy);
+                    const PolicyRef& policy, const MeterRef& meter = {});
 
 // One episode without control (no AV activated): what doing nothing achieves on it, the reference of
 // the trainer's collapse guard.
