@@ -18,7 +18,7 @@ struct AlineaParams {
   double green_s = 1.0;                // green per cycle
   double yellow_s = 0.0;               // yellow after each green
   double released_per_green = 4.0;     // vehicles one green releases (one per lane of a 4-lane meter)
-  double min_cycle_s = 6.0, max_cycle_s = 20.0;
+  double min_cycle_s = 6.0, max_cycle_s = 20.0;  // 720 .. 2400 veh/h with 4 vehicles per green
   double initial_rate_vph = 1800.0;
 };
 

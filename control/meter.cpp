@@ -27,19 +27,33 @@ std::string check_meter_edge(const Map& map, const std::string& edge) {
   return edge;
 }
 
-AlineaMeter::AlineaMeter(const Map& map, const AlineaParams& p, double dt, const std::string& detector_edge,
-                         double detector_pos_m)
-    : alinea_(make_alinea(p)) {
+MeterSite meter_site(const Map& map, double dt, const std::string& detector_edge, double detector_pos_m) {
   const MeterSpec& m = map.scenario.meter;
   if (m.traffic_light < 0)
     throw InputError(map.scenario.source_file + ": map '" + map.scenario.name +
                      "' has no meter (a \"meter\" with a traffic light and detectors), so ALINEA cannot run on it");
-  light_ = m.traffic_light;
-  links_ = static_cast<int>(map.net.traffic_lights[light_].links.size());
-  const double pos = detector_pos_m < 0.0 ? m.detector_pos_m : detector_pos_m;
+  MeterSite site;
+  site.light = m.traffic_light;
+  site.light_id = map.net.traffic_lights[m.traffic_light].id;
+  site.links = static_cast<int>(map.net.traffic_lights[m.traffic_light].links.size());
+  site.detector_pos_m = detector_pos_m < 0.0 ? m.detector_pos_m : detector_pos_m;
   const int edge = map.net.edge_index(check_meter_edge(map, detector_edge));
-  for (int lane : map.net.edges[edge].lanes)
-    loops_.push_back(make_induction_loop(map.net, map.net.lanes[lane].id, pos, dt, map.scenario.source_file + ": meter"));
+  for (int lane : map.net.edges[edge].lanes) {
+    site.detector_lanes.push_back(map.net.lanes[lane].id);
+    make_induction_loop(map.net, site.detector_lanes.back(), site.detector_pos_m, dt,
+                        map.scenario.source_file + ": meter");  // checks the position
+  }
+  return site;
+}
+
+AlineaMeter::AlineaMeter(const Map& map, const AlineaParams& p, double dt, const std::string& detector_edge,
+                         double detector_pos_m)
+    : alinea_(make_alinea(p)) {
+  const MeterSite site = meter_site(map, dt, detector_edge, detector_pos_m);
+  light_ = site.light;
+  links_ = site.links;
+  for (const std::string& lane : site.detector_lanes)
+    loops_.push_back(make_induction_loop(map.net, lane, site.detector_pos_m, dt, "meter"));
 }
 
 void AlineaMeter::before_step(World& w) { set_signal_state(w, light_, meter_state(alinea_.light(w.time_s), links_)); }

@@ -18,6 +18,18 @@ std::string meter_state(MeterLight light, int links);
 // The id of the meter's detector edge: `edge` (checked) or, when empty, the map's.
 std::string check_meter_edge(const Map& map, const std::string& edge);
 
+// Where a meter acts, by SUMO ids (so that SUMO can be metered by the same law): the light, how many
+// links it controls, and the detector lanes and position. Throws InputError like AlineaMeter.
+struct MeterSite {
+  int light = -1;
+  std::string light_id;
+  int links = 0;
+  std::vector<std::string> detector_lanes;
+  double detector_pos_m = 0.0;
+};
+MeterSite meter_site(const Map& map, double step_length_s, const std::string& detector_edge = "",
+                     double detector_pos_m = -1.0);
+
 class AlineaMeter : public StepHooks {
  public:
   // Throws InputError when the map has no meter, the detectors (`detector_edge` empty / `detector_pos_m`

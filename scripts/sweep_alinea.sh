@@ -2,16 +2,19 @@
 # ALINEA's parameter sweep on the lane drop's TRAINING episodes (never the evaluation episodes): the
 # throughput of each setting at 2000, 2500 and 3000 veh/h, 8 training episodes each, next to no
 # control and the fixed-rate meters, as a markdown table on stdout (docs/alinea.md holds its output).
-# usage: scripts/sweep_alinea.sh [BUILD_DIR]   (default build; fastsim-run must be built)
+# usage: scripts/sweep_alinea.sh [BUILD_DIR] [--quick]   (default build; fastsim-run must be built)
+#   --quick: three rows, 2 episodes each (the test that the sweep reproduces itself)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 run=${1:-build}/examples/fastsim-run
+episodes=8
+[ "${2:-}" = "--quick" ] && episodes=2
 rates="2000 2500 3000"
 row() {
   local label=$1; shift
   local cells=""
   for d in $rates; do
-    cells+=" $("$run" --map lane_drop --demand "$d" --episodes 8 --split train --json "$@" |
+    cells+=" $("$run" --map lane_drop --demand "$d" --episodes "$episodes" --split train --json "$@" |
       /usr/bin/python3 -c 'import json, sys; print("%.1f" % json.load(sys.stdin)["throughput_pct"])') |"
   done
   echo "| $label |$cells"
@@ -19,6 +22,11 @@ row() {
 echo "| setting | 2000 | 2500 | 3000 veh/h |"
 echo "|---|---|---|---|"
 row "no control"
+if [ "$episodes" = 2 ]; then
+  row "fixed rate 1800 veh/h (gain 0)" --controller alinea --alinea-gain 0 --alinea-initial-rate 1800
+  row "the defaults" --controller alinea
+  exit 0
+fi
 for r in 1600 1800 2057 2400; do
   row "fixed rate $r veh/h (gain 0)" --controller alinea --alinea-gain 0 --alinea-initial-rate "$r"
 done

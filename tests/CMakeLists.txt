@@ -12,6 +12,7 @@ add_executable(fastsim_tests
   sim/test_lane_change_prepass.cpp
   sim/test_zipper.cpp
   sim/test_signals.cpp
+  control/test_alinea.cpp
   sim/test_insertion.cpp
   sim/test_invariants.cpp
   sim/test_episodes.cpp
@@ -61,6 +62,15 @@ add_test(NAME cli.eval_obs_range_negative COMMAND ${EXPECT_ERROR} "--obs-range m
 add_test(NAME cli.train_missing_resume COMMAND ${EXPECT_ERROR} "run.json" ${TRAIN} --resume /nonexistent/run)
 add_test(NAME cli.eval_missing_checkpoint COMMAND ${EXPECT_ERROR} "cannot open checkpoint" ${EVAL} --checkpoint /nonexistent/p.bin)
 add_test(NAME cli.eval_bad_demand COMMAND ${EXPECT_ERROR} "not a positive rate" ${EVAL} --map lane_drop --demand 2000,-5)
+# ALINEA (issue 17): where it cannot run, and bad parameters.
+add_test(NAME cli.alinea_no_meter COMMAND ${EXPECT_ERROR} "has no meter" ${EVAL} --map on_ramp --controller alinea)
+add_test(NAME cli.alinea_with_checkpoint COMMAND ${EXPECT_ERROR} "runs without a policy" ${EVAL} --controller alinea --checkpoint /nonexistent/p.bin)
+add_test(NAME cli.alinea_bad_target COMMAND ${EXPECT_ERROR} "--alinea-target: must be a finite number in" ${RUN} --map lane_drop --demand 100 --controller alinea --alinea-target 0)
+add_test(NAME cli.alinea_bad_cycle COMMAND ${EXPECT_ERROR} "cycle bounds" ${RUN} --map lane_drop --demand 100 --controller alinea --alinea-min-cycle 30)
+add_test(NAME cli.alinea_bad_detector COMMAND ${EXPECT_ERROR} "detector edge '9'" ${RUN} --map lane_drop --demand 100 --controller alinea --alinea-detector-edge 9)
+add_test(NAME cli.alinea_run COMMAND ${RUN} --map lane_drop --demand 2500 --duration 300 --controller alinea --json)
+set_tests_properties(cli.alinea_run PROPERTIES PASS_REGULAR_EXPRESSION "\"controller\": \"alinea\"")
+add_test(NAME cli.alinea_sweep_reproducible COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_reproducible.sh ${CMAKE_BINARY_DIR})
 add_test(NAME cli.train_then_eval COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_then_eval.sh ${TRAIN} ${EVAL})
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "--demand")
 

@@ -41,6 +41,18 @@ void write_case_spec(const std::string& path, const CaseSpec& c) {
                     {"step_length_s", c.step_length_s},
                     {"seed", c.seed},
                     {"arrivals", c.arrivals},
+                    {"controller", c.controller},
+                    {"alinea",
+                     {{"gain_vph", c.alinea.gain_vph},
+                      {"target_occupancy_pct", c.alinea.target_occupancy_pct},
+                      {"green_s", c.alinea.green_s},
+                      {"yellow_s", c.alinea.yellow_s},
+                      {"released_per_green", c.alinea.released_per_green},
+                      {"min_cycle_s", c.alinea.min_cycle_s},
+                      {"max_cycle_s", c.alinea.max_cycle_s},
+                      {"initial_rate_vph", c.alinea.initial_rate_vph},
+                      {"detector_edge", c.alinea_detector_edge},
+                      {"detector_pos_m", c.alinea_detector_pos_m}}},
                     {"rou_file", c.rou_file},
                     {"result_file", c.result_file}});
 }
@@ -59,6 +71,20 @@ CaseSpec read_case_spec(const std::string& path) {
     c.seed = j.at("seed");
     c.arrivals = j.at("arrivals");
     if (c.arrivals != "episode" && c.arrivals != "uniform") throw InputError(path + ": unknown arrivals '" + c.arrivals + "'");
+    c.controller = j.at("controller");
+    if (c.controller != "nc" && c.controller != "alinea")
+      throw InputError(path + ": unknown controller '" + c.controller + "'");
+    const json& a = j.at("alinea");
+    c.alinea.gain_vph = a.at("gain_vph");
+    c.alinea.target_occupancy_pct = a.at("target_occupancy_pct");
+    c.alinea.green_s = a.at("green_s");
+    c.alinea.yellow_s = a.at("yellow_s");
+    c.alinea.released_per_green = a.at("released_per_green");
+    c.alinea.min_cycle_s = a.at("min_cycle_s");
+    c.alinea.max_cycle_s = a.at("max_cycle_s");
+    c.alinea.initial_rate_vph = a.at("initial_rate_vph");
+    c.alinea_detector_edge = a.at("detector_edge");
+    c.alinea_detector_pos_m = a.at("detector_pos_m");
     c.rou_file = j.at("rou_file");
     c.result_file = j.at("result_file");
   } catch (const json::exception& e) {

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "control/alinea.hpp"
 #include "sim/world.hpp"
 
 namespace fastsim::validation {
@@ -24,6 +25,12 @@ struct CaseSpec {
   // "episode": evaluation episode `episode` of the rate (SPEC 4); "uniform": evenly spaced arrivals at
   // the rate, random stream `episode` (the capacity measurement).
   std::string arrivals = "episode";
+  // "nc", or "alinea": the same ALINEA law meters the map's meter light in both simulators, from their
+  // own detector readings.
+  std::string controller = "nc";
+  control::AlineaParams alinea;
+  std::string alinea_detector_edge;  // empty: the map's
+  double alinea_detector_pos_m = -1.0;
   std::string rou_file;  // the episode as SUMO routes (written by the parent)
   std::string result_file;
 };

@@ -3,6 +3,7 @@
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -10,7 +11,10 @@
 #include <string>
 #include <vector>
 
+#include "examples/alinea_options.hpp"
+#include "control/meter.hpp"
 #include "examples/cli_common.hpp"
+#include "sim/atomic_file.hpp"
 #include "sim/episodes.hpp"
 #include "sim/rou_writer.hpp"
 #include "sim/route_table.hpp"
@@ -45,6 +49,8 @@ struct Options {
   std::string maps_dir;
   bool no_plots = false;
   bool capacity = false;
+  std::string controller = "nc";
+  AlineaOptions alinea;
   std::string worker_case;  // hidden: run one SUMO case (in a child process)
 };
 
@@ -90,6 +96,48 @@ std::string draw_plots(const std::string& dir) {
   return "";
 }
 
+// ALINEA's gain over no control in each simulator, per map and rate (alinea.md and stdout); the gains
+// agree when they differ by at most kGainTolPts.
+constexpr double kGainTolPts = 3.0;  // issue 17: SUMO shows the gain within 3 points of fastsim's
+
+double throughput_of(const ConditionReport& r, int sim) {
+  for (const Figure& g : r.figures)
+    if (g.name == "throughput_pct") return sim == 0 ? g.fastsim : g.sumo;
+  return 0.0;
+}
+
+void write_gain_table(const std::string& dir, const std::string& command, const std::vector<ConditionReport>& reports,
+                      const std::vector<std::string>& controller) {
+  std::ostringstream md;
+  md << "# ALINEA against no control, both simulators\n\n`" << command << "`\n\n"
+     << "| map | veh/h | NC fastsim | ALINEA fastsim | gain fastsim | NC SUMO | ALINEA SUMO | gain SUMO | "
+        "gains agree (<= "
+     << kGainTolPts << " pts) |\n|---|---|---|---|---|---|---|---|---|\n";
+  std::printf("  %-10s %8s %22s %22s %12s\n", "ALINEA", "veh/h", "gain fastsim (NC->AL)", "gain SUMO (NC->AL)",
+              "agree");
+  for (size_t a = 0; a < reports.size(); ++a) {
+    if (controller[a] != "alinea") continue;
+    for (size_t n = 0; n < reports.size(); ++n) {
+      if (controller[n] != "nc" || reports[n].demand_vph != reports[a].demand_vph ||
+          reports[a].map != reports[n].map + " (ALINEA)")
+        continue;
+      const double nf = throughput_of(reports[n], 0), af = throughput_of(reports[a], 0);
+      const double ns = throughput_of(reports[n], 1), as = throughput_of(reports[a], 1);
+      const bool agree = std::fabs((af - nf) - (as - ns)) <= kGainTolPts;
+      char line[512];
+      std::snprintf(line, sizeof line, "| %s | %.0f | %.1f | %.1f | %+.1f | %.1f | %.1f | %+.1f | %s |\n",
+                    reports[n].map.c_str(), reports[n].demand_vph, nf, af, af - nf, ns, as, as - ns,
+                    agree ? "PASS" : "FAIL");
+      md << line;
+      std::printf("  %-10s %8.0f %10.1f -> %-8.1f %+5.1f %7.1f -> %-8.1f %+5.1f %6s\n", reports[n].map.c_str(),
+                  reports[n].demand_vph, nf, af, af - nf, ns, as, as - ns, agree ? "PASS" : "FAIL");
+    }
+  }
+  AtomicFile f((fs::path(dir) / "alinea.md").string());
+  f.stream() << md.str();
+  f.commit();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -126,6 +174,13 @@ int main(int argc, char** argv) {
                "Capacity mode: uniform arrivals at each --demand rate (default: the map's levels), --episodes "
                "random streams each, --duration (default 900 s here); writes capacity.md / capacity.csv: "
                "breakdowns per rate, free-flow capacity, congested discharge and capacity drop per bottleneck");
+  app.add_option("--controller", o.controller,
+                 "nc, or alinea: every case runs without control and with ALINEA metering the map's meter light\n"
+                 "(the same controller code in both simulators, each reading its own detectors); alinea.md gives the\n"
+                 "gain in each simulator")
+      ->check(CLI::IsMember({"nc", "alinea"}))
+      ->capture_default_str();
+  add_alinea_options(app, o.alinea);
   app.add_option("--sumo-case", o.worker_case, "(internal) run one SUMO case file in this process")->group("");
 
   return run_cli(app, argc, argv, [&]() -> int {
@@ -133,6 +188,9 @@ int main(int argc, char** argv) {
     if (!sumo_available()) throw InputError("SUMO is " + sumo_version());
     check_step_length(o.step_length_s);
     if (o.capacity && app.count("--duration") == 0) o.duration_s = kCapacityDurationS;
+    if (o.capacity && o.controller != "nc") throw InputError("--capacity measures the uncontrolled bottlenecks; leave out --controller");
+    const std::vector<std::string> controllers =
+        o.controller == "nc" ? std::vector<std::string>{"nc"} : std::vector<std::string>{"nc", "alinea"};
     parse_car_follow(o.car_follow);
     const int jobs = o.jobs > 0 ? o.jobs : omp_get_num_procs();
     const std::string dir = maps_dir(o.maps_dir);
@@ -151,6 +209,9 @@ int main(int argc, char** argv) {
       tables.push_back(build_route_table(maps.back().net, maps.back().scenario));
       if (maps.back().scenario.bottlenecks.empty())
         throw InputError(maps.back().scenario.source_file + ": no 'bottlenecks' to measure (validation needs one)");
+      if (o.controller == "alinea")  // the meter must exist on every map (one-line error otherwise)
+        control::AlineaMeter(maps.back(), o.alinea.params, o.step_length_s, o.alinea.detector_edge,
+                             o.alinea.detector_pos_m);
     }
     struct Job {
       int map;
@@ -162,33 +223,41 @@ int main(int argc, char** argv) {
     std::vector<Job> work;
     std::vector<Condition> conditions;
     std::vector<int> condition_map;
+    std::vector<std::string> condition_controller;
     for (size_t m = 0; m < maps.size(); ++m) {
       const Scenario& sc = maps[m].scenario;
       const std::vector<double> demands = o.demands.empty() ? sc.demand_levels_vph : o.demands;
-      for (double d : demands) {
-        conditions.push_back({sc.name, d, o.duration_s, o.step_length_s, {}, {}, {}});
-        condition_map.push_back(static_cast<int>(m));
-        for (int e = 0; e < o.episodes; ++e) {
-          char name[128];
-          std::snprintf(name, sizeof name, "%s_%g_%s%d", sc.name.c_str(), d, o.capacity ? "u" : "ep", e);
-          Job j{static_cast<int>(m), (cases / name).string(), {}, {}, {}, {}};
-          j.spec = {sc.name,
-                    dir,
-                    o.car_follow,
-                    d,
-                    e,
-                    o.duration_s,
-                    o.step_length_s,
-                    o.seed,
-                    o.capacity ? "uniform" : "episode",
-                    j.base + ".rou.xml",
-                    j.base + ".sumo.json"};
-          j.trips = case_trips(sc, j.spec);
-          write_rou_xml(j.spec.rou_file, sc, maps[m].net, vehicle_types(parse_car_follow(o.car_follow)), j.trips);
-          write_case_spec(j.base + ".case.json", j.spec);
-          work.push_back(std::move(j));
+      for (const std::string& ctl : controllers)
+        for (double d : demands) {
+          conditions.push_back({ctl == "nc" ? sc.name : sc.name + " (ALINEA)", d, o.duration_s, o.step_length_s, {}, {}, {}});
+          condition_map.push_back(static_cast<int>(m));
+          condition_controller.push_back(ctl);
+          for (int e = 0; e < o.episodes; ++e) {
+            char name[160];
+            std::snprintf(name, sizeof name, "%s_%s%g_%s%d", sc.name.c_str(), ctl == "nc" ? "" : "alinea_", d,
+                          o.capacity ? "u" : "ep", e);
+            Job j{static_cast<int>(m), (cases / name).string(), {}, {}, {}, {}};
+            j.spec.map = sc.name;
+            j.spec.maps_dir = dir;
+            j.spec.car_follow = o.car_follow;
+            j.spec.demand_vph = d;
+            j.spec.episode = e;
+            j.spec.duration_s = o.duration_s;
+            j.spec.step_length_s = o.step_length_s;
+            j.spec.seed = o.seed;
+            j.spec.arrivals = o.capacity ? "uniform" : "episode";
+            j.spec.controller = ctl;
+            j.spec.alinea = o.alinea.params;
+            j.spec.alinea_detector_edge = o.alinea.detector_edge;
+            j.spec.alinea_detector_pos_m = o.alinea.detector_pos_m;
+            j.spec.rou_file = j.base + ".rou.xml";
+            j.spec.result_file = j.base + ".sumo.json";
+            j.trips = case_trips(sc, j.spec);
+            write_rou_xml(j.spec.rou_file, sc, maps[m].net, vehicle_types(parse_car_follow(o.car_follow)), j.trips);
+            write_case_spec(j.base + ".case.json", j.spec);
+            work.push_back(std::move(j));
+          }
         }
-      }
     }
     std::printf("validate-against-sumo: %zu map(s), %zu case(s) per simulator, %d job(s); report in %s\n", maps.size(),
                 work.size(), jobs, out.c_str());
@@ -296,6 +365,7 @@ int main(int argc, char** argv) {
     for (const SpeedRow& s : speed)
       std::printf("  speed %-10s fastsim %.3g vs SUMO %.3g vehicle-steps/s: %.1fx\n", s.map.c_str(), s.fastsim_vps,
                   s.sumo_vps, s.sumo_vps > 0 ? s.fastsim_vps / s.sumo_vps : 0.0);
+    if (o.controller == "alinea") write_gain_table(out.string(), join_command(argc, argv), reports, condition_controller);
     const Tally t = tally(reports);
     std::printf("  %d PASS, %d FAIL, %d n/a; report: %s/report.md%s\n", t.pass, t.fail, t.not_applicable, out.c_str(),
                 meta.plots.empty() ? "" : (" (plots " + meta.plots + ")").c_str());

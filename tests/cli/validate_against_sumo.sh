@@ -35,4 +35,21 @@ grep -q "^lane_drop,node 5 zipper 2->1 lanes,1200,1,0,0," "$out/capacity/capacit
 grep -q "^lane_drop,node 5 zipper 2->1 lanes,3000,1,1,1," "$out/capacity/capacity.csv" ||
   { echo "FAIL: capacity: 3000 veh/h should break down in both"; fail=1; }
 grep -q "capacity drop" "$out/capacity/capacity.md" || { echo "FAIL: capacity.md"; fail=1; }
+# Signals in both: a meter that shows green for 20 s of every 100 s (ALINEA's cycle with the gain at 0)
+# holds the queue at red and releases it at green; both simulators agree on the result and count fewer
+# vehicles through than without the light.
+"$bin" --map lane_drop --demand 3000 --episodes 1 --duration 300 --out "$out/signal" --no-plots \
+  --controller alinea --alinea-gain 0 --alinea-green 20 --alinea-min-cycle 100 --alinea-max-cycle 100 >/dev/null
+rc=$?
+if [ $rc -ne 0 ] && [ $rc -ne 3 ]; then echo "FAIL: signal: exit status $rc"; fail=1; fi
+grep -q "^lane_drop (ALINEA),3000,throughput_pct,.*,PASS" "$out/signal/figures.csv" ||
+  { echo "FAIL: signal: the metered throughput should agree"; fail=1; }
+grep -q "^lane_drop (ALINEA),3000,collisions,0,0,.*,PASS" "$out/signal/figures.csv" || { echo "FAIL: signal: collisions"; fail=1; }
+/usr/bin/env python3 - "$out/signal/alinea.md" <<'PY' || { echo "FAIL: signal: the light should cut the throughput in both"; fail=1; }
+import sys
+row = [l for l in open(sys.argv[1]) if l.startswith("| lane_drop |")][0].split("|")
+gain_fastsim, gain_sumo = float(row[5]), float(row[8])
+print("gain of a 20 s / 100 s light: fastsim %+.1f, SUMO %+.1f" % (gain_fastsim, gain_sumo))
+sys.exit(0 if gain_fastsim < -5 and gain_sumo < -5 else 1)
+PY
 exit $fail
