@@ -16,7 +16,9 @@ struct AlineaParams {
   double gain_vph = 100.0;             // K_R, veh/h per occupancy point (lane drop sweep, docs/alinea.md)
   double target_occupancy_pct = 6.5;   // o_target: the occupancy at which the bottleneck still flows
   double green_s = 1.0;                // green per cycle
-  double yellow_s = 0.0;               // yellow after each green
+  // Yellow after each green: with none, SUMO's vehicles that meet a sudden red brake at emergency decel
+  // and collide (13 collisions in 5 episodes at 1500 veh/h); throughput is the same either way here.
+  double yellow_s = 2.0;
   double released_per_green = 4.0;     // vehicles one green releases (one per lane of a 4-lane meter)
   double min_cycle_s = 6.0, max_cycle_s = 20.0;  // 720 .. 2400 veh/h with 4 vehicles per green
   double initial_rate_vph = 1800.0;

@@ -49,3 +49,6 @@ done
 for cycle in 4 5 8; do
   row "defaults with min cycle $cycle s" --controller alinea --alinea-min-cycle "$cycle"
 done
+for yellow in 0 3; do
+  row "defaults with yellow $yellow s" --controller alinea --alinea-yellow "$yellow"
+done
