@@ -12,6 +12,7 @@ add_subdirectory(nn)
 add_library(fastsim_ppo
   ppo/train_config.cpp
   ppo/train_log.cpp
+  ppo/advantages.cpp
   ppo/trainer.cpp
   ppo/evaluate.cpp
 )

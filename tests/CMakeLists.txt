@@ -25,6 +25,7 @@ add_executable(fastsim_tests
   nn/test_actor_critic.cpp
   nn/test_checkpoint.cpp
   ppo/test_trainer.cpp
+  ppo/test_advantages.cpp
   validation/test_validation.cpp
 )
 target_link_libraries(fastsim_tests PRIVATE fastsim_ppo fastsim_validation Catch2::Catch2)

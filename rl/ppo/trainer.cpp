@@ -13,6 +13,7 @@
 #include "rl/nn/batch_grad.hpp"
 #include "rl/nn/checkpoint.hpp"
 #include "rl/nn/ppo_loss.hpp"
+#include "rl/ppo/advantages.hpp"
 #include "rl/ppo/evaluate.hpp"
 #include "rl/ppo/policy.hpp"
 #include "sim/atomic_file.hpp"
@@ -248,21 +249,8 @@ void Trainer::rollout(IterationLog& log) {
     model_.forward(params_.data(), sample_view(obs_.view().at(b), C, N), caches[b]);
     boot[b] = v_shift + v_scale * caches[b].value;
   }
-  for (int b = 0; b < B; ++b) {
-    double next_value = boot[b], gae = 0.0;
-    for (int t = T - 1; t >= 0; --t) {
-      const int i = t * B + b;
-      if (s_trunc_[i]) {
-        next_value = s_final_value_[i];
-        gae = 0.0;
-      }
-      const double delta = s_reward_[i] + cfg_.gamma * next_value - s_value_[i];
-      gae = delta + cfg_.gamma * cfg_.lambda * gae;
-      s_adv_[i] = gae;
-      s_ret_[i] = gae + s_value_[i];
-      next_value = s_value_[i];
-    }
-  }
+  compute_gae({B, T, &s_reward_, &s_value_, &s_trunc_, &s_final_value_, &boot}, cfg_.gamma, cfg_.lambda, s_adv_,
+              s_ret_);
   // How much of the returns' variance the rollout's values explained (1: all, 0: no better than the mean).
   {
     double mr = 0.0, md = 0.0;
@@ -280,22 +268,7 @@ void Trainer::rollout(IterationLog& log) {
     log.explained_variance = vr > 0 ? 1.0 - vd / vr : 0.0;
   }
   if (cfg_.value_norm) returns_.add(s_ret_);
-  // Normalise advantages over the decisions of activated AVs.
-  double mean = 0.0, sq = 0.0;
-  int n = 0;
-  for (int i = 0; i < B * T; ++i)
-    if (s_num_avs_[i] > 0) {
-      mean += s_adv_[i];
-      ++n;
-    }
-  if (n > 0) {
-    mean /= n;
-    for (int i = 0; i < B * T; ++i)
-      if (s_num_avs_[i] > 0) sq += (s_adv_[i] - mean) * (s_adv_[i] - mean);
-    const double sd = std::sqrt(sq / n) + 1e-8;
-    for (int i = 0; i < B * T; ++i)
-      if (s_num_avs_[i] > 0) s_adv_[i] = (s_adv_[i] - mean) / sd;
-  }
+  normalize_advantages(s_adv_, s_num_avs_);
   log.mean_reward = reward_sum / (B * T);
   log.episode_throughput_pct = log.episodes_finished > 0 ? throughput_sum / log.episodes_finished : -1.0;
   log.decisions_with_avs = static_cast<double>(with_avs) / (B * T);
