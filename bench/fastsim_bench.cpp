@@ -272,9 +272,9 @@ int main(int argc, char** argv) {
         std::printf("nn  Eigen float GEMM 256^3, one thread: %.2f GFLOP/s\n", nn_report.matmul_gflops);
         for (const bench::NnRow& r : nn_report.rows)
           std::printf(
-              "nn  C %3d N %2d  forward %8.1f us (%.2f GFLOP/s)  forward+backward %8.1f us (%.2f GFLOP/s, %.0f %% of "
-              "GEMM)\n",
-              r.C, r.N, r.forward_us, r.forward_gflops, r.forward_backward_us, r.forward_backward_gflops,
+              "nn  C %3d N %2d critic %2d/%3d  forward %8.1f us (%.2f GFLOP/s)  forward+backward %8.1f us (%.2f "
+              "GFLOP/s, %.0f %% of GEMM)\n",
+              r.C, r.N, r.critic_d, r.critic_ff, r.forward_us, r.forward_gflops, r.forward_backward_us, r.forward_backward_gflops,
               100.0 * r.forward_backward_gflops / nn_report.matmul_gflops);
       }
     }
@@ -284,6 +284,8 @@ int main(int argc, char** argv) {
         out.push_back({{"kind", "nn"},
                        {"C", r.C},
                        {"N", r.N},
+                       {"critic_d", r.critic_d},
+                       {"critic_ff", r.critic_ff},
                        {"threads", 1},
                        {"forward_us", r.forward_us},
                        {"forward_backward_us", r.forward_backward_us},

@@ -53,7 +53,12 @@ NnReport bench_actor_critic(double seconds_per_row) {
   omp_set_num_threads(1);
   NnReport rep;
   rep.matmul_gflops = matmul_gflops();
-  nn::ActorCritic<float> model(nn::ModelConfig{});
+  // The default model, and one with the critic at half width (--critic-d 32 --critic-ff 64).
+  for (auto [cd, cff] : {std::pair{0, 0}, std::pair{32, 64}}) {
+  nn::ModelConfig cfg;
+  cfg.critic_d = cd;
+  cfg.critic_ff = cff;
+  nn::ActorCritic<float> model(cfg);
   std::vector<float> p(model.num_params()), g(model.num_params(), 0.0f);
   model.init(p.data(), 1);
   Rng rng(3);
@@ -61,6 +66,8 @@ NnReport bench_actor_critic(double seconds_per_row) {
     NnRow row;
     row.C = C;
     row.N = N;
+    row.critic_d = cfg.critic_width();
+    row.critic_ff = cfg.critic_ff_size();
     const FullSample s(C, N, rng);
     nn::SampleCache<float> cache;
     nn::Mat<float> dlogits = nn::Mat<float>::Constant(N, 6, 0.01f);
@@ -83,6 +90,7 @@ NnReport bench_actor_critic(double seconds_per_row) {
     row.forward_gflops = f / (row.forward_us * 1e3);
     row.forward_backward_gflops = 3.0 * f / (row.forward_backward_us * 1e3);  // backward ~ 2 x forward
     rep.rows.push_back(row);
+  }
   }
   return rep;
 }

@@ -8,6 +8,7 @@ namespace fastsim::bench {
 
 struct NnRow {
   int C = 0, N = 0;
+  int critic_d = 0, critic_ff = 0;  // the critic's width and feed-forward size
   double forward_us = 0.0, forward_backward_us = 0.0;
   double forward_gflops = 0.0, forward_backward_gflops = 0.0;
 };

@@ -108,6 +108,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--d", c.model.d, "Embedding size")->capture_default_str();
   app.add_option("--heads", c.model.heads, "Attention heads")->capture_default_str();
+  app.add_option("--critic-d", c.model.critic_d,
+                 "Critic width (0: --d; a narrower critic reads the embedding through a projection)")
+      ->capture_default_str();
+  app.add_option("--critic-ff", c.model.critic_ff, "Critic feed-forward size (0: the actor's)")->capture_default_str();
   app.add_option("--out", out, "Run directory (default: runs/<map>-<variant>-<AV %>-<range>-s<seed>)");
   app.add_option("--resume", resume, "Continue the run in this directory from its last checkpoint");
   app.add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(non_negative_number());

@@ -25,6 +25,13 @@ std::string model_config_problem(const ModelConfig& m) {
     return "--heads must be a positive divisor of --d (" + std::to_string(m.d) + "), got " + std::to_string(m.heads);
   if (!within(m.ff, 16 * kMaxWidth))
     return "--ff must be in [1, " + std::to_string(16 * kMaxWidth) + "], got " + std::to_string(m.ff);
+  if (m.critic_d < 0 || m.critic_d > kMaxWidth)
+    return "--critic-d must be in [0, " + std::to_string(kMaxWidth) + "] (0: --d), got " + std::to_string(m.critic_d);
+  if (m.critic_width() % m.heads != 0)
+    return "--heads (" + std::to_string(m.heads) + ") must divide --critic-d, got " + std::to_string(m.critic_width());
+  if (m.critic_ff < 0 || m.critic_ff > 16 * kMaxWidth)
+    return "--critic-ff must be in [0, " + std::to_string(16 * kMaxWidth) + "] (0: --ff), got " +
+           std::to_string(m.critic_ff);
   if (!within(m.layers, kMaxLayers))
     return "--layers must be in [1, " + std::to_string(kMaxLayers) + "], got " + std::to_string(m.layers);
   if (!within(m.features, kMaxIo) || !within(m.actions, kMaxIo))
@@ -38,12 +45,16 @@ ActorCritic<T>::ActorCritic(const ModelConfig& cfg) : cfg_(cfg) {
   if (const std::string problem = model_config_problem(cfg); !problem.empty()) throw InputError("model: " + problem);
   emb1_ = add_linear("embed.fc1", cfg.features, cfg.d);
   emb2_ = add_linear("embed.fc2", cfg.d, cfg.d);
-  for (int l = 0; l < cfg.layers; ++l) actor_.push_back(add_block("actor.layer" + std::to_string(l), true));
+  for (int l = 0; l < cfg.layers; ++l)
+    actor_.push_back(add_block("actor.layer" + std::to_string(l), true, cfg.d, cfg.ff));
   actor_final_ = add_layernorm("actor.ln_final", cfg.d);
   head_ = add_linear("actor.head", cfg.d, cfg.actions);
-  for (int l = 0; l < cfg.layers; ++l) critic_.push_back(add_block("critic.layer" + std::to_string(l), false));
-  critic_final_ = add_layernorm("critic.ln_final", cfg.d);
-  value_ = add_linear("critic.value", cfg.d, 1);
+  const int cd = cfg.critic_width();
+  if (cfg.critic_projected()) critic_in_ = add_linear("critic.in", cfg.d, cd);
+  for (int l = 0; l < cfg.layers; ++l)
+    critic_.push_back(add_block("critic.layer" + std::to_string(l), false, cd, cfg.critic_ff_size()));
+  critic_final_ = add_layernorm("critic.ln_final", cd);
+  value_ = add_linear("critic.value", cd, 1);
 }
 
 template <class T>
@@ -66,17 +77,17 @@ LayerNormIdx ActorCritic<T>::add_layernorm(const std::string& name, int d) {
 }
 
 template <class T>
-BlockIdx ActorCritic<T>::add_block(const std::string& name, bool cross) {
+BlockIdx ActorCritic<T>::add_block(const std::string& name, bool cross, int w, int ff) {
   BlockIdx b;
-  b.ln_q = add_layernorm(name + ".ln_q", cfg_.d);
-  if (cross) b.ln_kv = add_layernorm(name + ".ln_kv", cfg_.d);
-  b.attn.q = add_linear(name + ".attn.q", cfg_.d, cfg_.d);
-  b.attn.k = add_linear(name + ".attn.k", cfg_.d, cfg_.d);
-  b.attn.v = add_linear(name + ".attn.v", cfg_.d, cfg_.d);
-  b.attn.o = add_linear(name + ".attn.o", cfg_.d, cfg_.d);
-  b.ln_ff = add_layernorm(name + ".ln_ff", cfg_.d);
-  b.ff1 = add_linear(name + ".ff1", cfg_.d, cfg_.ff);
-  b.ff2 = add_linear(name + ".ff2", cfg_.ff, cfg_.d);
+  b.ln_q = add_layernorm(name + ".ln_q", w);
+  if (cross) b.ln_kv = add_layernorm(name + ".ln_kv", w);
+  b.attn.q = add_linear(name + ".attn.q", w, w);
+  b.attn.k = add_linear(name + ".attn.k", w, w);
+  b.attn.v = add_linear(name + ".attn.v", w, w);
+  b.attn.o = add_linear(name + ".attn.o", w, w);
+  b.ln_ff = add_layernorm(name + ".ln_ff", w);
+  b.ff1 = add_linear(name + ".ff1", w, ff);
+  b.ff2 = add_linear(name + ".ff2", ff, w);
   return b;
 }
 
@@ -194,7 +205,11 @@ void ActorCritic<T>::forward(const T* p, const SampleView& s, SampleCache<T>& c)
 
   // Critic: self-attention over all existing vehicles.
   c.critic.resize(cfg_.layers);
-  Mat<T> x = c.X0;
+  Mat<T> x;
+  if (cfg_.critic_projected())
+    linear_forward(x, c.X0, W(p, critic_in_), B(p, critic_in_));
+  else
+    x = c.X0;
   for (int l = 0; l < cfg_.layers && nt > 0; ++l) {
     const BlockIdx& b = critic_[l];
     BlockCache<T>& bc = c.critic[l];
@@ -205,7 +220,7 @@ void ActorCritic<T>::forward(const T* p, const SampleView& s, SampleCache<T>& c)
     x = ff_sublayer_forward(p, b, bc);
   }
   c.x_out = x;
-  c.pooled = RowVec<T>::Zero(d);
+  c.pooled = RowVec<T>::Zero(cfg_.critic_width());
   if (nt > 0) {
     layernorm_forward(c.x_final, c.ln_critic, c.x_out, G(p, critic_final_), Bn(p, critic_final_));
     // Sum pooling, divided by the state's capacity C: V still grows with the number of vehicles, but
@@ -263,10 +278,11 @@ void ActorCritic<T>::backward(const T* p, T* g, const SampleView& s, const Sampl
   // ---- critic
   // value = pooled w + b
   g[value_.b] += dvalue;
-  MatMap<T>(g + value_.W, d, 1) += c.pooled.transpose() * dvalue;
+  const int cd = cfg_.critic_width();
+  MatMap<T>(g + value_.W, cd, 1) += c.pooled.transpose() * dvalue;
   if (nt > 0) {
     // pooled = sum over tokens of x_final / C
-    const Mat<T> dx_final = (CMatMap<T>(p + value_.W, 1, d) * (dvalue / static_cast<T>(s.C))).replicate(nt, 1);
+    const Mat<T> dx_final = (CMatMap<T>(p + value_.W, 1, cd) * (dvalue / static_cast<T>(s.C))).replicate(nt, 1);
     Mat<T> dx;
     RowMap<T> dgc = dG(g, critic_final_), dbc = dBn(g, critic_final_);
     layernorm_backward(dx, dgc, dbc, dx_final, c.ln_critic, G(p, critic_final_));
@@ -284,7 +300,16 @@ void ActorCritic<T>::backward(const T* p, T* g, const SampleView& s, const Sampl
       layernorm_backward(dx_in_ln, dgq, dbq, dn, bc.ln_q, G(p, b.ln_q));
       dx = dx_mid + dx_in_ln;
     }
-    dX0 += dx;
+    if (cfg_.critic_projected()) {
+      // x_in = X0 W + b
+      Mat<T> dX0_critic;
+      MatMap<T> dWi = dW(g, critic_in_);
+      RowMap<T> dbi = dB(g, critic_in_);
+      linear_backward(&dX0_critic, dWi, dbi, dx, c.X0, W(p, critic_in_));
+      dX0 += dX0_critic;
+    } else {
+      dX0 += dx;
+    }
   }
 
   // ---- shared embedding: X0 = relu(F W1 + b1) W2 + b2
@@ -301,17 +326,17 @@ void ActorCritic<T>::backward(const T* p, T* g, const SampleView& s, const Sampl
 template <class T>
 double ActorCritic<T>::forward_flops(int nt, int nq) const {
   // FLOPs = 2 x multiply-adds of every matrix product; softmax and layer norms are not counted.
-  const double d = cfg_.d, ff = cfg_.ff;
+  const double d = cfg_.d, ff = cfg_.ff, cd = cfg_.critic_width(), cff = cfg_.critic_ff_size();
   const double embed = 2.0 * nt * (cfg_.features * d + d * d);
-  const double ffn = 2.0 * (2.0 * d * ff);  // per token: d -> ff -> d
-  double actor = 0.0, critic = 0.0;
+  const double ffn = 2.0 * (2.0 * d * ff), cffn = 2.0 * (2.0 * cd * cff);  // per token: w -> ff -> w
+  double actor = 0.0, critic = cfg_.critic_projected() ? 2.0 * nt * d * cd : 0.0;
   for (int l = 0; l < cfg_.layers; ++l) {
     // projections q (nq), k, v (nt), o (nq); scores and context: 2 * nq * nt * d each
     actor += 2.0 * d * d * (2.0 * nq + 2.0 * nt) + 4.0 * nq * nt * d + nq * ffn;
-    critic += 2.0 * d * d * (4.0 * nt) + 4.0 * nt * nt * d + nt * ffn;
+    critic += 2.0 * cd * cd * (4.0 * nt) + 4.0 * nt * nt * cd + nt * cffn;
   }
   actor += 2.0 * nq * d * cfg_.actions;
-  critic += 2.0 * d;
+  critic += 2.0 * cd;
   return embed + actor + critic;
 }
 

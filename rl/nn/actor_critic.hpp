@@ -25,6 +25,13 @@ struct ModelConfig {
   int ff = 128;
   int layers = 2;
   ActorVariant variant = ActorVariant::DVC;
+  // The critic's width and feed-forward size (0: the actor's d and ff). A narrower critic reads the
+  // shared embedding through a linear projection d -> critic_d.
+  int critic_d = 0;
+  int critic_ff = 0;
+  int critic_width() const { return critic_d > 0 ? critic_d : d; }
+  int critic_ff_size() const { return critic_ff > 0 ? critic_ff : ff; }
+  bool critic_projected() const { return critic_width() != d; }
 };
 
 // Why a model cannot be built from cfg ("" if it can): every size positive and bounded, the heads
@@ -78,7 +85,7 @@ struct SampleCache {
   std::vector<BlockCache<T>> actor, critic;
   Mat<T> q_out, q_final, logits;  // logits [nq, actions], masked actions = -inf
   LayerNormCache<T> ln_actor, ln_critic;
-  Mat<T> x_out, x_final;
+  Mat<T> x_out, x_final;  // critic (x_in of its first block: X0, or X0 projected to critic_d)
   RowVec<T> pooled;
   T value = 0;
 };
@@ -106,7 +113,7 @@ class ActorCritic {
  private:
   LinearIdx add_linear(const std::string& name, int in, int out);
   LayerNormIdx add_layernorm(const std::string& name, int d);
-  BlockIdx add_block(const std::string& name, bool cross);
+  BlockIdx add_block(const std::string& name, bool cross, int width, int ff);
   // The feed-forward half of a block, shared by actor and critic: x_mid -> x_mid + FF(LN_ff(x_mid)).
   Mat<T> ff_sublayer_forward(const T* p, const BlockIdx& b, BlockCache<T>& bc) const;
   Mat<T> ff_sublayer_backward(const T* p, T* g, const BlockIdx& b, const BlockCache<T>& bc, const Mat<T>& dout) const;
@@ -128,7 +135,7 @@ class ActorCritic {
 
   ModelConfig cfg_;
   ParamLayout layout_;
-  LinearIdx emb1_, emb2_, head_, value_;
+  LinearIdx emb1_, emb2_, head_, value_, critic_in_;  // critic_in_: only when the critic is narrower
   std::vector<BlockIdx> actor_, critic_;
   LayerNormIdx actor_final_, critic_final_;
 };

@@ -12,7 +12,9 @@
 
 namespace fastsim::nn {
 
-constexpr uint32_t kCheckpointVersion = 1;
+// 2: the critic's width and feed-forward size follow the model config (version 1 files, which have
+// neither, are read as a critic the actor's size).
+constexpr uint32_t kCheckpointVersion = 2;
 
 struct Checkpoint {
   ModelConfig model;

@@ -38,6 +38,8 @@ nlohmann::json to_json(const TrainConfig& c) {
               {"step_length_s", c.env.sim.step_length_s},
               {"car_follow_model", car_follow_name(c.env.sim.car_follow)}};
   j["model"] = {{"d", c.model.d},
+                {"critic_d", c.model.critic_d},
+                {"critic_ff", c.model.critic_ff},
                 {"heads", c.model.heads},
                 {"ff", c.model.ff},
                 {"layers", c.model.layers},
@@ -104,6 +106,9 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
     c.model.d = m.at("d").get<int>();
     c.model.heads = m.at("heads").get<int>();
     c.model.ff = m.at("ff").get<int>();
+    // Runs from before the critic had its own size: a critic of the actor's size (0).
+    c.model.critic_d = m.value("critic_d", 0);
+    c.model.critic_ff = m.value("critic_ff", 0);
     c.model.layers = m.at("layers").get<int>();
     c.model.variant = one_of(m, "variant", {"dvc", "cvc"}) == "cvc" ? nn::ActorVariant::CVC : nn::ActorVariant::DVC;
     const auto& a = j.at("adam");

@@ -74,6 +74,37 @@ TEST_CASE("whole actor-critic backward matches finite differences (DVC and CVC)"
   }
 }
 
+TEST_CASE("a critic narrower than the actor: projection and blocks match finite differences", "[gradcheck][nn]") {
+  ModelConfig m = small(ActorVariant::DVC);
+  m.critic_d = 4;
+  m.critic_ff = 6;
+  ActorCritic<double> model(m);
+  ActorCritic<double> same(small(ActorVariant::DVC));
+  REQUIRE(model.num_params() < same.num_params());  // the critic's blocks shrank, a projection was added
+  std::vector<double> p(model.num_params());
+  model.init(p.data(), 5);
+  Rng rng(13);
+  for (double& x : p) x += 0.1 * (2.0 * rng.uniform() - 1.0);
+  const RandomSample rs(10, 4, 7, 3, 9);
+  const SampleView s = rs.view();
+  SampleCache<double> c;
+  model.forward(p.data(), s, c);
+  REQUIRE(c.pooled.size() == 4);
+  Mat<double> R(c.logits.rows(), c.logits.cols());
+  for (int i = 0; i < R.rows(); ++i)
+    for (int a = 0; a < R.cols(); ++a) R(i, a) = std::isfinite(c.logits(i, a)) ? 2.0 * rng.uniform() - 1.0 : 0.0;
+  std::vector<double> g(model.num_params(), 0.0);
+  model.backward(p.data(), g.data(), s, c, R, 0.9);
+  for (size_t k = 0; k < p.size(); ++k) {
+    const double num = finite_difference([&]() { return probe_loss(model, p, s, R, 0.9); }, p[k], kFdEps);
+    INFO("parameter " << k << " analytic " << g[k] << " numeric " << num);
+    REQUIRE(grad_close(g[k], num));
+  }
+  ModelConfig bad = small(ActorVariant::DVC);
+  bad.critic_d = 5;  // 2 heads do not divide 5
+  CHECK(model_config_problem(bad).find("--critic-d") != std::string::npos);
+}
+
 TEST_CASE("PPO loss gradient end to end", "[gradcheck][nn][ppo]") {
   ActorCritic<double> model(small(ActorVariant::DVC));
   std::vector<double> p(model.num_params());
