@@ -1,5 +1,6 @@
 // Phase 5: insertion from the per-entry FIFO backlogs, as SUMO's departLane="best" departSpeed="max":
-// among the lanes with the longest continuation on the route, the one with most room ahead; the
+// among the lanes with the longest continuation on the route, the one whose last vehicle is farthest
+// from the entry; the
 // highest speed (up to speed limit x speedFactor) that keeps the secure gap to the leader.
 #include <algorithm>
 #include <cmath>
@@ -25,22 +26,32 @@ bool try_insert(World& w, int trip_id) {
   const double dt = w.cfg.step_length_s;
   double best_cont = -1.0;
   for (int l : w.net.edges[edge].lanes) best_cont = std::max(best_cont, w.routes.continuation(route, l));
-  int chosen = -1;
-  double chosen_room = -1.0;
-  Neighbour chosen_leader;
+  // SUMO's departLane="best" (MSEdge::getFreeLane over the best lanes): the lane whose last vehicle
+  // stands farthest ahead of the departure position (an empty lane: its length), the rightmost on ties;
+  // only the departure lane itself counts, not what lies beyond it. If no lane leaves room ahead of the
+  // departure position, the least occupied one (brutto: lengths plus minGaps).
+  int chosen = -1, least_occupied = -1;
+  double chosen_room = 0.0, least_occupancy = 0.0;
   for (int l : w.net.edges[edge].lanes) {
     if (w.routes.continuation(route, l) < best_cont - kSameContinuation_m) continue;
     const double pos = std::min(type.length_m + 0.1, w.net.lanes[l].length_m);  // departPos="base"
-    const Neighbour lead = leader_ahead(w, route, l, 0.0, kInsertionLookAhead_m, -1);
-    const double room = lead.slot < 0 ? kInsertionLookAhead_m : lead.gap_m - pos;
+    const std::vector<int>& lv = w.lane_vehicles[l];
+    const double room = (lv.empty() ? w.net.lanes[l].length_m : w.pos_m[lv.front()]) - pos;
     if (room > chosen_room) {
       chosen = l;
       chosen_room = room;
-      chosen_leader = lead;
+    }
+    double occupancy = 0.0;
+    for (int j : lv) occupancy += w.length_m[j] + w.type_of(j).min_gap_m;
+    if (least_occupied < 0 || occupancy < least_occupancy) {
+      least_occupied = l;
+      least_occupancy = occupancy;
     }
   }
+  if (chosen < 0) chosen = least_occupied;
   if (chosen < 0) return false;
   const double pos = std::min(type.length_m + 0.1, w.net.lanes[chosen].length_m);
+  const Neighbour chosen_leader = leader_ahead(w, route, chosen, 0.0, kInsertionLookAhead_m, -1);
   double v = w.net.lanes[chosen].speed_mps * spec.speed_factor;
   if (chosen_leader.slot >= 0) {
     const double net_gap = chosen_leader.gap_m - pos - type.min_gap_m;
