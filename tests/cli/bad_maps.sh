@@ -29,6 +29,10 @@ make_map unknown_light
 sed -i 's/tl="3" linkIndex="2"/tl="9" linkIndex="2"/' "$tmp/unknown_light/lane_drop.net.xml"
 expect unknown_light "names traffic light '9', which has no <tlLogic>"
 
+make_map unknown_meter_light
+sed -i 's/"traffic_light": "3"/"traffic_light": "9"/' "$tmp/unknown_meter_light/scenario.json"
+expect unknown_meter_light "meter: the network has no traffic light '9'"
+
 make_map bad_number
 sed -i 's/length="280.00"/length="abc"/' "$tmp/bad_number/lane_drop.net.xml"
 expect bad_number "is not a number"
