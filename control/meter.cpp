@@ -52,11 +52,17 @@ AlineaMeter::AlineaMeter(const Map& map, const AlineaParams& p, double dt, const
   const MeterSite site = meter_site(map, dt, detector_edge, detector_pos_m);
   light_ = site.light;
   links_ = site.links;
+  green_ = meter_state(MeterLight::Green, links_);
+  yellow_ = meter_state(MeterLight::Yellow, links_);
+  red_ = meter_state(MeterLight::Red, links_);
   for (const std::string& lane : site.detector_lanes)
     loops_.push_back(make_induction_loop(map.net, lane, site.detector_pos_m, dt, "meter"));
 }
 
-void AlineaMeter::before_step(World& w) { set_signal_state(w, light_, meter_state(alinea_.light(w.time_s), links_)); }
+void AlineaMeter::before_step(World& w) {
+  const MeterLight l = alinea_.light(w.time_s);
+  set_signal_state(w, light_, l == MeterLight::Green ? green_ : l == MeterLight::Yellow ? yellow_ : red_);
+}
 
 void AlineaMeter::after_step(const World& w) {
   double occ = 0.0;

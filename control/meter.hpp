@@ -44,6 +44,7 @@ class AlineaMeter : public StepHooks {
  private:
   Alinea alinea_;
   int light_ = -1, links_ = 0;
+  std::string green_, yellow_, red_;  // the light's three state strings, built once (no allocation per step)
   std::vector<InductionLoop> loops_;
 };
 

@@ -7,7 +7,8 @@
 using namespace fastsim::rl;
 
 namespace {
-constexpr double kTol = 1e-12;  // a few additions and multiplications in double
+constexpr double kTol = 1e-12;      // a few additions and multiplications in double
+constexpr double kNormTol = 1e-7;   // normalisation divides by std + 1e-8 (the floor shifts the 7th digit)
 }
 
 TEST_CASE("GAE: hand values of one environment, bootstrapped after the last step", "[unit][ppo]") {
@@ -52,9 +53,9 @@ TEST_CASE("advantage normalisation: mean 0, std 1 over activated-AV decisions on
   normalize_advantages(adv, num_avs);
   // Over {1, 2, 3}: mean 2, std sqrt(2/3).
   const double sd = std::sqrt(2.0 / 3.0);
-  CHECK(adv[0] == Approx(-1.0 / sd).margin(1e-7));
-  CHECK(adv[1] == Approx(0.0).margin(1e-7));
-  CHECK(adv[3] == Approx(1.0 / sd).margin(1e-7));
+  CHECK(adv[0] == Approx(-1.0 / sd).margin(kNormTol));
+  CHECK(adv[1] == Approx(0.0).margin(kNormTol));
+  CHECK(adv[3] == Approx(1.0 / sd).margin(kNormTol));
   CHECK(adv[2] == 100.0);  // no AV: untouched
   CHECK(adv[4] == -7.0);
   std::vector<double> none = {5, 6};
