@@ -2,7 +2,7 @@
 # The main job: install what is missing, build (optimised for this machine), train a DVC policy on the
 # lane drop (20 % AVs, 100 m observation range), then print no control vs the trained policy on the
 # fixed evaluation episodes of the four input rates (the policy greedy and sampled), and plot the
-# learning curve. Re-running continues the same run from its last checkpoint. Extra arguments go to
+# learning curve. ALINEA (a signal metering the inflow) is printed beside them. Re-running continues the same run from its last checkpoint. Extra arguments go to
 # fastsim-train. If the collapse guard stops the training (exit 3: the policy made the training
 # episodes much worse than no control), the evaluation below uses the last good policy it kept.
 set -euo pipefail
@@ -22,6 +22,9 @@ fi
 [ -f "$run/policy.bin" ] || { echo "main_job: no policy to evaluate in $run" >&2; exit 1; }
 echo
 "$bin/fastsim-eval" --map lane_drop --controller nc --av-share 0.2
+echo
+# The classical controller on the same episodes: how much room the lane drop leaves (docs/alinea.md).
+"$bin/fastsim-eval" --map lane_drop --controller alinea --av-share 0.2
 echo
 "$bin/fastsim-eval" --checkpoint "$run/policy.bin"
 echo
