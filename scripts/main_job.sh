@@ -3,8 +3,9 @@
 # lane drop (20 % AVs, 100 m observation range), then print no control vs the trained policy on the
 # fixed evaluation episodes of the four input rates (the policy greedy and sampled), and plot the
 # learning curve. ALINEA (a signal metering the inflow) is printed beside them. Re-running continues
-# the same run from its last checkpoint. Extra arguments go to fastsim-train. If the collapse guard stops the training (exit 3: the policy made the training
-# episodes much worse than no control), the evaluation below uses the last good policy it kept.
+# the same run from its last checkpoint. Extra arguments go to fastsim-train. If the collapse guard
+# stops the training (exit 3: the policy made the training episodes much worse than no control), the
+# evaluation below uses the last good policy it kept.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
