@@ -88,8 +88,10 @@ TEST_CASE("signals: at yellow a vehicle that can still brake stops, one that can
   const int far = w->spawn_vehicle(route, VehicleKind::Human, lane_index(*w, "2_3"), kEdge2Length_m - 120.0, 20.0);
   set_signal_state(*w, light(*w), "yyyy");
   CHECK_FALSE(signal_stops(*w, near, w->net.traffic_lights[light(*w)].links[0], 15.0));
-  for (int t = 0; t < 40; ++t) step(*w);
+  for (int t = 0; t < 3; ++t) step(*w);
+  REQUIRE(w->alive[near]);  // still on the map (edge 3 or beyond), not removed yet
   CHECK(w->net.lanes[w->lane[near]].edge != w->net.edge_index("2"));
+  for (int t = 3; t < 40; ++t) step(*w);
   CHECK(w->net.lanes[w->lane[far]].edge == w->net.edge_index("2"));  // it may keep right meanwhile
   CHECK(w->speed_mps[far] == 0.0);
 }
