@@ -41,65 +41,50 @@ double probe_loss(const ActorCritic<double>& model, const std::vector<double>& p
   return loss;
 }
 
+// Every parameter's gradient of probe_loss against central finite differences, for one model and one
+// random sample with 3 activated AVs (parameters perturbed so that none sits at a special value).
+void check_whole_model_gradients(const ModelConfig& m, uint64_t init_seed, uint64_t rng_seed, uint64_t sample_seed,
+                                 double w, const char* label) {
+  ActorCritic<double> model(m);
+  std::vector<double> p(model.num_params());
+  model.init(p.data(), init_seed);
+  Rng rng(rng_seed);
+  for (double& x : p) x += 0.1 * (2.0 * rng.uniform() - 1.0);
+  const RandomSample rs(10, 4, 7, 3, sample_seed);
+  const SampleView s = rs.view();
+  SampleCache<double> c;
+  model.forward(p.data(), s, c);
+  REQUIRE(c.query_slot.size() == 3);
+  REQUIRE(c.pooled.size() == m.critic_width());
+  Mat<double> R(c.logits.rows(), c.logits.cols());
+  for (int i = 0; i < R.rows(); ++i)
+    for (int a = 0; a < R.cols(); ++a) R(i, a) = std::isfinite(c.logits(i, a)) ? 2.0 * rng.uniform() - 1.0 : 0.0;
+  std::vector<double> g(model.num_params(), 0.0);
+  model.backward(p.data(), g.data(), s, c, R, w);
+  int checked = 0;
+  for (size_t k = 0; k < p.size(); ++k) {
+    const double num = finite_difference([&]() { return probe_loss(model, p, s, R, w); }, p[k], kFdEps);
+    INFO(label << " parameter " << k << " analytic " << g[k] << " numeric " << num);
+    REQUIRE(grad_close(g[k], num));
+    ++checked;
+  }
+  CHECK(checked == static_cast<int>(model.num_params()));
+}
+
 }  // namespace
 
 TEST_CASE("whole actor-critic backward matches finite differences (DVC and CVC)", "[gradcheck][nn]") {
-  for (ActorVariant v : {ActorVariant::DVC, ActorVariant::CVC}) {
-    ActorCritic<double> model(small(v));
-    std::vector<double> p(model.num_params());
-    model.init(p.data(), 7);
-    // Perturb gains and biases so that no parameter sits at a special value.
-    Rng rng(11);
-    for (double& x : p) x += 0.1 * (2.0 * rng.uniform() - 1.0);
-    const RandomSample rs(10, 4, 7, 3, 5);
-    const SampleView s = rs.view();
-    SampleCache<double> c;
-    model.forward(p.data(), s, c);
-    REQUIRE(c.query_slot.size() == 3);
-    Mat<double> R(c.logits.rows(), c.logits.cols());
-    for (int i = 0; i < R.rows(); ++i)
-      for (int a = 0; a < R.cols(); ++a) R(i, a) = std::isfinite(c.logits(i, a)) ? 2.0 * rng.uniform() - 1.0 : 0.0;
-    const double w = 0.7;
-    std::vector<double> g(model.num_params(), 0.0);
-    model.backward(p.data(), g.data(), s, c, R, w);
-    int checked = 0;
-    for (size_t k = 0; k < p.size(); ++k) {
-      const double num = finite_difference([&]() { return probe_loss(model, p, s, R, w); }, p[k], kFdEps);
-      INFO((v == ActorVariant::DVC ? "DVC" : "CVC")
-           << " parameter " << k << " analytic " << g[k] << " numeric " << num);
-      REQUIRE(grad_close(g[k], num));
-      ++checked;
-    }
-    CHECK(checked == static_cast<int>(model.num_params()));
-  }
+  check_whole_model_gradients(small(ActorVariant::DVC), 7, 11, 5, 0.7, "DVC");
+  check_whole_model_gradients(small(ActorVariant::CVC), 7, 11, 5, 0.7, "CVC");
 }
 
 TEST_CASE("a critic narrower than the actor: projection and blocks match finite differences", "[gradcheck][nn]") {
   ModelConfig m = small(ActorVariant::DVC);
   m.critic_d = 4;
   m.critic_ff = 6;
-  ActorCritic<double> model(m);
-  ActorCritic<double> same(small(ActorVariant::DVC));
-  REQUIRE(model.num_params() < same.num_params());  // the critic's blocks shrank, a projection was added
-  std::vector<double> p(model.num_params());
-  model.init(p.data(), 5);
-  Rng rng(13);
-  for (double& x : p) x += 0.1 * (2.0 * rng.uniform() - 1.0);
-  const RandomSample rs(10, 4, 7, 3, 9);
-  const SampleView s = rs.view();
-  SampleCache<double> c;
-  model.forward(p.data(), s, c);
-  REQUIRE(c.pooled.size() == 4);
-  Mat<double> R(c.logits.rows(), c.logits.cols());
-  for (int i = 0; i < R.rows(); ++i)
-    for (int a = 0; a < R.cols(); ++a) R(i, a) = std::isfinite(c.logits(i, a)) ? 2.0 * rng.uniform() - 1.0 : 0.0;
-  std::vector<double> g(model.num_params(), 0.0);
-  model.backward(p.data(), g.data(), s, c, R, 0.9);
-  for (size_t k = 0; k < p.size(); ++k) {
-    const double num = finite_difference([&]() { return probe_loss(model, p, s, R, 0.9); }, p[k], kFdEps);
-    INFO("parameter " << k << " analytic " << g[k] << " numeric " << num);
-    REQUIRE(grad_close(g[k], num));
-  }
+  // The critic's blocks shrank and a projection was added.
+  REQUIRE(ActorCritic<double>(m).num_params() < ActorCritic<double>(small(ActorVariant::DVC)).num_params());
+  check_whole_model_gradients(m, 5, 13, 9, 0.9, "narrow critic");
   ModelConfig bad = small(ActorVariant::DVC);
   bad.critic_d = 5;  // 2 heads do not divide 5
   CHECK(model_config_problem(bad).find("--critic-d") != std::string::npos);
