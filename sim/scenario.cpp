@@ -78,6 +78,8 @@ Scenario read_scenario(const std::string& path, const Network& net) {
     const std::string ctx = "route " + std::to_string(i);
     Route r;
     r.id = f.str(routes[i], "id", ctx);
+    for (const Route& other : sc.routes)
+      if (other.id == r.id) f.fail(ctx + ": duplicate route id '" + r.id + "'");
     r.group = f.str(routes[i], "group", ctx);
     r.share = f.num(routes[i], "share", ctx);
     if (r.share <= 0.0) f.fail(ctx + " ('" + r.id + "'): share must be positive");
@@ -100,7 +102,7 @@ Scenario read_scenario(const std::string& path, const Network& net) {
   if (std::fabs(share_sum - 1.0) > kShareSumTol) f.fail("route shares sum to " + std::to_string(share_sum) + ", not 1");
 
   const json& levels = f.need(j, "demand_vph", "scenario");
-  if (!levels.is_array()) f.fail("'demand_vph' must be an array of numbers");
+  if (!levels.is_array() || levels.empty()) f.fail("'demand_vph' must be a non-empty array of input rates");
   for (const json& d : levels) {
     if (!d.is_number() || d.get<double>() <= 0) f.fail("'demand_vph' entries must be positive numbers");
     sc.demand_levels_vph.push_back(d.get<double>());

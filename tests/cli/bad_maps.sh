@@ -33,6 +33,14 @@ make_map unknown_meter_light
 sed -i 's/"traffic_light": "3"/"traffic_light": "9"/' "$tmp/unknown_meter_light/scenario.json"
 expect unknown_meter_light "meter: the network has no traffic light '9'"
 
+make_map empty_levels
+sed -i 's/"demand_vph": \[1500, 2000, 2500, 3000\]/"demand_vph": []/' "$tmp/empty_levels/scenario.json"
+expect empty_levels "'demand_vph' must be a non-empty array"
+
+make_map duplicate_route
+sed -i 's/"share": 1.0}/"share": 0.5}, {"id": "through", "group": "main", "edges": ["1", "2", "3", "4", "5"], "share": 0.5}/' "$tmp/duplicate_route/scenario.json"
+expect duplicate_route "duplicate route id 'through'"
+
 make_map bad_number
 sed -i 's/length="280.00"/length="abc"/' "$tmp/bad_number/lane_drop.net.xml"
 expect bad_number "is not a number"
