@@ -1,7 +1,7 @@
 // fastsim-bench: speed of the simulator (SPEC §11). Vehicle-steps per second per map at the map's
 // highest (congested) input, with one thread and with all threads stepping many environments, after
 // checking that the timed run is correct (no collisions, no dead-end overruns, vehicles conserved); and
-// the time per vehicle-step of each phase of the step.
+// the time per vehicle-step of each phase of the step; the actor-critic per sample; whole PPO iterations.
 #include <omp.h>
 
 #include <CLI/CLI.hpp>
@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "bench/nn_bench.hpp"
+#include "bench/train_bench.hpp"
 #include "examples/cli_common.hpp"
 #include "rl/vec_env.hpp"
 #include "sim/episode.hpp"
@@ -207,14 +208,20 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "Print one JSON array of rows (keys: map, threads, vehicle_steps_per_s, ...)");
   app.add_option("--maps-dir", dir, "Directory holding the maps");
   std::vector<std::string> only;
+  int train_iterations = 4;
+  app.add_option("--train-iterations", train_iterations,
+                 "PPO iterations per train row (4 x 300 steps = one 1200 s episode per environment)")
+      ->check(CLI::Range(1, 1000))
+      ->capture_default_str();
   std::string car_follow = "krauss";
   app.add_option("--cf", car_follow, "Car-following model of the sim and env rows: krauss (SUMO's default) or idm")
       ->check(CLI::IsMember({"idm", "krauss"}))
       ->capture_default_str();
   app.add_option("--only", only,
-                 "Measure only these parts: sim, env, nn, phases (time per step phase, one thread) (default: all)")
+                 "Measure only these parts: sim, env, nn, phases (time per step phase, one thread), train (whole "
+                 "PPO iterations with fastsim-train's defaults on lane_drop, 1 and all threads) (default: all)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"sim", "env", "nn", "phases"}));
+      ->check(CLI::IsMember({"sim", "env", "nn", "phases", "train"}));
   return run_cli(app, argc, argv, [&]() {
     g_car_follow = parse_car_follow(car_follow);
     const std::string root = maps_dir(dir);
@@ -278,8 +285,51 @@ int main(int argc, char** argv) {
               100.0 * r.forward_backward_gflops / nn_report.matmul_gflops);
       }
     }
+    std::vector<bench::TrainRow> train_rows;
+    if (wanted("train")) {
+      const Map map = load_map("lane_drop", root);
+      const RouteTable routes = build_route_table(map.net, map.scenario);
+      std::vector<int> thread_counts = {1};
+      if (all > 1) thread_counts.push_back(all);
+      // The default critic and the half-width one (--critic-d 32 --critic-ff 64), as in the nn rows.
+      for (auto [cd, cff] : {std::pair{0, 0}, std::pair{32, 64}})
+      for (int threads : thread_counts) {
+        train_rows.push_back(bench::bench_training(map, routes, threads, train_iterations, cd, cff));
+        if (!json) {
+          const bench::TrainRow& r = train_rows.back();
+          std::printf(
+              "train %-10s critic %2d/%3d  threads %d  %d iterations  %lld env-steps  %.1f s  %.0f env-steps/s  %.0f vehicles %.1f "
+              "AVs per sample  network %.1f GFLOP/s  (sim %.1f %%, "
+              "rollout forward %.1f %%, NC reference %.1f %%, update forward %.1f %%, backward %.1f %%, optimiser "
+              "%.1f %%, other %.1f %%)\n",
+              r.map.c_str(), r.critic_d, r.critic_ff, r.threads, r.iterations, r.env_steps, r.wall_s, r.env_steps_per_s, r.vehicles_per_sample,
+              r.avs_per_sample, r.network_gflops, r.sim_pct,
+              r.act_pct, r.nc_reference_pct, r.forward_pct, r.backward_pct, r.optimiser_pct, r.other_pct);
+        }
+      }
+    }
     if (json) {
       nlohmann::json out = nlohmann::json::array();
+      for (const bench::TrainRow& r : train_rows)
+        out.push_back({{"kind", "train"},
+                       {"map", r.map},
+                       {"critic_d", r.critic_d},
+                       {"critic_ff", r.critic_ff},
+                       {"threads", r.threads},
+                       {"iterations", r.iterations},
+                       {"env_steps", r.env_steps},
+                       {"wall_s", r.wall_s},
+                       {"env_steps_per_s", r.env_steps_per_s},
+                       {"vehicles_per_sample", r.vehicles_per_sample},
+                       {"avs_per_sample", r.avs_per_sample},
+                       {"network_gflops", r.network_gflops},
+                       {"sim_pct", r.sim_pct},
+                       {"rollout_forward_pct", r.act_pct},
+                       {"nc_reference_pct", r.nc_reference_pct},
+                       {"update_forward_pct", r.forward_pct},
+                       {"update_backward_pct", r.backward_pct},
+                       {"optimiser_pct", r.optimiser_pct},
+                       {"other_pct", r.other_pct}});
       for (const bench::NnRow& r : nn_report.rows)
         out.push_back({{"kind", "nn"},
                        {"C", r.C},

@@ -11,7 +11,24 @@
 
 #include "sim/error.hpp"
 
+#if defined(__GLIBC__)
+#include <malloc.h>
+#endif
+
 namespace fastsim {
+
+// glibc returns every freed block above 128 KiB to the kernel (mmap/munmap, heap trimming), so that each
+// Eigen product's packing buffer and each attention matrix of 180+ vehicles came back as fresh pages
+// to be faulted in and zeroed: forward + backward at 200 vehicles took 11.3 ms instead of 2.5 ms, and
+// the 256^3 GEMM ran at a fifth of its rate (fastsim-bench --only nn, with and without). Blocks up to
+// 64 MiB are kept in the heap instead, and up to 256 MiB of free heap is kept mapped.
+inline void keep_freed_memory() {
+#if defined(__GLIBC__)
+  constexpr int kMmapThresholdBytes = 64 << 20, kTrimThresholdBytes = 256 << 20;
+  mallopt(M_MMAP_THRESHOLD, kMmapThresholdBytes);
+  mallopt(M_TRIM_THRESHOLD, kTrimThresholdBytes);
+#endif
+}
 
 // The whole text as a finite number (strtod's own forms; no trailing characters, no inf or nan).
 inline bool parse_finite(const std::string& text, double* x) {
@@ -55,6 +72,7 @@ constexpr double kMaxDurationS = 1e7;
 // (2 for bad command-line usage). --help prints the help and exits 0.
 inline int run_cli(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
   const std::string name = app.get_name();
+  keep_freed_memory();
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {

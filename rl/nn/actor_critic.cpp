@@ -8,14 +8,6 @@
 #include "sim/rng.hpp"
 
 namespace fastsim::nn {
-namespace {
-
-struct AllAllowed {
-  bool operator()(Eigen::Index, Eigen::Index) const { return true; }
-};
-
-}  // namespace
-
 std::string model_config_problem(const ModelConfig& m) {
   // Far above any model this trainer can train in reasonable time, far below sizes that overflow.
   constexpr int kMaxWidth = 4096, kMaxLayers = 64, kMaxIo = 1024;
@@ -161,15 +153,28 @@ void ActorCritic<T>::forward(const T* p, const SampleView& s, SampleCache<T>& c)
 
   // Actor.
   c.actor.resize(cfg_.layers);
-  c.allowed.resize(nq, nt);
+  const bool cvc = cfg_.variant == ActorVariant::CVC;
+  auto observes = [&](int i, int t) { return cvc || s.obs_mask[c.query_slot[i] * s.C + c.token_row[t]] > 0; };
+  c.key_tok.clear();
+  std::vector<int> key_of_tok(nt, -1);
+  for (int t = 0; t < nt; ++t) {
+    bool seen = false;
+    for (int i = 0; i < nq && !seen; ++i) seen = observes(i, t);
+    if (seen) {
+      key_of_tok[t] = static_cast<int>(c.key_tok.size());
+      c.key_tok.push_back(t);
+    }
+  }
+  const int nk = static_cast<int>(c.key_tok.size());
+  c.allowed.resize(nq, nk);
   for (int i = 0; i < nq; ++i)
-    for (int t = 0; t < nt; ++t)
-      c.allowed(i, t) =
-          cfg_.variant == ActorVariant::CVC || s.obs_mask[c.query_slot[i] * s.C + c.token_row[t]] > 0 ? 1 : 0;
+    for (int j = 0; j < nk; ++j) c.allowed(i, j) = observes(i, c.key_tok[j]) ? 1 : 0;
   // Preconditions of the masked softmaxes (an empty row would give NaN): every AV sees itself and has
   // an allowed action; the env guarantees both, a malformed sample is a bug.
+  c.query_key.resize(nq);
   for (int i = 0; i < nq; ++i) {
-    if (!c.allowed(i, c.query_tok[i]))
+    c.query_key[i] = key_of_tok[c.query_tok[i]];
+    if (!observes(i, c.query_tok[i]))
       throw InvariantError("ActorCritic::forward: the AV of slot " + std::to_string(c.query_slot[i]) +
                            " does not observe itself");
     const float* am = s.action_mask + c.query_slot[i] * cfg_.actions;
@@ -184,9 +189,10 @@ void ActorCritic<T>::forward(const T* p, const SampleView& s, SampleCache<T>& c)
     BlockCache<T>& bc = c.actor[l];
     bc.x_in = q;
     layernorm_forward(bc.q_norm, bc.ln_q, bc.x_in, G(p, b.ln_q), Bn(p, b.ln_q));
-    bc.kv_in = c.X0;
-    if (cfg_.variant == ActorVariant::CVC)
-      for (int i = 0; i < nq; ++i) bc.kv_in.row(c.query_tok[i]) = bc.x_in.row(i);
+    bc.kv_in.resize(nk, d);
+    for (int j = 0; j < nk; ++j) bc.kv_in.row(j) = c.X0.row(c.key_tok[j]);
+    if (cvc)
+      for (int i = 0; i < nq; ++i) bc.kv_in.row(c.query_key[i]) = bc.x_in.row(i);
     layernorm_forward(bc.kv_norm, bc.ln_kv, bc.kv_in, G(p, b.ln_kv), Bn(p, b.ln_kv));
     attention_forward(bc.attn_out, bc.attn, bc.q_norm, bc.kv_norm, c.allowed, attn_params(p, b.attn), cfg_.heads);
     bc.x_mid = bc.x_in + bc.attn_out;
@@ -215,7 +221,7 @@ void ActorCritic<T>::forward(const T* p, const SampleView& s, SampleCache<T>& c)
     BlockCache<T>& bc = c.critic[l];
     bc.x_in = x;
     layernorm_forward(bc.q_norm, bc.ln_q, bc.x_in, G(p, b.ln_q), Bn(p, b.ln_q));
-    attention_forward(bc.attn_out, bc.attn, bc.q_norm, bc.q_norm, AllAllowed{}, attn_params(p, b.attn), cfg_.heads);
+    attention_forward(bc.attn_out, bc.attn, bc.q_norm, bc.q_norm, AllKeys{}, attn_params(p, b.attn), cfg_.heads);
     bc.x_mid = bc.x_in + bc.attn_out;
     x = ff_sublayer_forward(p, b, bc);
   }
@@ -262,14 +268,14 @@ void ActorCritic<T>::backward(const T* p, T* g, const SampleView& s, const Sampl
       layernorm_backward(dx_in_ln, dgq, dbq, dq_norm, bc.ln_q, G(p, b.ln_q));
       layernorm_backward(dkv_in, dgkv, dbkv, dkv_norm, bc.ln_kv, G(p, b.ln_kv));
       dq = dx_mid + dx_in_ln;
-      // kv_in = X0 (DVC), or X0 with the AV rows replaced by x_in (CVC)
+      // kv_in = X0[key_tok] (DVC), or with the AV rows replaced by x_in (CVC)
       if (cfg_.variant == ActorVariant::CVC) {
         for (int i = 0; i < nq; ++i) {
-          dq.row(i) += dkv_in.row(c.query_tok[i]);
-          dkv_in.row(c.query_tok[i]).setZero();
+          dq.row(i) += dkv_in.row(c.query_key[i]);
+          dkv_in.row(c.query_key[i]).setZero();
         }
       }
-      dX0 += dkv_in;
+      for (int j = 0; j < static_cast<int>(c.key_tok.size()); ++j) dX0.row(c.key_tok[j]) += dkv_in.row(j);
     }
     // q_0 = X0[query_tok]
     for (int i = 0; i < nq; ++i) dX0.row(c.query_tok[i]) += dq.row(i);
@@ -324,15 +330,16 @@ void ActorCritic<T>::backward(const T* p, T* g, const SampleView& s, const Sampl
 }
 
 template <class T>
-double ActorCritic<T>::forward_flops(int nt, int nq) const {
+double ActorCritic<T>::forward_flops(int nt, int nq, int nk) const {
+  if (nk < 0) nk = nt;
   // FLOPs = 2 x multiply-adds of every matrix product; softmax and layer norms are not counted.
   const double d = cfg_.d, ff = cfg_.ff, cd = cfg_.critic_width(), cff = cfg_.critic_ff_size();
   const double embed = 2.0 * nt * (cfg_.features * d + d * d);
   const double ffn = 2.0 * (2.0 * d * ff), cffn = 2.0 * (2.0 * cd * cff);  // per token: w -> ff -> w
   double actor = 0.0, critic = cfg_.critic_projected() ? 2.0 * nt * d * cd : 0.0;
   for (int l = 0; l < cfg_.layers; ++l) {
-    // projections q (nq), k, v (nt), o (nq); scores and context: 2 * nq * nt * d each
-    actor += 2.0 * d * d * (2.0 * nq + 2.0 * nt) + 4.0 * nq * nt * d + nq * ffn;
+    // projections q (nq), k, v (nk), o (nq); scores and context: 2 * nq * nk * d each
+    actor += 2.0 * d * d * (2.0 * nq + 2.0 * nk) + 4.0 * nq * nk * d + nq * ffn;
     critic += 2.0 * cd * cd * (4.0 * nt) + 4.0 * nt * nt * cd + nt * cffn;
   }
   actor += 2.0 * nq * d * cfg_.actions;

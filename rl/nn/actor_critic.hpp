@@ -80,7 +80,10 @@ struct SampleCache {
   std::vector<int> token_row;                                                       // compact token -> state row
   std::vector<int> query_slot;                                                      // compact query -> AV slot
   std::vector<int> query_tok;                                                       // compact query -> its token
-  Eigen::Matrix<uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> allowed;  // [nq, nt] actor mask
+  // The actor's keys: the tokens some activated AV observes (DVC; the keys and values of the others
+  // would never be read), every token (CVC). query_key: the key of each query's own token.
+  std::vector<int> key_tok, query_key;
+  Eigen::Matrix<uint8_t, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> allowed;  // [nq, nk] actor mask
   Mat<T> F, emb_h, emb_a, X0;
   std::vector<BlockCache<T>> actor, critic;
   Mat<T> q_out, q_final, logits;  // logits [nq, actions], masked actions = -inf
@@ -107,8 +110,13 @@ class ActorCritic {
   void backward(const T* params, T* grads, const SampleView& s, const SampleCache<T>& c, const Mat<T>& dlogits,
                 T dvalue) const;
 
-  // Multiply-adds of one forward pass for nt tokens and nq queries (for GFLOP/s figures).
-  double forward_flops(int nt, int nq) const;
+  // FLOPs (2 x multiply-adds) of one forward pass for nt tokens, nq queries and nk actor keys (-1: every
+  // token), for GFLOP/s figures; of the pass that filled c.
+  double forward_flops(int nt, int nq, int nk = -1) const;
+  double forward_flops(const SampleCache<T>& c) const {
+    return forward_flops(static_cast<int>(c.token_row.size()), static_cast<int>(c.query_slot.size()),
+                         static_cast<int>(c.key_tok.size()));
+  }
 
  private:
   LinearIdx add_linear(const std::string& name, int in, int out);

@@ -4,6 +4,7 @@
 #pragma once
 #include <cmath>
 #include <limits>
+#include <type_traits>
 #include <vector>
 
 #include "rl/nn/tensor.hpp"
@@ -98,11 +99,34 @@ struct AttentionCache {
   std::vector<Mat<T>> P;  // per head [nq, nk]
 };
 
+// The mask of self-attention in which every query may attend every key (no mask is built or read).
+struct AllKeys {};
+
+// Row-wise softmax of the scaled scores S, in place, over the allowed keys only: masked entries are
+// exactly 0. Whole-matrix array expressions, so that Eigen vectorises the exp (a scalar loop with a
+// branch per entry was a third of training time).
+template <class T, class Mask>
+void masked_softmax_rows(Mat<T>& S, T scale, const Mask& allowed) {
+  constexpr bool kAll = std::is_same_v<Mask, AllKeys>;
+  if constexpr (kAll) {
+    S *= scale;
+  } else {
+    S = (allowed.array() != typename Mask::Scalar(0)).select(S.array() * scale, -std::numeric_limits<T>::infinity());
+  }
+  const ColVec<T> mx = S.rowwise().maxCoeff();
+  S.array().colwise() -= mx.array();
+  S = S.array().exp();  // on a plain matrix: Eigen's packet exp (a broadcast expression fell back to libm)
+  // exp(-inf) may come out as a denormal, not 0, from a vectorised exp: masked keys are zeroed.
+  if constexpr (!kAll) S = (allowed.array() != typename Mask::Scalar(0)).select(S.array(), T(0));
+  const ColVec<T> inv = S.rowwise().sum().cwiseInverse();
+  S.array().colwise() *= inv.array();
+}
+
 template <class T, class Mask>
 void attention_forward(Mat<T>& out, AttentionCache<T>& c, const Mat<T>& q, const Mat<T>& kv, const Mask& allowed,
                        const AttentionParams<T>& p, int heads) {
   const int d = static_cast<int>(q.cols()), dh = d / heads;
-  const int nq = static_cast<int>(q.rows()), nk = static_cast<int>(kv.rows());
+  const int nq = static_cast<int>(q.rows());
   const T scale = T(1) / std::sqrt(T(dh));
   linear_forward(c.Q, q, p.Wq, p.bq);
   linear_forward(c.K, kv, p.Wk, p.bk);
@@ -112,21 +136,7 @@ void attention_forward(Mat<T>& out, AttentionCache<T>& c, const Mat<T>& q, const
   for (int h = 0; h < heads; ++h) {
     Mat<T>& P = c.P[h];
     P.noalias() = c.Q.middleCols(h * dh, dh) * c.K.middleCols(h * dh, dh).transpose();
-    for (int i = 0; i < nq; ++i) {
-      T mx = -std::numeric_limits<T>::infinity();
-      for (int j = 0; j < nk; ++j) {
-        if (allowed(i, j)) {
-          P(i, j) *= scale;
-          mx = std::max(mx, P(i, j));
-        }
-      }
-      T sum = 0;
-      for (int j = 0; j < nk; ++j) {
-        P(i, j) = allowed(i, j) ? std::exp(P(i, j) - mx) : T(0);
-        sum += P(i, j);
-      }
-      P.row(i) /= sum;
-    }
+    masked_softmax_rows(P, scale, allowed);
     c.ctx.middleCols(h * dh, dh).noalias() = P * c.V.middleCols(h * dh, dh);
   }
   linear_forward(out, c.ctx, p.Wo, p.bo);

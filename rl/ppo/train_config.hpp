@@ -22,6 +22,16 @@ struct CollapseGuard {
 // Version of run.json / the trainer state; a run of another version is not resumed.
 constexpr int kRunFormat = 2;
 
+// The trainer's network: the paper's actor, and the critic at half its width (--critic-d 32
+// --critic-ff 64). Measured (issue 18, docs/tuning.md): 1.35x the training rate with 2 threads, and
+// the same learning as the actor-sized critic over the main job's 40 iterations.
+inline nn::ModelConfig trainer_model_defaults() {
+  nn::ModelConfig m;
+  m.critic_d = 32;
+  m.critic_ff = 64;
+  return m;
+}
+
 struct TrainConfig {
   std::string map = "lane_drop";
   uint64_t seed = 8715736;  // the first of the paper's seeds
@@ -41,7 +51,7 @@ struct TrainConfig {
   double init_full_speed_prob = 0.95;
   CollapseGuard collapse;
   EnvConfig env;             // AV share, observation range, reward, episodes
-  nn::ModelConfig model;
+  nn::ModelConfig model = trainer_model_defaults();
   nn::AdamConfig adam;
   nn::PpoCoefficients ppo;
 };

@@ -9,6 +9,16 @@
 
 namespace fastsim::rl {
 
+// Where an iteration's wall time went. The rollout's parts are sequential phases (wall seconds); the
+// update's forward and backward are thread-seconds, so their shares of the update split its wall time.
+struct IterationTiming {
+  double rollout_s = 0.0, sim_s = 0.0, act_s = 0.0;  // act: the network's forward passes in the rollout
+  double nc_reference_s = 0.0;                       // the collapse guard's uncontrolled episodes
+  double update_s = 0.0, optimiser_s = 0.0;          // optimiser: gradient clip + Adam
+  double update_forward_thread_s = 0.0, update_backward_thread_s = 0.0;
+  double forward_flops = 0.0;  // of one forward pass per rollout sample, summed (ActorCritic::forward_flops)
+};
+
 struct IterationLog {
   int iteration = 0;
   long long env_steps = 0;
@@ -25,7 +35,9 @@ struct IterationLog {
   int updates = 0;                      // minibatch steps taken (fewer than epochs x minibatches: KL stop)
   double decisions_with_avs = 0.0;      // fraction of samples with at least one activated AV
   double avs_per_decision = 0.0;        // activated AVs per sample
+  double vehicles_per_decision = 0.0;   // existing vehicles (tokens) per sample
   std::array<double, kActions> action_share{};  // among activated AVs' decisions in the rollout
+  IterationTiming timing;                       // not in train.csv (machine-dependent)
 };
 
 extern const char* const kTrainCsvHeader;

@@ -22,6 +22,9 @@
 namespace fastsim::rl {
 namespace {
 
+using Clock = std::chrono::steady_clock;
+double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
 // The head's weights start at this fraction of their Xavier scale (so that the prior sets the first
 // policy); the value head too, so that the first values are near 0 in normalised units instead of
 // O(number of vehicles) through the sum pooling.
@@ -141,6 +144,7 @@ Trainer::Trainer(const Map& map, const RouteTable& routes, TrainConfig cfg, std:
   for (auto* v : {&s_logp_, &s_value_, &s_reward_, &s_final_value_, &s_adv_, &s_ret_}) v->assign(n, 0.0);
   s_trunc_.assign(n, 0);
   s_num_avs_.assign(n, 0);
+  s_num_tokens_.assign(n, 0);
   std::error_code ec;
   std::filesystem::create_directories(out_dir_, ec);
   if (ec) throw InputError(out_dir_ + ": cannot create the run directory");
@@ -188,14 +192,17 @@ void Trainer::rollout(IterationLog& log) {
   std::vector<uint8_t> trunc(B);
   std::vector<int32_t> actions(static_cast<size_t>(B) * N);
   std::vector<nn::SampleCache<float>> caches(B);
+  std::vector<double> step_flops(B, 0.0);
   std::vector<EpisodeId> running(B), finished;
   // The critic predicts normalised returns; GAE works in the returns' own units.
   const double v_shift = cfg_.value_norm ? returns_.mean : 0.0, v_scale = cfg_.value_norm ? returns_.std() : 1.0;
   double reward_sum = 0.0, throughput_sum = 0.0;
   int with_avs = 0;
-  long long av_decisions = 0;
+  long long av_decisions = 0, tokens = 0;
   std::array<long long, kActions> counts{};
+  const auto rollout_t0 = Clock::now();
   for (int t = 0; t < T; ++t) {
+    auto t0 = Clock::now();
 #pragma omp parallel for schedule(static)
     for (int b = 0; b < B; ++b) {
       const int i = t * B + b;
@@ -212,10 +219,16 @@ void Trainer::rollout(IterationLog& log) {
       s_logp_[i] = d.logp;
       s_value_[i] = v_shift + v_scale * d.value;
       s_num_avs_[i] = d.num_avs;
+      s_num_tokens_[i] = static_cast<int>(caches[b].token_row.size());
+      step_flops[b] = model_.forward_flops(caches[b]);
     }
+    log.timing.act_s += seconds_since(t0);
+    t0 = Clock::now();
     for (int b = 0; b < B; ++b) running[b] = venv_.env(b).episode();
     const BatchView fin = final_obs_.view();
     venv_.step(actions.data(), rewards.data(), trunc.data(), obs_.view(), &fin);
+    log.timing.sim_s += seconds_since(t0);
+    t0 = Clock::now();
 #pragma omp parallel for schedule(static)
     for (int b = 0; b < B; ++b) {
       const int i = t * B + b;
@@ -227,11 +240,14 @@ void Trainer::rollout(IterationLog& log) {
         s_final_value_[i] = v_shift + v_scale * caches[b].value;
       }
     }
+    log.timing.act_s += seconds_since(t0);
     for (int b = 0; b < B; ++b) {
       const int i = t * B + b;
       reward_sum += rewards[b];
       with_avs += s_num_avs_[i] > 0;
       av_decisions += s_num_avs_[i];
+      tokens += s_num_tokens_[i];
+      log.timing.forward_flops += step_flops[b];
       for (int k = 0; k < N; ++k)
         if (s_actions_[static_cast<size_t>(i) * N + k] >= 0) ++counts[s_actions_[static_cast<size_t>(i) * N + k]];
       if (trunc[b] && venv_.env(b).last_episode().valid) {
@@ -244,11 +260,13 @@ void Trainer::rollout(IterationLog& log) {
   // Bootstrap from the state after the last step; GAE per environment, cut at truncations (which
   // bootstrap from the final state of their episode instead).
   std::vector<double> boot(B);
+  const auto boot_t0 = Clock::now();
 #pragma omp parallel for schedule(static)
   for (int b = 0; b < B; ++b) {
     model_.forward(params_.data(), sample_view(obs_.view().at(b), C, N), caches[b]);
     boot[b] = v_shift + v_scale * caches[b].value;
   }
+  log.timing.act_s += seconds_since(boot_t0);
   compute_gae({B, T, &s_reward_, &s_value_, &s_trunc_, &s_final_value_, &boot}, cfg_.gamma, cfg_.lambda, s_adv_,
               s_ret_);
   // How much of the returns' variance the rollout's values explained (1: all, 0: no better than the mean).
@@ -273,12 +291,16 @@ void Trainer::rollout(IterationLog& log) {
   log.episode_throughput_pct = log.episodes_finished > 0 ? throughput_sum / log.episodes_finished : -1.0;
   log.decisions_with_avs = static_cast<double>(with_avs) / (B * T);
   log.avs_per_decision = static_cast<double>(av_decisions) / (B * T);
+  log.vehicles_per_decision = static_cast<double>(tokens) / (B * T);
   for (int a = 0; a < kActions; ++a)
     log.action_share[a] = av_decisions > 0 ? static_cast<double>(counts[a]) / av_decisions : 0.0;
   env_steps_ += static_cast<long long>(B) * T;
   episodes_total_ += log.episodes_finished;
   log.episodes_total = episodes_total_;
+  log.timing.rollout_s = seconds_since(rollout_t0);
+  const auto nc_t0 = Clock::now();
   if (cfg_.collapse.on) uncontrolled_reference(finished, log);
+  log.timing.nc_reference_s = seconds_since(nc_t0);
 }
 
 void Trainer::uncontrolled_reference(const std::vector<EpisodeId>& finished, IterationLog& log) const {
@@ -325,6 +347,8 @@ void Trainer::update(IterationLog& log) {
   long long counted = 0, av_counted = 0, av_last_epoch = 0;
   int updates = 0;
   bool stop = false;
+  const auto update_t0 = Clock::now();
+  nn::GradTiming grad_timing;
   for (int epoch = 0; epoch < cfg_.epochs && !stop; ++epoch) {
     kl_last_epoch = 0.0;
     av_last_epoch = 0;
@@ -346,7 +370,7 @@ void Trainer::update(IterationLog& log) {
             return nn::ppo_loss<float>(c, stored(i), tgt, cfg_.ppo, kActions, policy_scale, 1.0 / size, &dl, &dv,
                                        &terms[i]);
           },
-          grads_.data());
+          grads_.data(), &grad_timing);
       double kl_mb = 0.0;
       for (int k = begin; k < end; ++k) {
         const int i = order[k];
@@ -367,6 +391,7 @@ void Trainer::update(IterationLog& log) {
         stop = true;
         break;
       }
+      const auto opt_t0 = Clock::now();
       const double norm = nn::clip_grad_norm(grads_.data(), grads_.size(), cfg_.adam.max_grad_norm);
       if (!std::isfinite(loss) || !std::isfinite(norm)) {
         const bool have = std::filesystem::exists(checkpoint_path());
@@ -375,6 +400,7 @@ void Trainer::update(IterationLog& log) {
                          (have ? checkpoint_path() : std::string("none")));
       }
       nn::adam_update(params_.data(), grads_.data(), grads_.size(), adam_, cfg_.adam);
+      log.timing.optimiser_s += seconds_since(opt_t0);
       gnorm += norm;
       ++updates;
     }
@@ -391,6 +417,9 @@ void Trainer::update(IterationLog& log) {
   log.kl_per_av = av_last_epoch ? kl_last_epoch / av_last_epoch : 0.0;
   log.grad_norm = updates ? gnorm / updates : 0.0;
   log.updates = updates;
+  log.timing.update_s = seconds_since(update_t0);
+  log.timing.update_forward_thread_s = grad_timing.forward_s;
+  log.timing.update_backward_thread_s = grad_timing.backward_s;
 }
 
 IterationLog Trainer::iterate() {

@@ -89,7 +89,7 @@ class Trainer {
   std::vector<double> s_logp_av_;  // [T x B x N] each slot's log-probability when sampled
   std::vector<double> s_logp_, s_value_, s_reward_, s_final_value_, s_adv_, s_ret_;
   std::vector<uint8_t> s_trunc_;
-  std::vector<int> s_num_avs_;
+  std::vector<int> s_num_avs_, s_num_tokens_;  // activated AVs and existing vehicles per sample
   nn::SampleView stored(int i) const;
 };
 

@@ -342,3 +342,26 @@ TEST_CASE("a batched update is bit-identical with 1 and 2 threads", "[property][
   REQUIRE(one.size() == two.size());
   CHECK(std::memcmp(one.data(), two.data(), one.size() * sizeof(float)) == 0);
 }
+
+TEST_CASE("DVC projects keys and values only for tokens some activated AV observes; CVC for all", "[unit][nn]") {
+  for (ActorVariant v : {ActorVariant::DVC, ActorVariant::CVC}) {
+    ActorCritic<double> model(small(v));
+    std::vector<double> p(model.num_params());
+    model.init(p.data(), 4);
+    const RandomSample rs(12, 4, 9, 2, 77);
+    SampleCache<double> c;
+    model.forward(p.data(), rs.view(), c);
+    const int nt = static_cast<int>(c.token_row.size()), nq = static_cast<int>(c.query_slot.size());
+    REQUIRE(nq == 2);
+    std::vector<int> expected;
+    for (int t = 0; t < nt; ++t) {
+      bool seen = v == ActorVariant::CVC;
+      for (int i = 0; i < nq; ++i) seen = seen || rs.obs_mask[c.query_slot[i] * rs.C + c.token_row[t]] > 0;
+      if (seen) expected.push_back(t);
+    }
+    CHECK(c.key_tok == expected);
+    if (v == ActorVariant::DVC) CHECK(static_cast<int>(c.key_tok.size()) < nt);  // the sample hides some
+    for (int i = 0; i < nq; ++i) CHECK(c.key_tok[c.query_key[i]] == c.query_tok[i]);
+    CHECK(c.actor[0].kv_in.rows() == static_cast<int>(expected.size()));
+  }
+}
