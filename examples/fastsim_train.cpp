@@ -68,6 +68,11 @@ int main(int argc, char** argv) {
   app.add_option("--clip", c.ppo.clip, "PPO clip range")->capture_default_str();
   app.add_option("--vf-coef", c.ppo.value_coef, "Value-loss coefficient")->capture_default_str();
   app.add_option("--ent-coef", c.ppo.entropy_coef, "Entropy coefficient")->capture_default_str();
+  app.add_option("--lr-final", c.lr_final,
+                 "Learning rate at the last of --iterations, linear from --lr (default: constant --lr; a resume with more "
+                 "--iterations stretches the schedule)");
+  app.add_option("--ent-coef-final", c.entropy_coef_final,
+                 "Entropy coefficient at the last of --iterations, linear from --ent-coef (default: constant)");
   app.add_option("--max-grad-norm", c.adam.max_grad_norm, "Global gradient-norm clip")->capture_default_str();
   app.add_option("--ratio", ratio,
                  "PPO probability ratio: per_av (each activated AV's own ratio is clipped) or joint (the "

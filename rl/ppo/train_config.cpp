@@ -53,6 +53,8 @@ nlohmann::json to_json(const TrainConfig& c) {
               {"value_coef", c.ppo.value_coef},
               {"entropy_coef", c.ppo.entropy_coef},
               {"ratio", c.ppo.ratio == nn::RatioForm::PerAv ? "per_av" : "joint"}};
+  auto or_null = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
+  j["schedules"] = {{"lr_final", or_null(c.lr_final)}, {"entropy_coef_final", or_null(c.entropy_coef_final)}};
   return j;
 }
 
@@ -122,6 +124,16 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
     c.ppo.value_coef = p.at("value_coef").get<double>();
     c.ppo.entropy_coef = p.at("entropy_coef").get<double>();
     c.ppo.ratio = one_of(p, "ratio", {"per_av", "joint"}) == "joint" ? nn::RatioForm::Joint : nn::RatioForm::PerAv;
+    // Runs from before the schedules: constant.
+    if (j.contains("schedules")) {
+      auto final_of = [&](const char* key) -> std::optional<double> {
+        const auto& v = j.at("schedules").at(key);
+        if (v.is_null()) return std::nullopt;
+        return v.get<double>();
+      };
+      c.lr_final = final_of("lr_final");
+      c.entropy_coef_final = final_of("entropy_coef_final");
+    }
   } catch (const nlohmann::json::exception& e) {
     throw InputError(src + ": malformed run description: " + e.what());
   }

@@ -2,6 +2,7 @@
 #pragma once
 #include <cstdint>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 
 #include "rl/env_config.hpp"
@@ -49,6 +50,8 @@ struct TrainConfig {
   // actions allowed: the first policy drives like no control and explores around it. The head starts
   // at 1 % of its Xavier scale so that this prior, not random weights, sets the first policy.
   double init_full_speed_prob = 0.95;
+  // Linear schedules (rl/ppo/schedule.hpp): the value at the run's last iteration; none = constant.
+  std::optional<double> lr_final, entropy_coef_final;
   CollapseGuard collapse;
   EnvConfig env;             // AV share, observation range, reward, episodes
   nn::ModelConfig model = trainer_model_defaults();

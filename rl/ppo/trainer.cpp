@@ -16,6 +16,7 @@
 #include "rl/ppo/advantages.hpp"
 #include "rl/ppo/evaluate.hpp"
 #include "rl/ppo/policy.hpp"
+#include "rl/ppo/schedule.hpp"
 #include "sim/atomic_file.hpp"
 #include "sim/error.hpp"
 
@@ -76,6 +77,9 @@ TrainConfig validated(TrainConfig c) {
   if (!(c.gamma > 0 && c.gamma <= 1) || !(c.lambda >= 0 && c.lambda <= 1))
     fail("gamma must be in (0, 1], lambda in [0, 1]");
   if (!(c.adam.lr > 0 && std::isfinite(c.adam.lr))) fail("--lr must be a finite number > 0");
+  if (c.lr_final && !(*c.lr_final > 0 && std::isfinite(*c.lr_final))) fail("--lr-final must be a finite number > 0");
+  if (c.entropy_coef_final && !(*c.entropy_coef_final >= 0 && std::isfinite(*c.entropy_coef_final)))
+    fail("--ent-coef-final must be a finite number >= 0");
   if (!(c.env.av_share > 0 && c.env.av_share <= 1)) fail("--av-share must be in (0, 1]: the policy needs AVs");
   if (!(c.env.obs_range_m > 0)) fail("--obs-range must be positive");
   if (!(c.init_full_speed_prob > 0 && c.init_full_speed_prob < 1)) fail("--init-full-speed-prob must be in (0, 1)");
@@ -349,6 +353,12 @@ void Trainer::update(IterationLog& log) {
   bool stop = false;
   const auto update_t0 = Clock::now();
   nn::GradTiming grad_timing;
+  nn::AdamConfig adam = cfg_.adam;
+  nn::PpoCoefficients ppo = cfg_.ppo;
+  adam.lr = linear_schedule(cfg_.adam.lr, cfg_.lr_final, iteration_, cfg_.iterations);
+  ppo.entropy_coef = linear_schedule(cfg_.ppo.entropy_coef, cfg_.entropy_coef_final, iteration_, cfg_.iterations);
+  log.lr = adam.lr;
+  log.entropy_coef = ppo.entropy_coef;
   for (int epoch = 0; epoch < cfg_.epochs && !stop; ++epoch) {
     kl_last_epoch = 0.0;
     av_last_epoch = 0;
@@ -367,7 +377,7 @@ void Trainer::update(IterationLog& log) {
             const int i = order[begin + k];
             const nn::PpoTarget tgt{&s_actions_[static_cast<size_t>(i) * N], s_logp_[i], s_adv_[i],
                                     (s_ret_[i] - v_shift) / v_scale, &s_logp_av_[static_cast<size_t>(i) * N]};
-            return nn::ppo_loss<float>(c, stored(i), tgt, cfg_.ppo, kActions, policy_scale, 1.0 / size, &dl, &dv,
+            return nn::ppo_loss<float>(c, stored(i), tgt, ppo, kActions, policy_scale, 1.0 / size, &dl, &dv,
                                        &terms[i]);
           },
           grads_.data(), &grad_timing);
@@ -399,7 +409,7 @@ void Trainer::update(IterationLog& log) {
                          " (loss or gradient is NaN/Inf); last good checkpoint: " +
                          (have ? checkpoint_path() : std::string("none")));
       }
-      nn::adam_update(params_.data(), grads_.data(), grads_.size(), adam_, cfg_.adam);
+      nn::adam_update(params_.data(), grads_.data(), grads_.size(), adam_, adam);
       log.timing.optimiser_s += seconds_since(opt_t0);
       gnorm += norm;
       ++updates;

@@ -6,6 +6,7 @@
 
 #include "rl/nn/checkpoint.hpp"
 #include "rl/ppo/evaluate.hpp"
+#include "rl/ppo/schedule.hpp"
 #include "rl/ppo/trainer.hpp"
 #include "sim/error.hpp"
 #include "tests/test_helpers.hpp"
@@ -182,4 +183,48 @@ TEST_CASE("large returns: the value loss stays O(1) and the policy's per-AV KL b
   double raw_max = 0.0;
   for (const IterationLog& l : logs) raw_max = std::max(raw_max, l.value_loss);
   CHECK(raw_max > 100.0 * kMaxNormalisedValueLoss);
+}
+
+TEST_CASE("linear schedules: start at the first iteration, end at the last, constant without an end", "[unit][ppo]") {
+  CHECK(linear_schedule(3e-4, std::nullopt, 5, 10) == 3e-4);
+  CHECK(linear_schedule(3e-4, 1e-4, 0, 5) == 3e-4);
+  CHECK(linear_schedule(3e-4, 1e-4, 4, 5) == Approx(1e-4).epsilon(1e-12));
+  CHECK(linear_schedule(0.01, 0.0, 1, 5) == Approx(0.0075).epsilon(1e-12));  // a quarter of the way
+  CHECK(linear_schedule(0.01, 0.0, 9, 5) == 0.0);                            // a resumed run beyond its end
+  CHECK(linear_schedule(0.01, 0.0, 0, 1) == 0.01);                           // one iteration: the start
+}
+
+TEST_CASE("scheduled learning rate and entropy: logged per iteration, kept in run.json, resumed exactly",
+          "[scenario][ppo][determinism]") {
+  const test::LoadedMap& m = test::loaded_map("lane_drop");
+  TrainConfig c = tiny();
+  c.lr_final = 1e-4;
+  c.entropy_coef_final = 0.0;
+  const std::string a = fresh_dir("sched_straight"), b = fresh_dir("sched_resumed");
+  std::vector<double> lr, ent;
+  Trainer straight(m.map, m.routes, c, a, false);
+  straight.run([&](const IterationLog& log) {
+    lr.push_back(log.lr);
+    ent.push_back(log.entropy_coef);
+  });
+  REQUIRE(lr.size() == 4);
+  CHECK(lr[0] == Approx(3e-4));
+  CHECK(lr[1] == Approx(3e-4 - 2e-4 / 3));
+  CHECK(lr[3] == Approx(1e-4));
+  CHECK(ent[0] == Approx(c.ppo.entropy_coef));
+  CHECK(ent[3] == 0.0);
+  std::ifstream in(a + "/run.json");
+  const TrainConfig back = train_config_from_json(nlohmann::json::parse(in), a + "/run.json");
+  CHECK(back.lr_final == c.lr_final);
+  CHECK(back.entropy_coef_final == c.entropy_coef_final);
+  {
+    // Stopped after the checkpoint of iteration 2, as an interrupted run, then resumed.
+    std::atomic<bool> stop{false};
+    Trainer first(m.map, m.routes, c, b, false);
+    first.run([&](const IterationLog& log) { stop = log.iteration == 2; }, &stop);
+    CHECK(first.iteration() == 2);
+  }
+  Trainer resumed(m.map, m.routes, c, b, true);
+  resumed.run(nullptr);
+  CHECK(std::memcmp(resumed.params().data(), straight.params().data(), straight.params().size() * sizeof(float)) == 0);
 }
