@@ -80,7 +80,6 @@ nlohmann::json to_json(const RunOptions& o, const Metrics& m) {
   j["mean_speed_mps"] = m.mean_speed_mps;
   j["mean_delay_s"] = m.mean_delay_s;
   j["collisions"] = m.collisions;
-  j["teleports"] = m.teleports;
   j["dead_end_overruns"] = m.dead_end_overruns;
   nlohmann::json groups = nlohmann::json::object();
   for (const auto& [g, q] : m.travel_time_by_group_s)
@@ -115,7 +114,7 @@ void print_table(const RunOptions& o, const Metrics& m) {
               m.waiting_at_end + m.on_road_at_end, m.waiting_at_end, m.on_road_at_end);
   std::printf("  %-28s %10.2f m/s\n", "mean speed", m.mean_speed_mps);
   std::printf("  %-28s %10.1f s\n", "mean delay", m.mean_delay_s);
-  std::printf("  %-28s %10lld / %lld\n", "collisions / teleports", m.collisions, m.teleports);
+  std::printf("  %-28s %10lld\n", "collisions", m.collisions);
   std::printf("  %-14s %9s %10s %8s %8s %8s\n", "group", "released", "through %", "q25 s", "median s", "q75 s");
   for (const auto& [g, t] : m.throughput_by_group_pct) {
     const auto it = m.travel_time_by_group_s.find(g);

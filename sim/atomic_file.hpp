@@ -1,23 +1,32 @@
-// Outputs are written atomically: into a temporary file beside the target, renamed on commit.
-// An interrupted run leaves the previous file (or none), never a half-written one.
+// Outputs are written atomically: into a temporary file beside the target, renamed on commit. An
+// interrupted run leaves the previous file (or none), never a half-written one. Only regular files
+// are replaced that way: a symlink keeps pointing where it did (its target is replaced), a device or a
+// FIFO (/dev/null, a named pipe) is written through, and "-" or /dev/stdout is standard output.
 #pragma once
 #include <fstream>
+#include <ostream>
 #include <string>
 
 namespace fastsim {
 
 class AtomicFile {
  public:
-  explicit AtomicFile(const std::string& path);  // throws InputError if the file cannot be created
-  ~AtomicFile();                                 // an uncommitted file is removed
+  // Throws InputError if the output cannot be created (or the path is a directory).
+  explicit AtomicFile(const std::string& path);
+  ~AtomicFile();  // an uncommitted temporary file is removed
   AtomicFile(const AtomicFile&) = delete;
   AtomicFile& operator=(const AtomicFile&) = delete;
-  std::ofstream& stream() { return out_; }
+  std::ostream& stream() { return out_; }
   void commit();  // flush, close, rename onto the target; throws InputError on failure
 
  private:
-  std::string path_, tmp_;
-  std::ofstream out_;
+  enum class Mode { Replace, WriteThrough, Stdout };
+  std::string path_;    // as given, for messages
+  std::string target_;  // the regular file replaced (symlinks followed), or the file written through
+  std::string tmp_;
+  Mode mode_ = Mode::Replace;
+  std::ofstream file_;
+  std::ostream out_{nullptr};
   bool committed_ = false;
 };
 

@@ -11,7 +11,7 @@ FcdWriter::FcdWriter(const std::string& path) : file_(std::make_unique<AtomicFil
 }
 
 void FcdWriter::write_step(const World& w, double step_time_s) {
-  std::ofstream& out = file_->stream();
+  std::ostream& out = file_->stream();
   char buf[320];
   std::snprintf(buf, sizeof buf, "    <timestep time=\"%.2f\">\n", step_time_s);
   out << buf;

@@ -87,7 +87,6 @@ void MetricsAccumulator::add(const Network& net, const Scenario& sc, const Route
   speed_sum_ += stats.speed_sum_mps;
   vehicle_steps_ += stats.vehicle_steps;
   m_.collisions += stats.collisions;
-  m_.teleports += stats.teleports;
   m_.dead_end_overruns += stats.dead_end_overruns;
 }
 

@@ -1,5 +1,5 @@
 // Metrics of §8 over one or more finished episodes: throughput, outflow, travel times per group,
-// T_wait, mean speed and delay, and the collision / teleport counters.
+// T_wait, mean speed and delay, and the collision counter.
 #pragma once
 #include <map>
 #include <string>
@@ -30,7 +30,6 @@ struct Metrics {
   double mean_speed_mps = 0.0;
   double mean_delay_s = 0.0;  // travel time minus free-flow time at the vehicle's desired speed
   long long collisions = 0;
-  long long teleports = 0;
   long long dead_end_overruns = 0;
 };
 

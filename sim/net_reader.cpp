@@ -191,8 +191,11 @@ Point Network::position_at(int lane_idx, double pos_m, double* heading_rad) cons
   return {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)};
 }
 
+namespace {
+Network network_from_document(const pugi::xml_document& doc, const std::string& path);
+}  // namespace
+
 Network read_net_xml(const std::string& path) {
-  Reader r{path};
   pugi::xml_document doc;
   const pugi::xml_parse_result res = doc.load_file(path.c_str());
   if (!res) {
@@ -200,6 +203,21 @@ Network read_net_xml(const std::string& path) {
       throw InputError(path + ": cannot open network file");
     throw InputError(path + ": malformed XML at byte " + std::to_string(res.offset) + ": " + res.description());
   }
+  return network_from_document(doc, path);
+}
+
+Network parse_net_xml(const std::string& text, const std::string& source) {
+  pugi::xml_document doc;
+  const pugi::xml_parse_result res = doc.load_buffer(text.data(), text.size());
+  if (!res)
+    throw InputError(source + ": malformed XML at byte " + std::to_string(res.offset) + ": " + res.description());
+  return network_from_document(doc, source);
+}
+
+namespace {
+
+Network network_from_document(const pugi::xml_document& doc, const std::string& path) {
+  Reader r{path};
   const pugi::xml_node net = doc.child("net");
   if (!net) r.fail("no <net> root element (is this a SUMO .net.xml?)");
 
@@ -444,5 +462,7 @@ Network read_net_xml(const std::string& path) {
     }
   return nw;
 }
+
+}  // namespace
 
 }  // namespace fastsim

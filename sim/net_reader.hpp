@@ -8,5 +8,7 @@
 namespace fastsim {
 
 Network read_net_xml(const std::string& path);
+// The same from the text of a .net.xml; `source` names it in errors.
+Network parse_net_xml(const std::string& text, const std::string& source);
 
 }  // namespace fastsim

@@ -10,7 +10,7 @@ namespace fastsim {
 void write_rou_xml(const std::string& path, const Scenario& sc, const Network& net,
                    const std::array<VehicleType, kNumVehicleKinds>& types, const std::vector<TripSpec>& trips) {
   AtomicFile file(path);
-  std::ofstream& out = file.stream();
+  std::ostream& out = file.stream();
   char buf[512];
   out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- fastsim episode of map " << sc.name << " -->\n<routes>\n";
   for (const VehicleType& t : types) {

@@ -58,8 +58,10 @@ int Scenario::entry_of_route(int route) const {
   return static_cast<int>(it - entry_edges.begin());
 }
 
+// The checks of read_scenario on parsed JSON.
+Scenario scenario_from_json(const json& j, const std::string& path, const Network& net);
+
 Scenario read_scenario(const std::string& path, const Network& net) {
-  Fields f{path};
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open scenario file");
   json j;
@@ -68,6 +70,21 @@ Scenario read_scenario(const std::string& path, const Network& net) {
   } catch (const json::parse_error& e) {
     throw InputError(path + ": malformed JSON: " + e.what());
   }
+  return scenario_from_json(j, path, net);
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& source, const Network& net) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::parse_error& e) {
+    throw InputError(source + ": malformed JSON: " + e.what());
+  }
+  return scenario_from_json(j, source, net);
+}
+
+Scenario scenario_from_json(const json& j, const std::string& path, const Network& net) {
+  Fields f{path};
   Scenario sc;
   sc.source_file = path;
   sc.name = f.str(j, "map", "scenario");

@@ -58,6 +58,8 @@ struct Scenario {
 // Reads and checks a scenario against its network: every edge exists, consecutive route edges are
 // connected, shares are positive and sum to 1.
 Scenario read_scenario(const std::string& path, const Network& net);
+// The same from the text of a scenario.json; `source` names it in errors.
+Scenario parse_scenario(const std::string& text, const std::string& source, const Network& net);
 
 // A map = its network and scenario, loaded from <maps_dir>/<name>/.
 struct Map {

@@ -37,7 +37,6 @@ struct StepStats {
   long long inserted = 0;
   long long left = 0;
   long long collisions = 0;         // pairs overlapping on a lane after a phase (must stay 0)
-  long long teleports = 0;          // fastsim never teleports; kept to mirror SUMO's report
   long long dead_end_overruns = 0;  // a vehicle driving past a dead end (must stay 0)
   double speed_sum_mps = 0.0;       // over vehicle-steps, for the mean speed
   long long vehicle_steps = 0;

@@ -72,6 +72,9 @@ add_test(NAME cli.alinea_bad_detector COMMAND ${EXPECT_ERROR} "detector edge '9'
 add_test(NAME cli.alinea_run COMMAND ${RUN} --map lane_drop --demand 2500 --duration 300 --controller alinea --json)
 set_tests_properties(cli.alinea_run PROPERTIES PASS_REGULAR_EXPRESSION "\"controller\": \"alinea\"")
 add_test(NAME cli.alinea_sweep_reproducible COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_reproducible.sh ${CMAKE_BINARY_DIR})
+add_test(NAME cli.outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/outputs.sh ${RUN} ${EVAL})
+add_test(NAME cli.soak_short COMMAND $<TARGET_FILE:fastsim-soak> --vehicle-steps 200000 --seed 3)
+set_tests_properties(cli.soak_short PROPERTIES PASS_REGULAR_EXPRESSION " 0 invariant violations")
 add_test(NAME cli.train_then_eval COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_then_eval.sh ${TRAIN} ${EVAL})
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "--demand")
 

@@ -103,7 +103,6 @@ void write_case_result(const std::string& path, const CaseResult& r) {
                     {"inserted_s", r.inserted_s},
                     {"exit_s", r.exit_s},
                     {"collisions", r.stats.collisions},
-                    {"teleports", r.stats.teleports},
                     {"vehicle_steps", r.stats.vehicle_steps},
                     {"speed_sum_mps", r.stats.speed_sum_mps},
                     {"step_wall_s", r.step_wall_s},
@@ -119,7 +118,6 @@ CaseResult read_case_result(const std::string& path) {
     r.inserted_s = j.at("inserted_s").get<std::vector<double>>();
     r.exit_s = j.at("exit_s").get<std::vector<double>>();
     r.stats.collisions = j.at("collisions");
-    r.stats.teleports = j.at("teleports");
     r.stats.vehicle_steps = j.at("vehicle_steps");
     r.stats.speed_sum_mps = j.at("speed_sum_mps");
     r.step_wall_s = j.at("step_wall_s");

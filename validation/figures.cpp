@@ -176,7 +176,6 @@ std::vector<Figure> condition_figures(const Map& map, const RouteTable& routes, 
     out.push_back(g);
   }
   out.push_back(zero_in_both("collisions", static_cast<double>(f.m.collisions), static_cast<double>(s.m.collisions)));
-  out.push_back(zero_in_both("teleports", static_cast<double>(f.m.teleports), static_cast<double>(s.m.teleports)));
   return out;
 }
 

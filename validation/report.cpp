@@ -76,7 +76,7 @@ void write_report(const std::string& dir, const ReportMeta& meta, const std::vec
     << "Command: `" << meta.command << "`  \n"
     << "SUMO: " << meta.sumo_version << "; car following: " << meta.car_follow << "; step " << meta.step_length_s
     << " s; " << meta.episodes << " evaluation episode(s) of " << meta.duration_s << " s per input rate; HVs only; "
-    << "teleports off; a collision is an overlap in both.\n\n"
+    << "teleports off in SUMO (fastsim does not model them); a collision is an overlap in both.\n\n"
     << "**" << t.pass << " PASS, " << t.fail << " FAIL, " << t.not_applicable << " n/a.** "
     << "Travel times count from the scheduled entry (waiting at the entry included); outflow after the "
        "warm-up; discharge = mean detector flow over 60 s intervals with a queue (a vehicle under "

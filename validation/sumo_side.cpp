@@ -69,7 +69,8 @@ CaseResult run_sumo_case(const CaseSpec& c, const Map& map, int num_trips) {
   try {
     std::vector<std::string> args = {"sumo", "-n", map.net_file, "-r", c.rou_file, "--begin", "0", "--end",
                                 std::to_string(c.duration_s), "--step-length", dt, "--seed", std::to_string(c.seed),
-                                // fastsim never teleports; a collision is an overlap, as in fastsim
+                                // teleports are not modelled in fastsim, so SUMO's are switched off;
+                                // a collision is an overlap, as in fastsim
                                 "--time-to-teleport", "-1", "--collision.action", "warn", "--collision.mingap-factor",
                                 "0", "--xml-validation", "never", "--no-step-log", "true", "--no-warnings", "true",
                                 "--duration-log.disable", "true"};
@@ -105,7 +106,6 @@ CaseResult run_sumo_case(const CaseSpec& c, const Map& map, int num_trips) {
       r.inserted_s[trip_id(id, num_trips)] = t - c.step_length_s;  // inserted at the start of the step
     for (const std::string& id : libsumo::Simulation::getArrivedIDList()) r.exit_s[trip_id(id, num_trips)] = t;
     r.stats.collisions += static_cast<long long>(libsumo::Simulation::getCollisions().size());
-    r.stats.teleports += libsumo::Simulation::getStartingTeleportNumber();
     obs.begin_step();
     for (const std::string& id : libsumo::Vehicle::getIDList()) {
       const double v = libsumo::Vehicle::getSpeed(id);

@@ -2,6 +2,7 @@
 #include "rl/nn/checkpoint.hpp"
 
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <iterator>
 
@@ -101,9 +102,18 @@ void save_checkpoint(const std::string& path, const Checkpoint& c) {
 }
 
 Checkpoint load_checkpoint(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec))
+    throw InputError(path + ": is a directory, not a checkpoint file (a run directory holds policy.bin and "
+                     "checkpoint.bin)");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path + ": cannot open checkpoint");
   const std::vector<uint8_t> bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw InputError(path + ": cannot read checkpoint");
+  return parse_checkpoint(bytes, path);
+}
+
+Checkpoint parse_checkpoint(const std::vector<uint8_t>& bytes, const std::string& path) {
   if (bytes.size() < sizeof kMagic + 8 || std::memcmp(bytes.data(), kMagic, sizeof kMagic) != 0)
     throw InputError(path + ": not a fastsim checkpoint (bad magic)");
   uint64_t stored = 0;

@@ -26,6 +26,8 @@ struct Checkpoint {
 
 void save_checkpoint(const std::string& path, const Checkpoint& ckpt);
 Checkpoint load_checkpoint(const std::string& path);
+// The checkpoint in `bytes` (a file's whole content); `source` names it in errors (InputError).
+Checkpoint parse_checkpoint(const std::vector<uint8_t>& bytes, const std::string& source);
 
 // Throws InputError unless the checkpoint's hyper-parameters and tensor shapes match `layout`.
 void check_matches(const Checkpoint& ckpt, const std::string& path, const ModelConfig& model,

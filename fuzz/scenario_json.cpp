@@ -1,0 +1,22 @@
+// libFuzzer harness: scenario.json against the lane drop's network (read once), then the route table
+// built from it, as load_map does. Any input must load or give an InputError.
+#include <cstddef>
+#include <cstdint>
+#include <string>
+
+#include "sim/error.hpp"
+#include "sim/net_reader.hpp"
+#include "sim/route_table.hpp"
+#include "sim/scenario.hpp"
+
+extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
+  static const fastsim::Network net = fastsim::read_net_xml(fastsim::maps_dir() + "/lane_drop/lane_drop.net.xml");
+  const std::string text(reinterpret_cast<const char*>(data), size);
+  try {
+    const fastsim::Scenario sc = fastsim::parse_scenario(text, "fuzz/scenario.json", net);
+    const fastsim::RouteTable routes = fastsim::build_route_table(net, sc);
+    (void)routes;
+  } catch (const fastsim::InputError&) {
+  }
+  return 0;
+}
