@@ -32,8 +32,21 @@ int main(int argc, char** argv) {
   app.add_option("--map", map_name, "Map (default: the map the policy was trained on)");
   app.add_option("--demand", demand_list, "Comma-separated input rates, veh/h (default: the map's four rates)");
   app.add_option("--controller", controller,
-                 "policy (needs --checkpoint), nc (no control) or alinea (ALINEA meters the map's meter light)")
-      ->check(CLI::IsMember({"policy", "nc", "alinea"}));
+                 "policy (needs --checkpoint), nc (no control), alinea (ALINEA meters the map's meter light) or "
+                 "av-hold (a hand-written rule, no learning: the activated AVs on --hold-edge stop while "
+                 "--hold-density-edge is dense)")
+      ->check(CLI::IsMember({"policy", "nc", "alinea", "av-hold"}));
+  AvHoldParams hold;
+  app.add_option("--hold-edge", hold.hold_edge, "av-hold: the edge whose activated AVs hold")->capture_default_str();
+  app.add_option("--hold-density-edge", hold.density_edge, "av-hold: the edge whose density switches the rule")
+      ->capture_default_str();
+  app.add_option("--hold-on", hold.on,
+                 "av-hold: the AVs hold once the density edge is this much covered by vehicles at 7.5 m each")
+      ->check(number_within(0, 1))
+      ->capture_default_str();
+  app.add_option("--hold-off", hold.off, "av-hold: ... and drive on once it is below this")
+      ->check(number_within(0, 1))
+      ->capture_default_str();
   AlineaOptions alinea;
   add_alinea_options(app, alinea);
   app.add_option("--episodes", episodes, "Evaluation episodes per rate (at most 20)")->capture_default_str();
@@ -55,8 +68,8 @@ int main(int argc, char** argv) {
     if (threads > 0) omp_set_num_threads(threads);
     if (controller.empty()) controller = checkpoint.empty() ? "nc" : "policy";
     if (controller == "policy" && checkpoint.empty()) throw InputError("--controller policy needs --checkpoint FILE");
-    if (controller == "alinea" && !checkpoint.empty())
-      throw InputError("--controller alinea runs without a policy; leave out --checkpoint");
+    if ((controller == "alinea" || controller == "av-hold") && !checkpoint.empty())
+      throw InputError("--controller " + controller + " runs without a policy; leave out --checkpoint");
     TrainConfig run;
     nn::Checkpoint ckpt;
     if (!checkpoint.empty()) {
@@ -112,16 +125,23 @@ int main(int argc, char** argv) {
       meter = {&alinea.params, alinea.detector_edge, alinea.detector_pos_m};
       control::AlineaMeter check(map, alinea.params, env.sim.step_length_s, alinea.detector_edge, alinea.detector_pos_m);  // errors now
     }
+    const bool hold_rule = controller == "av-hold";
+    if (hold_rule) AvHoldRule check(map, hold);  // errors now
+    const bool shows_actions = controller == "policy" || hold_rule;
     nlohmann::json out = nlohmann::json::array();
     if (!json)
       std::printf("%s%s on %s, %.0f %% AVs, %s, %d evaluation episodes of %.0f s per rate\n  %8s %10s %9s %9s %9s %9s %9s %6s%s\n",
-                  controller == "nc" ? "no control" : controller == "alinea" ? "ALINEA" : checkpoint.c_str(),
+                  controller == "nc"        ? "no control"
+                  : controller == "alinea"  ? "ALINEA"
+                  : hold_rule               ? ("AV hold rule (edge " + hold.hold_edge + " holds while edge " +
+                                 hold.density_edge + " is dense)").c_str()
+                                            : checkpoint.c_str(),
                   controller != "policy" ? "" : (sample ? " (sampled actions)" : " (greedy actions)"), map_name.c_str(),
                   env.av_share * 100, car_follow_name(env.sim.car_follow), episodes, duration_s, "veh/h", "through %", "T_wait s",
                   "tt q25", "tt med", "tt q75", "out veh/h", "coll",
-                  controller != "policy" ? "" : "   left right   v=0 v=.33 v=.66   v=1 (% of AV decisions)");
+                  !shows_actions ? "" : "   left right   v=0 v=.33 v=.66   v=1 (% of AV decisions)");
     for (double d : demands) {
-      const Evaluation ev = evaluate(map, routes, env, d, episodes, policy, meter);
+      const Evaluation ev = evaluate(map, routes, env, d, episodes, policy, meter, hold_rule ? &hold : nullptr);
       const Metrics& m = ev.metrics;
       static const char* const kActionNames[kActions] = {"left", "right", "speed_0", "speed_033", "speed_066",
                                                          "speed_1"};
@@ -157,6 +177,9 @@ int main(int argc, char** argv) {
                        {"detector_pos_m", alinea.detector_pos_m < 0 ? map.scenario.meter.detector_pos_m
                                                                     : alinea.detector_pos_m}};
       }
+      if (hold_rule)
+        j["av_hold"] = {{"hold_edge", hold.hold_edge}, {"density_edge", hold.density_edge}, {"on", hold.on},
+                        {"off", hold.off}, {"action_share", shares}};
       if (controller == "policy") {
         j["actions"] = sample ? "sampled" : "greedy";
         j["av_decisions"] = ev.decisions();
@@ -166,7 +189,7 @@ int main(int argc, char** argv) {
       if (!json) {
         std::printf("  %8.0f %10.1f %9.1f %9.1f %9.1f %9.1f %9.0f %6lld", d, m.throughput_pct, m.t_wait_s,
                     m.travel_time_s.q25, m.travel_time_s.median, m.travel_time_s.q75, m.outflow_vph, m.collisions);
-        if (controller == "policy")
+        if (shows_actions)
           for (int a = 0; a < kActions; ++a)
             std::printf(" %5.1f", ev.decisions() > 0 ? 100.0 * ev.action_counts[a] / ev.decisions() : 0.0);
         std::printf("\n");

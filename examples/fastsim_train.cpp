@@ -137,7 +137,7 @@ int main(int argc, char** argv) {
       nlohmann::json j;
       try {
         j = nlohmann::json::parse(in);
-      } catch (const nlohmann::json::parse_error& e) {
+      } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range (1e999)
         throw InputError(run_json + ": malformed JSON: " + e.what());
       }
       const int iterations = c.iterations;

@@ -1,6 +1,7 @@
 # The RL side: environment adapter (tensors, masks, actions, reward). Depends on sim, never the reverse.
 add_library(fastsim_rl
   activation.cpp
+  av_hold_rule.cpp
   env.cpp
   vec_env.cpp
 )

@@ -67,7 +67,7 @@ Scenario read_scenario(const std::string& path, const Network& net) {
   json j;
   try {
     j = json::parse(in);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number beyond double
     throw InputError(path + ": malformed JSON: " + e.what());
   }
   return scenario_from_json(j, path, net);
@@ -77,7 +77,7 @@ Scenario parse_scenario(const std::string& text, const std::string& source, cons
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number beyond double
     throw InputError(source + ": malformed JSON: " + e.what());
   }
   return scenario_from_json(j, source, net);
@@ -207,7 +207,7 @@ Map load_map(const std::string& name, const std::string& dir) {
   nlohmann::json j;
   try {
     j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::parse_error& e) {
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range (1e999)
     throw InputError(scenario_file.string() + ": malformed JSON: " + e.what());
   }
   if (!j.is_object() || !j.contains("net_file") || !j["net_file"].is_string())

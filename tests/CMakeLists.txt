@@ -71,6 +71,10 @@ add_test(NAME cli.alinea_bad_cycle COMMAND ${EXPECT_ERROR} "cycle bounds" ${RUN}
 add_test(NAME cli.alinea_bad_detector COMMAND ${EXPECT_ERROR} "detector edge '9'" ${RUN} --map lane_drop --demand 100 --controller alinea --alinea-detector-edge 9)
 add_test(NAME cli.alinea_run COMMAND ${RUN} --map lane_drop --demand 2500 --duration 300 --controller alinea --json)
 set_tests_properties(cli.alinea_run PROPERTIES PASS_REGULAR_EXPRESSION "\"controller\": \"alinea\"")
+# The AV hold rule (issue 19's room for AV control without learning).
+add_test(NAME cli.av_hold_bad_edge COMMAND ${EXPECT_ERROR} "--hold-edge: map lane_drop has no edge '9'" ${EVAL} --map lane_drop --controller av-hold --hold-edge 9)
+add_test(NAME cli.av_hold_eval COMMAND ${EVAL} --map lane_drop --controller av-hold --demand 2500 --episodes 1 --episode-duration 300 --json)
+set_tests_properties(cli.av_hold_eval PROPERTIES PASS_REGULAR_EXPRESSION "\"av_hold\"")
 add_test(NAME cli.alinea_sweep_reproducible COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sweep_reproducible.sh ${CMAKE_BINARY_DIR})
 add_test(NAME cli.outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/outputs.sh ${RUN} ${EVAL})
 add_test(NAME cli.soak_short COMMAND $<TARGET_FILE:fastsim-soak> --vehicle-steps 200000 --seed 3)

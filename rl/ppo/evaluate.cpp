@@ -14,11 +14,13 @@ namespace fastsim::rl {
 long long Evaluation::decisions() const { return std::accumulate(action_counts.begin(), action_counts.end(), 0LL); }
 
 Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& base, double demand_vph, int episodes,
-                    const PolicyRef& policy, const MeterRef& meter) {
+                    const PolicyRef& policy, const MeterRef& meter, const AvHoldParams* hold) {
   EnvConfig cfg = base;
   cfg.split = EpisodeSplit::Eval;
   cfg.eval_condition_vph = demand_vph;
-  cfg.control_avs = policy.model != nullptr;
+  if (policy.model && hold) throw InputError("evaluation: a policy and the AV hold rule cannot both drive the AVs");
+  cfg.control_avs = policy.model != nullptr || hold != nullptr;
+  if (hold) AvHoldRule check(map, *hold);  // its errors before any episode runs
   if (episodes < 1 || episodes > cfg.episodes.eval_size)
     throw InputError("the number of evaluation episodes must be within [1, " + std::to_string(cfg.episodes.eval_size) +
                      "]");
@@ -45,8 +47,14 @@ Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& b
       // The episode's own policy stream: the same episode samples the same way at any thread count.
       Rng rng(cfg.episodes.seed, episode_stream(env.episode()) ^ 0xE7A1);
       counts[e].fill(0);
+      std::unique_ptr<AvHoldRule> rule = hold ? std::make_unique<AvHoldRule>(map, *hold) : nullptr;
       bool done = false;
       while (!done) {
+        if (rule) {
+          rule->act(env, actions.data());
+          for (int32_t a : actions)
+            if (a >= 0) ++counts[e][a];
+        }
         if (policy.model) {
           env.observe(obs.view().at(0));
           act(*policy.model, policy.params, sample_view(obs.view().at(0), env.C(), env.N()), cache,

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "control/alinea.hpp"
+#include "rl/av_hold_rule.hpp"
 #include "rl/env.hpp"
 #include "rl/env_config.hpp"
 #include "rl/nn/actor_critic.hpp"
@@ -35,8 +36,9 @@ struct Evaluation {
   long long decisions() const;                      // their sum
 };
 
+// hold: the hand-written AV hold rule drives the activated AVs instead of a policy (policy.model null).
 Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& cfg, double demand_vph, int episodes,
-                    const PolicyRef& policy, const MeterRef& meter = {});
+                    const PolicyRef& policy, const MeterRef& meter = {}, const AvHoldParams* hold = nullptr);
 
 // One episode without control (no AV activated): what doing nothing achieves on it, the reference of
 // the trainer's collapse guard.

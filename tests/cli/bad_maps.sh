@@ -41,6 +41,11 @@ make_map duplicate_route
 sed -i 's/"share": 1.0}/"share": 0.5}, {"id": "through", "group": "main", "edges": ["1", "2", "3", "4", "5"], "share": 0.5}/' "$tmp/duplicate_route/scenario.json"
 expect duplicate_route "duplicate route id 'through'"
 
+# A number beyond double (nlohmann's out_of_range, not a parse_error: found by fuzz/scenario_json).
+make_map huge_number
+sed -i 's/"demand_vph": \[1500,/"demand_vph": [1e99999,/' "$tmp/huge_number/scenario.json"
+expect huge_number "malformed JSON"
+
 make_map bad_number
 sed -i 's/length="280.00"/length="abc"/' "$tmp/bad_number/lane_drop.net.xml"
 expect bad_number "is not a number"

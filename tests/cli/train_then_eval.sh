@@ -14,6 +14,10 @@ here=$(dirname "$0")
     --checkpoint-every 2 --episode-duration 20 --d 16 --heads 2 --out "$dir/run"
 "$here/expect_error.sh" "--lr: --resume continues the run" "$train" --resume "$dir/run" --lr 0.5
 "$here/expect_error.sh" "--lr-final must be a finite number > 0" "$train" --lr-final 0 --out "$dir/bad"
+# An enum value run.json does not know is an error, not a silent default.
+cp -r "$dir/run" "$dir/edited"
+sed -i 's/"variant": "dvc"/"variant": "xyz"/' "$dir/edited/run.json"
+"$here/expect_error.sh" "unknown variant 'xyz'" "$train" --resume "$dir/edited"
 test -s "$dir/run/policy.bin" && test -s "$dir/run/train.csv" && test -s "$dir/run/run.json"
 head -1 "$dir/run/train.csv" | grep -q "nc_throughput_pct,.*explained_variance,entropy_per_av,kl_per_av,.*share_speed_1"
 for c in policy nc; do

@@ -4,6 +4,7 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
+#include "rl/av_hold_rule.hpp"
 #include "rl/vec_env.hpp"
 #include "sim/step.hpp"
 #include "tests/test_helpers.hpp"
@@ -256,4 +257,38 @@ TEST_CASE("action masks forbid changes off the route", "[unit][env]") {
   std::vector<int32_t> bad(env.N(), -1);
   bad[slot_fw] = kActionRight;
   CHECK_THROWS(env.step(bad.data()));  // a masked action is a caller bug, not silently ignored
+}
+
+TEST_CASE("the AV hold rule: AVs on the hold edge stop while the density edge is dense, with hysteresis",
+          "[unit][env]") {
+  const test::LoadedMap& m = test::loaded_map("lane_drop");
+  Env env(m.map, m.routes, quiet_config());
+  World& w = env.world();
+  // Edge 4: 2 lanes x 280 m. 12 vehicles cover 12 x 7.5 / 560 = 0.161 of it.
+  const int av = w.spawn_vehicle(0, VehicleKind::Av, test::lane_index(w, "3_0"), 60.0, 0.0);
+  set_speed_cap(w, av, 0.0);
+  std::vector<int> on_edge4;
+  for (int k = 0; k < 12; ++k) {
+    on_edge4.push_back(w.spawn_vehicle(0, VehicleKind::Human, test::lane_index(w, k % 2 ? "4_1" : "4_0"),
+                                       20.0 + 20.0 * (k / 2), 0.0));
+    set_speed_cap(w, on_edge4.back(), 0.0);
+  }
+  std::vector<int32_t> none(env.N(), -1);
+  env.step(none.data());  // activates the AV
+  REQUIRE(env.slot_vehicle(0) == av);
+  std::vector<int32_t> a(env.N(), -1);
+  AvHoldRule below(m.map, {"3", "4", 0.17, 0.10});
+  below.act(env, a.data());
+  CHECK(a[0] == kFullSpeedAction);  // 0.161 < on
+  AvHoldRule rule(m.map, {"3", "4", 0.15, 0.10});
+  rule.act(env, a.data());
+  CHECK(a[0] == kFirstSpeedAction);  // 0.161 > on: hold
+  for (int k = 0; k < 4; ++k) w.remove_vehicle(on_edge4[k]);
+  rule.act(env, a.data());  // 8 vehicles: 0.107, between off and on: still holding
+  CHECK(a[0] == kFirstSpeedAction);
+  for (int k = 4; k < 6; ++k) w.remove_vehicle(on_edge4[k]);
+  rule.act(env, a.data());  // 6 vehicles: 0.080 < off: drive on
+  CHECK(a[0] == kFullSpeedAction);
+  CHECK_THROWS_WITH(AvHoldRule(m.map, {"9", "4", 0.2, 0.1}), Catch::Contains("--hold-edge"));
+  CHECK_THROWS_WITH(AvHoldRule(m.map, {"3", "4", 0.1, 0.2}), Catch::Contains("off <= on"));
 }
