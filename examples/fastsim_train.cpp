@@ -108,6 +108,11 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"idm", "krauss"}))
       ->capture_default_str();
   app.add_option("--episode-duration", c.env.episodes.duration_s, "Seconds per episode")->capture_default_str();
+  app.add_option("--decision-interval", c.env.decision_interval_s,
+                 "Seconds between the AVs' decisions (one env-step; a whole number of simulation steps, dividing "
+                 "the episode)")
+      ->check(number_within(0.1, 60))
+      ->capture_default_str();
   app.add_option("--checkpoint-every", c.checkpoint_every,
                  "Iterations between checkpoints; x --steps must be a multiple of the episode length")
       ->capture_default_str();

@@ -55,6 +55,7 @@ add_test(NAME cli.run_demand_inf COMMAND ${EXPECT_ERROR} "--demand: must be a fi
 add_test(NAME cli.run_duration_inf COMMAND ${EXPECT_ERROR} "--duration: must be a finite number" ${RUN} --map lane_drop --demand 100 --duration inf)
 add_test(NAME cli.run_episodes_huge COMMAND ${EXPECT_ERROR} "--episodes: must be a finite number in [1, 10000]" ${RUN} --map lane_drop --demand 100 --episodes 1000000000)
 add_test(NAME cli.train_episode_duration COMMAND ${EXPECT_ERROR} "--episode-duration must be" ${TRAIN} --episode-duration 0.5 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
+add_test(NAME cli.train_decision_interval COMMAND ${EXPECT_ERROR} "--decision-interval (7.000000 s) must divide" ${TRAIN} --decision-interval 7 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 add_test(NAME cli.train_clip_nan COMMAND ${EXPECT_ERROR} "--clip must be in (0, 1)" ${TRAIN} --clip nan --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 add_test(NAME cli.train_grad_norm_negative COMMAND ${EXPECT_ERROR} "--max-grad-norm must be" ${TRAIN} --max-grad-norm -1 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 add_test(NAME cli.train_seed_negative COMMAND ${EXPECT_ERROR} "--seed: must be a finite number >= 0" ${TRAIN} --seed -1)

@@ -87,6 +87,9 @@ TrainConfig validated(TrainConfig c) {
   if (!(c.collapse.margin_pct >= 0 && c.collapse.margin_pct <= 100) || c.collapse.patience < 1)
     fail("--collapse-margin must be in [0, 100] points and --collapse-patience positive");
   const double episode_steps = c.env.episodes.duration_s / c.env.decision_interval_s;
+  if (std::fabs(episode_steps - std::round(episode_steps)) > 1e-9)
+    fail("--decision-interval (" + std::to_string(c.env.decision_interval_s) +
+         " s) must divide --episode-duration (" + std::to_string(dur) + " s)");
   const double per_ckpt = static_cast<double>(c.steps) * c.checkpoint_every;
   if (c.checkpoint_every < 1 || std::fmod(per_ckpt, episode_steps) != 0.0)
     fail("--checkpoint-every x --steps (" + std::to_string(static_cast<long long>(per_ckpt)) +
