@@ -110,11 +110,7 @@ int main(int argc, char** argv) {
         demands.push_back(d);
       }
     }
-    if (!checkpoint.empty() && (ckpt.model.features != kFeatures || ckpt.model.actions != kActions))
-      throw InputError(checkpoint + ": the policy reads " + std::to_string(ckpt.model.features) +
-                       " features per vehicle and gives " + std::to_string(ckpt.model.actions) +
-                       " actions; the environment has " + std::to_string(kFeatures) + " and " +
-                       std::to_string(kActions));
+    if (!checkpoint.empty()) check_policy_fits_env(ckpt.model, checkpoint);
     nn::ActorCritic<float> model(ckpt.params.empty() ? nn::ModelConfig{} : ckpt.model);
     if (controller == "policy") nn::check_matches(ckpt, checkpoint, ckpt.model, model.layout());
     PolicyRef policy;

@@ -79,6 +79,13 @@ Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& b
   return out;
 }
 
+void check_policy_fits_env(const nn::ModelConfig& m, const std::string& path) {
+  if (m.features != kFeatures || m.actions != kActions)
+    throw InputError(path + ": the policy reads " + std::to_string(m.features) + " features per vehicle and gives " +
+                     std::to_string(m.actions) + " actions; the environment has " + std::to_string(kFeatures) +
+                     " and " + std::to_string(kActions));
+}
+
 EpisodeSummary run_uncontrolled(const Map& map, const RouteTable& routes, const EnvConfig& base, const EpisodeId& id) {
   EnvConfig cfg = base;
   cfg.control_avs = false;

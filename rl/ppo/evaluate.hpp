@@ -40,6 +40,10 @@ struct Evaluation {
 Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& cfg, double demand_vph, int episodes,
                     const PolicyRef& policy, const MeterRef& meter = {}, const AvHoldParams* hold = nullptr);
 
+// Throws InputError unless a policy's model reads the env's features and gives its actions (a checkpoint
+// with a valid checksum may still come from another program or have been crafted).
+void check_policy_fits_env(const nn::ModelConfig& model, const std::string& path);
+
 // One episode without control (no AV activated): what doing nothing achieves on it, the reference of
 // the trainer's collapse guard.
 EpisodeSummary run_uncontrolled(const Map& map, const RouteTable& routes, const EnvConfig& cfg, const EpisodeId& id);

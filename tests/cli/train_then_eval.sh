@@ -18,6 +18,9 @@ here=$(dirname "$0")
 cp -r "$dir/run" "$dir/edited"
 sed -i 's/"variant": "dvc"/"variant": "xyz"/' "$dir/edited/run.json"
 "$here/expect_error.sh" "unknown variant 'xyz'" "$train" --resume "$dir/edited"
+# A model setting in run.json that would crash the network (SIGFPE before issue 22) is refused.
+sed -i 's/"variant": "xyz"/"variant": "dvc"/; s/"heads": 2/"heads": 0/' "$dir/edited/run.json"
+"$here/expect_error.sh" "--heads must be a positive divisor" "$train" --resume "$dir/edited"
 test -s "$dir/run/policy.bin" && test -s "$dir/run/train.csv" && test -s "$dir/run/run.json"
 head -1 "$dir/run/train.csv" | grep -q "nc_throughput_pct,.*explained_variance,entropy_per_av,kl_per_av,.*share_speed_1"
 for c in policy nc; do

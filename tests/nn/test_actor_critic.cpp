@@ -365,3 +365,16 @@ TEST_CASE("DVC projects keys and values only for tokens some activated AV observ
     CHECK(c.actor[0].kv_in.rows() == static_cast<int>(expected.size()));
   }
 }
+
+TEST_CASE("a sample whose AV does not see itself or has no allowed action is refused, not NaN", "[unit][nn]") {
+  ActorCritic<double> model(small(ActorVariant::DVC));
+  std::vector<double> p(model.num_params());
+  model.init(p.data(), 4);
+  RandomSample blind(10, 4, 7, 2, 9);
+  blind.obs_mask[0 * blind.C + blind.av_row[0]] = 0.0f;  // an all-masked attention row for slot 0
+  SampleCache<double> c;
+  CHECK_THROWS_WITH(model.forward(p.data(), blind.view(), c), Catch::Contains("does not observe itself"));
+  RandomSample stuck(10, 4, 7, 2, 9);
+  for (int a = 0; a < 6; ++a) stuck.action_mask[1 * 6 + a] = 0.0f;  // an all-masked action row for slot 1
+  CHECK_THROWS_WITH(model.forward(p.data(), stuck.view(), c), Catch::Contains("no allowed action"));
+}

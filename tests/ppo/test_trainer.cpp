@@ -228,3 +228,22 @@ TEST_CASE("scheduled learning rate and entropy: logged per iteration, kept in ru
   resumed.run(nullptr);
   CHECK(std::memcmp(resumed.params().data(), straight.params().data(), straight.params().size() * sizeof(float)) == 0);
 }
+
+TEST_CASE("a valid checkpoint of a model with other features or actions does not fit the env", "[unit][ppo]") {
+  nn::ModelConfig m;
+  m.features = 9;  // a crafted header: the checksum is valid, the model is not the env's
+  nn::ActorCritic<float> model(m);
+  nn::Checkpoint c;
+  c.model = m;
+  c.tensors = model.layout().tensors();
+  c.params.assign(model.num_params(), 0.0f);
+  const std::string path = fresh_dir("crafted") + ".bin";
+  nn::save_checkpoint(path, c);
+  const nn::Checkpoint back = nn::load_checkpoint(path);
+  CHECK_THROWS_WITH(check_policy_fits_env(back.model, path), Catch::Contains("reads 9 features"));
+  m.features = kFeatures;
+  m.actions = 7;
+  CHECK_THROWS_WITH(check_policy_fits_env(m, path), Catch::Contains("gives 7 actions"));
+  CHECK_NOTHROW(check_policy_fits_env(nn::ModelConfig{}, path));
+  std::filesystem::remove(path);
+}
