@@ -27,7 +27,11 @@ for h in "${harnesses[@]}"; do
   corpus=$b/corpus/$h
   mkdir -p "$corpus"
   # Reproducers of crashes found earlier must stay fixed.
-  if compgen -G "fuzz/regressions/$h/*" >/dev/null; then "$b/fuzz/fuzz-$h" fuzz/regressions/$h/* >/dev/null 2>&1; fi
+  if compgen -G "fuzz/regressions/$h/*" >/dev/null && ! "$b/fuzz/fuzz-$h" fuzz/regressions/$h/* >"$b/regress-$h.log" 2>&1
+  then
+    echo "fuzz: $h: a kept reproducer in fuzz/regressions/$h crashes again (log: $b/regress-$h.log)"
+    exit 1
+  fi
   log=$b/fuzz-$h.log
   if ! "$b/fuzz/fuzz-$h" -runs="$runs" -seed=1 -print_final_stats=1 -artifact_prefix="$b/crashes/$h-" \
        "$corpus" "$seeds/$h" >"$log" 2>&1; then

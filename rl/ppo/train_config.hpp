@@ -1,6 +1,7 @@
 // Every option of a training run, with the defaults of SPEC §7; written out as run.json.
 #pragma once
 #include <cstdint>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
@@ -9,6 +10,7 @@
 #include "rl/nn/actor_critic.hpp"
 #include "rl/nn/adam.hpp"
 #include "rl/nn/ppo_loss.hpp"
+#include "sim/error.hpp"
 
 namespace fastsim::rl {
 
@@ -58,6 +60,25 @@ struct TrainConfig {
   nn::AdamConfig adam;
   nn::PpoCoefficients ppo;
 };
+
+// An integer field read from JSON with its range checked: nlohmann's get<int>() of 1e300 or of -1 into
+// an unsigned type is undefined behaviour (found by fuzz/run_json). Throws InputError naming `what`.
+template <class I>
+I json_integer(const nlohmann::json& v, const std::string& what) {
+  const auto lo = std::numeric_limits<I>::min();
+  const auto hi = std::numeric_limits<I>::max();
+  bool ok = v.is_number_integer();
+  if (ok && v.is_number_unsigned()) {
+    ok = v.get<uint64_t>() <= static_cast<uint64_t>(hi);
+  } else if (ok) {
+    const int64_t x = v.get<int64_t>();
+    ok = x >= static_cast<int64_t>(lo) && (x < 0 || static_cast<uint64_t>(x) <= static_cast<uint64_t>(hi));
+  }
+  if (!ok)
+    throw InputError(what + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " +
+                     v.dump());
+  return v.is_number_unsigned() ? static_cast<I>(v.get<uint64_t>()) : static_cast<I>(v.get<int64_t>());
+}
 
 nlohmann::json to_json(const TrainConfig& c);
 TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& source);  // throws InputError

@@ -47,7 +47,7 @@ nlohmann::json rng_json(const Rng& r) {
 
 void rng_from_json(Rng& r, const nlohmann::json& j) {
   uint64_t s[4];
-  for (int i = 0; i < 4; ++i) s[i] = j.at(i).get<uint64_t>();
+  for (int i = 0; i < 4; ++i) s[i] = json_integer<uint64_t>(j.at(i), "random generator state");
   r.set_state(s);
 }
 
@@ -528,21 +528,21 @@ void Trainer::load_checkpoint() {
       throw InputError(path + ": the checkpoint belongs to a run with other envs / steps / seed / map");
     params_ = c.params;
     adam_ = c.adam;
-    iteration_ = state.at("iteration").get<int>();
-    env_steps_ = state.at("env_steps").get<long long>();
+    iteration_ = json_integer<int>(state.at("iteration"), path + ": iteration");
+    env_steps_ = json_integer<long long>(state.at("env_steps"), path + ": env_steps");
     wall_before_s_ = state.at("wall_s").get<double>();
     csv_rows_ = state.at("csv_rows").get<std::vector<std::string>>();
     rng_from_json(shuffle_rng_, state.at("shuffle_rng"));
     const auto& rs = state.at("return_stats");
     returns_ = {rs.at(0).get<double>(), rs.at(1).get<double>(), rs.at(2).get<double>()};
-    episodes_total_ = state.at("episodes_total").get<long long>();
-    bad_rounds_ = state.at("collapse").at("bad_rounds").get<int>();
-    good_iteration_ = state.at("collapse").at("good_iteration").get<int>();
+    episodes_total_ = json_integer<long long>(state.at("episodes_total"), path + ": episodes_total");
+    bad_rounds_ = json_integer<int>(state.at("collapse").at("bad_rounds"), path + ": bad_rounds");
+    good_iteration_ = json_integer<int>(state.at("collapse").at("good_iteration"), path + ": good_iteration");
     const auto& envs = state.at("envs");
     if (static_cast<int>(envs.size()) != cfg_.envs) throw InputError(path + ": environment count mismatch");
     for (int b = 0; b < cfg_.envs; ++b) {
       // The checkpoint was taken right after every env started its next episode: start it again.
-      venv_.env(b).set_episode_cursor(envs[b].at("cursor").get<int>() - 1);
+      venv_.env(b).set_episode_cursor(json_integer<int>(envs[b].at("cursor"), path + ": cursor") - 1);
       venv_.env(b).reset_next();
       rng_from_json(policy_rngs_[b], envs[b].at("rng"));
     }

@@ -21,6 +21,8 @@ sed -i 's/"variant": "dvc"/"variant": "xyz"/' "$dir/edited/run.json"
 # A model setting in run.json that would crash the network (SIGFPE before issue 22) is refused.
 sed -i 's/"variant": "xyz"/"variant": "dvc"/; s/"heads": 2/"heads": 0/' "$dir/edited/run.json"
 "$here/expect_error.sh" "--heads must be a positive divisor" "$train" --resume "$dir/edited"
+sed -i 's/"heads": 0/"heads": 2/; s/"seed": [0-9]*/"seed": 8.7e134/' "$dir/edited/run.json"
+"$here/expect_error.sh" "seed must be an integer" "$train" --resume "$dir/edited"
 test -s "$dir/run/policy.bin" && test -s "$dir/run/train.csv" && test -s "$dir/run/run.json"
 head -1 "$dir/run/train.csv" | grep -q "nc_throughput_pct,.*explained_variance,entropy_per_av,kl_per_av,.*share_speed_1"
 for c in policy nc; do

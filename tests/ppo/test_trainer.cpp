@@ -247,3 +247,15 @@ TEST_CASE("a valid checkpoint of a model with other features or actions does not
   CHECK_NOTHROW(check_policy_fits_env(nn::ModelConfig{}, path));
   std::filesystem::remove(path);
 }
+
+TEST_CASE("integers read from run.json are range-checked, never cast from out-of-range numbers", "[unit][ppo]") {
+  using nlohmann::json;
+  CHECK(json_integer<int>(json(5), "x") == 5);
+  CHECK(json_integer<int>(json(-5), "x") == -5);
+  CHECK(json_integer<uint64_t>(json(18446744073709551615ull), "seed") == 18446744073709551615ull);
+  CHECK_THROWS_WITH(json_integer<int>(json(8.7e134), "run.json: seed"), Catch::Contains("run.json: seed must be an integer"));
+  CHECK_THROWS_WITH(json_integer<uint64_t>(json(-1), "seed"), Catch::Contains("must be an integer in [0,"));
+  CHECK_THROWS_AS(json_integer<int>(json(3000000000ll), "x"), InputError);
+  CHECK_THROWS_AS(json_integer<int>(json(2.5), "x"), InputError);
+  CHECK_THROWS_AS(json_integer<int>(json("4"), "x"), InputError);
+}
