@@ -124,6 +124,10 @@ int main(int argc, char** argv) {
   app.add_option("--critic-ff", c.model.critic_ff, "Critic feed-forward size (0: the actor's)")->capture_default_str();
   app.add_option("--out", out, "Run directory (default: runs/<map>-<variant>-<AV %>-<range>-s<seed>)");
   app.add_option("--resume", resume, "Continue the run in this directory from its last checkpoint");
+  bool overwrite = false;
+  app.add_flag("--overwrite", overwrite,
+               "Start a new run in --out even if it holds one: its run.json, train.csv, checkpoints and policy "
+               "are deleted first (without it a new run refuses such a directory)");
   app.add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(non_negative_number());
   app.add_option("--maps-dir", dir, "Directory holding the maps");
   return run_cli(app, argc, argv, [&]() {
@@ -161,14 +165,22 @@ int main(int argc, char** argv) {
       if (out.empty())
         out = "runs/" + c.map + "-" + variant + "-" + std::to_string(static_cast<int>(c.env.av_share * 100 + 0.5)) +
               "-" + std::to_string(static_cast<int>(c.env.obs_range_m)) + "-s" + std::to_string(c.seed);
-      // A new run never overwrites another one's description or checkpoints.
+      // A new run never overwrites another one's description or checkpoints, unless told to.
       for (const char* f : {"/run.json", "/checkpoint.bin", "/policy.bin"})
-        if (std::filesystem::exists(out + f))
+        if (!overwrite && std::filesystem::exists(out + f))
           throw InputError(out + ": holds a run already (" + std::string(f + 1) + "); continue it with --resume " +
-                           out + " or choose another --out");
+                           out + ", choose another --out, or replace it with --overwrite");
     }
     const Map map = load_map(c.map, maps_dir(dir));
     const RouteTable routes = build_route_table(map.net, map.scenario);
+    if (overwrite && !resuming) {
+      validated(c);  // a run that would be refused does not delete the old one
+      for (const char* f : {"/run.json", "/train.csv", "/checkpoint.bin", "/checkpoint-good.bin", "/policy.bin"}) {
+        std::error_code ec;
+        std::filesystem::remove(out + f, ec);
+        if (ec) throw InputError(out + f + ": cannot delete for --overwrite: " + ec.message());
+      }
+    }
     Trainer trainer(map, routes, c, out, resuming);
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);

@@ -51,6 +51,8 @@ void rng_from_json(Rng& r, const nlohmann::json& j) {
   r.set_state(s);
 }
 
+}  // namespace
+
 // Checked before anything is built (the environments and buffers are sized from it) or written.
 TrainConfig validated(TrainConfig c) {
   auto fail = [](const std::string& m) { throw InputError(m); };
@@ -95,10 +97,10 @@ TrainConfig validated(TrainConfig c) {
     fail("--checkpoint-every x --steps (" + std::to_string(static_cast<long long>(per_ckpt)) +
          ") must be a multiple of the episode length (" + std::to_string(static_cast<long long>(episode_steps)) +
          " decisions), so that checkpoints fall where every episode has just ended");
+  if (const std::string problem = nn::model_config_problem(c.model); !problem.empty())
+    throw InputError("model: " + problem);
   return c;
 }
-
-}  // namespace
 
 void ReturnStats::add(const std::vector<double>& x) {
   if (x.empty()) return;
