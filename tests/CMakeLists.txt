@@ -53,6 +53,7 @@ add_test(NAME cli.train_d_zero COMMAND ${EXPECT_ERROR} "--d must be in" ${TRAIN}
 # Numbers that used to hang, overflow, allocate without bound or be ignored (issue 22).
 add_test(NAME cli.run_demand_inf COMMAND ${EXPECT_ERROR} "--demand: must be a finite number" ${RUN} --map lane_drop --demand inf)
 add_test(NAME cli.run_duration_inf COMMAND ${EXPECT_ERROR} "--duration: must be a finite number" ${RUN} --map lane_drop --demand 100 --duration inf)
+add_test(NAME cli.run_duration_beyond_int COMMAND ${EXPECT_ERROR} "--duration: must be a finite number in" ${RUN} --map lane_drop --demand 100 --duration 3e9)
 add_test(NAME cli.run_episodes_huge COMMAND ${EXPECT_ERROR} "--episodes: must be a finite number in [1, 10000]" ${RUN} --map lane_drop --demand 100 --episodes 1000000000)
 add_test(NAME cli.train_episode_duration COMMAND ${EXPECT_ERROR} "--episode-duration must be" ${TRAIN} --episode-duration 0.5 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 add_test(NAME cli.train_decision_interval COMMAND ${EXPECT_ERROR} "--decision-interval (7.000000 s) must divide" ${TRAIN} --decision-interval 7 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)

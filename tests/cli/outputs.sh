@@ -14,6 +14,7 @@ if [ -w /dev/full ]; then
   test -c /dev/full || { echo "FAIL: /dev/full was replaced"; exit 1; }
 fi
 "$run" "${short[@]}" --fcd-out - | grep -q "<fcd-export" || { echo "FAIL: no FCD on standard output"; exit 1; }
+"$run" "${short[@]}" --fcd-out /dev/stdout | grep -q "<fcd-export" || { echo "FAIL: nothing on /dev/stdout"; exit 1; }
 touch "$dir/real.xml" && ln -s real.xml "$dir/link.xml"
 "$run" "${short[@]}" --fcd-out "$dir/link.xml" >/dev/null
 test -L "$dir/link.xml" || { echo "FAIL: the symlink was replaced"; exit 1; }
