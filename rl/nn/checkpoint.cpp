@@ -14,11 +14,6 @@ namespace {
 
 constexpr char kMagic[8] = {'F', 'S', 'I', 'M', 'C', 'K', 'P', 'T'};
 
-uint64_t fnv1a(const uint8_t* data, size_t n) {
-  uint64_t h = 1469598103934665603ull;
-  for (size_t i = 0; i < n; ++i) h = (h ^ data[i]) * 1099511628211ull;
-  return h;
-}
 
 struct Writer {
   std::vector<uint8_t> bytes;
@@ -41,6 +36,7 @@ struct Reader {
   }
   void raw(void* p, size_t n) {
     need(n);
+    if (n == 0) return;  // an empty tensor: its data() may be null, and memcpy(null, ..., 0) is undefined
     std::memcpy(p, bytes.data() + pos, n);
     pos += n;
   }
@@ -95,10 +91,16 @@ void save_checkpoint(const std::string& path, const Checkpoint& c) {
   }
   w.u64(c.extra.size());
   w.raw(c.extra.data(), c.extra.size());
-  w.u64(fnv1a(w.bytes.data(), w.bytes.size()));
+  w.u64(checkpoint_checksum(w.bytes.data(), w.bytes.size()));
   AtomicFile file(path);
   file.stream().write(reinterpret_cast<const char*>(w.bytes.data()), static_cast<std::streamsize>(w.bytes.size()));
   file.commit();
+}
+
+uint64_t checkpoint_checksum(const uint8_t* data, size_t n) {
+  uint64_t h = 1469598103934665603ull;
+  for (size_t i = 0; i < n; ++i) h = (h ^ data[i]) * 1099511628211ull;
+  return h;
 }
 
 Checkpoint load_checkpoint(const std::string& path) {
@@ -118,7 +120,7 @@ Checkpoint parse_checkpoint(const std::vector<uint8_t>& bytes, const std::string
     throw InputError(path + ": not a fastsim checkpoint (bad magic)");
   uint64_t stored = 0;
   std::memcpy(&stored, bytes.data() + bytes.size() - 8, 8);
-  if (fnv1a(bytes.data(), bytes.size() - 8) != stored)
+  if (checkpoint_checksum(bytes.data(), bytes.size() - 8) != stored)
     throw InputError(path + ": checkpoint checksum mismatch (truncated or corrupted file)");
   Reader r{bytes, sizeof kMagic, path};
   const uint32_t version = r.u32();

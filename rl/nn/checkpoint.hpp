@@ -26,6 +26,8 @@ struct Checkpoint {
 
 void save_checkpoint(const std::string& path, const Checkpoint& ckpt);
 Checkpoint load_checkpoint(const std::string& path);
+// FNV-1a over a checkpoint's bytes; the file ends with it (little-endian) so that damage is detected.
+uint64_t checkpoint_checksum(const uint8_t* data, size_t n);
 // The checkpoint in `bytes` (a file's whole content); `source` names it in errors (InputError).
 Checkpoint parse_checkpoint(const std::vector<uint8_t>& bytes, const std::string& source);
 
