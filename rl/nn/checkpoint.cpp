@@ -32,7 +32,8 @@ struct Reader {
   size_t pos = 0;
   const std::string& path;
   void need(size_t n) {
-    if (pos + n > bytes.size()) throw InputError(path + ": checkpoint is truncated");
+    // pos <= size always; pos + n could wrap around for a length field near 2^64.
+    if (n > bytes.size() - pos) throw InputError(path + ": checkpoint is truncated");
   }
   void raw(void* p, size_t n) {
     need(n);

@@ -1,6 +1,7 @@
 // Checkpoints: an exact round trip, and every kind of damage rejected with the file named.
 #include <catch2/catch.hpp>
 #include <cstdio>
+#include <cstring>
 #include <fstream>
 #include <iterator>
 
@@ -89,5 +90,22 @@ TEST_CASE("damaged or mismatched checkpoints are rejected", "[unit][checkpoint]"
   CHECK_THROWS_WITH(check_matches(load_checkpoint(path), path, cvc_model.config(), cvc_model.layout()),
                     Catch::Contains("variant dvc"));
   CHECK_THROWS_WITH(load_checkpoint("/nonexistent/x.ckpt"), Catch::Contains("cannot open"));
+  std::remove(path.c_str());
+}
+
+TEST_CASE("a length field near 2^64 behind a valid checksum is 'truncated', not a crash", "[unit][checkpoint]") {
+  ActorCritic<float> model(ModelConfig{});
+  Checkpoint c = make_checkpoint(model);
+  c.extra.clear();
+  const std::string path = "/tmp/fastsim_test_wrap.ckpt";
+  save_checkpoint(path, c);
+  const std::vector<char> file = read_all(path);
+  std::vector<uint8_t> bytes(file.begin(), file.end());
+  // The file ends with [u64 extra length = 0][u64 checksum]: a length that wraps pos + n around.
+  const uint64_t huge = ~uint64_t(0) - 15;
+  std::memcpy(bytes.data() + bytes.size() - 16, &huge, 8);
+  const uint64_t sum = checkpoint_checksum(bytes.data(), bytes.size() - 8);
+  std::memcpy(bytes.data() + bytes.size() - 8, &sum, 8);
+  CHECK_THROWS_WITH(parse_checkpoint(bytes, path), Catch::Contains("truncated"));
   std::remove(path.c_str());
 }
