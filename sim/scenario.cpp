@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <nlohmann/json.hpp>
 
 #include "sim/error.hpp"
@@ -64,13 +65,8 @@ Scenario scenario_from_json(const json& j, const std::string& path, const Networ
 Scenario read_scenario(const std::string& path, const Network& net) {
   std::ifstream in(path);
   if (!in) throw InputError(path + ": cannot open scenario file");
-  json j;
-  try {
-    j = json::parse(in);
-  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number beyond double
-    throw InputError(path + ": malformed JSON: " + e.what());
-  }
-  return scenario_from_json(j, path, net);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parse_scenario(text, path, net);
 }
 
 Scenario parse_scenario(const std::string& text, const std::string& source, const Network& net) {
