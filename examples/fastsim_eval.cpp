@@ -9,6 +9,7 @@
 
 #include "control/meter.hpp"
 #include "examples/alinea_options.hpp"
+#include "examples/av_hold_options.hpp"
 #include "examples/cli_common.hpp"
 #include "rl/nn/checkpoint.hpp"
 #include "rl/ppo/evaluate.hpp"
@@ -37,19 +38,16 @@ int main(int argc, char** argv) {
                  "--hold-density-edge is dense)")
       ->check(CLI::IsMember({"policy", "nc", "alinea", "av-hold"}));
   AvHoldParams hold;
-  app.add_option("--hold-edge", hold.hold_edge, "av-hold: the edge whose activated AVs hold")->capture_default_str();
-  app.add_option("--hold-density-edge", hold.density_edge, "av-hold: the edge whose density switches the rule")
-      ->capture_default_str();
-  app.add_option("--hold-on", hold.on,
-                 "av-hold: the AVs hold once the density edge is this much covered by vehicles at 7.5 m each")
-      ->check(number_within(0, 1))
-      ->capture_default_str();
-  app.add_option("--hold-off", hold.off, "av-hold: ... and drive on once it is below this")
-      ->check(number_within(0, 1))
-      ->capture_default_str();
+  add_av_hold_options(app, hold);
   AlineaOptions alinea;
   add_alinea_options(app, alinea);
   app.add_option("--episodes", episodes, "Evaluation episodes per rate (at most 20)")->capture_default_str();
+  std::string split = "eval";
+  app.add_option("--split", split,
+                 "eval: the fixed evaluation episodes; train: the first --episodes training episodes of each rate "
+                 "(for choosing a controller's parameters without touching the evaluation episodes)")
+      ->check(CLI::IsMember({"eval", "train"}))
+      ->capture_default_str();
   app.add_option("--episode-duration", duration_s,
                  "Seconds per evaluation episode (SPEC 4's evaluation set: 1200, whatever the policy trained on)")
       ->check(number_within(1, kMaxDurationS))
@@ -126,18 +124,19 @@ int main(int argc, char** argv) {
     const bool shows_actions = controller == "policy" || hold_rule;
     nlohmann::json out = nlohmann::json::array();
     if (!json)
-      std::printf("%s%s on %s, %.0f %% AVs, %s, %d evaluation episodes of %.0f s per rate\n  %8s %10s %9s %9s %9s %9s %9s %6s%s\n",
+      std::printf("%s%s on %s, %.0f %% AVs, %s, %d %s episodes of %.0f s per rate\n  %8s %10s %9s %9s %9s %9s %9s %6s%s\n",
                   controller == "nc"        ? "no control"
                   : controller == "alinea"  ? "ALINEA"
                   : hold_rule               ? ("AV hold rule (edge " + hold.hold_edge + " holds while edge " +
                                  hold.density_edge + " is dense)").c_str()
                                             : checkpoint.c_str(),
                   controller != "policy" ? "" : (sample ? " (sampled actions)" : " (greedy actions)"), map_name.c_str(),
-                  env.av_share * 100, car_follow_name(env.sim.car_follow), episodes, duration_s, "veh/h", "through %", "T_wait s",
+                  env.av_share * 100, car_follow_name(env.sim.car_follow), episodes, split == "eval" ? "evaluation" : "training", duration_s, "veh/h", "through %", "T_wait s",
                   "tt q25", "tt med", "tt q75", "out veh/h", "coll",
                   !shows_actions ? "" : "   left right   v=0 v=.33 v=.66   v=1 (% of AV decisions)");
     for (double d : demands) {
-      const Evaluation ev = evaluate(map, routes, env, d, episodes, policy, meter, hold_rule ? &hold : nullptr);
+      const Evaluation ev = evaluate(map, routes, env, d, episodes, policy, meter, hold_rule ? &hold : nullptr,
+                                     split == "eval" ? EpisodeSplit::Eval : EpisodeSplit::Train);
       const Metrics& m = ev.metrics;
       static const char* const kActionNames[kActions] = {"left", "right", "speed_0", "speed_033", "speed_066",
                                                          "speed_1"};
@@ -148,6 +147,7 @@ int main(int argc, char** argv) {
                           {"controller", controller},
                           {"demand_vph", d},
                           {"episodes", episodes},
+                          {"split", split},
                           {"episode_duration_s", duration_s},
                           {"av_share", env.av_share},
                           {"car_follow_model", car_follow_name(env.sim.car_follow)},
@@ -175,7 +175,7 @@ int main(int argc, char** argv) {
       }
       if (hold_rule)
         j["av_hold"] = {{"hold_edge", hold.hold_edge}, {"density_edge", hold.density_edge}, {"on", hold.on},
-                        {"off", hold.off}, {"action_share", shares}};
+                        {"off", hold.off}, {"seen", hold.seen}, {"action_share", shares}};
       if (controller == "policy") {
         j["actions"] = sample ? "sampled" : "greedy";
         j["av_decisions"] = ev.decisions();

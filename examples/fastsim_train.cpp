@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "examples/av_hold_options.hpp"
 #include "examples/cli_common.hpp"
 #include "rl/ppo/trainer.hpp"
 #include "sim/scenario.hpp"
@@ -88,6 +89,20 @@ int main(int argc, char** argv) {
   app.add_option("--init-full-speed-prob", c.init_full_speed_prob,
                  "Initial probability of the full-speed action: the first policy drives like no control")
       ->capture_default_str();
+  std::string teacher = "none";
+  app.add_option("--teacher", teacher,
+                 "none, or av-hold: for the first --teacher-iterations the AVs drive by the AV hold rule (the --hold-* "
+                 "options) and the actor learns to imitate it, the critic its returns; PPO then starts from there")
+      ->check(CLI::IsMember({"none", "av-hold"}))
+      ->capture_default_str();
+  app.add_option("--teacher-iterations", c.teacher.iterations,
+                 "Iterations of imitating the teacher while it drives, before PPO")
+      ->capture_default_str();
+  app.add_option("--teacher-relabel-iterations", c.teacher.relabel_iterations,
+                 "Then iterations of imitation with the student driving and the teacher labelling its states "
+                 "(DAgger), before PPO")
+      ->capture_default_str();
+  add_av_hold_options(app, c.teacher.hold);
   app.add_option("--collapse-guard", guard,
                  "on: stop when the training episodes' throughput stays below no control on the same episodes "
                  "by more than --collapse-margin for --collapse-patience rounds of episodes; off: never")
@@ -162,6 +177,7 @@ int main(int argc, char** argv) {
       c.env.sim.car_follow = parse_car_follow(car_follow);
       c.ppo.ratio = ratio == "joint" ? nn::RatioForm::Joint : nn::RatioForm::PerAv;
       c.collapse.on = guard == "on";
+      c.teacher.rule = teacher == "none" ? "" : teacher;
       if (out.empty())
         out = "runs/" + c.map + "-" + variant + "-" + std::to_string(static_cast<int>(c.env.av_share * 100 + 0.5)) +
               "-" + std::to_string(static_cast<int>(c.env.obs_range_m)) + "-s" + std::to_string(c.seed);
@@ -173,6 +189,7 @@ int main(int argc, char** argv) {
     }
     const Map map = load_map(c.map, maps_dir(dir));
     const RouteTable routes = build_route_table(map.net, map.scenario);
+    if (!c.teacher.rule.empty()) AvHoldRule check(map, c.teacher.hold);  // an unknown edge errors before any write
     if (overwrite && !resuming) {
       validated(c);  // a run that would be refused does not delete the old one
       for (const char* f : {"/run.json", "/train.csv", "/checkpoint.bin", "/checkpoint-good.bin", "/policy.bin"}) {

@@ -62,6 +62,7 @@ class Env {
   // every episode. nullptr detaches it. Not owned.
   void attach_step_hooks(StepHooks* hooks) { hooks_ = hooks; }
 
+  const EnvConfig& config() const { return cfg_; }
   const World& world() const { return world_; }
   World& world() { return world_; }
   const EpisodeId& episode() const { return episode_; }

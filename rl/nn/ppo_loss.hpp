@@ -61,6 +61,32 @@ void joint_logp_entropy(const SampleCache<T>& c, const SampleView& s, const int3
   if (per_av_logp) *per_av_logp = lp;
 }
 
+// dlogits of policy_scale * (sum_i w_i logp_i - c_e sum_i H_i) over the sample's activated AVs, given
+// each AV's weight w_i = dloss/dlogp_i (dlogp) and its log-probabilities lp [nq x actions].
+template <class T>
+void policy_dlogits(const SampleCache<T>& c, const SampleView& s, const int32_t* actions, const Mat<T>& lp,
+                    const std::vector<double>& dlogp, double entropy_coef, double policy_scale, int num_actions,
+                    Mat<T>* dlogits) {
+  const int nq = static_cast<int>(c.query_slot.size());
+  dlogits->setZero(nq, num_actions);
+  for (int i = 0; i < nq; ++i) {
+    const float* mask = s.action_mask + c.query_slot[i] * num_actions;
+    const int a_taken = actions[c.query_slot[i]];
+    double h = 0.0;
+    for (int a = 0; a < num_actions; ++a)
+      if (mask[a] > 0) h -= std::exp(static_cast<double>(lp(i, a))) * lp(i, a);
+    for (int a = 0; a < num_actions; ++a) {
+      if (!(mask[a] > 0)) continue;
+      const double pi = std::exp(static_cast<double>(lp(i, a)));
+      // logp_i = logit_a_taken - lse  =>  dlogp_i/dlogit_a = [a == taken] - pi_a
+      const double d_logp = (a == a_taken ? 1.0 : 0.0) - pi;
+      // H_i = -sum pi log pi  =>  dH_i/dlogit_a = -pi_a (log pi_a + H_i)
+      const double d_ent = -pi * (static_cast<double>(lp(i, a)) + h);
+      (*dlogits)(i, a) = static_cast<T>(policy_scale * (dlogp[i] * d_logp - entropy_coef * d_ent));
+    }
+  }
+}
+
 // loss = policy_scale * (surrogate - c_e H) + value_scale * c_v (V - R)^2, with
 //   PerAv: surrogate = sum_i -min(r_i A, clip(r_i) A), r_i = pi(a_i) / pi_old(a_i) per activated AV i;
 //   Joint: surrogate = -min(r A, clip(r) A), r = prod_i r_i.
@@ -107,25 +133,38 @@ double ppo_loss(const SampleCache<T>& c, const SampleView& s, const PpoTarget& t
   t.value = verr * verr;
   const double loss = policy_scale * (t.policy - k.entropy_coef * entropy) + value_scale * k.value_coef * t.value;
   if (terms) *terms = t;
-  if (dlogits) {
-    dlogits->setZero(nq, num_actions);
-    for (int i = 0; i < nq; ++i) {
-      const float* mask = s.action_mask + c.query_slot[i] * num_actions;
-      const int a_taken = tgt.actions[c.query_slot[i]];
-      double h = 0.0;
-      for (int a = 0; a < num_actions; ++a)
-        if (mask[a] > 0) h -= std::exp(static_cast<double>(lp(i, a))) * lp(i, a);
-      for (int a = 0; a < num_actions; ++a) {
-        if (!(mask[a] > 0)) continue;
-        const double pi = std::exp(static_cast<double>(lp(i, a)));
-        // logp_i = logit_a_taken - lse  =>  dlogp_i/dlogit_a = [a == taken] - pi_a
-        const double d_logp = (a == a_taken ? 1.0 : 0.0) - pi;
-        // H_i = -sum pi log pi  =>  dH_i/dlogit_a = -pi_a (log pi_a + H_i)
-        const double d_ent = -pi * (static_cast<double>(lp(i, a)) + h);
-        (*dlogits)(i, a) = static_cast<T>(policy_scale * (dlogp[i] * d_logp - k.entropy_coef * d_ent));
-      }
-    }
+  if (dlogits) policy_dlogits(c, s, tgt.actions, lp, dlogp, k.entropy_coef, policy_scale, num_actions, dlogits);
+  if (dvalue) *dvalue = static_cast<T>(value_scale * 2.0 * k.value_coef * verr);
+  return loss;
+}
+
+// Imitation (behaviour cloning) of a teacher's actions, with the PPO sample's value and entropy terms:
+//   loss = policy_scale * (sum_i -log pi(a_i) - c_e H) + value_scale * c_v (V - R)^2.
+// terms->policy is the cross-entropy summed over the AVs; kl_av compares with tgt.old_logp_av as PPO does.
+template <class T>
+double imitation_loss(const SampleCache<T>& c, const SampleView& s, const PpoTarget& tgt, const PpoCoefficients& k,
+                      int num_actions, double policy_scale, double value_scale, Mat<T>* dlogits, T* dvalue,
+                      PpoTerms* terms = nullptr) {
+  const int nq = static_cast<int>(c.query_slot.size());
+  double logp = 0.0, entropy = 0.0;
+  Mat<T> lp;
+  joint_logp_entropy(c, s, tgt.actions, num_actions, &logp, &entropy, &lp);
+  PpoTerms t;
+  t.num_avs = nq;
+  t.entropy = entropy;
+  t.logp = logp;
+  t.policy = -logp;
+  for (int i = 0; i < nq; ++i) {
+    const double old_i = tgt.old_logp_av ? tgt.old_logp_av[c.query_slot[i]] : 0.0;
+    const double lr = static_cast<double>(lp(i, tgt.actions[c.query_slot[i]])) - old_i;
+    t.kl_av += std::expm1(lr) - lr;
   }
+  const double verr = static_cast<double>(c.value) - tgt.value_target;
+  t.value = verr * verr;
+  const double loss = policy_scale * (t.policy - k.entropy_coef * entropy) + value_scale * k.value_coef * t.value;
+  if (terms) *terms = t;
+  if (dlogits) policy_dlogits(c, s, tgt.actions, lp, std::vector<double>(nq, -1.0), k.entropy_coef, policy_scale,
+                              num_actions, dlogits);
   if (dvalue) *dvalue = static_cast<T>(value_scale * 2.0 * k.value_coef * verr);
   return loss;
 }

@@ -1,6 +1,7 @@
 // Evaluation: one environment per episode, in parallel over episodes (each single-threaded).
 #include "rl/ppo/evaluate.hpp"
 
+#include <algorithm>
 #include <memory>
 #include <numeric>
 
@@ -14,20 +15,29 @@ namespace fastsim::rl {
 long long Evaluation::decisions() const { return std::accumulate(action_counts.begin(), action_counts.end(), 0LL); }
 
 Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& base, double demand_vph, int episodes,
-                    const PolicyRef& policy, const MeterRef& meter, const AvHoldParams* hold) {
+                    const PolicyRef& policy, const MeterRef& meter, const AvHoldParams* hold, EpisodeSplit split) {
   EnvConfig cfg = base;
   cfg.split = EpisodeSplit::Eval;
   cfg.eval_condition_vph = demand_vph;
   if (policy.model && hold) throw InputError("evaluation: a policy and the AV hold rule cannot both drive the AVs");
   cfg.control_avs = policy.model != nullptr || hold != nullptr;
   if (hold) AvHoldRule check(map, *hold);  // its errors before any episode runs
-  if (episodes < 1 || episodes > cfg.episodes.eval_size)
-    throw InputError("the number of evaluation episodes must be within [1, " + std::to_string(cfg.episodes.eval_size) +
-                     "]");
+  const std::vector<double>& levels = map.scenario.demand_levels_vph;
+  const int level = static_cast<int>(std::find(levels.begin(), levels.end(), demand_vph) - levels.begin());
+  const int max_episodes =
+      split == EpisodeSplit::Eval ? cfg.episodes.eval_size : cfg.episodes.train_size / std::max<int>(1, levels.size());
+  if (split == EpisodeSplit::Train && level == static_cast<int>(levels.size()))
+    throw InputError("training episodes have the map's input rates only; " + std::to_string(demand_vph) +
+                     " veh/h is not one of " + map.scenario.name + "'s");
+  if (episodes < 1 || episodes > max_episodes)
+    throw InputError("the number of " + std::string(split == EpisodeSplit::Eval ? "evaluation" : "training") +
+                     " episodes must be within [1, " + std::to_string(max_episodes) + "]");
   std::vector<std::unique_ptr<Env>> envs;
   std::vector<std::unique_ptr<control::AlineaMeter>> meters;
   for (int e = 0; e < episodes; ++e) {
     envs.push_back(std::make_unique<Env>(map, routes, cfg, e, episodes));
+    if (split == EpisodeSplit::Train)
+      envs.back()->reset_to(train_episode(map.scenario, cfg.episodes, level + e * static_cast<int>(levels.size())));
     if (meter.params) {
       meters.push_back(
           std::make_unique<control::AlineaMeter>(map, *meter.params, cfg.sim.step_length_s, meter.detector_edge,

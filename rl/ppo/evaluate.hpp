@@ -37,8 +37,11 @@ struct Evaluation {
 };
 
 // hold: the hand-written AV hold rule drives the activated AVs instead of a policy (policy.model null).
+// split Train: the first `episodes` training episodes of this input rate (one of the map's levels)
+// instead of the evaluation episodes, for choosing a controller's parameters without touching those.
 Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& cfg, double demand_vph, int episodes,
-                    const PolicyRef& policy, const MeterRef& meter = {}, const AvHoldParams* hold = nullptr);
+                    const PolicyRef& policy, const MeterRef& meter = {}, const AvHoldParams* hold = nullptr,
+                    EpisodeSplit split = EpisodeSplit::Eval);
 
 // Throws InputError unless a policy's model reads the env's features and gives its actions (a checkpoint
 // with a valid checksum may still come from another program or have been crafted).

@@ -46,6 +46,23 @@ inline Decision act(const nn::ActorCritic<float>& model, const float* params, co
   return d;
 }
 
+// The joint log-probability of given actions (e.g. a teacher's) under the forward pass in `cache`;
+// logp_av[N] receives each activated slot's (0 elsewhere).
+inline double log_prob(const nn::SampleCache<float>& cache, const nn::SampleView& s, const int32_t* actions,
+                       double* logp_av) {
+  for (int k = 0; k < s.N; ++k) logp_av[k] = 0.0;
+  double logp = 0.0;
+  float lp[kActions];
+  for (size_t i = 0; i < cache.query_slot.size(); ++i) {
+    const int slot = cache.query_slot[i];
+    nn::masked_log_softmax(lp, cache.logits.row(static_cast<long>(i)).data(), s.action_mask + slot * kActions,
+                           kActions);
+    logp_av[slot] = lp[actions[slot]];
+    logp += lp[actions[slot]];
+  }
+  return logp;
+}
+
 inline nn::SampleView sample_view(const ObsView& o, int C, int N) {
   return {o.state_mask, o.features, o.av_mask, o.av_row, o.obs_mask, o.action_mask, C, N};
 }

@@ -53,6 +53,14 @@ nlohmann::json to_json(const TrainConfig& c) {
               {"value_coef", c.ppo.value_coef},
               {"entropy_coef", c.ppo.entropy_coef},
               {"ratio", c.ppo.ratio == nn::RatioForm::PerAv ? "per_av" : "joint"}};
+  j["teacher"] = {{"rule", c.teacher.rule.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.teacher.rule)},
+                  {"iterations", c.teacher.iterations},
+                  {"relabel_iterations", c.teacher.relabel_iterations},
+                  {"hold_edge", c.teacher.hold.hold_edge},
+                  {"hold_density_edge", c.teacher.hold.density_edge},
+                  {"hold_on", c.teacher.hold.on},
+                  {"hold_off", c.teacher.hold.off},
+                  {"hold_seen", c.teacher.hold.seen}};
   auto or_null = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
   j["schedules"] = {{"lr_final", or_null(c.lr_final)}, {"entropy_coef_final", or_null(c.entropy_coef_final)}};
   return j;
@@ -124,6 +132,18 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
     c.ppo.value_coef = p.at("value_coef").get<double>();
     c.ppo.entropy_coef = p.at("entropy_coef").get<double>();
     c.ppo.ratio = one_of(p, "ratio", {"per_av", "joint"}) == "joint" ? nn::RatioForm::Joint : nn::RatioForm::PerAv;
+    // Runs from before the teacher: none.
+    if (j.contains("teacher")) {
+      const auto& t = j.at("teacher");
+      c.teacher.rule = t.at("rule").is_null() ? std::string() : t.at("rule").get<std::string>();
+      c.teacher.iterations = json_integer<int>(t.at("iterations"), src + ": teacher iterations");
+      c.teacher.relabel_iterations = json_integer<int>(t.at("relabel_iterations"), src + ": relabel iterations");
+      c.teacher.hold.hold_edge = t.at("hold_edge").get<std::string>();
+      c.teacher.hold.density_edge = t.at("hold_density_edge").get<std::string>();
+      c.teacher.hold.on = t.at("hold_on").get<double>();
+      c.teacher.hold.off = t.at("hold_off").get<double>();
+      c.teacher.hold.seen = t.value("hold_seen", false);
+    }
     // Runs from before the schedules: constant.
     if (j.contains("schedules")) {
       auto final_of = [&](const char* key) -> std::optional<double> {

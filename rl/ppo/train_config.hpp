@@ -6,6 +6,7 @@
 #include <optional>
 #include <string>
 
+#include "rl/av_hold_rule.hpp"
 #include "rl/env_config.hpp"
 #include "rl/nn/actor_critic.hpp"
 #include "rl/nn/adam.hpp"
@@ -35,6 +36,22 @@ inline nn::ModelConfig trainer_model_defaults() {
   return m;
 }
 
+// Imitation before PPO (issue 19): for the first `iterations` the activated AVs drive by a hand-written
+// rule, the actor learns to imitate it (cross-entropy on the rule's actions) and the critic learns the
+// rule's returns; PPO then starts from the imitated policy instead of the full-speed prior. The rule
+// finds what PPO's exploration around full speed does not (a hold is worth points only when many AVs
+// keep it for minutes, docs/tuning.md).
+// With relabel_iterations the imitation goes on with the student driving (its sampled actions) and
+// the teacher only labelling the states the student reaches (DAgger, Ross et al. 2011): a student that
+// only saw the teacher's states does not know how to leave the ones its own mistakes lead to.
+struct TeacherConfig {
+  std::string rule;             // "" (none) or "av-hold"
+  int iterations = 0;           // the teacher drives
+  int relabel_iterations = 0;   // then the student drives, the teacher labels
+  AvHoldParams hold;
+  int total() const { return iterations + relabel_iterations; }
+};
+
 struct TrainConfig {
   std::string map = "lane_drop";
   uint64_t seed = 8715736;  // the first of the paper's seeds
@@ -55,6 +72,7 @@ struct TrainConfig {
   // Linear schedules (rl/ppo/schedule.hpp): the value at the run's last iteration; none = constant.
   std::optional<double> lr_final, entropy_coef_final;
   CollapseGuard collapse;
+  TeacherConfig teacher;
   EnvConfig env;             // AV share, observation range, reward, episodes
   nn::ModelConfig model = trainer_model_defaults();
   nn::AdamConfig adam;

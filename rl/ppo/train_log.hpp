@@ -38,6 +38,7 @@ struct IterationLog {
   double vehicles_per_decision = 0.0;   // existing vehicles (tokens) per sample
   std::array<double, kActions> action_share{};  // among activated AVs' decisions in the rollout
   double lr = 0.0, entropy_coef = 0.0;          // this iteration's, after the schedules
+  bool teacher = false;                         // the teacher rule drove and the actor imitated it
   IterationTiming timing;                       // not in train.csv (machine-dependent)
 };
 

@@ -97,6 +97,13 @@ TrainConfig validated(TrainConfig c) {
     fail("--checkpoint-every x --steps (" + std::to_string(static_cast<long long>(per_ckpt)) +
          ") must be a multiple of the episode length (" + std::to_string(static_cast<long long>(episode_steps)) +
          " decisions), so that checkpoints fall where every episode has just ended");
+  if (c.teacher.rule != "" && c.teacher.rule != "av-hold") fail("--teacher must be none or av-hold");
+  if (c.teacher.iterations < 0 || c.teacher.relabel_iterations < 0)
+    fail("--teacher-iterations and --teacher-relabel-iterations must be >= 0");
+  if (c.teacher.rule.empty() && c.teacher.total() > 0)
+    fail("--teacher-iterations and --teacher-relabel-iterations need --teacher av-hold");
+  if (!c.teacher.rule.empty() && c.teacher.total() == 0)
+    fail("--teacher av-hold needs --teacher-iterations or --teacher-relabel-iterations > 0");
   if (const std::string problem = nn::model_config_problem(c.model); !problem.empty())
     throw InputError("model: " + problem);
   return c;
@@ -135,6 +142,8 @@ Trainer::Trainer(const Map& map, const RouteTable& routes, TrainConfig cfg, std:
       obs_(cfg_.envs, venv_.C(), venv_.N()),
       next_obs_(cfg_.envs, venv_.C(), venv_.N()),
       final_obs_(cfg_.envs, venv_.C(), venv_.N()) {
+  if (cfg_.teacher.rule == "av-hold")  // before anything is written: an unknown edge is an InputError
+    for (int b = 0; b < cfg_.envs; ++b) teachers_.emplace_back(map, cfg_.teacher.hold);
   params_.resize(model_.num_params());
   grads_.resize(model_.num_params());
   model_.init(params_.data(), cfg_.seed);
@@ -206,6 +215,8 @@ void Trainer::rollout(IterationLog& log) {
   // The critic predicts normalised returns; GAE works in the returns' own units.
   const double v_shift = cfg_.value_norm ? returns_.mean : 0.0, v_scale = cfg_.value_norm ? returns_.std() : 1.0;
   double reward_sum = 0.0, throughput_sum = 0.0;
+  const bool teaching = this->teaching(), teacher_drives = this->teacher_drives();
+  log.teacher = teaching;
   int with_avs = 0;
   long long av_decisions = 0, tokens = 0;
   std::array<long long, kActions> counts{};
@@ -222,9 +233,15 @@ void Trainer::rollout(IterationLog& log) {
       copy_into(s_av_row_, i, o.av_row, N);
       copy_into(s_obs_mask_, i, o.obs_mask, static_cast<size_t>(N) * C);
       copy_into(s_action_mask_, i, o.action_mask, static_cast<size_t>(N) * kActions);
-      const Decision d = act(model_, params_.data(), stored(i), caches[b], &policy_rngs_[b], &actions[b * N],
-                             &s_logp_av_[static_cast<size_t>(i) * N]);
-      std::copy(&actions[b * N], &actions[b * N] + N, s_actions_.begin() + static_cast<long>(i) * N);
+      Decision d = act(model_, params_.data(), stored(i), caches[b], &policy_rngs_[b], &actions[b * N],
+                       &s_logp_av_[static_cast<size_t>(i) * N]);
+      int32_t* label = &s_actions_[static_cast<size_t>(i) * N];
+      std::copy(&actions[b * N], &actions[b * N] + N, label);
+      if (teaching) {  // the rule labels (and drives, or the student does); the policy's probabilities of the labels
+        teachers_[b].act(venv_.env(b), label);
+        if (teacher_drives) std::copy(label, label + N, &actions[b * N]);
+        d.logp = log_prob(caches[b], stored(i), label, &s_logp_av_[static_cast<size_t>(i) * N]);
+      }
       s_logp_[i] = d.logp;
       s_value_[i] = v_shift + v_scale * d.value;
       s_num_avs_[i] = d.num_avs;
@@ -244,6 +261,7 @@ void Trainer::rollout(IterationLog& log) {
       s_reward_[i] = rewards[b];
       s_trunc_[i] = trunc[b];
       s_final_value_[i] = 0.0;
+      if (trunc[b] && teaching) teachers_[b].reset();
       if (trunc[b]) {
         model_.forward(params_.data(), sample_view(fin.at(b), C, N), caches[b]);
         s_final_value_[i] = v_shift + v_scale * caches[b].value;
@@ -257,8 +275,8 @@ void Trainer::rollout(IterationLog& log) {
       av_decisions += s_num_avs_[i];
       tokens += s_num_tokens_[i];
       log.timing.forward_flops += step_flops[b];
-      for (int k = 0; k < N; ++k)
-        if (s_actions_[static_cast<size_t>(i) * N + k] >= 0) ++counts[s_actions_[static_cast<size_t>(i) * N + k]];
+      for (int k = 0; k < N; ++k)  // the actions that drove
+        if (actions[b * N + k] >= 0) ++counts[actions[b * N + k]];
       if (trunc[b] && venv_.env(b).last_episode().valid) {
         throughput_sum += venv_.env(b).last_episode().throughput_pct;
         ++log.episodes_finished;
@@ -356,6 +374,7 @@ void Trainer::update(IterationLog& log) {
   long long counted = 0, av_counted = 0, av_last_epoch = 0;
   int updates = 0;
   bool stop = false;
+  const bool teaching = this->teaching();
   const auto update_t0 = Clock::now();
   nn::GradTiming grad_timing;
   nn::AdamConfig adam = cfg_.adam;
@@ -382,6 +401,9 @@ void Trainer::update(IterationLog& log) {
             const int i = order[begin + k];
             const nn::PpoTarget tgt{&s_actions_[static_cast<size_t>(i) * N], s_logp_[i], s_adv_[i],
                                     (s_ret_[i] - v_shift) / v_scale, &s_logp_av_[static_cast<size_t>(i) * N]};
+            if (teaching)
+              return nn::imitation_loss<float>(c, stored(i), tgt, ppo, kActions, policy_scale, 1.0 / size, &dl, &dv,
+                                               &terms[i]);
             return nn::ppo_loss<float>(c, stored(i), tgt, ppo, kActions, policy_scale, 1.0 / size, &dl, &dv,
                                        &terms[i]);
           },
@@ -402,7 +424,8 @@ void Trainer::update(IterationLog& log) {
       kl_last_epoch += kl_mb;
       av_last_epoch += avs;
       // The policy has moved far enough from the rollout's: no further steps on this batch.
-      if (cfg_.target_kl > 0 && avs > 0 && kl_mb / avs > kKlStopFactor * cfg_.target_kl) {
+      // (Imitation moves the policy to the teacher's on purpose: no stop.)
+      if (!teaching && cfg_.target_kl > 0 && avs > 0 && kl_mb / avs > kKlStopFactor * cfg_.target_kl) {
         stop = true;
         break;
       }

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "rl/av_hold_rule.hpp"
 #include "rl/nn/actor_critic.hpp"
 #include "rl/nn/adam.hpp"
 #include "rl/ppo/train_config.hpp"
@@ -55,6 +56,9 @@ class Trainer {
   const ReturnStats& return_stats() const { return returns_; }
 
  private:
+  // This iteration imitates the teacher rule (TrainConfig::teacher) instead of running PPO.
+  bool teaching() const { return !teachers_.empty() && iteration_ < cfg_.teacher.total(); }
+  bool teacher_drives() const { return !teachers_.empty() && iteration_ < cfg_.teacher.iterations; }
   IterationLog iterate();
   void rollout(IterationLog& log);
   void update(IterationLog& log);
@@ -75,6 +79,7 @@ class Trainer {
   nn::AdamState<float> adam_;
   VecEnv venv_;
   std::vector<Rng> policy_rngs_;  // one per environment
+  std::vector<AvHoldRule> teachers_;  // one per environment, when the run has a teacher
   Rng shuffle_rng_;
   int iteration_ = 0;
   long long env_steps_ = 0;

@@ -156,6 +156,60 @@ TEST_CASE("PPO loss gradient end to end", "[gradcheck][nn][ppo]") {
   }
 }
 
+TEST_CASE("imitation loss: gradient matches finite differences, and descent makes the teacher's actions likely",
+          "[gradcheck][nn][ppo]") {
+  ActorCritic<double> model(small(ActorVariant::DVC));
+  std::vector<double> p(model.num_params());
+  model.init(p.data(), 5);
+  std::vector<RandomSample> batch = {RandomSample(10, 4, 7, 3, 31), RandomSample(10, 4, 6, 2, 32)};
+  std::vector<std::vector<int32_t>> actions;
+  for (const RandomSample& rs : batch) {
+    std::vector<int32_t> a(rs.N, 0);
+    for (int k = 0; k < rs.N; ++k)
+      for (int x = 0; x < 6; ++x)
+        if (rs.action_mask[k * 6 + x] > 0 && (a[k] == 0 || x % 2 == k % 2)) a[k] = x;  // differs per slot
+    actions.push_back(a);
+  }
+  std::vector<PpoTarget> targets;
+  for (size_t b = 0; b < batch.size(); ++b) targets.push_back({actions[b].data(), 0.0, 0.0, 0.7 * (b + 1), nullptr});
+  PpoCoefficients k;
+  k.entropy_coef = 0.05;  // large enough that a wrong entropy gradient would show
+  auto total = [&](std::vector<double>* g, double* cross_entropy) {
+    double l = 0.0;
+    for (size_t b = 0; b < batch.size(); ++b) {
+      SampleCache<double> c;
+      model.forward(p.data(), batch[b].view(), c);
+      Mat<double> dlogits;
+      double dv = 0.0;
+      PpoTerms t;
+      l += imitation_loss<double>(c, batch[b].view(), targets[b], k, 6, 0.4, 0.5, g ? &dlogits : nullptr,
+                                  g ? &dv : nullptr, &t);
+      if (cross_entropy) *cross_entropy += t.policy;
+      if (g) model.backward(p.data(), g->data(), batch[b].view(), c, dlogits, dv);
+    }
+    return l;
+  };
+  std::vector<double> g(model.num_params(), 0.0);
+  total(&g, nullptr);
+  for (size_t i = 0; i < p.size(); ++i) {
+    const double num = finite_difference([&] { return total(nullptr, nullptr); }, p[i], kFdEps);
+    INFO("parameter " << i << " analytic " << g[i] << " numeric " << num);
+    REQUIRE(grad_close(g[i], num));
+  }
+  // Plain gradient descent on the loss: the cross-entropy of the teacher's actions falls well below
+  // its start (the student learns them).
+  double ce0 = 0.0, ce = 0.0;
+  total(nullptr, &ce0);
+  constexpr double kStep = 0.1;
+  for (int it = 0; it < 200; ++it) {
+    std::fill(g.begin(), g.end(), 0.0);
+    total(&g, nullptr);
+    for (size_t i = 0; i < p.size(); ++i) p[i] -= kStep * g[i];
+  }
+  total(nullptr, &ce);
+  CHECK(ce < 0.25 * ce0);
+}
+
 TEST_CASE("the per-AV surrogate clips each AV, the joint one the product of all", "[unit][nn][ppo]") {
   // 20 activated AVs whose policies each moved by a log-ratio of 0.05 (inside the clip range of 0.2):
   // the joint ratio is e^1 = 2.7, far outside it.

@@ -259,3 +259,62 @@ TEST_CASE("integers read from run.json are range-checked, never cast from out-of
   CHECK_THROWS_AS(json_integer<int>(json(2.5), "x"), InputError);
   CHECK_THROWS_AS(json_integer<int>(json("4"), "x"), InputError);
 }
+
+TEST_CASE("a teacher drives, then labels the student's states, then PPO runs; run.json and resume keep it",
+          "[scenario][ppo][determinism]") {
+  const test::LoadedMap& m = test::loaded_map("lane_drop");
+  TrainConfig c = tiny();
+  c.env.episodes.duration_s = 60.0;  // AVs reach the hold edge (3, from x = 410 m) after ~18 s
+  c.steps = 30;
+  c.iterations = 6;
+  c.teacher.rule = "av-hold";
+  c.teacher.iterations = 2;
+  c.teacher.relabel_iterations = 2;
+  c.teacher.hold.hold_edge = "3";
+  c.teacher.hold.density_edge = "3";
+  c.teacher.hold.on = c.teacher.hold.off = 0.0;  // hold whenever a vehicle is on edge 3: every AV there
+  const std::string a = fresh_dir("teacher_straight"), b = fresh_dir("teacher_resumed");
+  std::vector<IterationLog> logs;
+  Trainer straight(m.map, m.routes, c, a, false);
+  straight.run([&](const IterationLog& log) { logs.push_back(log); });
+  REQUIRE(logs.size() == 6);
+  for (int k = 0; k < 6; ++k) CHECK(logs[k].teacher == (k < 4));
+  // While the teacher drives, the AVs take only its two actions, and it does hold.
+  for (int k = 0; k < 2; ++k) {
+    const auto& s = logs[k].action_share;
+    CHECK(s[kFirstSpeedAction] > 0.0);
+    CHECK(s[kFirstSpeedAction] + s[kFullSpeedAction] == Approx(1.0));
+  }
+  // Imitation lowers the cross-entropy of the teacher's labels (policy_loss while teaching).
+  CHECK(logs[3].policy_loss < logs[0].policy_loss);
+  std::ifstream in(a + "/run.json");
+  const TrainConfig back = train_config_from_json(nlohmann::json::parse(in), a + "/run.json");
+  CHECK(back.teacher.rule == "av-hold");
+  CHECK(back.teacher.iterations == 2);
+  CHECK(back.teacher.relabel_iterations == 2);
+  CHECK(back.teacher.hold.density_edge == "3");
+  {
+    TrainConfig half = c;
+    half.iterations = 2;  // ends inside the teacher's part, at a checkpoint
+    Trainer first(m.map, m.routes, half, b, false);
+    first.run(nullptr);
+  }
+  Trainer resumed(m.map, m.routes, c, b, true);
+  resumed.run(nullptr);
+  CHECK(std::memcmp(resumed.params().data(), straight.params().data(), straight.params().size() * sizeof(float)) == 0);
+}
+
+TEST_CASE("teacher options are checked: a rule without iterations, iterations without a rule, an unknown edge",
+          "[unit][ppo]") {
+  const test::LoadedMap& m = test::loaded_map("lane_drop");
+  TrainConfig c = tiny();
+  c.teacher.iterations = 2;
+  CHECK_THROWS_WITH(validated(c), Catch::Contains("need --teacher av-hold"));
+  c.teacher.rule = "av-hold";
+  c.teacher.iterations = 0;
+  CHECK_THROWS_WITH(validated(c), Catch::Contains("needs --teacher-iterations"));
+  c.teacher.iterations = 1;
+  c.teacher.hold.hold_edge = "nowhere";
+  CHECK_THROWS_WITH(Trainer(m.map, m.routes, c, fresh_dir("teacher_bad_edge"), false), Catch::Contains("--hold-edge"));
+  CHECK_FALSE(std::filesystem::exists("/tmp/fastsim_test_teacher_bad_edge/run.json"));
+}
