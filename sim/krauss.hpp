@@ -19,18 +19,35 @@ struct KraussParams {
   double sigma = 0.5;
 };
 
-// SUMO's maximumSafeFollowSpeed: stop within the gap plus the leader's braking distance, then the
-// emergency correction that spreads a too-hard deceleration (1.2 x the one that just avoids a crash).
+// SUMO's calculateEmergencyDeceleration: the least constant deceleration that stops behind a leader
+// braking at b_lead (if that is at most b_lead), else the one that stops behind a leader braking as
+// hard as we do; a gap of 0 or less: the emergency deceleration.
+inline double krauss_emergency_decel(const KraussParams& p, double v, double v_lead, double b_lead, double net_gap) {
+  if (net_gap <= 0.0) return p.emergency_decel_mps2;
+  const double b1 = 0.5 * v * v / (net_gap + 0.5 * v_lead * v_lead / b_lead);
+  if (b1 <= b_lead) return b1;
+  return 0.5 * (v * v - v_lead * v_lead) / net_gap;
+}
+
+// SUMO's maximumSafeFollowSpeed: stop within the gap plus the leader's braking distance (with the
+// gap already negative: brake at the emergency deceleration), then the emergency correction that
+// spreads a too-hard deceleration (1.2 x the one that just avoids a crash, at least decel, at most
+// the one first planned).
 inline double krauss_safe_follow_speed(const KraussParams& p, double v, double v_lead, double b_lead, double net_gap,
                                        double dt) {
+  constexpr double kEmergencyAmplifier = 1.2;  // SUMO's EMERGENCY_DECEL_AMPLIFIER
+  constexpr double kNumericalEps = 1e-3;       // SUMO's NUMERICAL_EPS in the comparison with decel
   const double b = p.decel_mps2;
-  const double lead_brake = brake_gap_euler(v_lead, std::max(b, b_lead), 0.0, dt);
-  double vsafe = safe_stop_speed_euler(net_gap + lead_brake, b, p.tau_s, dt);
-  if (vsafe < v - b * dt) {
-    const double room = net_gap + v_lead * v_lead / (2.0 * b_lead);
-    const double needed = room > 0.0 ? v * v / (2.0 * room) : std::numeric_limits<double>::infinity();
-    const double decel = std::clamp(1.2 * needed, b, (v - vsafe) / dt);
-    vsafe = v - decel * dt;
+  double vsafe = net_gap >= 0.0 ? safe_stop_speed_euler(net_gap + brake_gap_euler(v_lead, std::max(b, b_lead), 0.0, dt),
+                                                        b, p.tau_s, dt)
+                                : std::max(0.0, v - p.emergency_decel_mps2 * dt);
+  if (b != p.emergency_decel_mps2) {
+    const double planned = (v - vsafe) / dt;
+    if (planned > b + kNumericalEps) {
+      const double decel =
+          std::min(std::max(kEmergencyAmplifier * krauss_emergency_decel(p, v, v_lead, b_lead, net_gap), b), planned);
+      vsafe = std::max(0.0, v - decel * dt);
+    }
   }
   return vsafe;
 }

@@ -81,7 +81,10 @@ double zipper_speed(const World& w, int self, int link, double dist, double v_sa
     const double u_end = std::min(w.max_speed(f), speed_after_distance(foe_dist, u, ft.accel_mps2));
     const double u_avg = 0.5 * (u + u_end);
     const double tf = std::max(1.0, std::ceil(foe_dist / std::max(kIdmNumericalEps, u_avg) / dt) * dt);
-    const double v_end = std::min(v_end_ego, u_end);
+    // SUMO 1.15: vEnd = min(vMax, vAccel, max(uEnd, vDecel)), with vDecel from estimateSpeedAfterDistance
+    // at +decel (as written there, so it is never below vAccel and the foe's speed never lowers vEnd).
+    const double v_decel = speed_after_distance(dist, v, t.decel_mps2);
+    const double v_end = std::min(v_end_ego, std::max(u_end, v_decel));
     const double v_avg = 0.5 * (v + v_end);
     const double te = std::max(1.0, std::ceil(dist / std::max(kIdmNumericalEps, v_avg) / dt) * dt);
     const double net_gap = dist - w.length_m[f] - t.min_gap_m - foe_dist;

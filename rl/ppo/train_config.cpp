@@ -137,7 +137,9 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
       const auto& t = j.at("teacher");
       c.teacher.rule = t.at("rule").is_null() ? std::string() : t.at("rule").get<std::string>();
       c.teacher.iterations = json_integer<int>(t.at("iterations"), src + ": teacher iterations");
-      c.teacher.relabel_iterations = json_integer<int>(t.at("relabel_iterations"), src + ": relabel iterations");
+      c.teacher.relabel_iterations =
+          t.contains("relabel_iterations") ? json_integer<int>(t.at("relabel_iterations"), src + ": relabel iterations")
+                                           : 0;
       c.teacher.hold.hold_edge = t.at("hold_edge").get<std::string>();
       c.teacher.hold.density_edge = t.at("hold_density_edge").get<std::string>();
       c.teacher.hold.on = t.at("hold_on").get<double>();
