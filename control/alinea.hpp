@@ -14,7 +14,7 @@ namespace fastsim::control {
 
 struct AlineaParams {
   double gain_vph = 100.0;             // K_R, veh/h per occupancy point (lane drop sweep, docs/alinea.md)
-  double target_occupancy_pct = 6.5;   // o_target: the occupancy at which the bottleneck still flows
+  double target_occupancy_pct = 6.0;   // o_target: the occupancy at which the bottleneck still flows
   double green_s = 1.0;                // green per cycle
   // Yellow after each green: with none, SUMO's vehicles that meet a sudden red brake at emergency decel
   // and collide (13 collisions in 5 episodes at 1500 veh/h); throughput is the same either way here.
