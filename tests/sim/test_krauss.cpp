@@ -97,3 +97,16 @@ TEST_CASE("invariants and determinism with Krauss on every map", "[property][kra
     CHECK(test::state_hash(a) == test::state_hash(b));
   }
 }
+
+TEST_CASE("Krauss safe speed with the gap already negative: SUMO's emergency branch", "[unit][krauss]") {
+  KraussParams p;
+  // Leader's back 7.5 m inside our minGap: brake at the emergency deceleration (9), 15.6 -> 6.6, not the
+  // braking-distance bound of a gap of 0 (which lets the leader's 47.5 m braking distance count).
+  CHECK(krauss_safe_follow_speed(p, 15.6, 15.6, 4.5, -7.5, 1.0) == Approx(6.6));
+  CHECK(krauss_safe_follow_speed(p, 5.0, 15.6, 4.5, -0.1, 1.0) == 0.0);  // never below 0
+  // calculateEmergencyDeceleration: b1 = v^2 / 2 (g + vL^2 / 2 bL) when at most bL, else
+  // b2 = (v^2 - vL^2) / 2 g: v 18.25, vL 9.5, g 9.5: b1 = 8.53 > 4.5, b2 = 12.78.
+  CHECK(krauss_emergency_decel(p, 18.25, 9.5, 4.5, 9.5) == Approx(0.5 * (18.25 * 18.25 - 9.5 * 9.5) / 9.5));
+  CHECK(krauss_emergency_decel(p, 10.0, 10.0, 4.5, 20.0) == Approx(0.5 * 100.0 / (20.0 + 50.0 / 4.5)));
+  CHECK(krauss_emergency_decel(p, 10.0, 10.0, 4.5, 0.0) == p.emergency_decel_mps2);
+}

@@ -98,3 +98,42 @@ TEST_CASE("zipper: two standing queues discharge at SUMO's rate", "[scenario][zi
   CHECK(w->stats.collisions == 0);
   CHECK(3600.0 * 28 / (exits[34] - exits[6]) == Approx(kSumoDischargeVph).epsilon(kDischargeTolRel));
 }
+
+TEST_CASE("zipper under Krauss: a platoon of four released side by side merges twice as in SUMO",
+          "[scenario][zipper][krauss]") {
+  // Four vehicles standing side by side 10 m before the end of edge 2 start together (as a green of the
+  // lane drop's meter releases them), Krauss with sigma 0 (deterministic). Expected: SUMO 1.15's FCD of
+  // the same scene (sumo --step-length 1, vehicles departPos 300 departSpeed 0 on lanes 0-3, route
+  // 2 3 4 5). At node 4 the left vehicle of each pair falls in behind the right one (braking into a
+  // negative gap: the emergency branch of maximumSafeFollowSpeed); at node 5 the two pairs zip again.
+  constexpr double kFcdRounding = 0.011;  // SUMO writes FCD to 2 decimals
+  auto w = test::empty_world("lane_drop");
+  for (auto& c : w->cf) c.krauss.sigma = 0.0;
+  const int route = test::route_index(*w, "through");
+  std::vector<int> v;
+  for (int l = 0; l < 4; ++l) v.push_back(w->spawn_vehicle(route, VehicleKind::Human, lane_index(*w, "2_" + std::to_string(l)), 300.0, 0.0));
+  struct Fcd {
+    int t, vehicle;
+    const char* lane;
+    double pos, speed;
+  };
+  const std::vector<Fcd> sumo = {
+      {7, 1, "3_1", 54.38, 9.88},    {7, 0, "3_0", 62.70, 18.20},   {8, 3, "3_3", 66.86, 12.48},
+      {12, 1, ":4_0_1", 2.78, 22.88}, {22, 2, "4_1", 218.51, 16.08}, {23, 1, "4_0", 210.97, 18.25},
+      {23, 2, "4_1", 228.02, 9.50},  {24, 1, "4_0", 222.02, 11.05}, {24, 3, "4_1", 218.27, 9.48},
+      {25, 3, "4_1", 222.06, 3.79},  {26, 1, "4_0", 247.82, 14.20}, {27, 2, ":5_0_1", 12.03, 19.90},
+      {28, 1, ":5_0_0", 4.03, 19.40}, {30, 3, ":5_0_1", 0.01, 16.79}, {30, 1, "5_0", 9.00, 23.00}};
+  int t = 0;
+  for (const Fcd& f : sumo) {
+    while (t < f.t) {
+      step(*w);
+      ++t;
+    }
+    const int i = v[f.vehicle];
+    INFO("t = " << f.t << " s, vehicle " << f.vehicle);
+    CHECK(w->net.lanes[w->lane[i]].id == f.lane);
+    CHECK(w->pos_m[i] == Approx(f.pos).margin(kFcdRounding));
+    CHECK(w->speed_mps[i] == Approx(f.speed).margin(kFcdRounding));
+  }
+  CHECK(w->stats.collisions == 0);
+}
