@@ -61,6 +61,7 @@ void execute_change(World& w, int i, int target) {
   w.lane_touched[w.lane[i]] = 1;
   w.lane_touched[target] = 1;
   w.lane[i] = target;
+  w.back_lane[i] = -1;  // changes are instantaneous: the whole vehicle is on the target lane
   w.changed_lane[i] = 1;
   w.speed_gain_prob[i] = 0.0;
   w.keep_right_prob[i] = 0.0;

@@ -32,6 +32,7 @@ void move_vehicles(World& w) {
         break;
       }
       w.pos_m[i] -= w.net.lanes[w.lane[i]].length_m;
+      w.back_lane[i] = w.lane[i];
       w.lane[i] = st.next_lane;
     }
   }

@@ -13,15 +13,16 @@ namespace {
 constexpr double kTimegapMinor_s = 1.0;        // SUMO's jmTimegapMinor (MSLink::myLookaheadTime)
 constexpr double kTimeToImpatience_s = 180.0;  // SUMO 1.15's --time-to-impatience
 
-// A junction lane is occupied by a vehicle on it, or by one whose back still hangs over it from the
-// lane it leads to (SUMO's partial occupation).
+// A junction lane is occupied by a vehicle on it, or by one that came from it and whose back still
+// hangs over it from the lane it leads to (SUMO's partial occupation; a vehicle that entered that lane
+// from another junction lane hangs over that one).
 bool lane_occupied(const World& w, int lane, int self) {
   for (int o : w.lane_vehicles[lane])
     if (o != self) return true;
   for (int l : w.net.lanes[lane].links)
     for (int o : w.lane_vehicles[w.net.links[l].next_lane]) {
       if (w.pos_m[o] - w.length_m[o] >= 0.0) break;  // sorted back first: the rest are clear too
-      if (o != self) return true;
+      if (o != self && w.back_lane[o] == lane) return true;
     }
   return false;
 }
@@ -116,9 +117,13 @@ double priority_speed(const World& w, int self, double v_safe) {
                                          my_merge - foe_merge - w.length_m[f], w.follow_v0(self), w.cfg.step_length_s));
   }
   if (!priority_link_open(w, self, link)) return std::min(v_safe, v_stop);
-  // Open now, but foes beyond sight: approach it cautiously (able to stop within the visibility distance).
-  if (w.net.links[link].state == LinkState::Minor && w.approach_dist_m[self] > kMinorVisibility_m)
-    return std::min(v_safe, minor_approach_speed(w.type_of(self), w.approach_dist_m[self], w.cfg.step_length_s));
+  // Open now, but a minor link's foes are not yet in sight (farther than the visibility distance): as
+  // SUMO's processLinkApproaches, the vehicle stays ready to stop at it (vLinkWait) while it still can.
+  const double dist = w.approach_dist_m[self], v = w.speed_mps[self], dt = w.cfg.step_length_s;
+  const double b = w.type_of(self).decel_mps2;
+  const bool can_brake = dist > brake_gap_euler(v, b, 0.0, dt) || v < b * dt;
+  if (w.net.links[link].state == LinkState::Minor && dist > kMinorVisibility_m && can_brake)
+    return std::min(v_safe, v_stop);
   return v_safe;
 }
 

@@ -57,6 +57,7 @@ uint64_t state_hash(const World& w) {
     if (!w.alive[i]) continue;
     mix(&w.trip[i], sizeof(int));
     mix(&w.lane[i], sizeof(int));
+    mix(&w.back_lane[i], sizeof(int));
     mix(&w.pos_m[i], sizeof(double));
     mix(&w.speed_mps[i], sizeof(double));
   }

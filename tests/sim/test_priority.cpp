@@ -222,3 +222,56 @@ TEST_CASE("turn signals show the route's next turn near the junction", "[unit][p
   CHECK(w->turn_signal[s] == 0);    // straight
   CHECK(w->turn_signal[far] == 0);  // a right turn 220 m ahead: beyond the signalling distance
 }
+
+TEST_CASE("three_way under Krauss: a minor road's two turns and the main road's streams as in SUMO",
+          "[scenario][priority][krauss]") {
+  // Krauss with sigma 0; expected: SUMO 1.15's FCD of the same scene (sumo --step-length 1, each vehicle
+  // departing at the given time, lane, position and speed). The left-turner m0 starts 7.8 m before
+  // the minor road's end: while farther than the 4.5 m visibility it stays ready to stop (SUMO's
+  // vLinkWait: 4.8 m/s at t = 2, not the free 5.2), then goes. Main-road vehicle a0 meets b0 (E_W),
+  // which entered CW through its own junction lane and hangs over that one, not over the left turn's:
+  // a0 passes at 13.89 m/s (it stopped for a phantom occupation before).
+  constexpr double kFcdRounding = 0.011;  // SUMO writes FCD to 2 decimals
+  auto w = test::empty_world("three_way");
+  for (auto& c : w->cf) c.krauss.sigma = 0.0;
+  struct Depart {
+    const char* route;
+    const char* lane;
+    double pos, speed;
+    int t;
+  };
+  const std::vector<Depart> departs = {{"S_W", "SC_0", 235, 0, 0},    {"W_E", "WC_0", 100, 13.89, 0},
+                                       {"W_E", "WC_0", 60, 13.89, 0},   {"W_E", "WC_0", 5, 13.89, 2},
+                                       {"E_W", "EC_0", 120, 13.89, 0},  {"E_W", "EC_0", 50, 13.89, 0},
+                                       {"S_E", "SC_0", 200, 0, 0}};
+  enum { m0, a0, a1, a2, b0, b1, m1 };
+  struct Fcd {
+    int t, vehicle;
+    const char* lane;
+    double pos, speed;
+  };
+  const std::vector<Fcd> sumo = {
+      {2, m0, "SC_0", 242.40, 4.80},  {3, m0, ":C_3_0", 7.00, 7.40}, {4, m0, "CW_0", 0.81, 8.00},
+      {4, m1, "SC_0", 226.00, 10.40}, {9, b0, ":C_0_0", 2.21, 13.89}, {9, m1, "CE_0", 11.93, 9.11},
+      {11, a0, ":C_5_0", 9.99, 13.89}, {11, b0, "CW_0", 15.59, 13.89}, {12, a0, "CE_0", 9.48, 13.89},
+      {12, a1, "WC_0", 226.68, 13.89}, {13, a1, "WC_0", 240.57, 13.89}, {13, a2, "WC_0", 157.79, 13.89}};
+  std::vector<int> slot(departs.size(), -1);
+  int t = 0;
+  for (const Fcd& f : sumo) {
+    while (true) {
+      for (size_t k = 0; k < departs.size(); ++k)
+        if (departs[k].t == t && slot[k] < 0)
+          slot[k] = w->spawn_vehicle(test::route_index(*w, departs[k].route), VehicleKind::Human,
+                                     lane_index(*w, departs[k].lane), departs[k].pos, departs[k].speed);
+      if (t == f.t) break;
+      step(*w);
+      ++t;
+    }
+    const int i = slot[f.vehicle];
+    INFO("t = " << f.t << " s, vehicle " << f.vehicle);
+    CHECK(w->net.lanes[w->lane[i]].id == f.lane);
+    CHECK(w->pos_m[i] == Approx(f.pos).margin(kFcdRounding));
+    CHECK(w->speed_mps[i] == Approx(f.speed).margin(kFcdRounding));
+  }
+  CHECK(w->stats.collisions == 0);
+}
