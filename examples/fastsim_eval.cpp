@@ -19,6 +19,20 @@
 using namespace fastsim;
 using namespace fastsim::rl;
 
+namespace {
+
+// One FCD file per rate: the path as given for one rate, FILE-<rate>.xml for several.
+std::string fcd_path_for(const std::string& path, double rate, size_t rates) {
+  if (path.empty() || rates == 1) return path;
+  const std::string tag = "-" + std::to_string(static_cast<long long>(std::llround(rate)));
+  const size_t dot = path.rfind('.');
+  const size_t slash = path.rfind('/');
+  if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path + tag;
+  return path.substr(0, dot) + tag + path.substr(dot);
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   CLI::App app{
       "Evaluate a trained policy (policy.bin or checkpoint.bin) or the no-control baseline on the 20\n"
@@ -60,6 +74,11 @@ int main(int argc, char** argv) {
                "Sample the policy's actions (each episode's own random stream) instead of taking the most "
                "probable one (greedy, the default)");
   app.add_flag("--json", json, "Print JSON (one object per rate) instead of a table");
+  FcdRequest fcd;
+  app.add_option("--fcd-out", fcd.path,
+                 "Write the trajectories of one evaluation episode per rate as SUMO FCD XML (AVs as vType av), "
+                 "with the controller driving; several rates: FILE-<rate>.xml");
+  app.add_option("--fcd-episode", fcd.episode, "Which episode --fcd-out writes (0 = the first)")->capture_default_str();
   app.add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(non_negative_number());
   app.add_option("--maps-dir", dir, "Directory holding the maps");
   return run_cli(app, argc, argv, [&]() {
@@ -122,6 +141,9 @@ int main(int argc, char** argv) {
     const bool hold_rule = controller == "av-hold";
     if (hold_rule) AvHoldRule check(map, hold);  // errors now
     const bool shows_actions = controller == "policy" || hold_rule;
+    if (!fcd.path.empty() && (fcd.episode < 0 || fcd.episode >= episodes))
+      throw InputError("--fcd-episode must be within [0, " + std::to_string(episodes - 1) + "] (--episodes " +
+                       std::to_string(episodes) + ")");
     nlohmann::json out = nlohmann::json::array();
     if (!json)
       std::printf("%s%s on %s, %.0f %% AVs, %s, %d %s episodes of %.0f s per rate\n  %8s %10s %9s %9s %9s %9s %9s %6s%s\n",
@@ -136,7 +158,8 @@ int main(int argc, char** argv) {
                   !shows_actions ? "" : "   left right   v=0 v=.33 v=.66   v=1 (% of AV decisions)");
     for (double d : demands) {
       const Evaluation ev = evaluate(map, routes, env, d, episodes, policy, meter, hold_rule ? &hold : nullptr,
-                                     split == "eval" ? EpisodeSplit::Eval : EpisodeSplit::Train);
+                                     split == "eval" ? EpisodeSplit::Eval : EpisodeSplit::Train,
+                                     {fcd_path_for(fcd.path, d, demands.size()), fcd.episode});
       const Metrics& m = ev.metrics;
       static const char* const kActionNames[kActions] = {"left", "right", "speed_0", "speed_033", "speed_066",
                                                          "speed_1"};
@@ -180,6 +203,26 @@ int main(int argc, char** argv) {
         j["actions"] = sample ? "sampled" : "greedy";
         j["av_decisions"] = ev.decisions();
         j["action_share"] = shares;
+      }
+      if (shows_actions) {
+        // Per edge the deciding AV was on: how many decisions, the share of each action, and the mean
+        // speed cap (fraction of the limit) over its speed actions.
+        nlohmann::json zones = nlohmann::json::object();
+        for (const auto& [edge, c] : ev.action_counts_by_edge) {
+          long long n = 0, n_speed = 0;
+          double cap = 0.0;
+          for (int a = 0; a < kActions; ++a) n += c[a];
+          for (int k = 0; k < 4; ++k) {
+            n_speed += c[kFirstSpeedAction + k];
+            cap += kSpeedActionFractions[k] * c[kFirstSpeedAction + k];
+          }
+          nlohmann::json share = nlohmann::json::object();
+          for (int a = 0; a < kActions; ++a) share[kActionNames[a]] = n > 0 ? static_cast<double>(c[a]) / n : 0.0;
+          zones[edge] = {{"decisions", n},
+                         {"action_share", share},
+                         {"mean_speed_cap", n_speed > 0 ? nlohmann::json(cap / n_speed) : nlohmann::json(nullptr)}};
+        }
+        j["actions_by_edge"] = zones;
       }
       out.push_back(j);
       if (!json) {

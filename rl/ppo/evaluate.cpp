@@ -6,16 +6,57 @@
 #include <numeric>
 
 #include "control/meter.hpp"
+#include "sim/fcd_writer.hpp"
 #include "rl/ppo/policy.hpp"
 #include "rl/vec_env.hpp"
 #include "sim/error.hpp"
 
 namespace fastsim::rl {
 
+namespace {
+
+// Writes every simulation step of the episode it is attached to as FCD, around the meter's hooks.
+class FcdHooks : public StepHooks {
+ public:
+  FcdHooks(const std::string& path, StepHooks* inner) : fcd_(path), inner_(inner) {}
+  void reset() override {
+    if (inner_) inner_->reset();
+  }
+  void before_step(World& w) override {
+    step_start_s_ = w.time_s;
+    if (inner_) inner_->before_step(w);
+  }
+  void after_step(const World& w) override {
+    if (inner_) inner_->after_step(w);
+    fcd_.write_step(w, step_start_s_);
+  }
+  void finish() { fcd_.finish(); }
+
+ private:
+  FcdWriter fcd_;
+  StepHooks* inner_;
+  double step_start_s_ = 0.0;
+};
+
+// Counts the decisions of the activated AVs, in total and per edge of the AV's lane.
+void count_actions(const Env& env, const std::vector<int32_t>& actions, std::array<long long, kActions>& total,
+                   std::map<int, std::array<long long, kActions>>& by_edge) {
+  const World& w = env.world();
+  for (int s = 0; s < env.N(); ++s) {
+    const int a = actions[s], i = env.slot_vehicle(s);
+    if (a < 0 || i < 0) continue;
+    ++total[a];
+    ++by_edge[w.net.lanes[w.lane[i]].edge][a];
+  }
+}
+
+}  // namespace
+
 long long Evaluation::decisions() const { return std::accumulate(action_counts.begin(), action_counts.end(), 0LL); }
 
 Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& base, double demand_vph, int episodes,
-                    const PolicyRef& policy, const MeterRef& meter, const AvHoldParams* hold, EpisodeSplit split) {
+                    const PolicyRef& policy, const MeterRef& meter, const AvHoldParams* hold, EpisodeSplit split,
+                    const FcdRequest& fcd) {
   EnvConfig cfg = base;
   cfg.split = EpisodeSplit::Eval;
   cfg.eval_condition_vph = demand_vph;
@@ -32,8 +73,11 @@ Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& b
   if (episodes < 1 || episodes > max_episodes)
     throw InputError("the number of " + std::string(split == EpisodeSplit::Eval ? "evaluation" : "training") +
                      " episodes must be within [1, " + std::to_string(max_episodes) + "]");
+  if (!fcd.path.empty() && (fcd.episode < 0 || fcd.episode >= episodes))
+    throw InputError("--fcd-episode must be within [0, " + std::to_string(episodes - 1) + "]");
   std::vector<std::unique_ptr<Env>> envs;
   std::vector<std::unique_ptr<control::AlineaMeter>> meters;
+  std::unique_ptr<FcdHooks> fcd_hooks;
   for (int e = 0; e < episodes; ++e) {
     envs.push_back(std::make_unique<Env>(map, routes, cfg, e, episodes));
     if (split == EpisodeSplit::Train)
@@ -44,9 +88,14 @@ Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& b
                                                 meter.detector_pos_m));
       envs.back()->attach_step_hooks(meters.back().get());
     }
+    if (!fcd.path.empty() && e == fcd.episode) {
+      fcd_hooks = std::make_unique<FcdHooks>(fcd.path, meter.params ? meters.back().get() : nullptr);
+      envs.back()->attach_step_hooks(fcd_hooks.get());
+    }
   }
   std::vector<std::string> errors(episodes);
   std::vector<std::array<long long, kActions>> counts(episodes);
+  std::vector<std::map<int, std::array<long long, kActions>>> by_edge(episodes);  // edge index -> counts
 #pragma omp parallel for schedule(dynamic, 1)
   for (int e = 0; e < episodes; ++e) {
     try {
@@ -62,15 +111,13 @@ Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& b
       while (!done) {
         if (rule) {
           rule->act(env, actions.data());
-          for (int32_t a : actions)
-            if (a >= 0) ++counts[e][a];
+          count_actions(env, actions, counts[e], by_edge[e]);
         }
         if (policy.model) {
           env.observe(obs.view().at(0));
           act(*policy.model, policy.params, sample_view(obs.view().at(0), env.C(), env.N()), cache,
               policy.sample ? &rng : nullptr, actions.data());
-          for (int32_t a : actions)
-            if (a >= 0) ++counts[e][a];
+          count_actions(env, actions, counts[e], by_edge[e]);
         }
         done = env.step(actions.data()).truncated;
       }
@@ -80,12 +127,18 @@ Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& b
   }
   for (const std::string& err : errors)
     if (!err.empty()) throw InvariantError("evaluation: " + err);
+  if (fcd_hooks) fcd_hooks->finish();
   Evaluation out;
   MetricsAccumulator acc;
   for (const auto& env : envs) acc.add(env->world(), cfg.episodes.duration_s);
   out.metrics = acc.result();
-  for (int e = 0; e < episodes; ++e)
+  for (int e = 0; e < episodes; ++e) {
     for (int a = 0; a < kActions; ++a) out.action_counts[a] += counts[e][a];
+    for (const auto& [edge, c] : by_edge[e]) {
+      auto& dst = out.action_counts_by_edge[map.net.edges[edge].id];
+      for (int a = 0; a < kActions; ++a) dst[a] += c[a];
+    }
+  }
   return out;
 }
 

@@ -3,6 +3,7 @@
 // metrics of §8 over all episodes, and which actions the policy took.
 #pragma once
 #include <array>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -30,10 +31,19 @@ struct MeterRef {
   double detector_pos_m = -1.0;                   // < 0: the map's detector position
 };
 
+// Trajectories of one episode as SUMO FCD (AVs by their vType), written while it is evaluated.
+struct FcdRequest {
+  std::string path;  // empty: none
+  int episode = 0;   // which of the evaluated episodes
+};
+
 struct Evaluation {
   Metrics metrics;
   std::array<long long, kActions> action_counts{};  // decisions of activated AVs per action
   long long decisions() const;                      // their sum
+  // The same per edge the deciding AV was on (an activation zone is a stretch of one edge; junction
+  // lanes are edges of their own, e.g. ":4_0").
+  std::map<std::string, std::array<long long, kActions>> action_counts_by_edge;
 };
 
 // hold: the hand-written AV hold rule drives the activated AVs instead of a policy (policy.model null).
@@ -41,7 +51,7 @@ struct Evaluation {
 // instead of the evaluation episodes, for choosing a controller's parameters without touching those.
 Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& cfg, double demand_vph, int episodes,
                     const PolicyRef& policy, const MeterRef& meter = {}, const AvHoldParams* hold = nullptr,
-                    EpisodeSplit split = EpisodeSplit::Eval);
+                    EpisodeSplit split = EpisodeSplit::Eval, const FcdRequest& fcd = {});
 
 // Throws InputError unless a policy's model reads the env's features and gives its actions (a checkpoint
 // with a valid checksum may still come from another program or have been crafted).

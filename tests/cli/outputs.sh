@@ -29,3 +29,16 @@ mkdir "$dir/out.xml"
 "$here/expect_error.sh" "is a directory, not a file" "$run" "${short[@]}" --fcd-out "$dir/out.xml"
 "$here/expect_error.sh" "is a directory, not a checkpoint file" "$eval" --checkpoint "$dir"
 echo ok
+# fastsim-eval --fcd-out: one episode's trajectories with the controller driving, AVs as vType av, every
+# simulation step; one file per rate when several are evaluated.
+"$eval" --map lane_drop --controller av-hold --demand 2000 --episodes 2 --episode-duration 120 \
+  --fcd-out "$dir/eval.xml" --fcd-episode 1 >/dev/null
+grep -q 'type="av"' "$dir/eval.xml" || { echo "FAIL: no AV in the evaluation FCD"; exit 1; }
+test "$(grep -c '<timestep' "$dir/eval.xml")" = 120 || { echo "FAIL: not one timestep per second"; exit 1; }
+tail -n 1 "$dir/eval.xml" | grep -q "</fcd-export>" || { echo "FAIL: evaluation FCD not closed"; exit 1; }
+"$eval" --map lane_drop --controller nc --demand 1500,2000 --episodes 1 --episode-duration 30 --fcd-out "$dir/r.xml" >/dev/null
+test -s "$dir/r-1500.xml" && test -s "$dir/r-2000.xml" || { echo "FAIL: no FCD file per rate"; exit 1; }
+"$here/expect_error.sh" "--fcd-episode must be within [0, 1]" "$eval" --map lane_drop --controller nc --episodes 2 \
+  --fcd-out "$dir/never.xml" --fcd-episode 2
+test ! -e "$dir/never.xml" || { echo "FAIL: a refused run wrote its FCD"; exit 1; }
+echo "outputs: all cases pass"

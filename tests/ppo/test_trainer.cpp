@@ -318,3 +318,21 @@ TEST_CASE("teacher options are checked: a rule without iterations, iterations wi
   CHECK_THROWS_WITH(Trainer(m.map, m.routes, c, fresh_dir("teacher_bad_edge"), false), Catch::Contains("--hold-edge"));
   CHECK_FALSE(std::filesystem::exists("/tmp/fastsim_test_teacher_bad_edge/run.json"));
 }
+
+TEST_CASE("evaluation counts the AVs' actions per edge: they add up, and the hold rule holds on its edge only",
+          "[scenario][ppo]") {
+  const test::LoadedMap& m = test::loaded_map("lane_drop");
+  EnvConfig env;
+  env.av_share = 0.2;
+  env.episodes.duration_s = 600.0;
+  AvHoldParams hold;  // edge 3 holds while edge 4 is dense
+  const Evaluation ev = evaluate(m.map, m.routes, env, 3000.0, 2, PolicyRef{}, MeterRef{}, &hold);
+  std::array<long long, kActions> sum{};
+  for (const auto& [edge, c] : ev.action_counts_by_edge)
+    for (int a = 0; a < kActions; ++a) sum[a] += c[a];
+  CHECK(sum == ev.action_counts);
+  REQUIRE(ev.action_counts_by_edge.count("3") == 1);
+  CHECK(ev.action_counts_by_edge.at("3")[kFirstSpeedAction] > 0);
+  for (const auto& [edge, c] : ev.action_counts_by_edge)
+    if (edge != "3") CHECK(c[kFirstSpeedAction] == 0);
+}
