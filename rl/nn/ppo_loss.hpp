@@ -87,25 +87,27 @@ void policy_dlogits(const SampleCache<T>& c, const SampleView& s, const int32_t*
   }
 }
 
-// loss = policy_scale * (surrogate - c_e H) + value_scale * c_v (V - R)^2, with
-//   PerAv: surrogate = sum_i -min(r_i A, clip(r_i) A), r_i = pi(a_i) / pi_old(a_i) per activated AV i;
-//   Joint: surrogate = -min(r A, clip(r) A), r = prod_i r_i.
-// Writes dlogits and dvalue.
+enum class PolicyObjective : uint8_t { ClippedSurrogate, Imitation };
+
+// The policy term (PPO's clipped surrogate, or the imitation cross-entropy) with the entropy bonus and
+// the value loss of one sample, and their gradient with respect to the logits and V:
+//   loss = policy_scale * (policy - c_e H) + value_scale * c_v (V - R)^2.
 template <class T>
-double ppo_loss(const SampleCache<T>& c, const SampleView& s, const PpoTarget& tgt, const PpoCoefficients& k,
-                int num_actions, double policy_scale, double value_scale, Mat<T>* dlogits, T* dvalue,
-                PpoTerms* terms = nullptr) {
+double policy_value_loss(const SampleCache<T>& c, const SampleView& s, const PpoTarget& tgt,
+                         const PpoCoefficients& k, PolicyObjective objective, int num_actions, double policy_scale,
+                         double value_scale, Mat<T>* dlogits, T* dvalue, PpoTerms* terms) {
   const int nq = static_cast<int>(c.query_slot.size());
   double logp = 0.0, entropy = 0.0;
   Mat<T> lp;
   joint_logp_entropy(c, s, tgt.actions, num_actions, &logp, &entropy, &lp);
+  const bool imitation = objective == PolicyObjective::Imitation;
   const double A = tgt.advantage;
   PpoTerms t;
   t.num_avs = nq;
   t.entropy = entropy;
   t.logp = logp;
-  // d(surrogate)/d(logp_i) per AV: the unclipped branch carries -A r, the clipped one nothing.
-  std::vector<double> dlogp(nq, 0.0);
+  // d(policy)/d(logp_i) per AV: imitation -1; the surrogate's unclipped branch -A r, the clipped one 0.
+  std::vector<double> dlogp(nq, imitation ? -1.0 : 0.0);
   auto clipped_term = [&](double ratio, double* d) {
     const double surr1 = ratio * A, surr2 = std::clamp(ratio, 1.0 - k.clip, 1.0 + k.clip) * A;
     *d = surr1 <= surr2 ? -A * ratio : 0.0;
@@ -115,19 +117,23 @@ double ppo_loss(const SampleCache<T>& c, const SampleView& s, const PpoTarget& t
     const double old_i = tgt.old_logp_av ? tgt.old_logp_av[c.query_slot[i]] : 0.0;
     const double lr = static_cast<double>(lp(i, tgt.actions[c.query_slot[i]])) - old_i;
     t.kl_av += std::expm1(lr) - lr;
-    if (k.ratio != RatioForm::PerAv) continue;
+    if (imitation || k.ratio != RatioForm::PerAv) continue;
     const auto [term, clipped] = clipped_term(std::exp(lr), &dlogp[i]);
     t.policy += term;
     t.clipped_avs += clipped ? 1 : 0;
   }
-  t.ratio = std::exp(logp - tgt.old_logp);
-  if (k.ratio == RatioForm::Joint) {
-    double d = 0.0;
-    const auto [term, clipped] = clipped_term(t.ratio, &d);
-    t.policy = term;
-    t.clipped = clipped;
-    t.clipped_avs = clipped ? nq : 0;
-    std::fill(dlogp.begin(), dlogp.end(), d);
+  if (imitation) {
+    t.policy = -logp;  // the cross-entropy of the teacher's actions, summed over the AVs
+  } else {
+    t.ratio = std::exp(logp - tgt.old_logp);
+    if (k.ratio == RatioForm::Joint) {
+      double d = 0.0;
+      const auto [term, clipped] = clipped_term(t.ratio, &d);
+      t.policy = term;
+      t.clipped = clipped;
+      t.clipped_avs = clipped ? nq : 0;
+      std::fill(dlogp.begin(), dlogp.end(), d);
+    }
   }
   const double verr = static_cast<double>(c.value) - tgt.value_target;
   t.value = verr * verr;
@@ -138,35 +144,25 @@ double ppo_loss(const SampleCache<T>& c, const SampleView& s, const PpoTarget& t
   return loss;
 }
 
-// Imitation (behaviour cloning) of a teacher's actions, with the PPO sample's value and entropy terms:
-//   loss = policy_scale * (sum_i -log pi(a_i) - c_e H) + value_scale * c_v (V - R)^2.
-// terms->policy is the cross-entropy summed over the AVs; kl_av compares with tgt.old_logp_av as PPO does.
+// PPO: policy = the clipped surrogate,
+//   PerAv: sum_i -min(r_i A, clip(r_i) A), r_i = pi(a_i) / pi_old(a_i) per activated AV i;
+//   Joint: -min(r A, clip(r) A), r = prod_i r_i.
+template <class T>
+double ppo_loss(const SampleCache<T>& c, const SampleView& s, const PpoTarget& tgt, const PpoCoefficients& k,
+                int num_actions, double policy_scale, double value_scale, Mat<T>* dlogits, T* dvalue,
+                PpoTerms* terms = nullptr) {
+  return policy_value_loss(c, s, tgt, k, PolicyObjective::ClippedSurrogate, num_actions, policy_scale, value_scale,
+                           dlogits, dvalue, terms);
+}
+
+// Imitation (behaviour cloning) of a teacher's actions tgt.actions: policy = sum_i -log pi(a_i);
+// kl_av compares with tgt.old_logp_av as PPO does.
 template <class T>
 double imitation_loss(const SampleCache<T>& c, const SampleView& s, const PpoTarget& tgt, const PpoCoefficients& k,
                       int num_actions, double policy_scale, double value_scale, Mat<T>* dlogits, T* dvalue,
                       PpoTerms* terms = nullptr) {
-  const int nq = static_cast<int>(c.query_slot.size());
-  double logp = 0.0, entropy = 0.0;
-  Mat<T> lp;
-  joint_logp_entropy(c, s, tgt.actions, num_actions, &logp, &entropy, &lp);
-  PpoTerms t;
-  t.num_avs = nq;
-  t.entropy = entropy;
-  t.logp = logp;
-  t.policy = -logp;
-  for (int i = 0; i < nq; ++i) {
-    const double old_i = tgt.old_logp_av ? tgt.old_logp_av[c.query_slot[i]] : 0.0;
-    const double lr = static_cast<double>(lp(i, tgt.actions[c.query_slot[i]])) - old_i;
-    t.kl_av += std::expm1(lr) - lr;
-  }
-  const double verr = static_cast<double>(c.value) - tgt.value_target;
-  t.value = verr * verr;
-  const double loss = policy_scale * (t.policy - k.entropy_coef * entropy) + value_scale * k.value_coef * t.value;
-  if (terms) *terms = t;
-  if (dlogits) policy_dlogits(c, s, tgt.actions, lp, std::vector<double>(nq, -1.0), k.entropy_coef, policy_scale,
-                              num_actions, dlogits);
-  if (dvalue) *dvalue = static_cast<T>(value_scale * 2.0 * k.value_coef * verr);
-  return loss;
+  return policy_value_loss(c, s, tgt, k, PolicyObjective::Imitation, num_actions, policy_scale, value_scale, dlogits,
+                           dvalue, terms);
 }
 
 }  // namespace fastsim::nn
