@@ -17,6 +17,7 @@
 #include "bench/nn_bench.hpp"
 #include "bench/train_bench.hpp"
 #include "examples/cli_common.hpp"
+#include "rl/ppo/train_config.hpp"
 #include "rl/vec_env.hpp"
 #include "sim/episode.hpp"
 #include "sim/error.hpp"
@@ -213,6 +214,10 @@ int main(int argc, char** argv) {
                  "PPO iterations per train row (4 x 300 steps = one 1200 s episode per environment)")
       ->check(CLI::Range(1, 1000))
       ->capture_default_str();
+  std::vector<std::string> critics;
+  app.add_option("--critic", critics,
+                 "Critics of the nn and train rows, each D/FF/HEADS (--critic-d, --critic-ff, --critic-heads of "
+                 "fastsim-train; 0: the actor's) (default: the actor-sized critic and fastsim-train's default)");
   std::string car_follow = "krauss";
   app.add_option("--cf", car_follow, "Car-following model of the sim and env rows: krauss (SUMO's default) or idm")
       ->check(CLI::IsMember({"idm", "krauss"}))
@@ -224,6 +229,12 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"sim", "env", "nn", "phases", "train"}));
   return run_cli(app, argc, argv, [&]() {
     g_car_follow = parse_car_follow(car_follow);
+    std::vector<bench::CriticShape> critic_shapes;
+    for (const std::string& c : critics) critic_shapes.push_back(bench::parse_critic_shape(c));
+    if (critic_shapes.empty()) {
+      const nn::ModelConfig m = rl::trainer_model_defaults();
+      critic_shapes = {bench::CriticShape{}, bench::CriticShape{m.critic_d, m.critic_ff, m.critic_heads}};
+    }
     const std::string root = maps_dir(dir);
     if (maps.empty()) maps = available_maps(root);
     if (maps.empty()) throw InputError("no maps found in " + root);
@@ -274,14 +285,14 @@ int main(int argc, char** argv) {
     }
     bench::NnReport nn_report;
     if (wanted("nn")) {
-      nn_report = bench::bench_actor_critic(0.5);
+      nn_report = bench::bench_actor_critic(0.5, critic_shapes);
       if (!json) {
         std::printf("nn  Eigen float GEMM 256^3, one thread: %.2f GFLOP/s\n", nn_report.matmul_gflops);
         for (const bench::NnRow& r : nn_report.rows)
           std::printf(
-              "nn  C %3d N %2d critic %2d/%3d  forward %8.1f us (%.2f GFLOP/s)  forward+backward %8.1f us (%.2f "
+              "nn  C %3d N %2d critic %2d/%3d/%d  forward %8.1f us (%.2f GFLOP/s)  forward+backward %8.1f us (%.2f "
               "GFLOP/s, %.0f %% of GEMM)\n",
-              r.C, r.N, r.critic_d, r.critic_ff, r.forward_us, r.forward_gflops, r.forward_backward_us, r.forward_backward_gflops,
+              r.C, r.N, r.critic_d, r.critic_ff, r.critic_heads, r.forward_us, r.forward_gflops, r.forward_backward_us, r.forward_backward_gflops,
               100.0 * r.forward_backward_gflops / nn_report.matmul_gflops);
       }
     }
@@ -291,18 +302,17 @@ int main(int argc, char** argv) {
       const RouteTable routes = build_route_table(map.net, map.scenario);
       std::vector<int> thread_counts = {1};
       if (all > 1) thread_counts.push_back(all);
-      // The default critic and the half-width one (--critic-d 32 --critic-ff 64), as in the nn rows.
-      for (auto [cd, cff] : {std::pair{0, 0}, std::pair{32, 64}})
+      for (const bench::CriticShape& critic : critic_shapes)
       for (int threads : thread_counts) {
-        train_rows.push_back(bench::bench_training(map, routes, threads, train_iterations, cd, cff));
+        train_rows.push_back(bench::bench_training(map, routes, threads, train_iterations, critic));
         if (!json) {
           const bench::TrainRow& r = train_rows.back();
           std::printf(
-              "train %-10s critic %2d/%3d  threads %d  %d iterations  %lld env-steps  %.1f s  %.0f env-steps/s  %.0f vehicles %.1f "
+              "train %-10s critic %2d/%3d/%d  threads %d  %d iterations  %lld env-steps  %.1f s  %.0f env-steps/s  %.0f vehicles %.1f "
               "AVs per sample  network %.1f GFLOP/s  (sim %.1f %%, "
               "rollout forward %.1f %%, NC reference %.1f %%, update forward %.1f %%, backward %.1f %%, optimiser "
               "%.1f %%, other %.1f %%)\n",
-              r.map.c_str(), r.critic_d, r.critic_ff, r.threads, r.iterations, r.env_steps, r.wall_s, r.env_steps_per_s, r.vehicles_per_sample,
+              r.map.c_str(), r.critic_d, r.critic_ff, r.critic_heads, r.threads, r.iterations, r.env_steps, r.wall_s, r.env_steps_per_s, r.vehicles_per_sample,
               r.avs_per_sample, r.network_gflops, r.sim_pct,
               r.act_pct, r.nc_reference_pct, r.forward_pct, r.backward_pct, r.optimiser_pct, r.other_pct);
         }
@@ -315,6 +325,7 @@ int main(int argc, char** argv) {
                        {"map", r.map},
                        {"critic_d", r.critic_d},
                        {"critic_ff", r.critic_ff},
+                       {"critic_heads", r.critic_heads},
                        {"threads", r.threads},
                        {"iterations", r.iterations},
                        {"env_steps", r.env_steps},
@@ -336,6 +347,7 @@ int main(int argc, char** argv) {
                        {"N", r.N},
                        {"critic_d", r.critic_d},
                        {"critic_ff", r.critic_ff},
+                       {"critic_heads", r.critic_heads},
                        {"threads", 1},
                        {"forward_us", r.forward_us},
                        {"forward_backward_us", r.forward_backward_us},

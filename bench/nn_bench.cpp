@@ -4,8 +4,11 @@
 #include <omp.h>
 
 #include <chrono>
+#include <cstdio>
 
 #include "rl/nn/actor_critic.hpp"
+#include "rl/ppo/train_config.hpp"
+#include "sim/error.hpp"
 #include "sim/rng.hpp"
 
 namespace fastsim::bench {
@@ -49,15 +52,31 @@ double matmul_gflops() {
 
 }  // namespace
 
-NnReport bench_actor_critic(double seconds_per_row) {
+CriticShape parse_critic_shape(const std::string& text) {
+  CriticShape c;
+  char slash1 = 0, slash2 = 0, rest = 0;
+  if (std::sscanf(text.c_str(), "%d%c%d%c%d%c", &c.d, &slash1, &c.ff, &slash2, &c.heads, &rest) != 5 ||
+      slash1 != '/' || slash2 != '/' || c.d < 0 || c.ff < 0 || c.heads < 0)
+    throw InputError("--critic: expected D/FF/HEADS (numbers >= 0, 0: the actor's), e.g. 32/64/2, got '" + text + "'");
+  if (const std::string problem = nn::model_config_problem(model_with_critic(c)); !problem.empty())
+    throw InputError("--critic " + text + ": " + problem);
+  return c;
+}
+
+nn::ModelConfig model_with_critic(const CriticShape& shape) {
+  nn::ModelConfig cfg = rl::trainer_model_defaults();
+  cfg.critic_d = shape.d;
+  cfg.critic_ff = shape.ff;
+  cfg.critic_heads = shape.heads;
+  return cfg;
+}
+
+NnReport bench_actor_critic(double seconds_per_row, const std::vector<CriticShape>& critics) {
   omp_set_num_threads(1);
   NnReport rep;
   rep.matmul_gflops = matmul_gflops();
-  // The default model, and one with the critic at half width (--critic-d 32 --critic-ff 64).
-  for (auto [cd, cff] : {std::pair{0, 0}, std::pair{32, 64}}) {
-  nn::ModelConfig cfg;
-  cfg.critic_d = cd;
-  cfg.critic_ff = cff;
+  for (const CriticShape& shape : critics) {
+  const nn::ModelConfig cfg = model_with_critic(shape);
   nn::ActorCritic<float> model(cfg);
   std::vector<float> p(model.num_params()), g(model.num_params(), 0.0f);
   model.init(p.data(), 1);
@@ -68,6 +87,7 @@ NnReport bench_actor_critic(double seconds_per_row) {
     row.N = N;
     row.critic_d = cfg.critic_width();
     row.critic_ff = cfg.critic_ff_size();
+    row.critic_heads = cfg.critic_head_count();
     const FullSample s(C, N, rng);
     nn::SampleCache<float> cache;
     nn::Mat<float> dlogits = nn::Mat<float>::Constant(N, 6, 0.01f);

@@ -10,14 +10,13 @@
 
 namespace fastsim::bench {
 
-TrainRow bench_training(const Map& map, const RouteTable& routes, int threads, int iterations, int critic_d,
-                        int critic_ff) {
+TrainRow bench_training(const Map& map, const RouteTable& routes, int threads, int iterations,
+                        const CriticShape& critic) {
   omp_set_num_threads(threads);
   rl::TrainConfig cfg;  // the defaults of fastsim-train
   cfg.map = map.scenario.name;
   cfg.iterations = iterations;
-  cfg.model.critic_d = critic_d;
-  cfg.model.critic_ff = critic_ff;
+  cfg.model = model_with_critic(critic);
   std::string tmpl = (std::filesystem::temp_directory_path() / "fastsim-bench-train-XXXXXX").string();
   if (!mkdtemp(tmpl.data())) throw InputError("fastsim-bench: cannot create a temporary run directory");
   const std::string dir = tmpl;
@@ -27,6 +26,7 @@ TrainRow bench_training(const Map& map, const RouteTable& routes, int threads, i
   row.iterations = iterations;
   row.critic_d = cfg.model.critic_width();
   row.critic_ff = cfg.model.critic_ff_size();
+  row.critic_heads = cfg.model.critic_head_count();
   rl::IterationTiming sum;
   double wall = 0.0, vehicles = 0.0, avs = 0.0, flops = 0.0;
   try {

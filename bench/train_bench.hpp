@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "bench/nn_bench.hpp"
 #include "sim/route_table.hpp"
 #include "sim/scenario.hpp"
 
@@ -12,7 +13,7 @@ namespace fastsim::bench {
 struct TrainRow {
   std::string map;
   int threads = 1, iterations = 0;
-  int critic_d = 0, critic_ff = 0;  // the critic's width and feed-forward size
+  int critic_d = 0, critic_ff = 0, critic_heads = 0;  // the critic's width, feed-forward size, heads
   long long env_steps = 0;
   double wall_s = 0.0, env_steps_per_s = 0.0;
   double vehicles_per_sample = 0.0, avs_per_sample = 0.0;
@@ -28,8 +29,7 @@ struct TrainRow {
 // Trains `iterations` PPO iterations from scratch in a temporary run directory (removed afterwards)
 // with `threads` OpenMP threads. Four iterations of 300 steps are one whole 1200 s episode per
 // environment, so the rate averages over an empty and a congested road.
-// critic_d, critic_ff: fastsim-train's --critic-d, --critic-ff (0: the actor's).
-TrainRow bench_training(const Map& map, const RouteTable& routes, int threads, int iterations, int critic_d,
-                        int critic_ff);
+TrainRow bench_training(const Map& map, const RouteTable& routes, int threads, int iterations,
+                        const CriticShape& critic);
 
 }  // namespace fastsim::bench

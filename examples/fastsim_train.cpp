@@ -137,6 +137,7 @@ int main(int argc, char** argv) {
                  "Critic width (0: --d; a narrower critic reads the embedding through a projection)")
       ->capture_default_str();
   app.add_option("--critic-ff", c.model.critic_ff, "Critic feed-forward size (0: the actor's)")->capture_default_str();
+  app.add_option("--critic-heads", c.model.critic_heads, "Critic attention heads (0: --heads)")->capture_default_str();
   app.add_option("--out", out, "Run directory (default: runs/<map>-<variant>-<AV %>-<range>-s<seed>)");
   app.add_option("--resume", resume, "Continue the run in this directory from its last checkpoint");
   bool overwrite = false;

@@ -19,8 +19,12 @@ std::string model_config_problem(const ModelConfig& m) {
     return "--ff must be in [1, " + std::to_string(16 * kMaxWidth) + "], got " + std::to_string(m.ff);
   if (m.critic_d < 0 || m.critic_d > kMaxWidth)
     return "--critic-d must be in [0, " + std::to_string(kMaxWidth) + "] (0: --d), got " + std::to_string(m.critic_d);
-  if (m.critic_width() % m.heads != 0)
-    return "--heads (" + std::to_string(m.heads) + ") must divide --critic-d, got " + std::to_string(m.critic_width());
+  if (m.critic_heads < 0 || m.critic_heads > m.critic_width())
+    return "--critic-heads must be in [0, " + std::to_string(m.critic_width()) + "] (0: --heads), got " +
+           std::to_string(m.critic_heads);
+  if (m.critic_width() % m.critic_head_count() != 0)
+    return "the critic's heads (" + std::to_string(m.critic_head_count()) + ", --critic-heads or --heads) must divide " +
+           "--critic-d, got " + std::to_string(m.critic_width());
   if (m.critic_ff < 0 || m.critic_ff > 16 * kMaxWidth)
     return "--critic-ff must be in [0, " + std::to_string(16 * kMaxWidth) + "] (0: --ff), got " +
            std::to_string(m.critic_ff);
@@ -221,7 +225,8 @@ void ActorCritic<T>::forward(const T* p, const SampleView& s, SampleCache<T>& c)
     BlockCache<T>& bc = c.critic[l];
     bc.x_in = x;
     layernorm_forward(bc.q_norm, bc.ln_q, bc.x_in, G(p, b.ln_q), Bn(p, b.ln_q));
-    attention_forward(bc.attn_out, bc.attn, bc.q_norm, bc.q_norm, AllKeys{}, attn_params(p, b.attn), cfg_.heads);
+    attention_forward(bc.attn_out, bc.attn, bc.q_norm, bc.q_norm, AllKeys{}, attn_params(p, b.attn),
+                      cfg_.critic_head_count());
     bc.x_mid = bc.x_in + bc.attn_out;
     x = ff_sublayer_forward(p, b, bc);
   }
@@ -299,7 +304,8 @@ void ActorCritic<T>::backward(const T* p, T* g, const SampleView& s, const Sampl
       // x_mid = x_in + Attn(n, n) with n = LN_q(x_in)
       Mat<T> dn_q, dn_kv;
       AttentionGrads<T> ag = attn_grads(g, b.attn);
-      attention_backward(dn_q, dn_kv, ag, dx_mid, bc.attn, bc.q_norm, bc.q_norm, attn_params(p, b.attn), cfg_.heads);
+      attention_backward(dn_q, dn_kv, ag, dx_mid, bc.attn, bc.q_norm, bc.q_norm, attn_params(p, b.attn),
+                         cfg_.critic_head_count());
       const Mat<T> dn = dn_q + dn_kv;
       Mat<T> dx_in_ln;
       RowMap<T> dgq = dG(g, b.ln_q), dbq = dBn(g, b.ln_q);

@@ -29,8 +29,12 @@ struct ModelConfig {
   // shared embedding through a linear projection d -> critic_d.
   int critic_d = 0;
   int critic_ff = 0;
+  // The critic's attention heads (0: the actor's). At critic_d 32 the actor's 4 heads are 8 wide, and
+  // the critic's n x n attention (a third of training time) runs per head on 8-wide products.
+  int critic_heads = 0;
   int critic_width() const { return critic_d > 0 ? critic_d : d; }
   int critic_ff_size() const { return critic_ff > 0 ? critic_ff : ff; }
+  int critic_head_count() const { return critic_heads > 0 ? critic_heads : heads; }
   bool critic_projected() const { return critic_width() != d; }
 };
 

@@ -72,7 +72,7 @@ void save_checkpoint(const std::string& path, const Checkpoint& c) {
   w.u32(kCheckpointVersion);
   const ModelConfig& m = c.model;
   for (int v : {m.features, m.actions, m.d, m.heads, m.ff, m.layers, static_cast<int>(m.variant), m.critic_d,
-                m.critic_ff})
+                m.critic_ff, m.critic_heads})
     w.u32(static_cast<uint32_t>(v));
   w.u32(static_cast<uint32_t>(c.tensors.size()));
   for (const TensorSpec& t : c.tensors) {
@@ -125,8 +125,8 @@ Checkpoint parse_checkpoint(const std::vector<uint8_t>& bytes, const std::string
     throw InputError(path + ": checkpoint checksum mismatch (truncated or corrupted file)");
   Reader r{bytes, sizeof kMagic, path};
   const uint32_t version = r.u32();
-  if (version != kCheckpointVersion && version != 1)
-    throw InputError(path + ": checkpoint format version " + std::to_string(version) + ", expected 1 or " +
+  if (version < 1 || version > kCheckpointVersion)
+    throw InputError(path + ": checkpoint format version " + std::to_string(version) + ", expected 1 to " +
                      std::to_string(kCheckpointVersion));
   Checkpoint c;
   c.model.features = static_cast<int>(r.u32());
@@ -142,6 +142,7 @@ Checkpoint parse_checkpoint(const std::vector<uint8_t>& bytes, const std::string
     c.model.critic_d = static_cast<int>(r.u32());
     c.model.critic_ff = static_cast<int>(r.u32());
   }
+  if (version >= 3) c.model.critic_heads = static_cast<int>(r.u32());
   if (const std::string problem = model_config_problem(c.model); !problem.empty())
     throw InputError(path + ": checkpoint of an impossible model: " + problem);
   const uint32_t n_tensors = r.u32();
@@ -178,10 +179,11 @@ void check_matches(const Checkpoint& c, const std::string& path, const ModelConf
   const ModelConfig& k = c.model;
   if (k.features != m.features || k.actions != m.actions || k.d != m.d || k.heads != m.heads || k.ff != m.ff ||
       k.layers != m.layers || k.variant != m.variant || k.critic_width() != m.critic_width() ||
-      k.critic_ff_size() != m.critic_ff_size())
+      k.critic_ff_size() != m.critic_ff_size() || k.critic_head_count() != m.critic_head_count())
     throw InputError(path + ": checkpoint was written for another model (d=" + std::to_string(k.d) + ", heads=" +
                      std::to_string(k.heads) + ", ff=" + std::to_string(k.ff) + ", layers=" + std::to_string(k.layers) +
-                     ", critic " + std::to_string(k.critic_width()) + "/" + std::to_string(k.critic_ff_size()) +
+                     ", critic " + std::to_string(k.critic_width()) + "/" + std::to_string(k.critic_ff_size()) + " with " +
+                     std::to_string(k.critic_head_count()) + " heads" +
                      ", variant " + (k.variant == ActorVariant::DVC ? "dvc" : "cvc") + ")");
   const auto& want = layout.tensors();
   if (want.size() != c.tensors.size()) throw InputError(path + ": checkpoint has a different set of tensors");

@@ -13,8 +13,8 @@
 namespace fastsim::nn {
 
 // 2: the critic's width and feed-forward size follow the model config (version 1 files, which have
-// neither, are read as a critic the actor's size).
-constexpr uint32_t kCheckpointVersion = 2;
+// neither, are read as a critic the actor's size). 3: and its heads (older files: the actor's heads).
+constexpr uint32_t kCheckpointVersion = 3;
 
 struct Checkpoint {
   ModelConfig model;

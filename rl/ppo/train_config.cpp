@@ -40,6 +40,7 @@ nlohmann::json to_json(const TrainConfig& c) {
   j["model"] = {{"d", c.model.d},
                 {"critic_d", c.model.critic_d},
                 {"critic_ff", c.model.critic_ff},
+                {"critic_heads", c.model.critic_heads},
                 {"heads", c.model.heads},
                 {"ff", c.model.ff},
                 {"layers", c.model.layers},
@@ -119,6 +120,9 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
     // Runs from before the critic had its own size: a critic of the actor's size (0).
     c.model.critic_d = m.contains("critic_d") ? json_integer<int>(m.at("critic_d"), src + ": critic_d") : 0;
     c.model.critic_ff = m.contains("critic_ff") ? json_integer<int>(m.at("critic_ff"), src + ": critic_ff") : 0;
+    // Runs from before the critic had its own heads: the actor's (0).
+    c.model.critic_heads =
+        m.contains("critic_heads") ? json_integer<int>(m.at("critic_heads"), src + ": critic_heads") : 0;
     c.model.layers = json_integer<int>(m.at("layers"), src + ": layers");
     c.model.variant = one_of(m, "variant", {"dvc", "cvc"}) == "cvc" ? nn::ActorVariant::CVC : nn::ActorVariant::DVC;
     const auto& a = j.at("adam");

@@ -90,6 +90,28 @@ TEST_CASE("a critic narrower than the actor: projection and blocks match finite 
   CHECK(model_config_problem(bad).find("--critic-d") != std::string::npos);
 }
 
+TEST_CASE("a critic with its own number of heads matches finite differences", "[gradcheck][nn]") {
+  // The actor keeps 2 heads; the critic attends with 1 (width 8) and with 4 (width 2 each).
+  for (int heads : {1, 4}) {
+    ModelConfig m = small(ActorVariant::DVC);
+    m.critic_heads = heads;
+    // Same parameters as the actor-headed critic: heads split the projections, they add none.
+    REQUIRE(ActorCritic<double>(m).num_params() == ActorCritic<double>(small(ActorVariant::DVC)).num_params());
+    check_whole_model_gradients(m, 6, 12, 4, 0.8, heads == 1 ? "one-headed critic" : "four-headed critic");
+  }
+  ModelConfig narrow = small(ActorVariant::DVC);
+  narrow.critic_d = 4;
+  narrow.critic_heads = 1;
+  check_whole_model_gradients(narrow, 5, 13, 9, 0.9, "narrow one-headed critic");
+  ModelConfig bad = small(ActorVariant::DVC);
+  bad.critic_heads = 3;  // does not divide the critic's width 8
+  CHECK(model_config_problem(bad).find("--critic-heads") != std::string::npos);
+  bad.critic_heads = -1;
+  CHECK(model_config_problem(bad).find("--critic-heads") != std::string::npos);
+  bad.critic_heads = 16;  // more heads than the critic is wide
+  CHECK(model_config_problem(bad).find("--critic-heads") != std::string::npos);
+}
+
 TEST_CASE("PPO loss gradient end to end", "[gradcheck][nn][ppo]") {
   ActorCritic<double> model(small(ActorVariant::DVC));
   std::vector<double> p(model.num_params());

@@ -93,6 +93,40 @@ TEST_CASE("damaged or mismatched checkpoints are rejected", "[unit][checkpoint]"
   std::remove(path.c_str());
 }
 
+TEST_CASE("the critic's heads are part of the checkpoint; a version 2 file has the actor's", "[unit][checkpoint]") {
+  ModelConfig m;
+  m.critic_d = 32;
+  m.critic_ff = 64;
+  m.critic_heads = 2;
+  ActorCritic<float> model(m);
+  const std::string path = "/tmp/fastsim_test_heads.ckpt";
+  save_checkpoint(path, make_checkpoint(model));
+  const Checkpoint r = load_checkpoint(path);
+  CHECK(r.model.critic_heads == 2);
+  CHECK_NOTHROW(check_matches(r, path, model.config(), model.layout()));
+  ModelConfig four = m;
+  four.critic_heads = 0;  // the actor's 4: same tensors, another model
+  ActorCritic<float> four_model(four);
+  CHECK_THROWS_WITH(check_matches(r, path, four_model.config(), four_model.layout()),
+                    Catch::Contains("another model") && Catch::Contains("2 heads"));
+
+  // The same file as version 2 wrote it: no critic_heads field after critic_d and critic_ff.
+  const std::vector<char> v3 = read_all(path);
+  std::vector<uint8_t> v2(v3.begin(), v3.end());
+  const size_t version_at = 8, heads_at = 8 + 4 + 9 * 4;  // magic, version, 9 model fields
+  const uint32_t two = 2;
+  std::memcpy(v2.data() + version_at, &two, 4);
+  v2.erase(v2.begin() + static_cast<long>(heads_at), v2.begin() + static_cast<long>(heads_at + 4));
+  const uint64_t sum = checkpoint_checksum(v2.data(), v2.size() - 8);
+  std::memcpy(v2.data() + v2.size() - 8, &sum, 8);
+  const Checkpoint old = parse_checkpoint(v2, path);
+  CHECK(old.model.critic_heads == 0);
+  CHECK(old.model.critic_head_count() == 4);
+  CHECK(old.params == r.params);
+  CHECK_NOTHROW(check_matches(old, path, four_model.config(), four_model.layout()));
+  std::remove(path.c_str());
+}
+
 TEST_CASE("a length field near 2^64 behind a valid checksum is 'truncated', not a crash", "[unit][checkpoint]") {
   ActorCritic<float> model(ModelConfig{});
   Checkpoint c = make_checkpoint(model);

@@ -336,3 +336,16 @@ TEST_CASE("evaluation counts the AVs' actions per edge: they add up, and the hol
   for (const auto& [edge, c] : ev.action_counts_by_edge)
     if (edge != "3") CHECK(c[kFirstSpeedAction] == 0);
 }
+
+TEST_CASE("run.json keeps the critic's heads; a run written before them has the actor's", "[unit][ppo]") {
+  TrainConfig c;
+  c.model.critic_heads = 1;
+  nlohmann::json j = to_json(c);
+  CHECK(train_config_from_json(j, "run.json").model.critic_heads == 1);
+  j["model"].erase("critic_heads");
+  const TrainConfig old = train_config_from_json(j, "run.json");
+  CHECK(old.model.critic_heads == 0);
+  CHECK(old.model.critic_head_count() == old.model.heads);
+  j["model"]["critic_heads"] = 2.5;
+  CHECK_THROWS_WITH(train_config_from_json(j, "run.json"), Catch::Contains("critic_heads"));
+}
