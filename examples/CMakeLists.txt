@@ -9,3 +9,8 @@ add_executable(queue-discharge queue_discharge.cpp)
 target_link_libraries(queue-discharge PRIVATE fastsim_sim CLI11::CLI11)
 add_executable(fastsim-soak fastsim_soak.cpp)
 target_link_libraries(fastsim-soak PRIVATE fastsim_rl CLI11::CLI11)
+add_executable(fastsim-experiments fastsim_experiments.cpp)
+target_link_libraries(fastsim-experiments PRIVATE fastsim_harness CLI11::CLI11)
+target_compile_definitions(fastsim-experiments PRIVATE FASTSIM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+# The grid runs these as programs from the same directory.
+add_dependencies(fastsim-experiments fastsim-train fastsim-eval)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "control/meter.hpp"
@@ -14,6 +15,7 @@
 #include "rl/nn/checkpoint.hpp"
 #include "rl/ppo/evaluate.hpp"
 #include "rl/ppo/train_config.hpp"
+#include "sim/atomic_file.hpp"
 #include "sim/scenario.hpp"
 
 using namespace fastsim;
@@ -43,6 +45,8 @@ int main(int argc, char** argv) {
   double duration_s = EpisodeSetConfig{}.duration_s;
   double av_share = -1.0, obs_range = -1.0;
   bool json = false, sample = false;
+  std::string json_out;
+  std::string conservative;
   app.add_option("--checkpoint", checkpoint, "Policy or checkpoint file written by fastsim-train");
   app.add_option("--map", map_name, "Map (default: the map the policy was trained on)");
   app.add_option("--demand", demand_list, "Comma-separated input rates, veh/h (default: the map's four rates)");
@@ -68,12 +72,19 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--av-share", av_share, "AV share (default: the policy's, or 0.2)");
   app.add_option("--obs-range", obs_range, "Observation range, m (default: the policy's)");
+  app.add_option("--conservative-avs", conservative,
+                 "yes: the AVs are the conservative type of SPEC 5, no: the default AV type (default: the policy's, "
+                 "or no)")
+      ->check(CLI::IsMember({"yes", "no"}));
   app.add_option("--cf", car_follow, "Car-following model: krauss or idm (default: the policy's, or krauss)")
       ->check(CLI::IsMember({"idm", "krauss"}));
   app.add_flag("--sample", sample,
                "Sample the policy's actions (each episode's own random stream) instead of taking the most "
                "probable one (greedy, the default)");
   app.add_flag("--json", json, "Print JSON (one object per rate) instead of a table");
+  app.add_option("--json-out", json_out,
+                 "Also write the JSON to this file, atomically (written whole once every rate is evaluated, or not at "
+                 "all)");
   FcdRequest fcd;
   app.add_option("--fcd-out", fcd.path,
                  "Write the trajectories of one evaluation episode per rate as SUMO FCD XML (AVs as vType av), "
@@ -112,6 +123,7 @@ int main(int argc, char** argv) {
       env.obs_range_m = obs_range;
     }
     if (!car_follow.empty()) env.sim.car_follow = parse_car_follow(car_follow);
+    if (!conservative.empty()) env.conservative_avs = conservative == "yes";
     if (!(env.av_share >= 0 && env.av_share <= 1)) throw InputError("--av-share must be within [0, 1]");
     const Map map = load_map(map_name, maps_dir(dir));
     const RouteTable routes = build_route_table(map.net, map.scenario);
@@ -144,6 +156,9 @@ int main(int argc, char** argv) {
     if (!fcd.path.empty() && (fcd.episode < 0 || fcd.episode >= episodes))
       throw InputError("--fcd-episode must be within [0, " + std::to_string(episodes - 1) + "] (--episodes " +
                        std::to_string(episodes) + ")");
+    // Created now, so that an unwritable path fails before the evaluation runs.
+    std::optional<AtomicFile> json_file;
+    if (!json_out.empty()) json_file.emplace(json_out);
     nlohmann::json out = nlohmann::json::array();
     if (!json)
       std::printf("%s%s on %s, %.0f %% AVs, %s, %d %s episodes of %.0f s per rate\n  %8s %10s %9s %9s %9s %9s %9s %6s%s\n",
@@ -173,6 +188,8 @@ int main(int argc, char** argv) {
                           {"split", split},
                           {"episode_duration_s", duration_s},
                           {"av_share", env.av_share},
+                          {"conservative_avs", env.conservative_avs},
+                          {"obs_range_m", env.obs_range_m},
                           {"car_follow_model", car_follow_name(env.sim.car_follow)},
                           {"throughput_pct", m.throughput_pct},
                           {"t_wait_s", m.t_wait_s},
@@ -200,6 +217,9 @@ int main(int argc, char** argv) {
         j["av_hold"] = {{"hold_edge", hold.hold_edge}, {"density_edge", hold.density_edge}, {"on", hold.on},
                         {"off", hold.off}, {"seen", hold.seen}, {"action_share", shares}};
       if (controller == "policy") {
+        j["checkpoint"] = checkpoint;
+        j["variant"] = ckpt.model.variant == nn::ActorVariant::DVC ? "dvc" : "cvc";
+        j["seed"] = run.seed;
         j["actions"] = sample ? "sampled" : "greedy";
         j["av_decisions"] = ev.decisions();
         j["action_share"] = shares;
@@ -235,6 +255,10 @@ int main(int argc, char** argv) {
       }
     }
     if (json) std::printf("%s\n", out.dump(2).c_str());
+    if (json_file) {
+      json_file->stream() << out.dump(2) << "\n";
+      json_file->commit();
+    }
     return 0;
   });
 }

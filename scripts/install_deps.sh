@@ -3,7 +3,7 @@
 # WITH_SUMO=1 also installs SUMO 1.15 (validation only; netconvert rebuilds the committed nets).
 # WITH_FUZZ=1 also installs clang with libFuzzer and LLVM's OpenMP (scripts/fuzz.sh).
 set -euo pipefail
-pkgs=(build-essential cmake libeigen3-dev libcli11-dev catch2 libpugixml-dev nlohmann-json3-dev
+pkgs=(build-essential cmake libeigen3-dev libcli11-dev catch2 libpugixml-dev nlohmann-json3-dev libtomlplusplus-dev
       python3-matplotlib python3-numpy)
 # sumo-tools holds /usr/share/sumo (SUMO_HOME: the CMake config that finds libsumo, data, tools); sumo only
 # recommends it, and without it the build finds no SUMO and the sumo tests are skipped.

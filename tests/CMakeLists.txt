@@ -67,6 +67,8 @@ add_test(NAME cli.train_grad_norm_negative COMMAND ${EXPECT_ERROR} "--max-grad-n
 add_test(NAME cli.train_seed_negative COMMAND ${EXPECT_ERROR} "--seed: must be a finite number >= 0" ${TRAIN} --seed -1)
 add_test(NAME cli.eval_av_share_negative COMMAND ${EXPECT_ERROR} "--av-share must be within" ${EVAL} --map lane_drop --av-share -0.5)
 add_test(NAME cli.eval_obs_range_negative COMMAND ${EXPECT_ERROR} "--obs-range must be" ${EVAL} --map lane_drop --obs-range -1)
+add_test(NAME cli.eval_json_out_unwritable COMMAND ${EXPECT_ERROR} "/nonexistent/x.json: cannot create output file" ${EVAL} --map lane_drop --episodes 1 --json-out /nonexistent/x.json)
+add_test(NAME cli.eval_conservative_value COMMAND ${EXPECT_ERROR} "--conservative-avs" ${EVAL} --map lane_drop --conservative-avs maybe)
 add_test(NAME cli.train_missing_resume COMMAND ${EXPECT_ERROR} "run.json" ${TRAIN} --resume /nonexistent/run)
 add_test(NAME cli.eval_missing_checkpoint COMMAND ${EXPECT_ERROR} "cannot open checkpoint" ${EVAL} --checkpoint /nonexistent/p.bin)
 add_test(NAME cli.eval_train_split_rate COMMAND ${EXPECT_ERROR} "training episodes have the map's input rates only" ${EVAL} --map lane_drop --controller nc --split train --demand 1750)
@@ -88,6 +90,7 @@ add_test(NAME cli.outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/outputs.sh ${R
 add_test(NAME cli.soak_short COMMAND $<TARGET_FILE:fastsim-soak> --vehicle-steps 200000 --seed 3)
 set_tests_properties(cli.soak_short PROPERTIES PASS_REGULAR_EXPRESSION " 0 invariant violations")
 add_test(NAME cli.train_then_eval COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_then_eval.sh ${TRAIN} ${EVAL})
+add_test(NAME cli.experiments COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/experiments.sh $<TARGET_FILE:fastsim-experiments>)
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "--demand")
 
 # SUMO (label "sumo"): a short validation against SUMO through libsumo; skipped (77) without SUMO.

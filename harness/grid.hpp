@@ -1,0 +1,70 @@
+// The experiment grid of SPEC §8 as a file (TOML), and its expansion into jobs: one per policy (its
+// training, then its evaluation) and one per baseline evaluation. Every job is an ordinary
+// fastsim-train / fastsim-eval command line with its own output directory, so any scheduler can run it.
+#pragma once
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace fastsim::harness {
+
+// Policies of one actor variant over AV shares and observation ranges (crossed with maps and seeds).
+struct PolicyFamily {
+  std::string variant;           // "dvc" or "cvc"
+  std::vector<int> av_percent;   // e.g. {5, 10, 20, 40, 80}
+  std::vector<int> obs_range_m;  // e.g. {100, 50}
+};
+
+struct Grid {
+  std::string name;    // the results directory's default name
+  std::string source;  // the file, for messages
+  std::vector<std::string> maps;
+  std::vector<uint64_t> seeds;
+  std::vector<std::string> baselines;  // "nc", "alinea" (ALINEA only on maps with a meter)
+  std::vector<PolicyFamily> policies;
+  int train_iterations = 40;
+  std::vector<std::string> train_options;  // extra fastsim-train options, e.g. {"--epochs", "2"}
+  int eval_episodes = 20;
+  std::vector<std::string> eval_options;   // extra fastsim-eval options (both policies and baselines)
+};
+
+// Throws InputError naming the file and the problem (unknown keys are errors, not ignored).
+Grid read_grid(const std::string& path);
+Grid parse_grid(const std::string& text, const std::string& source);
+
+enum class JobKind { Policy, Baseline };
+
+struct Job {
+  JobKind kind = JobKind::Baseline;
+  std::string map;
+  std::string controller;  // "policy", "nc", "alinea"
+  std::string variant;     // policies: "dvc" / "cvc"
+  int av_percent = 0, obs_range_m = 0;
+  uint64_t seed = 0;
+  std::string id;   // "lane_drop/DVC-20-100/s8715736", "lane_drop/NC"; also its directory under the results
+  std::string dir;  // results directory / id
+  // The policy's name as the paper writes it (DVC-20-100, CVC-20), or NC / ALINEA.
+  std::string label() const;
+  std::string run_dir() const { return dir + "/run"; }       // fastsim-train's --out
+  std::string eval_json() const { return dir + "/eval.json"; }  // written last: the job is done
+  std::string train_done() const { return dir + "/train.done"; }
+  std::string log_file() const { return dir + "/log.txt"; }
+};
+
+// Baselines first (per map), then the policies: map x family x AV share x range x seed, in the
+// file's order. Every map is loaded from maps_dir (an unknown map is an error now, not in job 37);
+// ALINEA runs only on maps with a meter.
+std::vector<Job> expand(const Grid& g, const std::string& results_dir, const std::string& maps_dir);
+
+// The command lines of a job, each an argv; bin_dir holds fastsim-train and fastsim-eval. A policy job
+// trains first: a new run, or --resume of the run in its directory (an interrupted job continues from
+// its checkpoint); no training once train.done exists. threads: OpenMP threads per command.
+std::vector<std::vector<std::string>> train_commands(const Grid& g, const Job& job, const std::string& bin_dir,
+                                                     int threads, const std::string& maps_dir);
+std::vector<std::string> eval_command(const Grid& g, const Job& job, const std::string& bin_dir, int threads,
+                                      const std::string& maps_dir);
+
+// A command as one shell-quoted line (for --list and the logs).
+std::string shell_line(const std::vector<std::string>& argv);
+
+}  // namespace fastsim::harness

@@ -1,0 +1,219 @@
+// Jobs as child processes: fork + exec of each command with its output appended to the job's log.
+#include "harness/runner.hpp"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <sys/prctl.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <array>
+#include <atomic>
+#include <cerrno>
+#include <chrono>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <thread>
+
+#include "sim/atomic_file.hpp"
+#include "sim/error.hpp"
+
+namespace fastsim::harness {
+namespace {
+
+std::atomic<bool> g_stop{false};
+// The running children, readable from the signal handler (no locks there).
+constexpr int kMaxChildren = 256;
+std::array<std::atomic<pid_t>, kMaxChildren> g_children{};
+
+void on_stop_signal(int) {
+  g_stop.store(true);
+  for (auto& c : g_children)
+    if (const pid_t pid = c.load(); pid > 0) kill(pid, SIGTERM);
+}
+
+bool exists(const std::string& path) {
+  std::error_code ec;
+  return std::filesystem::exists(path, ec);
+}
+
+// Runs argv with stdout and stderr appended to log; returns its exit status (128 + n if killed by
+// signal n, 127 if it could not be started).
+int run_command(const std::vector<std::string>& argv, const std::string& log) {
+  {
+    std::ofstream out(log, std::ios::app);
+    out << "$ " << shell_line(argv) << "\n";
+  }
+  std::vector<char*> args;
+  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid < 0) throw InputError(std::string("cannot start a job (fork): ") + std::strerror(errno));
+  if (pid == 0) {
+    // The child: ends with its runner (a killed runner must not leave a trainer writing on its own).
+    prctl(PR_SET_PDEATHSIG, SIGTERM);
+    const int fd = open(log.c_str(), O_WRONLY | O_APPEND | O_CREAT, 0644);
+    if (fd >= 0) {
+      dup2(fd, STDOUT_FILENO);
+      dup2(fd, STDERR_FILENO);
+      close(fd);
+    }
+    execv(args[0], args.data());
+    std::fprintf(stderr, "fastsim-experiments: cannot run %s: %s\n", args[0], std::strerror(errno));
+    _exit(127);
+  }
+  int slot = -1;
+  for (int k = 0; k < kMaxChildren && slot < 0; ++k) {
+    pid_t none = 0;
+    if (g_children[k].compare_exchange_strong(none, pid)) slot = k;
+  }
+  if (g_stop.load()) kill(pid, SIGTERM);  // a stop that came between fork and the slot
+  int status = 0;
+  while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (slot >= 0) g_children[slot].store(0);
+  if (WIFEXITED(status)) return WEXITSTATUS(status);
+  if (WIFSIGNALED(status)) return 128 + WTERMSIG(status);
+  return 1;
+}
+
+// The lock of a job's directory, held while the job runs (released when the fd closes or the runner
+// dies, so a killed runner never leaves a stale lock).
+class JobLock {
+ public:
+  explicit JobLock(const std::string& dir) {
+    std::error_code ec;
+    std::filesystem::create_directories(dir, ec);
+    if (ec) throw InputError(dir + ": cannot create the job directory: " + ec.message());
+    fd_ = open((dir + "/lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+    if (fd_ < 0) throw InputError(dir + "/lock: cannot open: " + std::strerror(errno));
+    held_ = flock(fd_, LOCK_EX | LOCK_NB) == 0;
+  }
+  ~JobLock() {
+    if (fd_ >= 0) close(fd_);
+  }
+  JobLock(const JobLock&) = delete;
+  JobLock& operator=(const JobLock&) = delete;
+  bool held() const { return held_; }
+
+ private:
+  int fd_ = -1;
+  bool held_ = false;
+};
+
+std::string minutes(double s) {
+  char buf[32];
+  const long t = static_cast<long>(s + 0.5);
+  if (t >= 3600)
+    std::snprintf(buf, sizeof buf, "%ldh%02ldm", t / 3600, t / 60 % 60);
+  else
+    std::snprintf(buf, sizeof buf, "%ldm%02lds", t / 60, t % 60);
+  return buf;
+}
+
+}  // namespace
+
+JobOutcome run_job(const Grid& g, const Job& job, const RunOptions& o) {
+  if (exists(job.eval_json())) return JobOutcome::AlreadyDone;
+  JobLock lock(job.dir);
+  if (!lock.held()) return JobOutcome::Busy;
+  if (exists(job.eval_json())) return JobOutcome::AlreadyDone;  // finished by the runner that held it
+  if (job.kind == JobKind::Policy && !exists(job.train_done())) {
+    for (const auto& cmd : train_commands(g, job, o.bin_dir, o.threads, o.maps_dir)) {
+      const int status = run_command(cmd, job.log_file());
+      if (g_stop.load()) return JobOutcome::Interrupted;
+      // 3: the collapse guard stopped the run and kept its last good policy, which is what the
+      // evaluation then measures (it is a result, not a failure).
+      if (status != 0 && status != 3) return JobOutcome::Failed;
+      AtomicFile done(job.train_done());
+      done.stream() << (status == 3 ? "collapse guard: the last good policy\n" : "finished\n");
+      done.commit();
+    }
+  }
+  const int status = run_command(eval_command(g, job, o.bin_dir, o.threads, o.maps_dir), job.log_file());
+  if (g_stop.load() && status != 0) return JobOutcome::Interrupted;
+  return status == 0 && exists(job.eval_json()) ? JobOutcome::Done : JobOutcome::Failed;
+}
+
+int run_grid(const Grid& g, const std::vector<Job>& jobs, const RunOptions& o) {
+  using Clock = std::chrono::steady_clock;
+  g_stop.store(false);
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+  const int total = static_cast<int>(jobs.size());
+  int done = 0;
+  for (const Job& j : jobs) done += exists(j.eval_json()) ? 1 : 0;
+  std::printf("fastsim-experiments: %s: %d jobs, %d done, %d to run, %d at a time with %d thread%s each\n",
+              g.name.c_str(), total, done, total - done, o.jobs, o.threads, o.threads == 1 ? "" : "s");
+  std::fflush(stdout);
+  std::mutex mu;
+  std::atomic<int> next{0};
+  int running = 0, failed = 0, finished_here = 0;
+  double finished_s = 0.0;
+  auto worker = [&]() {
+    for (int i; !g_stop.load() && (i = next.fetch_add(1)) < total;) {
+      const Job& job = jobs[i];
+      if (exists(job.eval_json())) continue;
+      {
+        std::lock_guard<std::mutex> l(mu);
+        ++running;
+      }
+      const auto t0 = Clock::now();
+      JobOutcome out = JobOutcome::Failed;
+      std::string error;
+      try {
+        out = run_job(g, job, o);
+      } catch (const std::exception& e) {
+        error = e.what();
+      }
+      const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+      std::lock_guard<std::mutex> l(mu);
+      --running;
+      const char* what = "done";
+      if (out == JobOutcome::Done || out == JobOutcome::AlreadyDone) {
+        ++done;
+        ++finished_here;
+        finished_s += s;
+      } else if (out == JobOutcome::Busy) {
+        what = "skipped (another runner holds it)";
+      } else if (out == JobOutcome::Interrupted) {
+        what = "interrupted (rerun to continue)";
+      } else {
+        ++failed;
+        what = "FAILED";
+      }
+      const int left = total - done;
+      std::string eta = "-";
+      if (finished_here > 0) eta = minutes(finished_s / finished_here * left / o.jobs);
+      std::printf("[%d/%d done, %d running, %d left, ~%s left] job %d %s %s after %s%s%s\n", done, total, running,
+                  left, eta.c_str(), i, job.id.c_str(), what, minutes(s).c_str(),
+                  out == JobOutcome::Failed ? ", see " : "",
+                  out == JobOutcome::Failed ? (error.empty() ? job.log_file().c_str() : error.c_str()) : "");
+      std::fflush(stdout);
+    }
+  };
+  std::vector<std::thread> workers;
+  for (int k = 0; k < std::max(1, o.jobs); ++k) workers.emplace_back(worker);
+  for (std::thread& t : workers) t.join();
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
+  const int unfinished = total - done;
+  if (g_stop.load())
+    std::printf("fastsim-experiments: stopped with %d of %d jobs done; run the same command to continue\n", done,
+                total);
+  else if (unfinished == 0)
+    std::printf("fastsim-experiments: all %d jobs done\n", total);
+  else
+    std::printf("fastsim-experiments: %d of %d jobs not done (%d failed; logs in their directories)\n", unfinished,
+                total, failed);
+  return unfinished;
+}
+
+}  // namespace fastsim::harness

@@ -1,0 +1,30 @@
+// Running a grid's jobs: K at a time on this machine, or one by index (for a cluster scheduler). A job
+// holds a lock on its directory while it runs (so two runners never run it twice at once), appends the
+// output of its commands to its log, and is done once its eval.json exists; finished jobs are skipped
+// and interrupted ones continue (training resumes from its checkpoint).
+#pragma once
+#include <string>
+#include <vector>
+
+#include "harness/grid.hpp"
+
+namespace fastsim::harness {
+
+struct RunOptions {
+  std::string bin_dir;   // where fastsim-train and fastsim-eval are
+  std::string maps_dir;  // passed on to them ("" = their default)
+  int jobs = 1;          // jobs at a time
+  int threads = 1;       // OpenMP threads per job
+};
+
+enum class JobOutcome { Done, AlreadyDone, Busy, Failed, Interrupted };
+
+// Runs one job in the foreground (its commands' output to its log). Busy: another runner holds it.
+JobOutcome run_job(const Grid& g, const Job& job, const RunOptions& o);
+
+// Runs every job not done yet, o.jobs at a time, printing progress on stdout. Returns the number of
+// jobs that failed or were left unfinished (0: the whole grid is done). SIGINT / SIGTERM stop the
+// running jobs (training saves its state) and return.
+int run_grid(const Grid& g, const std::vector<Job>& jobs, const RunOptions& o);
+
+}  // namespace fastsim::harness

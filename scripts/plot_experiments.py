@@ -1,0 +1,77 @@
+#!/usr/bin/python3
+"""Learning curves of every policy of an experiment grid, one figure per map.
+
+Each run's training-episode throughput (one point per round of finished episodes) against the
+training episodes seen, with no control on the very same episodes dashed in the run's colour.
+Reads RESULTS/<map>/<policy>/s<seed>/run/train.csv as fastsim-experiments lays them out and writes
+OUT_DIR/learning_curves_<map>.png.
+
+usage: python3 scripts/plot_experiments.py RESULTS_DIR OUT_DIR
+"""
+import csv
+import glob
+import os
+import sys
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+
+
+def rounds(path):
+    episodes, policy, nc = [], [], []
+    with open(path, newline="") as f:
+        for row in csv.DictReader(f):
+            try:
+                tp, ref = float(row["episode_throughput_pct"]), float(row["nc_throughput_pct"])
+                ep = float(row["episodes_total"])
+            except (KeyError, ValueError) as e:
+                raise SystemExit(f"{path}: not a fastsim-train train.csv ({e})")
+            if tp >= 0 and ref >= 0:
+                episodes.append(ep)
+                policy.append(tp)
+                nc.append(ref)
+    return episodes, policy, nc
+
+
+def main() -> int:
+    if len(sys.argv) != 3:
+        print(__doc__.strip(), file=sys.stderr)
+        return 2
+    results, out_dir = sys.argv[1], sys.argv[2]
+    runs = sorted(glob.glob(os.path.join(results, "*", "*", "s*", "run", "train.csv")))
+    by_map = {}
+    for path in runs:
+        parts = os.path.relpath(path, results).split(os.sep)
+        by_map.setdefault(parts[0], []).append((f"{parts[1]} {parts[2]}", path))
+    if not by_map:
+        print(f"plot_experiments: no training runs under {results} yet; no figures", file=sys.stderr)
+        return 0
+    os.makedirs(out_dir, exist_ok=True)
+    for m, items in sorted(by_map.items()):
+        fig, ax = plt.subplots(figsize=(8, 4.5))
+        for k, (label, path) in enumerate(items):
+            ep, tp, nc = rounds(path)
+            if not ep:
+                continue
+            colour = f"C{k % 10}"
+            ax.plot(ep, tp, "-o", ms=3, color=colour, label=label)
+            ax.plot(ep, nc, "--", color=colour, alpha=0.6, lw=1)
+        ax.set_xlabel("training episodes")
+        ax.set_ylabel("throughput of the training episodes, %")
+        ax.set_title(f"{m}: policies (solid) and no control on the same episodes (dashed)")
+        ax.grid(alpha=0.3)
+        ax.legend(fontsize=8)
+        out = os.path.join(out_dir, f"learning_curves_{m}.png")
+        tmp = out + ".tmp.png"
+        fig.tight_layout()
+        fig.savefig(tmp, dpi=110)
+        plt.close(fig)
+        os.replace(tmp, out)
+        print(f"wrote {out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

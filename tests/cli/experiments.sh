@@ -1,0 +1,74 @@
+#!/usr/bin/env bash
+# usage: experiments.sh FASTSIM_EXPERIMENTS — a tiny grid (NC, ALINEA and one DVC policy on the lane
+# drop): the job list, one job by index (a second run skips it), the whole grid killed mid-training
+# and run again finishing with the same results as an uninterrupted grid, the report, and errors.
+set -eu
+exp=$1
+here=$(dirname "$0")
+dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
+# 200 short iterations: long enough (seconds) to be killed in the middle of the training.
+cat > "$dir/tiny.toml" <<'TOML'
+name = "tiny"
+maps = ["lane_drop"]
+seeds = [1]
+baselines = ["nc", "alinea"]
+[train]
+iterations = 200
+options = ["--envs", "2", "--steps", "30", "--episode-duration", "60", "--checkpoint-every", "2", "--d", "16", "--heads", "2"]
+[eval]
+episodes = 1
+options = ["--demand", "2000", "--episode-duration", "60"]
+[[policies]]
+variant = "dvc"
+av_percent = [20]
+TOML
+fail() { echo "FAIL: $*"; exit 1; }
+
+# The job list: index, status, id, commands.
+"$exp" run "$dir/tiny.toml" --results "$dir/a" --list > "$dir/list"
+test "$(wc -l < "$dir/list")" -eq 3 || fail "3 jobs expected: $(cat "$dir/list")"
+grep -q "^0	todo	lane_drop/NC	.*fastsim-eval --map lane_drop --controller nc" "$dir/list" || fail "job 0: $(cat "$dir/list")"
+grep -q "^2	todo	lane_drop/DVC-20-100/s1	.*fastsim-train .* && .*fastsim-eval --checkpoint" "$dir/list" ||
+  fail "job 2: $(cat "$dir/list")"
+
+# One job by index; a second run of it skips it.
+"$exp" run "$dir/tiny.toml" --results "$dir/a" --job 0 | grep -q "job 0 lane_drop/NC done" || fail "--job 0"
+test -s "$dir/a/lane_drop/NC/eval.json" || fail "no eval.json for job 0"
+"$exp" run "$dir/tiny.toml" --results "$dir/a" --job 0 | grep -q "was done already" || fail "job 0 not skipped"
+"$exp" run "$dir/tiny.toml" --results "$dir/a" --list | grep -q "^0	done	" || fail "job 0 not listed done"
+
+# The whole grid, killed once the policy's training has its first checkpoint, then run again.
+"$exp" run "$dir/tiny.toml" --results "$dir/a" --jobs 2 > "$dir/killed.log" &
+pid=$!
+run="$dir/a/lane_drop/DVC-20-100/s1/run"
+for _ in $(seq 600); do [ -f "$run/checkpoint.bin" ] && break; sleep 0.05; done
+[ -f "$run/checkpoint.bin" ] || fail "no checkpoint after 30 s"
+kill -TERM "$pid"
+status=0; wait "$pid" || status=$?
+[ "$status" -ne 0 ] || fail "a killed grid must exit non-zero"
+[ ! -f "$dir/a/lane_drop/DVC-20-100/s1/eval.json" ] || fail "killed too late: the policy job had finished"
+grep -q "stopped with" "$dir/killed.log" || fail "no stop message: $(cat "$dir/killed.log")"
+"$exp" run "$dir/tiny.toml" --results "$dir/a" --jobs 2 > "$dir/rerun.log"
+grep -q "all 3 jobs done" "$dir/rerun.log" || fail "rerun: $(cat "$dir/rerun.log")"
+grep -q "\-\-resume" "$dir/a/lane_drop/DVC-20-100/s1/log.txt" || fail "the training did not resume"
+# The same results as a grid that was never interrupted (the eval JSON names its checkpoint's path).
+"$exp" run "$dir/tiny.toml" --results "$dir/b" --jobs 2 > /dev/null
+for j in lane_drop/NC lane_drop/ALINEA lane_drop/DVC-20-100/s1; do
+  diff <(grep -v '"checkpoint"' "$dir/a/$j/eval.json") <(grep -v '"checkpoint"' "$dir/b/$j/eval.json") ||
+    fail "$j differs after the interruption"
+done
+
+# The report: Table I as Markdown and CSV.
+"$exp" report "$dir/tiny.toml" --results "$dir/a" --no-plots > /dev/null
+grep -q "| DVC-20-100 |" "$dir/a/table1.md" || fail "table1.md: $(cat "$dir/a/table1.md")"
+test "$(wc -l < "$dir/a/table1.csv")" -eq 4 || fail "table1.csv: $(cat "$dir/a/table1.csv")"
+
+# Errors name the file and the problem.
+printf 'name = "x"\nmaps = ["lane_drop"]\nbaselines = ["nc"]\nseed = [1]\n' > "$dir/typo.toml"
+"$here/expect_error.sh" "typo.toml: unknown key 'seed'" "$exp" run "$dir/typo.toml" --list
+printf 'name = "x"\nmaps = ["nowhere"]\nbaselines = ["nc"]\n' > "$dir/map.toml"
+"$here/expect_error.sh" "unknown map 'nowhere'" "$exp" run "$dir/map.toml" --list
+printf 'name = "x"\nmaps = [\n' > "$dir/broken.toml"
+"$here/expect_error.sh" "broken.toml:" "$exp" run "$dir/broken.toml" --list
+"$here/expect_error.sh" "--job 9: the grid has jobs 0 to 2" "$exp" run "$dir/tiny.toml" --results "$dir/a" --job 9
+echo "experiments: ok"
