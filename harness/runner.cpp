@@ -155,8 +155,10 @@ int run_grid(const Grid& g, const std::vector<Job>& jobs, const RunOptions& o) {
   std::fflush(stdout);
   std::mutex mu;
   std::atomic<int> next{0};
-  int running = 0, failed = 0, finished_here = 0;
-  double finished_s = 0.0;
+  int running = 0, failed = 0;
+  // Per kind (baseline, policy): jobs finished in this run and their time, for the estimate of the rest.
+  int finished_here[2] = {0, 0};
+  double finished_s[2] = {0.0, 0.0};
   auto worker = [&]() {
     for (int i; !g_stop.load() && (i = next.fetch_add(1)) < total;) {
       const Job& job = jobs[i];
@@ -177,10 +179,11 @@ int run_grid(const Grid& g, const std::vector<Job>& jobs, const RunOptions& o) {
       std::lock_guard<std::mutex> l(mu);
       --running;
       const char* what = "done";
+      const int kind = job.kind == JobKind::Policy ? 1 : 0;
       if (out == JobOutcome::Done || out == JobOutcome::AlreadyDone) {
         ++done;
-        ++finished_here;
-        finished_s += s;
+        ++finished_here[kind];
+        finished_s[kind] += s;
       } else if (out == JobOutcome::Busy) {
         what = "skipped (another runner holds it)";
       } else if (out == JobOutcome::Interrupted) {
@@ -190,8 +193,18 @@ int run_grid(const Grid& g, const std::vector<Job>& jobs, const RunOptions& o) {
         what = "FAILED";
       }
       const int left = total - done;
+      // The jobs left of each kind at the mean time of that kind so far, spread over the parallel jobs
+      // ("-" until a job of every kind still left has finished).
+      int left_of[2] = {0, 0};
+      for (const Job& j : jobs)
+        if (!exists(j.eval_json())) ++left_of[j.kind == JobKind::Policy ? 1 : 0];
       std::string eta = "-";
-      if (finished_here > 0) eta = minutes(finished_s / finished_here * left / o.jobs);
+      if ((left_of[0] == 0 || finished_here[0] > 0) && (left_of[1] == 0 || finished_here[1] > 0)) {
+        double rest = 0.0;
+        for (int k = 0; k < 2; ++k)
+          if (left_of[k] > 0) rest += finished_s[k] / finished_here[k] * left_of[k];
+        eta = minutes(rest / o.jobs);
+      }
       std::printf("[%d/%d done, %d running, %d left, ~%s left] job %d %s %s after %s%s%s\n", done, total, running,
                   left, eta.c_str(), i, job.id.c_str(), what, minutes(s).c_str(),
                   out == JobOutcome::Failed ? ", see " : "",
