@@ -12,6 +12,7 @@
 #include "examples/alinea_options.hpp"
 #include "examples/av_hold_options.hpp"
 #include "examples/cli_common.hpp"
+#include "examples/metrics_json.hpp"
 #include "rl/nn/checkpoint.hpp"
 #include "rl/ppo/evaluate.hpp"
 #include "rl/ppo/train_config.hpp"
@@ -198,7 +199,8 @@ int main(int argc, char** argv) {
                           {"travel_time_q75_s", m.travel_time_s.q75},
                           {"outflow_vph", m.outflow_vph},
                           {"mean_speed_mps", m.mean_speed_mps},
-                          {"collisions", m.collisions}};
+                          {"collisions", m.collisions},
+                          {"groups", groups_json(m)}};
       if (controller == "alinea") {
         const control::AlineaParams& p = alinea.params;
         j["alinea"] = {{"gain_vph", p.gain_vph},

@@ -12,6 +12,7 @@
 #include "control/meter.hpp"
 #include "examples/alinea_options.hpp"
 #include "examples/cli_common.hpp"
+#include "examples/metrics_json.hpp"
 #include "sim/episode.hpp"
 #include "sim/episodes.hpp"
 #include "sim/metrics.hpp"
@@ -81,16 +82,7 @@ nlohmann::json to_json(const RunOptions& o, const Metrics& m) {
   j["mean_delay_s"] = m.mean_delay_s;
   j["collisions"] = m.collisions;
   j["dead_end_overruns"] = m.dead_end_overruns;
-  nlohmann::json groups = nlohmann::json::object();
-  for (const auto& [g, q] : m.travel_time_by_group_s)
-    groups[g] = {{"released", q.count},
-                 {"throughput_pct", m.throughput_by_group_pct.at(g)},
-                 {"travel_time_median_s", q.median},
-                 {"travel_time_q25_s", q.q25},
-                 {"travel_time_q75_s", q.q75}};
-  for (const auto& [g, t] : m.throughput_by_group_pct)
-    if (!groups.contains(g)) groups[g] = {{"released", 0}, {"throughput_pct", t}};
-  j["groups"] = groups;
+  j["groups"] = groups_json(m);
   return j;
 }
 

@@ -1,6 +1,7 @@
 // Reading the grid file (toml++) and expanding it into jobs.
 #include "harness/grid.hpp"
 
+#include <algorithm>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -67,7 +68,7 @@ Grid parse_grid(const std::string& text, const std::string& source) {
     throw InputError(msg.str());
   }
   const toml::table& t = parsed;
-  only_keys(t, {"name", "maps", "seeds", "baselines", "train", "eval", "policies"}, source);
+  only_keys(t, {"name", "maps", "seeds", "baselines", "train", "eval", "policies", "conservative"}, source);
   Grid g;
   g.source = source;
   g.name = t["name"].value_or(std::string());
@@ -107,7 +108,27 @@ Grid parse_grid(const std::string& text, const std::string& source) {
       g.policies.push_back(f);
     }
   }
-  if (!g.policies.empty() && g.seeds.empty()) throw InputError(source + ": policies need 'seeds'");
+  if (const toml::node* c = t.get("conservative")) {
+    const toml::table* ct = c->as_table();
+    const std::string where = source + ": [conservative]";
+    if (!ct) throw InputError(where + " must be a table");
+    only_keys(*ct, {"map", "demand", "av_percent", "obs_range"}, where);
+    ConservativeStudy& cs = g.conservative;
+    cs.map = (*ct)["map"].value_or(std::string());
+    if (cs.map.empty()) throw InputError(where + ": map must name a map");
+    cs.demand_vph = (*ct)["demand"].value_or(0.0);
+    if (!(cs.demand_vph > 0 && cs.demand_vph < 1e6)) throw InputError(where + ": demand must be a rate in veh/h > 0");
+    cs.av_percent = integers<int>((*ct)["av_percent"], where + ": av_percent", 0, 100);
+    if (cs.av_percent.empty()) throw InputError(where + ": av_percent must list at least one share");
+    cs.obs_range_m = integer((*ct)["obs_range"], where + ": obs_range", 1, 100000, cs.obs_range_m);
+    // The study sets the rate itself; a second --demand would make fastsim-eval refuse the command.
+    for (const std::string& o : g.eval_options)
+      if (o == "--demand") throw InputError(source + ": eval.options: --demand conflicts with [conservative] demand");
+  }
+  const bool needs_seeds =
+      !g.policies.empty() ||
+      std::any_of(g.conservative.av_percent.begin(), g.conservative.av_percent.end(), [](int p) { return p > 0; });
+  if (needs_seeds && g.seeds.empty()) throw InputError(source + ": policies need 'seeds'");
   if (g.policies.empty() && g.baselines.empty()) throw InputError(source + ": neither policies nor baselines");
   return g;
 }
@@ -121,6 +142,9 @@ Grid read_grid(const std::string& path) {
 }
 
 std::string Job::label() const {
+  if (conservative)
+    return kind == JobKind::Baseline ? "NC-cons" + std::to_string(av_percent)
+                                     : "DVC-cons" + std::to_string(av_percent) + "-" + std::to_string(obs_range_m);
   if (kind == JobKind::Baseline) return controller == "nc" ? "NC" : "ALINEA";
   std::string v = variant == "dvc" ? "DVC" : "CVC";
   // The paper names CVC by its share only: it sees everything, so the range does not apply.
@@ -132,7 +156,8 @@ std::vector<Job> expand(const Grid& g, const std::string& results_dir, const std
   std::vector<Job> jobs;
   std::set<std::string> ids;
   auto add = [&](Job j) {
-    j.id = j.map + "/" + j.label() + (j.kind == JobKind::Policy ? "/s" + std::to_string(j.seed) : "");
+    j.id = j.map + (j.conservative ? "/conservative/" : "/") + j.label() +
+           (j.kind == JobKind::Policy ? "/s" + std::to_string(j.seed) : "");
     if (!ids.insert(j.id).second) return;  // the same policy listed twice in the file
     j.dir = results_dir + "/" + j.id;
     jobs.push_back(j);
@@ -169,6 +194,33 @@ std::vector<Job> expand(const Grid& g, const std::string& results_dir, const std
             add(j);
           }
         }
+  const ConservativeStudy& cs = g.conservative;
+  if (!cs.map.empty()) {
+    try {
+      load_map(cs.map, maps_dir);
+    } catch (const InputError& e) {
+      throw InputError(g.source + ": [conservative] map: " + e.what());
+    }
+    for (int share : cs.av_percent) {
+      Job j;
+      j.map = cs.map;
+      j.controller = "nc";
+      j.conservative = true;
+      j.demand_vph = cs.demand_vph;
+      j.av_percent = share;
+      j.obs_range_m = cs.obs_range_m;
+      add(j);
+      if (share == 0) continue;  // no AVs: nothing to control
+      for (uint64_t seed : g.seeds) {
+        Job p = j;
+        p.kind = JobKind::Policy;
+        p.controller = "policy";
+        p.variant = "dvc";
+        p.seed = seed;
+        add(p);
+      }
+    }
+  }
   return jobs;
 }
 
@@ -197,6 +249,7 @@ std::vector<std::vector<std::string>> train_commands(const Grid& g, const Job& j
            std::to_string(job.seed),     "--iterations",
            std::to_string(g.train_iterations), "--out",
            job.run_dir(),                "--overwrite"};
+    if (job.conservative) cmd.push_back("--conservative-avs");
     cmd.insert(cmd.end(), g.train_options.begin(), g.train_options.end());
   }
   cmd.insert(cmd.end(), {"--threads", std::to_string(threads)});
@@ -211,6 +264,14 @@ std::vector<std::string> eval_command(const Grid& g, const Job& job, const std::
     cmd.insert(cmd.end(), {"--checkpoint", job.run_dir() + "/policy.bin"});
   else
     cmd.insert(cmd.end(), {"--map", job.map, "--controller", job.controller});
+  if (job.conservative) {
+    std::ostringstream d;
+    d << job.demand_vph;
+    cmd.insert(cmd.end(), {"--demand", d.str()});
+    // The policy keeps the AV share and type it trained with; no control needs them given.
+    if (job.kind == JobKind::Baseline)
+      cmd.insert(cmd.end(), {"--av-share", share_text(job.av_percent), "--conservative-avs", "yes"});
+  }
   cmd.insert(cmd.end(), {"--episodes", std::to_string(g.eval_episodes)});
   cmd.insert(cmd.end(), g.eval_options.begin(), g.eval_options.end());
   cmd.insert(cmd.end(), {"--threads", std::to_string(threads), "--json-out", job.eval_json()});

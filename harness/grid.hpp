@@ -15,6 +15,15 @@ struct PolicyFamily {
   std::vector<int> obs_range_m;  // e.g. {100, 50}
 };
 
+// SPEC 8's conservative-AV study: AVs of the conservative type at each share, no control against a DVC
+// policy trained with them, on one map at one input rate (the paper: on_ramp, 3500 veh/h, 0-80 %).
+struct ConservativeStudy {
+  std::string map;                // "" = no study
+  double demand_vph = 0.0;
+  std::vector<int> av_percent;    // 0 = no AVs at all (NC only)
+  int obs_range_m = 100;
+};
+
 struct Grid {
   std::string name;    // the results directory's default name
   std::string source;  // the file, for messages
@@ -26,6 +35,7 @@ struct Grid {
   std::vector<std::string> train_options;  // extra fastsim-train options, e.g. {"--epochs", "2"}
   int eval_episodes = 20;
   std::vector<std::string> eval_options;   // extra fastsim-eval options (both policies and baselines)
+  ConservativeStudy conservative;
 };
 
 // Throws InputError naming the file and the problem (unknown keys are errors, not ignored).
@@ -41,9 +51,12 @@ struct Job {
   std::string variant;     // policies: "dvc" / "cvc"
   int av_percent = 0, obs_range_m = 0;
   uint64_t seed = 0;
+  bool conservative = false;  // a job of the conservative-AV study (its AVs conservative, one rate)
+  double demand_vph = 0.0;    // the study's rate (0: every rate of the map)
   std::string id;   // "lane_drop/DVC-20-100/s8715736", "lane_drop/NC"; also its directory under the results
   std::string dir;  // results directory / id
-  // The policy's name as the paper writes it (DVC-20-100, CVC-20), or NC / ALINEA.
+  // The policy's name as the paper writes it (DVC-20-100, CVC-20), or NC / ALINEA; in the
+  // conservative study NC-cons20 and DVC-cons20-100.
   std::string label() const;
   std::string run_dir() const { return dir + "/run"; }       // fastsim-train's --out
   std::string eval_json() const { return dir + "/eval.json"; }  // written last: the job is done
@@ -52,7 +65,7 @@ struct Job {
 };
 
 // Baselines first (per map), then the policies: map x family x AV share x range x seed, in the
-// file's order. Every map is loaded from maps_dir (an unknown map is an error now, not in job 37);
+// file's order; then the conservative-AV study (NC and DVC per share, under <map>/conservative/). Every map is loaded from maps_dir (an unknown map is an error now, not in job 37);
 // ALINEA runs only on maps with a meter.
 std::vector<Job> expand(const Grid& g, const std::string& results_dir, const std::string& maps_dir);
 

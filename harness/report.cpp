@@ -175,9 +175,103 @@ std::string cells_csv(const std::vector<Cell>& cells) {
   return csv.str();
 }
 
+namespace {
+
+// One controller at one share of the conservative study, over the seeds whose job is done.
+struct StudyRow {
+  int share = 0;
+  std::string controller;  // "NC" / "DVC"
+  std::vector<double> throughput;
+  std::map<std::string, std::vector<double>> median, q25, q75, group_throughput;
+};
+
+std::vector<StudyRow> study_rows(const std::vector<Job>& jobs) {
+  std::vector<StudyRow> rows;
+  for (const Job& job : jobs) {
+    if (!job.conservative) continue;
+    std::ifstream in(job.eval_json());
+    if (!in) continue;
+    const std::string controller = job.kind == JobKind::Policy ? "DVC" : "NC";
+    auto it = std::find_if(rows.begin(), rows.end(),
+                           [&](const StudyRow& r) { return r.share == job.av_percent && r.controller == controller; });
+    if (it == rows.end()) {
+      rows.push_back({job.av_percent, controller, {}, {}, {}, {}, {}});
+      it = rows.end() - 1;
+    }
+    try {
+      const nlohmann::json evals = nlohmann::json::parse(in);
+      const nlohmann::json& e = evals.at(0);
+      it->throughput.push_back(e.at("throughput_pct").get<double>());
+      for (const auto& [g, v] : e.at("groups").items()) {
+        it->group_throughput[g].push_back(v.at("throughput_pct").get<double>());
+        if (!v.contains("travel_time_median_s")) continue;  // nobody of the group was released
+        it->median[g].push_back(v.at("travel_time_median_s").get<double>());
+        it->q25[g].push_back(v.at("travel_time_q25_s").get<double>());
+        it->q75[g].push_back(v.at("travel_time_q75_s").get<double>());
+      }
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(job.eval_json() + ": not an evaluation of fastsim-eval --json-out: " + e.what());
+    }
+  }
+  std::sort(rows.begin(), rows.end(), [](const StudyRow& a, const StudyRow& b) {
+    return a.share != b.share ? a.share < b.share : a.controller > b.controller;  // NC before DVC
+  });
+  return rows;
+}
+
+}  // namespace
+
+std::string conservative_csv(const std::vector<Job>& jobs) {
+  std::ostringstream csv;
+  csv << "conservative_av_pct,controller,seeds,throughput_pct,group,group_throughput_pct,travel_time_median_s,"
+         "travel_time_q25_s,travel_time_q75_s\n";
+  for (const StudyRow& r : study_rows(jobs))
+    for (const auto& [g, tp] : r.group_throughput) {
+      const bool released = r.median.count(g) > 0;
+      csv << r.share << "," << r.controller << "," << r.throughput.size() << "," << fixed(mean(r.throughput), 3) << ","
+          << g << "," << fixed(mean(tp), 3) << "," << (released ? fixed(mean(r.median.at(g)), 2) : "") << ","
+          << (released ? fixed(mean(r.q25.at(g)), 2) : "") << "," << (released ? fixed(mean(r.q75.at(g)), 2) : "")
+          << "\n";
+    }
+  return csv.str();
+}
+
+std::string conservative_markdown(const std::vector<Job>& jobs) {
+  const std::vector<StudyRow> rows = study_rows(jobs);
+  std::set<std::string> groups;
+  for (const StudyRow& r : rows)
+    for (const auto& [g, v] : r.group_throughput) groups.insert(g);
+  std::ostringstream md;
+  md << "| conservative AVs % | controller | seeds | throughput % |";
+  for (const std::string& g : groups) md << " " << g << " median s (q25-q75) |";
+  md << "\n|---|---|---|---|";
+  for (size_t k = 0; k < groups.size(); ++k) md << "---|";
+  md << "\n";
+  for (const StudyRow& r : rows) {
+    md << "| " << r.share << " | " << r.controller << " | " << r.throughput.size() << " | "
+       << cell_text(mean(r.throughput), stdev(r.throughput), static_cast<int>(r.throughput.size()), 1) << " |";
+    for (const std::string& g : groups) {
+      if (!r.median.count(g)) {
+        md << " – |";
+        continue;
+      }
+      md << " " << fixed(mean(r.median.at(g)), 0) << " (" << fixed(mean(r.q25.at(g)), 0) << "-"
+         << fixed(mean(r.q75.at(g)), 0) << ") |";
+    }
+    md << "\n";
+  }
+  return md.str();
+}
+
 std::vector<std::string> write_report(const Grid& g, const std::vector<Job>& jobs, const std::string& out_dir,
                                       std::vector<std::string>* missing) {
-  const std::vector<Cell> cells = collect_cells(jobs, missing);
+  std::vector<Job> table_jobs;  // Table I and II: every job but the conservative study's
+  for (const Job& j : jobs)
+    if (!j.conservative) table_jobs.push_back(j);
+  const std::vector<Cell> cells = collect_cells(table_jobs, missing);
+  if (missing)
+    for (const Job& j : jobs)
+      if (j.conservative && !std::ifstream(j.eval_json())) missing->push_back(j.id);
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
   if (ec) throw InputError(out_dir + ": cannot create the report directory: " + ec.message());
@@ -203,6 +297,18 @@ std::vector<std::string> write_report(const Grid& g, const std::vector<Job>& job
        << "episode's end of (end - scheduled entry)\n\n"
        << t_wait_markdown(cells, "on_ramp");
     write("table2.md", t2.str());
+  }
+  const ConservativeStudy& cs = g.conservative;
+  if (!cs.map.empty()) {
+    std::ostringstream md;
+    md << "# " << g.name << ": conservative AVs on " << cs.map << " at " << fixed(cs.demand_vph, 0)
+       << " veh/h, no control (NC) against DVC-<share>-" << cs.obs_range_m << " trained with them\n\n"
+       << "Throughput (mean over seeds, ± std with more than one) and each group's travel time from the "
+       << "scheduled entry (median and quartiles, means over seeds); " << g.eval_episodes
+       << " evaluation episodes.\n\n"
+       << conservative_markdown(jobs);
+    write("conservative.md", md.str());
+    write("conservative.csv", conservative_csv(jobs));
   }
   return written;
 }

@@ -29,8 +29,14 @@ std::string table1_markdown(const std::vector<Cell>& cells, const std::vector<st
 std::string t_wait_markdown(const std::vector<Cell>& cells, const std::string& map);
 std::string cells_csv(const std::vector<Cell>& cells);
 
-// Writes table1.md, table1.csv, table2.md (when the grid has on_ramp) into out_dir; returns the
-// files written.
+// The conservative-AV study: per share and controller (NC, DVC), throughput and each group's
+// travel-time quartiles (route group x HV/AV), means over seeds, as CSV (one row per group) and a
+// Markdown table of throughput and median travel times.
+std::string conservative_csv(const std::vector<Job>& jobs);
+std::string conservative_markdown(const std::vector<Job>& jobs);
+
+// Writes table1.md, table1.csv, table2.md (when the grid has on_ramp) and, with a conservative study,
+// conservative.md and conservative.csv into out_dir; returns the files written.
 std::vector<std::string> write_report(const Grid& g, const std::vector<Job>& jobs, const std::string& out_dir,
                                       std::vector<std::string>* missing);
 

@@ -63,6 +63,21 @@ done
 grep -q "| DVC-20-100 |" "$dir/a/table1.md" || fail "table1.md: $(cat "$dir/a/table1.md")"
 test "$(wc -l < "$dir/a/table1.csv")" -eq 4 || fail "table1.csv: $(cat "$dir/a/table1.csv")"
 
+# The conservative-AV study: NC at every share (0: no AVs), DVC trained with conservative AVs.
+cp "$dir/tiny.toml" "$dir/cons.toml"
+printf '[conservative]\nmap = "on_ramp"\ndemand = 3500\nav_percent = [0, 40]\n' >> "$dir/cons.toml"
+sed -i 's/"--demand", "2000", //' "$dir/cons.toml"
+"$exp" run "$dir/cons.toml" --results "$dir/c" --list > "$dir/clist"
+test "$(wc -l < "$dir/clist")" -eq 6 || fail "6 jobs expected: $(cat "$dir/clist")"
+grep -q "^3	todo	on_ramp/conservative/NC-cons0	.*--controller nc --demand 3500 --av-share 0 --conservative-avs yes" \
+  "$dir/clist" || fail "NC-cons0: $(cat "$dir/clist")"
+grep -q "^5	todo	on_ramp/conservative/DVC-cons40-100/s1	.*--av-share 0.4 .*--conservative-avs .*--demand 3500" \
+  "$dir/clist" || fail "DVC-cons40: $(cat "$dir/clist")"
+# tiny.toml evaluates at --demand 2000: the study's own rate would be given twice.
+cat "$dir/tiny.toml" > "$dir/demand.toml"
+printf '[conservative]\nmap = "on_ramp"\ndemand = 3500\nav_percent = [0, 40]\n' >> "$dir/demand.toml"
+"$here/expect_error.sh" "--demand conflicts with [conservative] demand" "$exp" run "$dir/demand.toml" --list
+
 # Errors name the file and the problem.
 printf 'name = "x"\nmaps = ["lane_drop"]\nbaselines = ["nc"]\nseed = [1]\n' > "$dir/typo.toml"
 "$here/expect_error.sh" "typo.toml: unknown key 'seed'" "$exp" run "$dir/typo.toml" --list
