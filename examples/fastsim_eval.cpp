@@ -144,7 +144,9 @@ int main(int argc, char** argv) {
     nn::ActorCritic<float> model(ckpt.params.empty() ? nn::ModelConfig{} : ckpt.model);
     if (controller == "policy") nn::check_matches(ckpt, checkpoint, ckpt.model, model.layout());
     PolicyRef policy;
-    if (controller == "policy") policy = {&model, ckpt.params.data(), sample};
+    // At the network's alignment (nn::ParamVector), so that evaluations are identical run to run.
+    const nn::ParamVector<float> params(ckpt.params.begin(), ckpt.params.end());
+    if (controller == "policy") policy = {&model, params.data(), sample};
     if (sample && controller != "policy") throw InputError("--sample needs a policy (--checkpoint)");
     MeterRef meter;
     if (controller == "alinea") {

@@ -3,6 +3,7 @@ add_library(fastsim_rl
   activation.cpp
   av_hold_rule.cpp
   env.cpp
+  observation.cpp
   vec_env.cpp
 )
 target_link_libraries(fastsim_rl PUBLIC fastsim_sim)

@@ -26,6 +26,7 @@ Env::Env(const Map& map, const RouteTable& routes, const EnvConfig& cfg, int env
   vehicle_slot_.assign(world_.capacity, -1);
   trips_.reserve(4096);
   row_xy_.resize(C());
+  rows_.reserve(world_.capacity);
   reset_next();
 }
 
@@ -65,26 +66,8 @@ void Env::reset_next() {
   ++cursor_;
 }
 
-int Env::lane_target(int i, int dir) const {
-  const int lane = world_.lane[i];
-  const Lane& l = map_.net.lanes[lane];
-  if (l.internal) return -1;
-  const int target = dir > 0 ? l.left : l.right;
-  if (target < 0) return -1;
-  // Only towards a lane that continues the route at least as well, or towards the route's best lane.
-  const int route = world_.route[i];
-  constexpr double kSameContinuation_m = 0.5;
-  const bool keeps = routes_.continuation(route, target) >= routes_.continuation(route, lane) - kSameContinuation_m;
-  const int best = routes_.best_lane(route, lane);
-  const bool towards_best = best >= 0 && (map_.net.lanes[best].index - l.index) * dir > 0 &&
-                            routes_.continuation(route, best) > routes_.continuation(route, lane) + kSameContinuation_m;
-  return keeps || towards_best ? target : -1;
-}
-
 bool Env::action_allowed(int i, int action) const {
-  if (action == kActionLeft) return lane_target(i, +1) >= 0;
-  if (action == kActionRight) return lane_target(i, -1) >= 0;
-  return action >= kFirstSpeedAction && action < kActions;
+  return rl::action_allowed(map_.net, routes_, world_.lane[i], world_.route[i], action);
 }
 
 StepResult Env::step(const int32_t* actions) {
@@ -155,57 +138,28 @@ void Env::update_activation() {
     }
 }
 
-void Env::observe(const ObsView& out) const {
+void Env::vehicle_table(std::vector<VehicleView>& out) const {
   const World& w = world_;
-  const Scenario& sc = map_.scenario;
-  const int c_max = C(), n_max = N();
-  std::fill(out.state_mask, out.state_mask + c_max, 0.0f);
-  std::fill(out.features, out.features + c_max * kFeatures, 0.0f);
-  std::fill(out.av_mask, out.av_mask + n_max, 0.0f);
-  std::fill(out.av_row, out.av_row + n_max, -1);
-  std::fill(out.obs_mask, out.obs_mask + n_max * c_max, 0.0f);
-  std::fill(out.action_mask, out.action_mask + n_max * kActions, 0.0f);
-  const double sx = 1.0 / (sc.box_max_x - sc.box_min_x), sy = 1.0 / (sc.box_max_y - sc.box_min_y);
-  // Rows: vehicles in lane order; positions kept for the observation mask.
-  int row = 0;
-  std::vector<Point>& row_xy = row_xy_;
+  out.clear();
   for (const std::vector<int>& on_lane : w.lane_vehicles)
     for (int i : on_lane) {
-      if (row == c_max) break;
-      double heading = 0.0;
-      const Point p = map_.net.position_at(w.lane[i], w.pos_m[i], &heading);
-      row_xy[row] = p;
-      float* f = out.features + row * kFeatures;
-      f[0] = static_cast<float>((p.x - sc.box_min_x) * sx);
-      f[1] = static_cast<float>((p.y - sc.box_min_y) * sy);
-      f[2] = static_cast<float>(std::sin(heading));
-      f[3] = static_cast<float>(std::cos(heading));
-      f[4] = static_cast<float>(w.speed_mps[i] / map_.net.lanes[w.lane[i]].speed_mps);
-      f[5] = static_cast<float>(w.turn_signal[i]);
-      const bool is_av = w.kind[i] != static_cast<uint8_t>(VehicleKind::Human);
-      const int slot = vehicle_slot_[i];
-      f[6] = !is_av ? -1.0f : (slot >= 0 ? 1.0f : 0.0f);
-      f[7] = is_av ? static_cast<float>((w.time_s - w.trips.inserted_s[w.trip[i]]) / kTravelTimeScale_s) : -1.0f;
-      out.state_mask[row] = 1.0f;
-      if (slot >= 0) {
-        out.av_row[slot] = row;
-        out.av_mask[slot] = 1.0f;
-        float* am = out.action_mask + slot * kActions;
-        for (int a = 0; a < kActions; ++a) am[a] = action_allowed(i, a) ? 1.0f : 0.0f;
-      }
-      ++row;
+      VehicleView v;
+      v.lane = w.lane[i];
+      v.pos_m = w.pos_m[i];
+      v.speed_mps = w.speed_mps[i];
+      v.turn_signal = w.turn_signal[i];
+      v.is_av = w.kind[i] != static_cast<uint8_t>(VehicleKind::Human);
+      v.av_slot = vehicle_slot_[i];
+      v.av_age_s = v.is_av ? w.time_s - w.trips.inserted_s[w.trip[i]] : 0.0;
+      v.route = w.route[i];
+      out.push_back(v);
     }
-  const double r2 = cfg_.obs_range_m * cfg_.obs_range_m;
-  for (int s = 0; s < n_max; ++s) {
-    const int me = out.av_row[s];
-    if (me < 0) continue;
-    float* om = out.obs_mask + s * c_max;
-    for (int j = 0; j < row; ++j) {
-      const double dx = row_xy[j].x - row_xy[me].x, dy = row_xy[j].y - row_xy[me].y;
-      om[j] = dx * dx + dy * dy <= r2 ? 1.0f : 0.0f;
-    }
-    om[me] = 1.0f;  // every AV sees itself
-  }
+}
+
+void Env::observe(const ObsView& out) const {
+  vehicle_table(rows_);
+  build_observation(map_, routes_, rows_.data(), static_cast<int>(rows_.size()), cfg_.obs_range_m, out,
+                    row_xy_.data());
 }
 
 }  // namespace fastsim::rl

@@ -9,23 +9,12 @@
 #include "sim/episode.hpp"
 #include "rl/activation.hpp"
 #include "rl/env_config.hpp"
+#include "rl/observation.hpp"
 #include "sim/route_table.hpp"
 #include "sim/scenario.hpp"
 #include "sim/world.hpp"
 
 namespace fastsim::rl {
-
-// Views into caller-owned buffers for one environment (row-major):
-// state_mask [C], features [C x 8], av_mask [N], av_row [N] (row of the slot's AV, -1 if none),
-// obs_mask [N x C], action_mask [N x 6].
-struct ObsView {
-  float* state_mask = nullptr;
-  float* features = nullptr;
-  float* av_mask = nullptr;
-  int32_t* av_row = nullptr;
-  float* obs_mask = nullptr;
-  float* action_mask = nullptr;
-};
 
 // What an episode achieved, kept when the env moves on to its next episode.
 struct EpisodeSummary {
@@ -58,6 +47,8 @@ class Env {
   // simulates one decision interval.
   StepResult step(const int32_t* actions);
   void observe(const ObsView& out) const;
+  // The vehicles of the state in row order (lane order) as observe() reads them.
+  void vehicle_table(std::vector<VehicleView>& out) const;
   // A controller acting around every simulation step (a signal meter such as ALINEA); it is reset with
   // every episode. nullptr detaches it. Not owned.
   void attach_step_hooks(StepHooks* hooks) { hooks_ = hooks; }
@@ -76,7 +67,6 @@ class Env {
  private:
   void update_activation();
   bool action_allowed(int vehicle, int action) const;
-  int lane_target(int vehicle, int dir) const;
 
   const Map& map_;
   const RouteTable& routes_;
@@ -92,7 +82,8 @@ class Env {
   std::vector<int> vehicle_slot_;  // [capacity] AV slot of a world slot, -1 none
   EpisodeSummary last_episode_;
   StepHooks* hooks_ = nullptr;
-  mutable std::vector<Point> row_xy_;  // [C] scratch of observe(): positions of the state's rows
+  mutable std::vector<Point> row_xy_;        // [C] scratch of observe(): positions of the state's rows
+  mutable std::vector<VehicleView> rows_;    // scratch of observe(): the vehicle table
 };
 
 }  // namespace fastsim::rl

@@ -29,7 +29,7 @@ double batch_gradient(const ActorCritic<T>& model, const T* params, int num_samp
   using Clock = std::chrono::steady_clock;
   const size_t n = model.num_params();
   const int chunks = std::min(kGradChunks, std::max(1, num_samples));
-  std::vector<std::vector<T>> chunk_grads(chunks, std::vector<T>(n, T(0)));
+  std::vector<ParamVector<T>> chunk_grads(chunks, ParamVector<T>(n, T(0)));
   std::vector<double> chunk_loss(chunks, 0.0), chunk_fwd_s(chunks, 0.0), chunk_bwd_s(chunks, 0.0);
 #pragma omp parallel for schedule(dynamic, 1)
   for (int ch = 0; ch < chunks; ++ch) {

@@ -493,16 +493,16 @@ RunOutcome Trainer::run(const std::function<void(const IterationLog&)>& progress
     if (!collapse_message_.empty()) {
       if (good_iteration_ >= 0) {
         const nn::Checkpoint good = nn::load_checkpoint(good_checkpoint_path());
-        save_policy(good.params, good_iteration_);
+        save_policy(good.params.data(), good.params.size(), good_iteration_);
       }
       return RunOutcome::Collapsed;
     }
     if (stop && stop->load()) {
-      save_policy(params_, iteration_);
+      save_policy(params_.data(), params_.size(), iteration_);
       return RunOutcome::Stopped;
     }
   }
-  save_policy(params_, iteration_);
+  save_policy(params_.data(), params_.size(), iteration_);
   return RunOutcome::Done;
 }
 
@@ -520,7 +520,7 @@ void Trainer::save_checkpoint(const std::string& path) const {
   nn::Checkpoint c;
   c.model = cfg_.model;
   c.tensors = model_.layout().tensors();
-  c.params = params_;
+  c.params.assign(params_.begin(), params_.end());
   c.adam = adam_;
   nlohmann::json state;
   state["run"] = to_json(cfg_);
@@ -551,7 +551,7 @@ void Trainer::load_checkpoint() {
     const TrainConfig saved = train_config_from_json(state.at("run"), path);
     if (saved.envs != cfg_.envs || saved.steps != cfg_.steps || saved.seed != cfg_.seed || saved.map != cfg_.map)
       throw InputError(path + ": the checkpoint belongs to a run with other envs / steps / seed / map");
-    params_ = c.params;
+    params_.assign(c.params.begin(), c.params.end());
     adam_ = c.adam;
     iteration_ = json_integer<int>(state.at("iteration"), path + ": iteration");
     env_steps_ = json_integer<long long>(state.at("env_steps"), path + ": env_steps");
@@ -577,11 +577,11 @@ void Trainer::load_checkpoint() {
   if (adam_.m.size() != params_.size()) throw InputError(path + ": checkpoint has no optimiser state");
 }
 
-void Trainer::save_policy(const std::vector<float>& params, int iteration) const {
+void Trainer::save_policy(const float* params, size_t n, int iteration) const {
   nn::Checkpoint c;
   c.model = cfg_.model;
   c.tensors = model_.layout().tensors();
-  c.params = params;
+  c.params.assign(params, params + n);
   nlohmann::json info;
   info["run"] = to_json(cfg_);
   info["iteration"] = iteration;

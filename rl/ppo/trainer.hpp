@@ -46,7 +46,7 @@ class Trainer {
   const std::string& collapse_message() const { return collapse_message_; }
 
   const TrainConfig& config() const { return cfg_; }
-  const std::vector<float>& params() const { return params_; }
+  const nn::ParamVector<float>& params() const { return params_; }
   const nn::ActorCritic<float>& model() const { return model_; }
   int iteration() const { return iteration_; }
   std::string checkpoint_path() const { return out_dir_ + "/checkpoint.bin"; }
@@ -68,14 +68,14 @@ class Trainer {
   void save_checkpoint(const std::string& path) const;
   void load_checkpoint();
   void write_csv() const;
-  void save_policy(const std::vector<float>& params, int iteration) const;
+  void save_policy(const float* params, size_t n, int iteration) const;
 
   const Map& map_;
   const RouteTable& routes_;
   TrainConfig cfg_;
   std::string out_dir_;
   nn::ActorCritic<float> model_;
-  std::vector<float> params_, grads_;
+  nn::ParamVector<float> params_, grads_;
   nn::AdamState<float> adam_;
   VecEnv venv_;
   std::vector<Rng> policy_rngs_;  // one per environment

@@ -1,5 +1,6 @@
 // PPO training end to end on a tiny configuration: outputs, exact resume, divergence guard.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -53,6 +54,9 @@ TEST_CASE("a tiny training run writes its outputs and a usable policy", "[scenar
   const test::LoadedMap& m = test::loaded_map("lane_drop");
   const std::string dir = fresh_dir("train");
   Trainer t(m.map, m.routes, tiny(), dir, false);
+  // The parameters sit at Eigen's alignment, so that reductions over them sum in one order whatever
+  // address malloc gives (nn::ParamVector; the native build's runs differed without it).
+  CHECK(reinterpret_cast<uintptr_t>(t.params().data()) % EIGEN_MAX_ALIGN_BYTES == 0);
   int calls = 0;
   const RunOutcome outcome = t.run([&](const IterationLog& log) {
     ++calls;
@@ -66,7 +70,7 @@ TEST_CASE("a tiny training run writes its outputs and a usable policy", "[scenar
   CHECK(count_lines(dir + "/train.csv") == 5);  // header + 4 iterations
   const nn::Checkpoint policy = nn::load_checkpoint(dir + "/policy.bin");
   CHECK(policy.adam.m.empty());
-  CHECK(policy.params == t.params());
+  CHECK(std::equal(policy.params.begin(), policy.params.end(), t.params().begin(), t.params().end()));
   // The policy drives the AVs of an evaluation episode without collisions.
   nn::ActorCritic<float> model(policy.model);
   EnvConfig env = tiny().env;
