@@ -47,7 +47,7 @@ int main(int argc, char** argv) {
   double av_share = -1.0, obs_range = -1.0;
   bool json = false, sample = false;
   std::string json_out;
-  std::string conservative;
+  std::string conservative, speed_actions;
   app.add_option("--checkpoint", checkpoint, "Policy or checkpoint file written by fastsim-train");
   app.add_option("--map", map_name, "Map (default: the map the policy was trained on)");
   app.add_option("--demand", demand_list, "Comma-separated input rates, veh/h (default: the map's four rates)");
@@ -73,6 +73,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--av-share", av_share, "AV share (default: the policy's, or 0.2)");
   app.add_option("--obs-range", obs_range, "Observation range, m (default: the policy's)");
+  app.add_option("--speed-actions", speed_actions,
+                 "limit or driver: what the AVs' speed actions multiply (default: the policy's, or driver; see "
+                 "fastsim-train --help)")
+      ->check(CLI::IsMember({"limit", "driver"}));
   app.add_option("--conservative-avs", conservative,
                  "yes: the AVs are the conservative type of SPEC 5, no: the default AV type (default: the policy's, "
                  "or no)")
@@ -125,6 +129,8 @@ int main(int argc, char** argv) {
     }
     if (!car_follow.empty()) env.sim.car_follow = parse_car_follow(car_follow);
     if (!conservative.empty()) env.conservative_avs = conservative == "yes";
+    if (!speed_actions.empty())
+      env.speed_reference = speed_actions == "driver" ? SpeedReference::Driver : SpeedReference::Limit;
     if (!(env.av_share >= 0 && env.av_share <= 1)) throw InputError("--av-share must be within [0, 1]");
     const Map map = load_map(map_name, maps_dir(dir));
     const RouteTable routes = build_route_table(map.net, map.scenario);
@@ -193,6 +199,7 @@ int main(int argc, char** argv) {
                           {"av_share", env.av_share},
                           {"conservative_avs", env.conservative_avs},
                           {"obs_range_m", env.obs_range_m},
+                          {"speed_actions", env.speed_reference == SpeedReference::Driver ? "driver" : "limit"},
                           {"car_follow_model", car_follow_name(env.sim.car_follow)},
                           {"throughput_pct", m.throughput_pct},
                           {"t_wait_s", m.t_wait_s},

@@ -43,6 +43,7 @@ int main(int argc, char** argv) {
   // A repeated option takes its last value, so that scripts can pass defaults and users override them.
   app.option_defaults()->multi_option_policy(CLI::MultiOptionPolicy::TakeLast);
   TrainConfig c;
+  std::string speed_actions = "driver";
   std::string variant = "dvc", reward_form = "per_vehicle", out, resume, dir, car_follow = "krauss", ratio = "per_av";
   std::string guard = "on";
   int threads = 0;
@@ -119,6 +120,11 @@ int main(int argc, char** argv) {
                  "per_vehicle: sum_i (eta_b + eta_a tau_i); paper: eta_b + eta_a sum_i tau_i")
       ->check(CLI::IsMember({"per_vehicle", "paper"}))
       ->capture_default_str();
+  app.add_option("--speed-actions", speed_actions,
+                 "What the speed actions' fractions multiply: limit (the lane's speed limit) or driver (the AV's own "
+                 "allowed speed, the limit times its speedFactor; full speed is then no cap, as without control)")
+      ->check(CLI::IsMember({"limit", "driver"}))
+      ->capture_default_str();
   app.add_option("--cf", car_follow, "Car-following model: krauss (SUMO's default) or idm")
       ->check(CLI::IsMember({"idm", "krauss"}))
       ->capture_default_str();
@@ -175,6 +181,7 @@ int main(int argc, char** argv) {
     } else {
       c.model.variant = variant == "cvc" ? nn::ActorVariant::CVC : nn::ActorVariant::DVC;
       c.env.reward_form = reward_form == "paper" ? RewardForm::Paper : RewardForm::PerVehicle;
+      c.env.speed_reference = speed_actions == "driver" ? SpeedReference::Driver : SpeedReference::Limit;
       c.env.sim.car_follow = parse_car_follow(car_follow);
       c.ppo.ratio = ratio == "joint" ? nn::RatioForm::Joint : nn::RatioForm::PerAv;
       c.collapse.on = guard == "on";

@@ -80,8 +80,13 @@ StepResult Env::step(const int32_t* actions) {
     if (a == kActionLeft || a == kActionRight) {
       request_lane_change(world_, i, a == kActionLeft ? +1 : -1, cfg_.lane_change_request_s);
     } else {
-      const double limit = map_.net.lanes[world_.lane[i]].speed_mps;
-      set_speed_cap(world_, i, kSpeedActionFractions[a - kFirstSpeedAction] * limit);
+      const double fraction = kSpeedActionFractions[a - kFirstSpeedAction];
+      if (cfg_.speed_reference == SpeedReference::Driver) {
+        // Full speed is no cap: the driver's own maximum on every lane it reaches before the next decision.
+        set_speed_cap(world_, i, a == kFullSpeedAction ? kNoCap : fraction * world_.max_speed(i));
+      } else {
+        set_speed_cap(world_, i, fraction * map_.net.lanes[world_.lane[i]].speed_mps);
+      }
     }
   }
   StepResult r;

@@ -14,6 +14,12 @@ constexpr int kFullSpeedAction = kFirstSpeedAction + 3;  // target speed = the l
 constexpr double kSpeedActionFractions[4] = {0.0, 0.33, 0.66, 1.0};
 constexpr double kTravelTimeScale_s = 300.0;  // feature t = AV travel time / 300
 
+// What a speed action's fraction multiplies. Limit: the lane's speed limit (a driver whose speedFactor
+// exceeds 1, half of them, is slowed by "full speed"). Driver: the vehicle's own allowed speed, the
+// lane's limit times its speedFactor (SUMO's allowed speed), so that full speed is no cap at all and an
+// activated AV at full speed drives as it would without control.
+enum class SpeedReference : uint8_t { Limit, Driver };
+
 // r_t = sum_i (eta_b + eta_a tau_i) (PerVehicle), or eta_b + eta_a sum_i tau_i as the paper writes it
 // (Paper; 0 when nobody is released), over the vehicles released during the decision step.
 enum class RewardForm : uint8_t { PerVehicle, Paper };
@@ -27,6 +33,7 @@ struct EnvConfig {
   RewardForm reward_form = RewardForm::PerVehicle;
   double decision_interval_s = 1.0;
   double lane_change_request_s = 5.0;
+  SpeedReference speed_reference = SpeedReference::Driver;  // docs/tuning.md: the A/B of the two
   // false: no AV is ever activated, so every vehicle follows the driver model (no control, NC); AVs
   // with policy_controlled set would lose their speed-gain and keep-right changes even without actions.
   bool control_avs = true;

@@ -31,6 +31,7 @@ nlohmann::json to_json(const TrainConfig& c) {
               {"reward_form", c.env.reward_form == RewardForm::PerVehicle ? "per_vehicle" : "paper"},
               {"decision_interval_s", c.env.decision_interval_s},
               {"lane_change_request_s", c.env.lane_change_request_s},
+              {"speed_actions", c.env.speed_reference == SpeedReference::Driver ? "driver" : "limit"},
               {"episode_duration_s", c.env.episodes.duration_s},
               {"flow_variation", c.env.episodes.flow_variation},
               {"split_variation", c.env.episodes.split_variation},
@@ -107,6 +108,10 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
                                                                                       : RewardForm::PerVehicle;
     c.env.decision_interval_s = e.at("decision_interval_s").get<double>();
     c.env.lane_change_request_s = e.at("lane_change_request_s").get<double>();
+    // Runs from before the choice: fractions of the lane's limit.
+    c.env.speed_reference = e.contains("speed_actions") && one_of(e, "speed_actions", {"limit", "driver"}) == "driver"
+                                ? SpeedReference::Driver
+                                : SpeedReference::Limit;
     c.env.episodes.duration_s = e.at("episode_duration_s").get<double>();
     c.env.episodes.flow_variation = e.at("flow_variation").get<double>();
     c.env.episodes.split_variation = e.at("split_variation").get<double>();

@@ -353,3 +353,15 @@ TEST_CASE("run.json keeps the critic's heads; a run written before them has the 
   j["model"]["critic_heads"] = 2.5;
   CHECK_THROWS_WITH(train_config_from_json(j, "run.json"), Catch::Contains("critic_heads"));
 }
+
+TEST_CASE("run.json keeps the speed actions' reference; a run written before it has the lane's limit", "[unit][ppo]") {
+  TrainConfig c;
+  REQUIRE(c.env.speed_reference == SpeedReference::Driver);  // the default of new runs
+  nlohmann::json j = to_json(c);
+  CHECK(j["env"]["speed_actions"] == "driver");
+  CHECK(train_config_from_json(j, "run.json").env.speed_reference == SpeedReference::Driver);
+  j["env"].erase("speed_actions");
+  CHECK(train_config_from_json(j, "run.json").env.speed_reference == SpeedReference::Limit);
+  j["env"]["speed_actions"] = "fast";
+  CHECK_THROWS_WITH(train_config_from_json(j, "run.json"), Catch::Contains("speed_actions"));
+}

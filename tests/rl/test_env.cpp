@@ -134,6 +134,31 @@ TEST_CASE("a speed action of 0 stops an AV comfortably", "[scenario][env]") {
   CHECK(w.stats.collisions == 0);
 }
 
+TEST_CASE("speed actions: fractions of the lane's limit, or of the driver's own allowed speed", "[unit][env]") {
+  for (SpeedReference ref : {SpeedReference::Limit, SpeedReference::Driver}) {
+    EnvConfig cfg = quiet_config();
+    cfg.speed_reference = ref;
+    Env env(test::loaded_map("lane_drop").map, test::loaded_map("lane_drop").routes, cfg);
+    World& w = env.world();
+    constexpr double kFastDriver = 1.2;  // speedFactor: 20 % above the limit, as a tenth of drivers are
+    const int av = w.spawn_vehicle(0, VehicleKind::Av, test::lane_index(w, "4_0"), 20.0, 20.0, kFastDriver);
+    std::vector<int32_t> actions(env.N(), -1);
+    env.step(actions.data());  // activates it
+    REQUIRE(env.slot_vehicle(0) == av);
+    const double limit = w.net.lanes[w.lane[av]].speed_mps;
+    actions[0] = kFirstSpeedAction + 2;  // 0.66
+    env.step(actions.data());
+    const double own = ref == SpeedReference::Driver ? kFastDriver : 1.0;
+    CHECK(w.speed_cap_mps[av] == Approx(0.66 * limit * own));
+    actions[0] = kFullSpeedAction;
+    env.step(actions.data());
+    if (ref == SpeedReference::Driver)
+      CHECK(w.speed_cap_mps[av] == kNoCap);  // full speed: the driver's own, as without control
+    else
+      CHECK(w.speed_cap_mps[av] == Approx(limit));  // a fast driver is slowed to the limit
+  }
+}
+
 TEST_CASE("a lane action changes lane when a gap exists and expires otherwise", "[scenario][env]") {
   Env env(test::loaded_map("lane_drop").map, test::loaded_map("lane_drop").routes, quiet_config());
   World& w = env.world();
