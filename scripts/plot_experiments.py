@@ -21,6 +21,16 @@ matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
 
+def save(fig, out):
+    """Writes the figure atomically (a temporary file renamed onto out)."""
+    tmp = out + ".tmp.png"
+    fig.tight_layout()
+    fig.savefig(tmp, dpi=110)
+    plt.close(fig)
+    os.replace(tmp, out)
+    print(f"wrote {out}")
+
+
 def rounds(path):
     episodes, policy, nc = [], [], []
     with open(path, newline="") as f:
@@ -67,13 +77,7 @@ def plot_conservative(csv_path, out_dir):
     ax2.grid(alpha=0.3)
     ax2.legend(fontsize=7, ncol=2)
     fig.suptitle("conservative-AV study: no control (NC) and DVC trained with them")
-    out = os.path.join(out_dir, "conservative.png")
-    tmp = out + ".tmp.png"
-    fig.tight_layout()
-    fig.savefig(tmp, dpi=110)
-    plt.close(fig)
-    os.replace(tmp, out)
-    print(f"wrote {out}")
+    save(fig, os.path.join(out_dir, "conservative.png"))
 
 
 def main() -> int:
@@ -106,13 +110,7 @@ def main() -> int:
         ax.set_title(f"{m}: policies (solid) and no control on the same episodes (dashed)")
         ax.grid(alpha=0.3)
         ax.legend(fontsize=8)
-        out = os.path.join(out_dir, f"learning_curves_{m}.png")
-        tmp = out + ".tmp.png"
-        fig.tight_layout()
-        fig.savefig(tmp, dpi=110)
-        plt.close(fig)
-        os.replace(tmp, out)
-        print(f"wrote {out}")
+        save(fig, os.path.join(out_dir, f"learning_curves_{m}.png"))
     return 0
 
 
