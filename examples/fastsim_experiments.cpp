@@ -97,7 +97,7 @@ int main(int argc, char** argv) {
       for (size_t i = 0; i < all.size(); ++i) {
         const Job& j = all[i];
         std::string line;
-        for (const auto& c : train_commands(g, j, o.bin_dir, o.threads, o.maps_dir)) line += shell_line(c) + " && ";
+        if (j.kind == JobKind::Policy) line = shell_line(train_command(g, j, o.bin_dir, o.threads, o.maps_dir)) + " && ";
         line += shell_line(eval_command(g, j, o.bin_dir, o.threads, o.maps_dir));
         std::printf("%zu\t%s\t%s\t%s\n", i, status_of(j).c_str(), j.id.c_str(), line.c_str());
       }

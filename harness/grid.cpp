@@ -232,8 +232,8 @@ std::string share_text(int percent) {
 }
 }  // namespace
 
-std::vector<std::vector<std::string>> train_commands(const Grid& g, const Job& job, const std::string& bin_dir,
-                                                     int threads, const std::string& maps_dir) {
+std::vector<std::string> train_command(const Grid& g, const Job& job, const std::string& bin_dir, int threads,
+                                       const std::string& maps_dir) {
   if (job.kind != JobKind::Policy) return {};
   const std::string train = bin_dir + "/fastsim-train";
   std::vector<std::string> cmd;
@@ -254,7 +254,7 @@ std::vector<std::vector<std::string>> train_commands(const Grid& g, const Job& j
   }
   cmd.insert(cmd.end(), {"--threads", std::to_string(threads)});
   if (!maps_dir.empty()) cmd.insert(cmd.end(), {"--maps-dir", maps_dir});
-  return {cmd};
+  return cmd;
 }
 
 std::vector<std::string> eval_command(const Grid& g, const Job& job, const std::string& bin_dir, int threads,

@@ -69,11 +69,12 @@ struct Job {
 // ALINEA runs only on maps with a meter.
 std::vector<Job> expand(const Grid& g, const std::string& results_dir, const std::string& maps_dir);
 
-// The command lines of a job, each an argv; bin_dir holds fastsim-train and fastsim-eval. A policy job
-// trains first: a new run, or --resume of the run in its directory (an interrupted job continues from
-// its checkpoint); no training once train.done exists. threads: OpenMP threads per command.
-std::vector<std::vector<std::string>> train_commands(const Grid& g, const Job& job, const std::string& bin_dir,
-                                                     int threads, const std::string& maps_dir);
+// The command lines of a job as argv; bin_dir holds fastsim-train and fastsim-eval. A policy job
+// trains first (train_command; empty for a baseline): a new run, or --resume of the run in its
+// directory (an interrupted job continues from its checkpoint); the runner skips it once train.done
+// exists. threads: OpenMP threads per command.
+std::vector<std::string> train_command(const Grid& g, const Job& job, const std::string& bin_dir, int threads,
+                                       const std::string& maps_dir);
 std::vector<std::string> eval_command(const Grid& g, const Job& job, const std::string& bin_dir, int threads,
                                       const std::string& maps_dir);
 

@@ -123,16 +123,14 @@ JobOutcome run_job(const Grid& g, const Job& job, const RunOptions& o) {
   if (!lock.held()) return JobOutcome::Busy;
   if (exists(job.eval_json())) return JobOutcome::AlreadyDone;  // finished by the runner that held it
   if (job.kind == JobKind::Policy && !exists(job.train_done())) {
-    for (const auto& cmd : train_commands(g, job, o.bin_dir, o.threads, o.maps_dir)) {
-      const int status = run_command(cmd, job.log_file());
-      if (g_stop.load()) return JobOutcome::Interrupted;
-      // 3: the collapse guard stopped the run and kept its last good policy, which is what the
-      // evaluation then measures (it is a result, not a failure).
-      if (status != 0 && status != 3) return JobOutcome::Failed;
-      AtomicFile done(job.train_done());
-      done.stream() << (status == 3 ? "collapse guard: the last good policy\n" : "finished\n");
-      done.commit();
-    }
+    const int status = run_command(train_command(g, job, o.bin_dir, o.threads, o.maps_dir), job.log_file());
+    if (g_stop.load()) return JobOutcome::Interrupted;
+    // 3: the collapse guard stopped the run and kept its last good policy, which is what the
+    // evaluation then measures (it is a result, not a failure).
+    if (status != 0 && status != 3) return JobOutcome::Failed;
+    AtomicFile done(job.train_done());
+    done.stream() << (status == 3 ? "collapse guard: the last good policy\n" : "finished\n");
+    done.commit();
   }
   const int status = run_command(eval_command(g, job, o.bin_dir, o.threads, o.maps_dir), job.log_file());
   if (g_stop.load() && status != 0) return JobOutcome::Interrupted;

@@ -30,7 +30,7 @@ struct ModelConfig {
   int critic_d = 0;
   int critic_ff = 0;
   // The critic's attention heads (0: the actor's). At critic_d 32 the actor's 4 heads are 8 wide, and
-  // the critic's n x n attention (a third of training time) runs per head on 8-wide products.
+  // the critic's n x n attention (about half of the network's time) runs per head on 8-wide products.
   int critic_heads = 0;
   int critic_width() const { return critic_d > 0 ? critic_d : d; }
   int critic_ff_size() const { return critic_ff > 0 ? critic_ff : ff; }

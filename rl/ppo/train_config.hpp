@@ -29,7 +29,7 @@ constexpr int kRunFormat = 2;
 // The trainer's network: the paper's actor, and the critic at half its width with one head (--critic-d
 // 32 --critic-ff 64 --critic-heads 1). Measured (issue 18, docs/tuning.md): half width was 1.35x the
 // training rate with 2 threads; one head instead of the actor's 4 (8 wide each at this width) another
-// 1.3x on forward+backward; the same learning as the actor-sized critic over the main job's 40
+// 1.46x (fastsim-bench --only train: 735 vs 504 env-steps/s); the same learning as the actor-sized critic over the main job's 40
 // iterations (explained variance 0.86-0.87 for all three; a 16 / 32 critic reached only 0.70).
 inline nn::ModelConfig trainer_model_defaults() {
   nn::ModelConfig m;
