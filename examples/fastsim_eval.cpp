@@ -10,7 +10,7 @@
 
 #include "control/meter.hpp"
 #include "examples/alinea_options.hpp"
-#include "examples/av_hold_options.hpp"
+#include "examples/av_rule_options.hpp"
 #include "examples/cli_common.hpp"
 #include "examples/metrics_json.hpp"
 #include "rl/nn/checkpoint.hpp"
@@ -53,11 +53,14 @@ int main(int argc, char** argv) {
   app.add_option("--demand", demand_list, "Comma-separated input rates, veh/h (default: the map's four rates)");
   app.add_option("--controller", controller,
                  "policy (needs --checkpoint), nc (no control), alinea (ALINEA meters the map's meter light) or "
-                 "av-hold (a hand-written rule, no learning: the activated AVs on --hold-edge stop while "
-                 "--hold-density-edge is dense)")
-      ->check(CLI::IsMember({"policy", "nc", "alinea", "av-hold"}));
-  AvHoldParams hold;
-  add_av_hold_options(app, hold);
+                 "a hand-written AV rule, no learning: av-hold (the activated AVs on --hold-edge stop while "
+                 "--hold-density-edge is dense) or av-yield (activated AVs on a priority approach stop for the "
+                 "vehicles they see waiting to cross or join their stream)")
+      ->check(CLI::IsMember({"policy", "nc", "alinea", "av-hold", "av-yield"}));
+  AvRuleSpec rule;
+  add_av_rule_options(app, rule);
+  const AvHoldParams& hold = rule.hold;
+  const AvYieldParams& yield = rule.yield;
   AlineaOptions alinea;
   add_alinea_options(app, alinea);
   app.add_option("--episodes", episodes, "Evaluation episodes per rate (at most 20)")->capture_default_str();
@@ -101,7 +104,7 @@ int main(int argc, char** argv) {
     if (threads > 0) omp_set_num_threads(threads);
     if (controller.empty()) controller = checkpoint.empty() ? "nc" : "policy";
     if (controller == "policy" && checkpoint.empty()) throw InputError("--controller policy needs --checkpoint FILE");
-    if ((controller == "alinea" || controller == "av-hold") && !checkpoint.empty())
+    if ((controller == "alinea" || controller == "av-hold" || controller == "av-yield") && !checkpoint.empty())
       throw InputError("--controller " + controller + " runs without a policy; leave out --checkpoint");
     TrainConfig run;
     nn::Checkpoint ckpt;
@@ -159,9 +162,12 @@ int main(int argc, char** argv) {
       meter = {&alinea.params, alinea.detector_edge, alinea.detector_pos_m};
       control::AlineaMeter check(map, alinea.params, env.sim.step_length_s, alinea.detector_edge, alinea.detector_pos_m);  // errors now
     }
-    const bool hold_rule = controller == "av-hold";
-    if (hold_rule) AvHoldRule check(map, hold);  // errors now
-    const bool shows_actions = controller == "policy" || hold_rule;
+    const bool rule_drives = controller == "av-hold" || controller == "av-yield";
+    if (rule_drives) {
+      rule.name = controller;
+      make_av_rule(map, rule);  // errors now
+    }
+    const bool shows_actions = controller == "policy" || rule_drives;
     if (!fcd.path.empty() && (fcd.episode < 0 || fcd.episode >= episodes))
       throw InputError("--fcd-episode must be within [0, " + std::to_string(episodes - 1) + "] (--episodes " +
                        std::to_string(episodes) + ")");
@@ -173,15 +179,16 @@ int main(int argc, char** argv) {
       std::printf("%s%s on %s, %.0f %% AVs, %s, %d %s episodes of %.0f s per rate\n  %8s %10s %9s %9s %9s %9s %9s %6s%s\n",
                   controller == "nc"        ? "no control"
                   : controller == "alinea"  ? "ALINEA"
-                  : hold_rule               ? ("AV hold rule (edge " + hold.hold_edge + " holds while edge " +
+                  : controller == "av-hold" ? ("AV hold rule (edge " + hold.hold_edge + " holds while edge " +
                                  hold.density_edge + " is dense)").c_str()
+                  : controller == "av-yield" ? "AV yield rule"
                                             : checkpoint.c_str(),
                   controller != "policy" ? "" : (sample ? " (sampled actions)" : " (greedy actions)"), map_name.c_str(),
                   env.av_share * 100, car_follow_name(env.sim.car_follow), episodes, split == "eval" ? "evaluation" : "training", duration_s, "veh/h", "through %", "T_wait s",
                   "tt q25", "tt med", "tt q75", "out veh/h", "coll",
                   !shows_actions ? "" : "   left right   v=0 v=.33 v=.66   v=1 (% of AV decisions)");
     for (double d : demands) {
-      const Evaluation ev = evaluate(map, routes, env, d, episodes, policy, meter, hold_rule ? &hold : nullptr,
+      const Evaluation ev = evaluate(map, routes, env, d, episodes, policy, meter, rule_drives ? &rule : nullptr,
                                      split == "eval" ? EpisodeSplit::Eval : EpisodeSplit::Train,
                                      {fcd_path_for(fcd.path, d, demands.size()), fcd.episode});
       const Metrics& m = ev.metrics;
@@ -224,9 +231,12 @@ int main(int argc, char** argv) {
                        {"detector_pos_m", alinea.detector_pos_m < 0 ? map.scenario.meter.detector_pos_m
                                                                     : alinea.detector_pos_m}};
       }
-      if (hold_rule)
+      if (controller == "av-hold")
         j["av_hold"] = {{"hold_edge", hold.hold_edge}, {"density_edge", hold.density_edge}, {"on", hold.on},
-                        {"off", hold.off}, {"seen", hold.seen}, {"action_share", shares}};
+                        {"off", hold.off}, {"seen", hold.seen}, {"follow", hold.follow}, {"action_share", shares}};
+      if (controller == "av-yield")
+        j["av_yield"] = {{"within_m", yield.within_m}, {"max_hold_s", yield.max_hold_s},
+                         {"waiting_s", yield.waiting_s}, {"action_share", shares}};
       if (controller == "policy") {
         j["checkpoint"] = checkpoint;
         j["variant"] = ckpt.model.variant == nn::ActorVariant::DVC ? "dvc" : "cvc";

@@ -8,7 +8,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "examples/av_hold_options.hpp"
+#include "examples/av_rule_options.hpp"
 #include "examples/cli_common.hpp"
 #include "rl/ppo/trainer.hpp"
 #include "sim/scenario.hpp"
@@ -92,9 +92,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   std::string teacher = "none";
   app.add_option("--teacher", teacher,
-                 "none, or av-hold: for the first --teacher-iterations the AVs drive by the AV hold rule (the --hold-* "
-                 "options) and the actor learns to imitate it, the critic its returns; PPO then starts from there")
-      ->check(CLI::IsMember({"none", "av-hold"}))
+                 "none, av-hold or av-yield: for the first --teacher-iterations the AVs drive by that hand-written "
+                 "rule (the --hold-* or --yield-* options) and the actor learns to imitate it, the critic its "
+                 "returns; PPO then starts from there")
+      ->check(CLI::IsMember({"none", "av-hold", "av-yield"}))
       ->capture_default_str();
   app.add_option("--teacher-iterations", c.teacher.iterations,
                  "Iterations of imitating the teacher while it drives, before PPO")
@@ -103,7 +104,7 @@ int main(int argc, char** argv) {
                  "Then iterations of imitation with the student driving and the teacher labelling its states "
                  "(DAgger), before PPO")
       ->capture_default_str();
-  add_av_hold_options(app, c.teacher.hold);
+  add_av_rule_options(app, c.teacher.rule);
   app.add_option("--collapse-guard", guard,
                  "on: stop when the training episodes' throughput stays below no control on the same episodes "
                  "by more than --collapse-margin for --collapse-patience rounds of episodes; off: never")
@@ -185,7 +186,7 @@ int main(int argc, char** argv) {
       c.env.sim.car_follow = parse_car_follow(car_follow);
       c.ppo.ratio = ratio == "joint" ? nn::RatioForm::Joint : nn::RatioForm::PerAv;
       c.collapse.on = guard == "on";
-      c.teacher.rule = teacher == "none" ? "" : teacher;
+      c.teacher.rule.name = teacher == "none" ? "" : teacher;
       if (out.empty())
         out = "runs/" + c.map + "-" + variant + "-" + std::to_string(static_cast<int>(c.env.av_share * 100 + 0.5)) +
               "-" + std::to_string(static_cast<int>(c.env.obs_range_m)) + "-s" + std::to_string(c.seed);
@@ -197,7 +198,7 @@ int main(int argc, char** argv) {
     }
     const Map map = load_map(c.map, maps_dir(dir));
     const RouteTable routes = build_route_table(map.net, map.scenario);
-    if (!c.teacher.rule.empty()) AvHoldRule check(map, c.teacher.hold);  // an unknown edge errors before any write
+    if (!c.teacher.rule.name.empty()) make_av_rule(map, c.teacher.rule);  // an unknown edge errors before any write
     if (overwrite && !resuming) {
       validated(c);  // a run that would be refused does not delete the old one
       for (const char* f : {"/run.json", "/train.csv", "/checkpoint.bin", "/checkpoint-good.bin", "/policy.bin"}) {

@@ -2,6 +2,8 @@
 add_library(fastsim_rl
   activation.cpp
   av_hold_rule.cpp
+  av_yield_rule.cpp
+  av_rules.cpp
   env.cpp
   observation.cpp
   vec_env.cpp

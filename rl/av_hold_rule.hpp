@@ -12,6 +12,7 @@
 #include <cstdint>
 #include <string>
 
+#include "rl/av_rule.hpp"
 #include "rl/env.hpp"
 
 namespace fastsim::rl {
@@ -24,13 +25,12 @@ struct AvHoldParams {
   bool follow = false;             // seen: an AV that sees an activated AV holding ahead on the edge holds too
 };
 
-class AvHoldRule {
+class AvHoldRule : public AvRule {
  public:
   // Throws InputError naming the option if an edge is unknown or the thresholds are not 0 <= off <= on <= 1.
   AvHoldRule(const Map& map, const AvHoldParams& p);
-  void reset() { holding_ = false; }
-  // Writes actions[N] for the env's activated AVs (-1 for empty slots).
-  void act(const Env& env, int32_t* actions);
+  void reset() override { holding_ = false; }
+  void act(const Env& env, int32_t* actions) override;
   bool holding() const { return holding_; }
   static constexpr double kMinSeen_m = 30.0;  // shorter views of the density edge are too noisy to judge
 

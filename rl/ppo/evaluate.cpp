@@ -55,14 +55,14 @@ void count_actions(const Env& env, const std::vector<int32_t>& actions, std::arr
 long long Evaluation::decisions() const { return std::accumulate(action_counts.begin(), action_counts.end(), 0LL); }
 
 Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& base, double demand_vph, int episodes,
-                    const PolicyRef& policy, const MeterRef& meter, const AvHoldParams* hold, EpisodeSplit split,
+                    const PolicyRef& policy, const MeterRef& meter, const AvRuleSpec* rule_spec, EpisodeSplit split,
                     const FcdRequest& fcd) {
   EnvConfig cfg = base;
   cfg.split = EpisodeSplit::Eval;
   cfg.eval_condition_vph = demand_vph;
-  if (policy.model && hold) throw InputError("evaluation: a policy and the AV hold rule cannot both drive the AVs");
-  cfg.control_avs = policy.model != nullptr || hold != nullptr;
-  if (hold) AvHoldRule check(map, *hold);  // its errors before any episode runs
+  if (policy.model && rule_spec) throw InputError("evaluation: a policy and an AV rule cannot both drive the AVs");
+  cfg.control_avs = policy.model != nullptr || rule_spec != nullptr;
+  if (rule_spec) make_av_rule(map, *rule_spec);  // its errors before any episode runs
   const std::vector<double>& levels = map.scenario.demand_levels_vph;
   const int level = static_cast<int>(std::find(levels.begin(), levels.end(), demand_vph) - levels.begin());
   const int max_episodes =
@@ -106,7 +106,7 @@ Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& b
       // The episode's own policy stream: the same episode samples the same way at any thread count.
       Rng rng(cfg.episodes.seed, episode_stream(env.episode()) ^ 0xE7A1);
       counts[e].fill(0);
-      std::unique_ptr<AvHoldRule> rule = hold ? std::make_unique<AvHoldRule>(map, *hold) : nullptr;
+      std::unique_ptr<AvRule> rule = rule_spec ? make_av_rule(map, *rule_spec) : nullptr;
       bool done = false;
       while (!done) {
         if (rule) {

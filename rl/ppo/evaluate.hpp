@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "control/alinea.hpp"
-#include "rl/av_hold_rule.hpp"
+#include "rl/av_rules.hpp"
 #include "rl/env.hpp"
 #include "rl/env_config.hpp"
 #include "rl/nn/actor_critic.hpp"
@@ -46,11 +46,11 @@ struct Evaluation {
   std::map<std::string, std::array<long long, kActions>> action_counts_by_edge;
 };
 
-// hold: the hand-written AV hold rule drives the activated AVs instead of a policy (policy.model null).
+// rule: a hand-written AV rule (rl/av_rules.hpp) drives the activated AVs instead of a policy (policy.model null).
 // split Train: the first `episodes` training episodes of this input rate (one of the map's levels)
 // instead of the evaluation episodes, for choosing a controller's parameters without touching those.
 Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& cfg, double demand_vph, int episodes,
-                    const PolicyRef& policy, const MeterRef& meter = {}, const AvHoldParams* hold = nullptr,
+                    const PolicyRef& policy, const MeterRef& meter = {}, const AvRuleSpec* rule = nullptr,
                     EpisodeSplit split = EpisodeSplit::Eval, const FcdRequest& fcd = {});
 
 // Throws InputError unless a policy's model reads the env's features and gives its actions (a checkpoint

@@ -55,14 +55,18 @@ nlohmann::json to_json(const TrainConfig& c) {
               {"value_coef", c.ppo.value_coef},
               {"entropy_coef", c.ppo.entropy_coef},
               {"ratio", c.ppo.ratio == nn::RatioForm::PerAv ? "per_av" : "joint"}};
-  j["teacher"] = {{"rule", c.teacher.rule.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.teacher.rule)},
+  j["teacher"] = {{"rule", c.teacher.rule.name.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.teacher.rule.name)},
                   {"iterations", c.teacher.iterations},
                   {"relabel_iterations", c.teacher.relabel_iterations},
-                  {"hold_edge", c.teacher.hold.hold_edge},
-                  {"hold_density_edge", c.teacher.hold.density_edge},
-                  {"hold_on", c.teacher.hold.on},
-                  {"hold_off", c.teacher.hold.off},
-                  {"hold_seen", c.teacher.hold.seen}};
+                  {"hold_edge", c.teacher.rule.hold.hold_edge},
+                  {"hold_density_edge", c.teacher.rule.hold.density_edge},
+                  {"hold_on", c.teacher.rule.hold.on},
+                  {"hold_off", c.teacher.rule.hold.off},
+                  {"hold_seen", c.teacher.rule.hold.seen},
+                  {"hold_follow", c.teacher.rule.hold.follow},
+                  {"yield_within_m", c.teacher.rule.yield.within_m},
+                  {"yield_max_hold_s", c.teacher.rule.yield.max_hold_s},
+                  {"yield_waiting_s", c.teacher.rule.yield.waiting_s}};
   auto or_null = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
   j["schedules"] = {{"lr_final", or_null(c.lr_final)}, {"entropy_coef_final", or_null(c.entropy_coef_final)}};
   return j;
@@ -144,16 +148,21 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
     // Runs from before the teacher: none.
     if (j.contains("teacher")) {
       const auto& t = j.at("teacher");
-      c.teacher.rule = t.at("rule").is_null() ? std::string() : t.at("rule").get<std::string>();
+      c.teacher.rule.name = t.at("rule").is_null() ? std::string() : t.at("rule").get<std::string>();
       c.teacher.iterations = json_integer<int>(t.at("iterations"), src + ": teacher iterations");
       c.teacher.relabel_iterations =
           t.contains("relabel_iterations") ? json_integer<int>(t.at("relabel_iterations"), src + ": relabel iterations")
                                            : 0;
-      c.teacher.hold.hold_edge = t.at("hold_edge").get<std::string>();
-      c.teacher.hold.density_edge = t.at("hold_density_edge").get<std::string>();
-      c.teacher.hold.on = t.at("hold_on").get<double>();
-      c.teacher.hold.off = t.at("hold_off").get<double>();
-      c.teacher.hold.seen = t.value("hold_seen", false);
+      c.teacher.rule.hold.hold_edge = t.at("hold_edge").get<std::string>();
+      c.teacher.rule.hold.density_edge = t.at("hold_density_edge").get<std::string>();
+      c.teacher.rule.hold.on = t.at("hold_on").get<double>();
+      c.teacher.rule.hold.off = t.at("hold_off").get<double>();
+      c.teacher.rule.hold.seen = t.value("hold_seen", false);
+      // Runs from before the yield rule: its defaults (unused by their av-hold teachers).
+      c.teacher.rule.hold.follow = t.value("hold_follow", false);
+      c.teacher.rule.yield.within_m = t.value("yield_within_m", c.teacher.rule.yield.within_m);
+      c.teacher.rule.yield.max_hold_s = t.value("yield_max_hold_s", c.teacher.rule.yield.max_hold_s);
+      c.teacher.rule.yield.waiting_s = t.value("yield_waiting_s", c.teacher.rule.yield.waiting_s);
     }
     // Runs from before the schedules: constant.
     if (j.contains("schedules")) {

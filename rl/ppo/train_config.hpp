@@ -6,7 +6,7 @@
 #include <optional>
 #include <string>
 
-#include "rl/av_hold_rule.hpp"
+#include "rl/av_rules.hpp"
 #include "rl/env_config.hpp"
 #include "rl/nn/actor_critic.hpp"
 #include "rl/nn/adam.hpp"
@@ -48,10 +48,9 @@ inline nn::ModelConfig trainer_model_defaults() {
 // the teacher only labelling the states the student reaches (DAgger, Ross et al. 2011): a student that
 // only saw the teacher's states does not know how to leave the ones its own mistakes lead to.
 struct TeacherConfig {
-  std::string rule;             // "" (none) or "av-hold"
+  AvRuleSpec rule;              // name "" (none), "av-hold" or "av-yield"
   int iterations = 0;           // the teacher drives
   int relabel_iterations = 0;   // then the student drives, the teacher labels
-  AvHoldParams hold;
   int total() const { return iterations + relabel_iterations; }
 };
 

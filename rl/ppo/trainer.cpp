@@ -97,13 +97,14 @@ TrainConfig validated(TrainConfig c) {
     fail("--checkpoint-every x --steps (" + std::to_string(static_cast<long long>(per_ckpt)) +
          ") must be a multiple of the episode length (" + std::to_string(static_cast<long long>(episode_steps)) +
          " decisions), so that checkpoints fall where every episode has just ended");
-  if (c.teacher.rule != "" && c.teacher.rule != "av-hold") fail("--teacher must be none or av-hold");
+  const std::string& rule = c.teacher.rule.name;
+  if (rule != "" && rule != "av-hold" && rule != "av-yield") fail("--teacher must be none, av-hold or av-yield");
   if (c.teacher.iterations < 0 || c.teacher.relabel_iterations < 0)
     fail("--teacher-iterations and --teacher-relabel-iterations must be >= 0");
-  if (c.teacher.rule.empty() && c.teacher.total() > 0)
-    fail("--teacher-iterations and --teacher-relabel-iterations need --teacher av-hold");
-  if (!c.teacher.rule.empty() && c.teacher.total() == 0)
-    fail("--teacher av-hold needs --teacher-iterations or --teacher-relabel-iterations > 0");
+  if (rule.empty() && c.teacher.total() > 0)
+    fail("--teacher-iterations and --teacher-relabel-iterations need --teacher");
+  if (!rule.empty() && c.teacher.total() == 0)
+    fail("--teacher " + rule + " needs --teacher-iterations or --teacher-relabel-iterations > 0");
   if (const std::string problem = nn::model_config_problem(c.model); !problem.empty())
     throw InputError("model: " + problem);
   return c;
@@ -142,8 +143,8 @@ Trainer::Trainer(const Map& map, const RouteTable& routes, TrainConfig cfg, std:
       obs_(cfg_.envs, venv_.C(), venv_.N()),
       next_obs_(cfg_.envs, venv_.C(), venv_.N()),
       final_obs_(cfg_.envs, venv_.C(), venv_.N()) {
-  if (cfg_.teacher.rule == "av-hold")  // before anything is written: an unknown edge is an InputError
-    for (int b = 0; b < cfg_.envs; ++b) teachers_.emplace_back(map, cfg_.teacher.hold);
+  if (!cfg_.teacher.rule.name.empty())  // before anything is written: an unknown edge is an InputError
+    for (int b = 0; b < cfg_.envs; ++b) teachers_.push_back(make_av_rule(map, cfg_.teacher.rule));
   params_.resize(model_.num_params());
   grads_.resize(model_.num_params());
   model_.init(params_.data(), cfg_.seed);
@@ -238,7 +239,7 @@ void Trainer::rollout(IterationLog& log) {
       int32_t* label = &s_actions_[static_cast<size_t>(i) * N];
       std::copy(&actions[b * N], &actions[b * N] + N, label);
       if (teaching) {  // the rule labels (and drives, or the student does); the policy's probabilities of the labels
-        teachers_[b].act(venv_.env(b), label);
+        teachers_[b]->act(venv_.env(b), label);
         if (teacher_drives) std::copy(label, label + N, &actions[b * N]);
         d.logp = log_prob(caches[b], stored(i), label, &s_logp_av_[static_cast<size_t>(i) * N]);
       }
@@ -261,7 +262,7 @@ void Trainer::rollout(IterationLog& log) {
       s_reward_[i] = rewards[b];
       s_trunc_[i] = trunc[b];
       s_final_value_[i] = 0.0;
-      if (trunc[b] && teaching) teachers_[b].reset();
+      if (trunc[b] && teaching) teachers_[b]->reset();
       if (trunc[b]) {
         model_.forward(params_.data(), sample_view(fin.at(b), C, N), caches[b]);
         s_final_value_[i] = v_shift + v_scale * caches[b].value;

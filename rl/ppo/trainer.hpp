@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "rl/av_hold_rule.hpp"
+#include "rl/av_rules.hpp"
 #include "rl/nn/actor_critic.hpp"
 #include "rl/nn/adam.hpp"
 #include "rl/ppo/train_config.hpp"
@@ -79,7 +79,7 @@ class Trainer {
   nn::AdamState<float> adam_;
   VecEnv venv_;
   std::vector<Rng> policy_rngs_;  // one per environment
-  std::vector<AvHoldRule> teachers_;  // one per environment, when the run has a teacher
+  std::vector<std::unique_ptr<AvRule>> teachers_;  // one per environment, when the run has a teacher
   Rng shuffle_rng_;
   int iteration_ = 0;
   long long env_steps_ = 0;

@@ -271,12 +271,12 @@ TEST_CASE("a teacher drives, then labels the student's states, then PPO runs; ru
   c.env.episodes.duration_s = 60.0;  // AVs reach the hold edge (3, from x = 410 m) after ~18 s
   c.steps = 30;
   c.iterations = 6;
-  c.teacher.rule = "av-hold";
+  c.teacher.rule.name = "av-hold";
   c.teacher.iterations = 2;
   c.teacher.relabel_iterations = 2;
-  c.teacher.hold.hold_edge = "3";
-  c.teacher.hold.density_edge = "3";
-  c.teacher.hold.on = c.teacher.hold.off = 0.0;  // hold whenever a vehicle is on edge 3: every AV there
+  c.teacher.rule.hold.hold_edge = "3";
+  c.teacher.rule.hold.density_edge = "3";
+  c.teacher.rule.hold.on = c.teacher.rule.hold.off = 0.0;  // hold whenever a vehicle is on edge 3: every AV there
   const std::string a = fresh_dir("teacher_straight"), b = fresh_dir("teacher_resumed");
   std::vector<IterationLog> logs;
   Trainer straight(m.map, m.routes, c, a, false);
@@ -293,10 +293,10 @@ TEST_CASE("a teacher drives, then labels the student's states, then PPO runs; ru
   CHECK(logs[3].policy_loss < logs[0].policy_loss);
   std::ifstream in(a + "/run.json");
   const TrainConfig back = train_config_from_json(nlohmann::json::parse(in), a + "/run.json");
-  CHECK(back.teacher.rule == "av-hold");
+  CHECK(back.teacher.rule.name == "av-hold");
   CHECK(back.teacher.iterations == 2);
   CHECK(back.teacher.relabel_iterations == 2);
-  CHECK(back.teacher.hold.density_edge == "3");
+  CHECK(back.teacher.rule.hold.density_edge == "3");
   {
     TrainConfig half = c;
     half.iterations = 2;  // ends inside the teacher's part, at a checkpoint
@@ -314,11 +314,11 @@ TEST_CASE("teacher options are checked: a rule without iterations, iterations wi
   TrainConfig c = tiny();
   c.teacher.iterations = 2;
   CHECK_THROWS_WITH(validated(c), Catch::Contains("need --teacher av-hold"));
-  c.teacher.rule = "av-hold";
+  c.teacher.rule.name = "av-hold";
   c.teacher.iterations = 0;
   CHECK_THROWS_WITH(validated(c), Catch::Contains("needs --teacher-iterations"));
   c.teacher.iterations = 1;
-  c.teacher.hold.hold_edge = "nowhere";
+  c.teacher.rule.hold.hold_edge = "nowhere";
   CHECK_THROWS_WITH(Trainer(m.map, m.routes, c, fresh_dir("teacher_bad_edge"), false), Catch::Contains("--hold-edge"));
   CHECK_FALSE(std::filesystem::exists("/tmp/fastsim_test_teacher_bad_edge/run.json"));
 }
@@ -329,7 +329,7 @@ TEST_CASE("evaluation counts the AVs' actions per edge: they add up, and the hol
   EnvConfig env;
   env.av_share = 0.2;
   env.episodes.duration_s = 600.0;
-  AvHoldParams hold;  // edge 3 holds while edge 4 is dense
+  AvRuleSpec hold{"av-hold"};  // edge 3 holds while edge 4 is dense
   const Evaluation ev = evaluate(m.map, m.routes, env, 3000.0, 2, PolicyRef{}, MeterRef{}, &hold);
   std::array<long long, kActions> sum{};
   for (const auto& [edge, c] : ev.action_counts_by_edge)
