@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "rl/av_hold_rule.hpp"
+#include "rl/av_yield_rule.hpp"
 #include "rl/vec_env.hpp"
 #include "sim/step.hpp"
 #include "tests/test_helpers.hpp"
@@ -316,4 +317,56 @@ TEST_CASE("the AV hold rule: AVs on the hold edge stop while the density edge is
   CHECK(a[0] == kFullSpeedAction);
   CHECK_THROWS_WITH(AvHoldRule(m.map, {"9", "4", 0.2, 0.1}), Catch::Contains("--hold-edge"));
   CHECK_THROWS_WITH(AvHoldRule(m.map, {"3", "4", 0.1, 0.2}), Catch::Contains("off <= on"));
+}
+
+TEST_CASE("the AV yield rule: an AV on the main road stops for a minor-road vehicle waiting for its stream, "
+          "for at most max_hold_s",
+          "[unit][env]") {
+  const test::LoadedMap& m = test::loaded_map("three_way");
+  Env env(m.map, m.routes, quiet_config());
+  World& w = env.world();
+  const int sc = test::lane_index(w, "SC_0"), wc = test::lane_index(w, "WC_0"), ec = test::lane_index(w, "EC_0");
+  const double len = w.net.lanes[sc].length_m;
+  // S -> E turns right into the W -> E stream: it yields to the AV from the west, not to the one from the east.
+  const int minor = w.spawn_vehicle(test::route_index(w, "S_E"), VehicleKind::Human, sc, len - 1.0, 0.0);
+  const int from_w = w.spawn_vehicle(test::route_index(w, "W_E"), VehicleKind::Av, wc, w.net.lanes[wc].length_m - 40.0, 0.0);
+  const int from_e = w.spawn_vehicle(test::route_index(w, "E_W"), VehicleKind::Av, ec, w.net.lanes[ec].length_m - 40.0, 0.0);
+  for (int v : {minor, from_w, from_e}) set_speed_cap(w, v, 0.0);
+  std::vector<int32_t> none(env.N(), -1);
+  env.step(none.data());  // activates the AVs
+  int slot_w = -1, slot_e = -1;
+  for (int s = 0; s < env.N(); ++s) {
+    if (env.slot_vehicle(s) == from_w) slot_w = s;
+    if (env.slot_vehicle(s) == from_e) slot_e = s;
+  }
+  REQUIRE(slot_w >= 0);
+  REQUIRE(slot_e >= 0);
+  std::vector<int32_t> a(env.N(), -1);
+  AvYieldParams p;  // within 60 m, waiting after 5 s, at most 40 s
+  AvYieldRule rule(m.map, p);
+  w.waiting_s[minor] = 2.0;  // not yet waiting long enough
+  rule.act(env, a.data());
+  CHECK(a[slot_w] == kFullSpeedAction);
+  w.waiting_s[minor] = 6.0;
+  rule.act(env, a.data());
+  CHECK(a[slot_w] == kFirstSpeedAction);
+  CHECK(a[slot_e] == kFullSpeedAction);  // the right turn does not cross the eastern stream
+  AvYieldParams near = p;
+  near.within_m = 30.0;  // the AV 40 m away is too far to yield
+  AvYieldRule short_range(m.map, near);
+  short_range.act(env, a.data());
+  CHECK(a[slot_w] == kFullSpeedAction);
+  // Yielded once above; after max_hold_s of yielding it drives on, and does not yield again.
+  for (int k = 1; k < static_cast<int>(p.max_hold_s); ++k) {
+    rule.act(env, a.data());
+    REQUIRE(a[slot_w] == kFirstSpeedAction);
+  }
+  rule.act(env, a.data());
+  CHECK(a[slot_w] == kFullSpeedAction);
+  rule.reset();  // a new episode forgets it
+  rule.act(env, a.data());
+  CHECK(a[slot_w] == kFirstSpeedAction);
+  AvYieldParams bad = p;
+  bad.within_m = 0.0;
+  CHECK_THROWS_WITH(AvYieldRule(m.map, bad), Catch::Contains("--yield-within"));
 }
