@@ -1,6 +1,7 @@
 # The RL side: environment adapter (tensors, masks, actions, reward). Depends on sim, never the reverse.
 add_library(fastsim_rl
   activation.cpp
+  activation_slots.cpp
   av_hold_rule.cpp
   av_yield_rule.cpp
   av_rules.cpp

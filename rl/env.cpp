@@ -15,7 +15,8 @@ Env::Env(const Map& map, const RouteTable& routes, const EnvConfig& cfg, int env
       zones_(build_activation_map(map.net, map.scenario)),
       world_(map.net, map.scenario, routes, cfg.sim),
       env_index_(env_index),
-      num_envs_(num_envs) {
+      num_envs_(num_envs),
+      slots_(map.scenario.max_avs_N) {
   const double steps = cfg_.decision_interval_s / cfg_.sim.step_length_s;
   if (std::fabs(steps - std::round(steps)) > 1e-9 || steps < 1)
     throw InputError("the decision interval must be a whole number of simulation steps");
@@ -27,6 +28,10 @@ Env::Env(const Map& map, const RouteTable& routes, const EnvConfig& cfg, int env
   trips_.reserve(4096);
   row_xy_.resize(C());
   rows_.reserve(world_.capacity);
+  candidates_.reserve(world_.capacity);
+  candidate_vehicle_.reserve(world_.capacity);
+  released_.reserve(N());
+  activated_.reserve(N());
   reset_next();
 }
 
@@ -34,6 +39,7 @@ void Env::reset_to(const EpisodeId& id) {
   episode_ = id;
   generate_episode(map_.scenario, cfg_.episodes, id, trips_);
   world_.reset(trips_, Rng(cfg_.episodes.seed, episode_stream(id) ^ 0xD1CE).next_u64());
+  slots_.reset(static_cast<int>(trips_.size()));
   std::fill(slot_vehicle_.begin(), slot_vehicle_.end(), -1);
   std::fill(slot_trip_.begin(), slot_trip_.end(), -1);
   std::fill(vehicle_slot_.begin(), vehicle_slot_.end(), -1);
@@ -112,13 +118,19 @@ StepResult Env::step(const int32_t* actions) {
 
 void Env::update_activation() {
   World& w = world_;
-  // Release slots whose AV left the map or its activation zone.
-  for (int s = 0; s < N(); ++s) {
+  if (!cfg_.control_avs) return;  // no AV is ever activated
+  candidates_.clear();
+  candidate_vehicle_.clear();
+  for (const std::vector<int>& on_lane : w.lane_vehicles)
+    for (int i : on_lane) {
+      const bool is_av = w.kind[i] != static_cast<uint8_t>(VehicleKind::Human);
+      candidates_.push_back({w.trip[i], is_av, !w.arrived[i] && zones_.active(w.lane[i], w.pos_m[i])});
+      candidate_vehicle_.push_back(i);
+    }
+  slots_.update(candidates_, released_, activated_);
+  for (int s : released_) {
     const int i = slot_vehicle_[s];
-    if (i < 0) continue;
-    const bool same = w.alive[i] && w.trip[i] == slot_trip_[s];
-    if (same && zones_.active(w.lane[i], w.pos_m[i])) continue;
-    if (same) {  // back to the default driver
+    if (w.alive[i] && w.trip[i] == slot_trip_[s]) {  // left its zone: back to the default driver
       w.policy_controlled[i] = 0;
       set_speed_cap(w, i, kNoCap);
       w.lc_request_dir[i] = 0;
@@ -127,20 +139,13 @@ void Env::update_activation() {
     slot_vehicle_[s] = -1;
     slot_trip_[s] = -1;
   }
-  if (!cfg_.control_avs) return;
-  // Activate AVs that entered a zone, in lane order, into the lowest free slots.
-  int free_slot = 0;
-  for (const std::vector<int>& on_lane : w.lane_vehicles)
-    for (int i : on_lane) {
-      if (w.kind[i] == static_cast<uint8_t>(VehicleKind::Human) || vehicle_slot_[i] >= 0 || w.arrived[i]) continue;
-      if (!zones_.active(w.lane[i], w.pos_m[i])) continue;
-      while (free_slot < N() && slot_vehicle_[free_slot] >= 0) ++free_slot;
-      if (free_slot == N()) return;  // more AVs than slots: the rest keep driving by default
-      slot_vehicle_[free_slot] = i;
-      slot_trip_[free_slot] = w.trip[i];
-      vehicle_slot_[i] = free_slot;
-      w.policy_controlled[i] = 1;
-    }
+  for (const SlotActivation& a : activated_) {
+    const int i = candidate_vehicle_[a.candidate];
+    slot_vehicle_[a.slot] = i;
+    slot_trip_[a.slot] = w.trip[i];
+    vehicle_slot_[i] = a.slot;
+    w.policy_controlled[i] = 1;
+  }
 }
 
 void Env::vehicle_table(std::vector<VehicleView>& out) const {

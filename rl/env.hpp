@@ -8,6 +8,7 @@
 
 #include "sim/episode.hpp"
 #include "rl/activation.hpp"
+#include "rl/activation_slots.hpp"
 #include "rl/env_config.hpp"
 #include "rl/observation.hpp"
 #include "sim/route_table.hpp"
@@ -77,6 +78,11 @@ class Env {
   int cursor_ = 0;  // training: the next episode is env_index + cursor * num_envs; eval: episode cursor
   EpisodeId episode_;
   std::vector<TripSpec> trips_;
+  ActivationSlots slots_;          // which trip holds which AV slot (shared with the SUMO side)
+  std::vector<SlotCandidate> candidates_;  // scratch of update_activation(): the vehicles in lane order
+  std::vector<int> candidate_vehicle_;     // ... and their world slots
+  std::vector<int> released_;
+  std::vector<SlotActivation> activated_;
   std::vector<int> slot_vehicle_;  // [N] world slot, -1 empty
   std::vector<int> slot_trip_;     // [N] trip of that vehicle (slots of world vehicles are recycled)
   std::vector<int> vehicle_slot_;  // [capacity] AV slot of a world slot, -1 none

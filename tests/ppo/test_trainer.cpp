@@ -313,7 +313,9 @@ TEST_CASE("teacher options are checked: a rule without iterations, iterations wi
   const test::LoadedMap& m = test::loaded_map("lane_drop");
   TrainConfig c = tiny();
   c.teacher.iterations = 2;
-  CHECK_THROWS_WITH(validated(c), Catch::Contains("need --teacher av-hold"));
+  CHECK_THROWS_WITH(validated(c), Catch::Contains("need --teacher"));
+  c.teacher.rule.name = "av-stop";
+  CHECK_THROWS_WITH(validated(c), Catch::Contains("--teacher must be none, av-hold or av-yield"));
   c.teacher.rule.name = "av-hold";
   c.teacher.iterations = 0;
   CHECK_THROWS_WITH(validated(c), Catch::Contains("needs --teacher-iterations"));
@@ -321,6 +323,10 @@ TEST_CASE("teacher options are checked: a rule without iterations, iterations wi
   c.teacher.rule.hold.hold_edge = "nowhere";
   CHECK_THROWS_WITH(Trainer(m.map, m.routes, c, fresh_dir("teacher_bad_edge"), false), Catch::Contains("--hold-edge"));
   CHECK_FALSE(std::filesystem::exists("/tmp/fastsim_test_teacher_bad_edge/run.json"));
+  c.teacher.rule.name = "av-yield";
+  c.teacher.rule.yield.max_hold_s = 0.0;
+  CHECK_THROWS_WITH(Trainer(m.map, m.routes, c, fresh_dir("teacher_bad_yield"), false),
+                    Catch::Contains("--yield-max-hold"));
 }
 
 TEST_CASE("evaluation counts the AVs' actions per edge: they add up, and the hold rule holds on its edge only",
@@ -364,4 +370,25 @@ TEST_CASE("run.json keeps the speed actions' reference; a run written before it 
   CHECK(train_config_from_json(j, "run.json").env.speed_reference == SpeedReference::Limit);
   j["env"]["speed_actions"] = "fast";
   CHECK_THROWS_WITH(train_config_from_json(j, "run.json"), Catch::Contains("speed_actions"));
+}
+
+TEST_CASE("run.json keeps the yield teacher's parameters; a run written before them has the defaults", "[unit][ppo]") {
+  TrainConfig c;
+  c.teacher.rule.name = "av-yield";
+  c.teacher.iterations = 3;
+  c.teacher.rule.yield = {45.0, 12.0, 2.0};
+  c.teacher.rule.hold.follow = true;
+  nlohmann::json j = to_json(c);
+  const TrainConfig back = train_config_from_json(j, "run.json");
+  CHECK(back.teacher.rule.name == "av-yield");
+  CHECK(back.teacher.rule.yield.within_m == 45.0);
+  CHECK(back.teacher.rule.yield.max_hold_s == 12.0);
+  CHECK(back.teacher.rule.yield.waiting_s == 2.0);
+  CHECK(back.teacher.rule.hold.follow);
+  for (const char* key : {"yield_within_m", "yield_max_hold_s", "yield_waiting_s", "hold_follow"})
+    j["teacher"].erase(key);
+  const TrainConfig old = train_config_from_json(j, "run.json");
+  CHECK(old.teacher.rule.yield.within_m == AvYieldParams{}.within_m);
+  CHECK(old.teacher.rule.yield.max_hold_s == AvYieldParams{}.max_hold_s);
+  CHECK_FALSE(old.teacher.rule.hold.follow);
 }
