@@ -15,8 +15,8 @@ namespace fastsim::rl {
 
 struct AvYieldParams {
   double within_m = 60.0;   // only AVs at most this far from their stop line yield
-  double max_hold_s = 40.0; // an AV yields at most this long, then drives on without yielding again
-  double waiting_s = 5.0;   // a vehicle counts as waiting after standing this long
+  double max_hold_s = 10.0; // an AV yields at most this long, then drives on without yielding again
+  double waiting_s = 1.0;   // a vehicle counts as waiting after standing this long
 };
 
 class AvYieldRule : public AvRule {

@@ -342,7 +342,7 @@ TEST_CASE("the AV yield rule: an AV on the main road stops for a minor-road vehi
   REQUIRE(slot_w >= 0);
   REQUIRE(slot_e >= 0);
   std::vector<int32_t> a(env.N(), -1);
-  AvYieldParams p;  // within 60 m, waiting after 5 s, at most 40 s
+  const AvYieldParams p{60.0, 40.0, 5.0};  // within 60 m, at most 40 s, waiting after 5 s
   AvYieldRule rule(m.map, p);
   w.waiting_s[minor] = 2.0;  // not yet waiting long enough
   rule.act(env, a.data());
