@@ -13,7 +13,7 @@
 #include "examples/av_rule_options.hpp"
 #include "examples/cli_common.hpp"
 #include "examples/metrics_json.hpp"
-#include "rl/nn/checkpoint.hpp"
+#include "rl/ppo/loaded_policy.hpp"
 #include "rl/ppo/evaluate.hpp"
 #include "rl/ppo/train_config.hpp"
 #include "sim/atomic_file.hpp"
@@ -106,18 +106,12 @@ int main(int argc, char** argv) {
     if (controller == "policy" && checkpoint.empty()) throw InputError("--controller policy needs --checkpoint FILE");
     if ((controller == "alinea" || controller == "av-hold" || controller == "av-yield") && !checkpoint.empty())
       throw InputError("--controller " + controller + " runs without a policy; leave out --checkpoint");
-    TrainConfig run;
-    nn::Checkpoint ckpt;
+    LoadedPolicy loaded;
     if (!checkpoint.empty()) {
-      ckpt = nn::load_checkpoint(checkpoint);
-      try {
-        const auto info = nlohmann::json::parse(std::string(ckpt.extra.begin(), ckpt.extra.end()));
-        run = train_config_from_json(info.at("run"), checkpoint);
-      } catch (const nlohmann::json::exception& e) {
-        throw InputError(checkpoint + ": no run description inside: " + e.what());
-      }
-      if (map_name.empty()) map_name = run.map;
+      loaded = load_policy(checkpoint);
+      if (map_name.empty()) map_name = loaded.run.map;
     }
+    const TrainConfig& run = loaded.run;
     if (map_name.empty()) throw InputError("give --map (or --checkpoint of a policy trained on one)");
     EnvConfig env = run.env;
     env.episodes.duration_s = duration_s;
@@ -149,13 +143,8 @@ int main(int argc, char** argv) {
         demands.push_back(d);
       }
     }
-    if (!checkpoint.empty()) check_policy_fits_env(ckpt.model, checkpoint);
-    nn::ActorCritic<float> model(ckpt.params.empty() ? nn::ModelConfig{} : ckpt.model);
-    if (controller == "policy") nn::check_matches(ckpt, checkpoint, ckpt.model, model.layout());
     PolicyRef policy;
-    // At the network's alignment (nn::ParamVector), so that evaluations are identical run to run.
-    const nn::ParamVector<float> params(ckpt.params.begin(), ckpt.params.end());
-    if (controller == "policy") policy = {&model, params.data(), sample};
+    if (controller == "policy") policy = {loaded.model.get(), loaded.params.data(), sample};
     if (sample && controller != "policy") throw InputError("--sample needs a policy (--checkpoint)");
     MeterRef meter;
     if (controller == "alinea") {
@@ -239,7 +228,7 @@ int main(int argc, char** argv) {
                          {"waiting_s", yield.waiting_s}, {"action_share", shares}};
       if (controller == "policy") {
         j["checkpoint"] = checkpoint;
-        j["variant"] = ckpt.model.variant == nn::ActorVariant::DVC ? "dvc" : "cvc";
+        j["variant"] = loaded.model_config.variant == nn::ActorVariant::DVC ? "dvc" : "cvc";
         j["seed"] = run.seed;
         j["actions"] = sample ? "sampled" : "greedy";
         j["av_decisions"] = ev.decisions();

@@ -20,5 +20,6 @@ add_library(fastsim_ppo
   ppo/advantages.cpp
   ppo/trainer.cpp
   ppo/evaluate.cpp
+  ppo/loaded_policy.cpp
 )
 target_link_libraries(fastsim_ppo PUBLIC fastsim_rl fastsim_nn fastsim_control)

@@ -36,9 +36,18 @@ Env::Env(const Map& map, const RouteTable& routes, const EnvConfig& cfg, int env
 }
 
 void Env::reset_to(const EpisodeId& id) {
-  episode_ = id;
   generate_episode(map_.scenario, cfg_.episodes, id, trips_);
-  world_.reset(trips_, Rng(cfg_.episodes.seed, episode_stream(id) ^ 0xD1CE).next_u64());
+  start_episode(id, Rng(cfg_.episodes.seed, episode_stream(id) ^ 0xD1CE).next_u64());
+}
+
+void Env::reset_with(const EpisodeId& id, const std::vector<TripSpec>& trips, uint64_t world_seed) {
+  trips_.assign(trips.begin(), trips.end());
+  start_episode(id, world_seed);
+}
+
+void Env::start_episode(const EpisodeId& id, uint64_t world_seed) {
+  episode_ = id;
+  world_.reset(trips_, world_seed);
   slots_.reset(static_cast<int>(trips_.size()));
   std::fill(slot_vehicle_.begin(), slot_vehicle_.end(), -1);
   std::fill(slot_trip_.begin(), slot_trip_.end(), -1);

@@ -44,6 +44,9 @@ class Env {
   // Starts the next episode of this env's share of the split.
   void reset_next();
   void reset_to(const EpisodeId& id);
+  // Starts an episode with these trips (e.g. the very vehicles exported to SUMO) and this seed of the
+  // world's in-step randomness instead of generating them from `id` (kept as episode()).
+  void reset_with(const EpisodeId& id, const std::vector<TripSpec>& trips, uint64_t world_seed);
   // Applies actions[N] (one per AV slot; ignored for empty slots, -1 = keep the previous command) and
   // simulates one decision interval.
   StepResult step(const int32_t* actions);
@@ -66,6 +69,7 @@ class Env {
   int vehicles_beyond_C() const { return std::max(0, world_.num_present() - C()); }
 
  private:
+  void start_episode(const EpisodeId& id, uint64_t world_seed);  // of the trips in trips_
   void update_activation();
   bool action_allowed(int vehicle, int action) const;
 

@@ -2,8 +2,9 @@
 # program still builds and says at run time that SUMO is missing; the rest of the project never needs it.
 find_package(SUMO CONFIG QUIET PATHS /usr/share/sumo/cmake)
 
-add_library(fastsim_validation case.cpp capacity.cpp fastsim_side.cpp figures.cpp report.cpp child_processes.cpp)
-target_link_libraries(fastsim_validation PUBLIC fastsim_sim fastsim_control)
+add_library(fastsim_validation case.cpp capacity.cpp fastsim_side.cpp figures.cpp policy_case.cpp report.cpp
+            child_processes.cpp)
+target_link_libraries(fastsim_validation PUBLIC fastsim_sim fastsim_control fastsim_ppo)
 
 add_executable(validate-against-sumo validate_against_sumo.cpp)
 target_compile_definitions(validate-against-sumo PRIVATE FASTSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -42,6 +42,9 @@ void write_case_spec(const std::string& path, const CaseSpec& c) {
                     {"seed", c.seed},
                     {"arrivals", c.arrivals},
                     {"controller", c.controller},
+                    {"checkpoint", c.checkpoint},
+                    {"av_share", c.av_share},
+                    {"conservative_avs", c.conservative_avs},
                     {"alinea",
                      {{"gain_vph", c.alinea.gain_vph},
                       {"target_occupancy_pct", c.alinea.target_occupancy_pct},
@@ -72,8 +75,11 @@ CaseSpec read_case_spec(const std::string& path) {
     c.arrivals = j.at("arrivals");
     if (c.arrivals != "episode" && c.arrivals != "uniform") throw InputError(path + ": unknown arrivals '" + c.arrivals + "'");
     c.controller = j.at("controller");
-    if (c.controller != "nc" && c.controller != "alinea")
+    if (c.controller != "nc" && c.controller != "alinea" && c.controller != "policy")
       throw InputError(path + ": unknown controller '" + c.controller + "'");
+    c.checkpoint = j.at("checkpoint");
+    c.av_share = j.at("av_share");
+    c.conservative_avs = j.at("conservative_avs");
     const json& a = j.at("alinea");
     c.alinea.gain_vph = a.at("gain_vph");
     c.alinea.target_occupancy_pct = a.at("target_occupancy_pct");
@@ -106,6 +112,7 @@ void write_case_result(const std::string& path, const CaseResult& r) {
                     {"vehicle_steps", r.stats.vehicle_steps},
                     {"speed_sum_mps", r.stats.speed_sum_mps},
                     {"step_wall_s", r.step_wall_s},
+                    {"action_counts", r.action_counts},
                     {"bottlenecks", bns}});
 }
 
@@ -121,6 +128,7 @@ CaseResult read_case_result(const std::string& path) {
     r.stats.vehicle_steps = j.at("vehicle_steps");
     r.stats.speed_sum_mps = j.at("speed_sum_mps");
     r.step_wall_s = j.at("step_wall_s");
+    r.action_counts = j.at("action_counts").get<std::array<long long, 6>>();
     for (const json& b : j.at("bottlenecks"))
       r.bottlenecks.push_back({b.at("crossing_time_s").get<std::vector<double>>(),
                                b.at("crossing_speed_mps").get<std::vector<double>>(),

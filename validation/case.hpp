@@ -2,6 +2,7 @@
 // leaves: the trip records, the step counters, the bottleneck observations and the stepping time. Both
 // simulators fill the same CaseResult, so that every figure is computed by the same code from it.
 #pragma once
+#include <array>
 #include <string>
 #include <vector>
 
@@ -26,8 +27,12 @@ struct CaseSpec {
   // the rate, random stream `episode` (the capacity measurement).
   std::string arrivals = "episode";
   // "nc", or "alinea": the same ALINEA law meters the map's meter light in both simulators, from their
-  // own detector readings.
+  // own detector readings; or "policy": a trained policy (checkpoint) drives the activated AVs in both,
+  // from the state tensors each builds from its own vehicles.
   std::string controller = "nc";
+  std::string checkpoint;        // policy: its policy.bin / checkpoint.bin
+  double av_share = 0.0;         // of the episode's vehicles (the policy's in policy comparisons)
+  bool conservative_avs = false;
   control::AlineaParams alinea;
   std::string alinea_detector_edge;  // empty: the map's
   double alinea_detector_pos_m = -1.0;
@@ -48,6 +53,7 @@ struct CaseResult {
   StepStats stats;                 // collisions, teleports, vehicle-steps, speed sum
   std::vector<BottleneckTrace> bottlenecks;
   double step_wall_s = 0.0;  // wall time spent stepping the simulator only
+  std::array<long long, 6> action_counts{};  // policy: the activated AVs' decisions per action (rl's order)
   std::string simulator;     // "fastsim" | "sumo"
   std::string version;       // of the simulator
 };

@@ -4,15 +4,69 @@
 #include <memory>
 
 #include "control/meter.hpp"
+#include "rl/env.hpp"
+#include "rl/ppo/policy.hpp"
+#include "rl/vec_env.hpp"
 #include "sim/episode.hpp"
 #include "sim/step.hpp"
 #include "sim/vehicle_type.hpp"
+#include "validation/policy_case.hpp"
 #include "validation/simulators.hpp"
 
 namespace fastsim::validation {
 
+namespace {
+
+// Every vehicle on the road after a step, to the bottleneck observer (as the SUMO side reports its own).
+void observe(BottleneckObserver& bn, const Map& map, const World& w) {
+  bn.begin_step();
+  for (int s = 0; s < w.capacity; ++s)
+    if (w.alive[s]) bn.vehicle(w.trip[s], map.net.lanes[w.lane[s]].edge, w.pos_m[s], w.speed_mps[s]);
+  bn.end_step(w.time_s);
+}
+
+void fill_result(CaseResult& r, const World& w, BottleneckObserver& bn, double wall_s) {
+  r.simulator = "fastsim";
+  r.version = "fastsim 0.1.0";
+  r.inserted_s = w.trips.inserted_s;
+  r.exit_s = w.trips.exit_s;
+  r.stats = w.stats;
+  r.bottlenecks = bn.take();
+  r.step_wall_s = wall_s;
+}
+
+// The policy drives the activated AVs through the env, as fastsim-eval does, on the case's very trips.
+CaseResult run_policy_case(const CaseSpec& c, const Map& map, const RouteTable& routes,
+                           const std::vector<TripSpec>& trips) {
+  const rl::LoadedPolicy policy = rl::load_policy(c.checkpoint);
+  const rl::EnvConfig cfg = policy_env_config(policy, c);
+  rl::Env env(map, routes, cfg);
+  env.reset_with(eval_episode(cfg.episodes, c.demand_vph, c.episode), trips, episode_rng_seed(c.seed, c.episode));
+  rl::BatchBuffers obs(1, env.C(), env.N());
+  std::vector<int32_t> actions(env.N(), -1);
+  nn::SampleCache<float> cache;
+  BottleneckObserver bn(map.scenario.bottlenecks, static_cast<int>(trips.size()));
+  CaseResult r;
+  double wall = 0.0;
+  for (bool done = false; !done;) {
+    env.observe(obs.view().at(0));
+    rl::act(*policy.model, policy.params.data(), rl::sample_view(obs.view().at(0), env.C(), env.N()), cache, nullptr,
+            actions.data());
+    count_decisions(actions.data(), env.N(), r.action_counts);
+    const auto t0 = std::chrono::steady_clock::now();
+    done = env.step(actions.data()).truncated;
+    wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    observe(bn, map, env.world());
+  }
+  fill_result(r, env.world(), bn, wall);  // wall: the env's steps (simulation and actions), not the network
+  return r;
+}
+
+}  // namespace
+
 CaseResult run_fastsim_case(const CaseSpec& c, const Map& map, const RouteTable& routes,
                             const std::vector<TripSpec>& trips) {
+  if (c.controller == "policy") return run_policy_case(c, map, routes, trips);
   SimConfig cfg;
   cfg.step_length_s = c.step_length_s;
   cfg.car_follow = parse_car_follow(c.car_follow);
@@ -30,19 +84,10 @@ CaseResult run_fastsim_case(const CaseSpec& c, const Map& map, const RouteTable&
     step(w);
     if (meter) meter->after_step(w);
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    obs.begin_step();
-    for (int s = 0; s < w.capacity; ++s)
-      if (w.alive[s]) obs.vehicle(w.trip[s], map.net.lanes[w.lane[s]].edge, w.pos_m[s], w.speed_mps[s]);
-    obs.end_step(w.time_s);
+    observe(obs, map, w);
   }
   CaseResult r;
-  r.simulator = "fastsim";
-  r.version = "fastsim 0.1.0";
-  r.inserted_s = w.trips.inserted_s;
-  r.exit_s = w.trips.exit_s;
-  r.stats = w.stats;
-  r.bottlenecks = obs.take();
-  r.step_wall_s = wall;
+  fill_result(r, w, obs, wall);
   return r;
 }
 

@@ -1,6 +1,7 @@
 // The agreement report in DIR: report.md (tables with PASS/FAIL per figure), figures.csv, detector.csv
 // (the speed-flow picture's data), speed.csv, and the plots drawn from them by plot_validation.py.
 #pragma once
+#include <array>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,7 @@ struct ConditionReport {
   double demand_vph = 0.0;
   std::vector<Figure> figures;
   std::vector<DetectorBin> fastsim_bins, sumo_bins;  // every episode's intervals
+  std::array<long long, 6> fastsim_actions{}, sumo_actions{};  // a policy's decisions per action, all episodes
 };
 
 struct SpeedRow {

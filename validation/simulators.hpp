@@ -18,6 +18,6 @@ CaseResult run_fastsim_case(const CaseSpec& c, const Map& map, const RouteTable&
 bool sumo_available();
 // SUMO's version string, or why it is unavailable.
 std::string sumo_version();
-CaseResult run_sumo_case(const CaseSpec& c, const Map& map, int num_trips);
+CaseResult run_sumo_case(const CaseSpec& c, const Map& map, const std::vector<TripSpec>& trips);
 
 }  // namespace fastsim::validation

@@ -3,12 +3,20 @@
 // overlap reported as a collision. The only file of the project that includes libsumo.
 #include <libsumo/libsumo.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <unordered_set>
 
 #include "control/meter.hpp"
+#include "rl/activation.hpp"
+#include "rl/activation_slots.hpp"
+#include "rl/observation.hpp"
+#include "rl/ppo/policy.hpp"
+#include "rl/vec_env.hpp"
+#include "validation/policy_case.hpp"
 
 #include "sim/error.hpp"
 #include "validation/simulators.hpp"
@@ -48,9 +56,149 @@ std::vector<std::string> write_meter_detectors(const control::MeterSite& site, c
   return ids;
 }
 
+// SUMO's lane-change modes (TraCI): the default 1621 (strategic, cooperative, speed gain and keep right
+// as the model decides; TraCI requests respecting others' gaps), and for an activated AV 1541, the same
+// without speed gain and keep right, which the policy's lane actions replace (SPEC 5).
+constexpr int kDefaultLaneChangeMode = 1621;
+constexpr int kActivatedLaneChangeMode = 1541;
+constexpr int kSignalBlinkerRight = 1, kSignalBlinkerLeft = 2;  // bits of Vehicle::getSignals
+
+// The policy driving SUMO's activated AVs: every step the same vehicle table as fastsim's env reports
+// (state rows in lane order, the same activation zones and stable slots), the same tensors and network,
+// and the actions through TraCI with the env's semantics.
+class SumoPolicyDriver {
+ public:
+  SumoPolicyDriver(const CaseSpec& c, const Map& map, const std::vector<TripSpec>& trips)
+      : map_(map),
+        routes_(build_route_table(map.net, map.scenario)),
+        trips_(trips),
+        policy_(rl::load_policy(c.checkpoint)),
+        cfg_(policy_env_config(policy_, c)),
+        zones_(rl::build_activation_map(map.net, map.scenario)),
+        slots_(map.scenario.max_avs_N),
+        obs_(1, map.scenario.max_vehicles_C, map.scenario.max_avs_N),
+        actions_(map.scenario.max_avs_N, -1),
+        xy_(map.scenario.max_vehicles_C),
+        own_max_mps_(trips.size(), 0.0) {
+    slots_.reset(static_cast<int>(trips.size()));
+  }
+
+  // Before the step that starts at time t: activation, observation, the network, the actions.
+  void act(double t, const std::vector<double>& inserted_s, std::array<long long, 6>& counts) {
+    table_.clear();
+    for (const std::string& id : libsumo::Vehicle::getIDList()) {
+      const int k = trip_id(id, static_cast<int>(trips_.size()));
+      const auto lane = map_.net.lane_by_id.find(libsumo::Vehicle::getLaneID(id));
+      if (lane == map_.net.lane_by_id.end())
+        throw InvariantError("SUMO vehicle " + id + " is on lane '" + libsumo::Vehicle::getLaneID(id) +
+                             "', which the map's network does not have");
+      Row r;
+      r.key = k;
+      r.v.lane = lane->second;
+      r.v.pos_m = libsumo::Vehicle::getLanePosition(id);
+      r.v.speed_mps = libsumo::Vehicle::getSpeed(id);
+      const int sig = libsumo::Vehicle::getSignals(id);
+      r.v.turn_signal = (sig & kSignalBlinkerLeft) ? +1 : (sig & kSignalBlinkerRight) ? -1 : 0;
+      r.v.is_av = trips_[k].kind != VehicleKind::Human;
+      r.v.av_age_s = r.v.is_av ? t - inserted_s[k] : 0.0;
+      r.v.route = trips_[k].route;
+      table_.push_back(r);
+    }
+    // fastsim's state rows: lanes in index order, each from its back to its front.
+    std::sort(table_.begin(), table_.end(), [](const Row& a, const Row& b) {
+      return a.v.lane != b.v.lane ? a.v.lane < b.v.lane : a.v.pos_m < b.v.pos_m;
+    });
+    candidates_.clear();
+    for (const Row& r : table_) candidates_.push_back({r.key, r.v.is_av, zones_.active(r.v.lane, r.v.pos_m)});
+    present_.clear();
+    for (const Row& r : table_) present_.insert(r.key);
+    std::vector<int> before(slots_.size());
+    for (int s = 0; s < slots_.size(); ++s) before[s] = slots_.key(s);
+    slots_.update(candidates_, released_, activated_);
+    for (int s : released_) {  // back to the default driver, if still on the road
+      const int k = before[s];
+      if (!present_.count(k)) continue;
+      const std::string id = std::to_string(k);
+      libsumo::Vehicle::setMaxSpeed(id, own_max_mps_[k]);
+      libsumo::Vehicle::setLaneChangeMode(id, kDefaultLaneChangeMode);
+    }
+    for (const rl::SlotActivation& a : activated_) {
+      const int k = slots_.key(a.slot);
+      const std::string id = std::to_string(k);
+      own_max_mps_[k] = libsumo::Vehicle::getMaxSpeed(id);
+      libsumo::Vehicle::setLaneChangeMode(id, kActivatedLaneChangeMode);
+    }
+    views_.clear();
+    for (Row& r : table_) {
+      r.v.av_slot = -1;
+      views_.push_back(r.v);
+    }
+    for (int s = 0; s < slots_.size(); ++s)
+      if (slots_.key(s) >= 0)
+        for (size_t n = 0; n < table_.size(); ++n)
+          if (table_[n].key == slots_.key(s)) views_[n].av_slot = s;
+    const rl::ObsView o = obs_.view().at(0);
+    rl::build_observation(map_, routes_, views_.data(), static_cast<int>(views_.size()), cfg_.obs_range_m, o,
+                          xy_.data());
+    rl::act(*policy_.model, policy_.params.data(), rl::sample_view(o, obs_.C, obs_.N), cache_, nullptr,
+            actions_.data());
+    count_decisions(actions_.data(), obs_.N, counts);
+    for (int s = 0; s < slots_.size(); ++s) {
+      const int a = actions_[s];
+      if (a < 0 || slots_.key(s) < 0) continue;
+      apply(std::to_string(slots_.key(s)), slots_.key(s), a);
+    }
+  }
+
+ private:
+  struct Row {
+    int key = -1;
+    rl::VehicleView v;
+  };
+
+  // The env's semantics (rl/env.cpp): a speed action caps the speed at its fraction of the AV's own
+  // allowed speed (driver) or of the lane's limit (limit), full speed with `driver` lifts the cap; a lane
+  // action requests a change to the neighbouring lane for the request duration, safety rules untouched.
+  void apply(const std::string& id, int k, int a) {
+    if (a == rl::kActionLeft || a == rl::kActionRight) {
+      const int target = libsumo::Vehicle::getLaneIndex(id) + (a == rl::kActionLeft ? 1 : -1);
+      libsumo::Vehicle::changeLane(id, target, cfg_.lane_change_request_s);
+      return;
+    }
+    const double fraction = rl::kSpeedActionFractions[a - rl::kFirstSpeedAction];
+    const double limit = libsumo::Lane::getMaxSpeed(libsumo::Vehicle::getLaneID(id));
+    if (cfg_.speed_reference == rl::SpeedReference::Driver)
+      libsumo::Vehicle::setMaxSpeed(id, a == rl::kFullSpeedAction
+                                            ? own_max_mps_[k]
+                                            : fraction * limit * libsumo::Vehicle::getSpeedFactor(id));
+    else
+      libsumo::Vehicle::setMaxSpeed(id, fraction * limit);
+  }
+
+  const Map& map_;
+  const RouteTable routes_;
+  const std::vector<TripSpec>& trips_;
+  const rl::LoadedPolicy policy_;
+  const rl::EnvConfig cfg_;
+  const rl::ActivationMap zones_;
+  rl::ActivationSlots slots_;
+  rl::BatchBuffers obs_;
+  std::vector<int32_t> actions_;
+  std::vector<Point> xy_;
+  std::vector<double> own_max_mps_;  // per trip: its vType's max speed, restored when a cap is lifted
+  nn::SampleCache<float> cache_;
+  std::vector<Row> table_;
+  std::vector<rl::VehicleView> views_;
+  std::vector<rl::SlotCandidate> candidates_;
+  std::unordered_set<int> present_;
+  std::vector<int> released_;
+  std::vector<rl::SlotActivation> activated_;
+};
+
 }  // namespace
 
-CaseResult run_sumo_case(const CaseSpec& c, const Map& map, int num_trips) {
+CaseResult run_sumo_case(const CaseSpec& c, const Map& map, const std::vector<TripSpec>& trips) {
+  const int num_trips = static_cast<int>(trips.size());
   const std::string dt = std::to_string(c.step_length_s);
   // ALINEA: the same law and site as fastsim's meter, reading SUMO's loops and setting SUMO's light.
   std::unique_ptr<control::Alinea> alinea;
@@ -88,8 +236,11 @@ CaseResult run_sumo_case(const CaseSpec& c, const Map& map, int num_trips) {
   r.inserted_s.assign(num_trips, -1.0);
   r.exit_s.assign(num_trips, -1.0);
   BottleneckObserver obs(map.scenario.bottlenecks, num_trips);
+  std::unique_ptr<SumoPolicyDriver> driver;
+  if (c.controller == "policy") driver = std::make_unique<SumoPolicyDriver>(c, map, trips);
   const long long steps = static_cast<long long>(c.duration_s / c.step_length_s + 0.5);
   for (long long k = 0; k < steps; ++k) {
+    if (driver) driver->act(libsumo::Simulation::getTime(), r.inserted_s, r.action_counts);
     if (alinea)
       libsumo::TrafficLight::setRedYellowGreenState(
           site.light_id, control::meter_state(alinea->light(libsumo::Simulation::getTime()), site.links));

@@ -17,6 +17,7 @@
 #include "sim/atomic_file.hpp"
 #include "sim/episodes.hpp"
 #include "sim/rou_writer.hpp"
+#include "rl/ppo/loaded_policy.hpp"
 #include "sim/route_table.hpp"
 #include "sim/scenario.hpp"
 #include "validation/capacity.hpp"
@@ -51,6 +52,7 @@ struct Options {
   bool capacity = false;
   std::string controller = "nc";
   AlineaOptions alinea;
+  std::string checkpoint;  // controller "policy"
   std::string worker_case;  // hidden: run one SUMO case (in a child process)
 };
 
@@ -66,6 +68,8 @@ std::vector<TripSpec> case_trips(const Scenario& sc, const CaseSpec& c) {
   EpisodeSetConfig set;
   set.seed = c.seed;
   set.duration_s = c.duration_s;
+  set.av_share = c.av_share;
+  set.conservative_avs = c.conservative_avs;
   std::vector<TripSpec> trips;
   generate_episode(sc, set, eval_episode(set, c.demand_vph, c.episode), trips);
   return trips;
@@ -75,7 +79,7 @@ int run_worker(const std::string& case_file) {
   const CaseSpec c = read_case_spec(case_file);
   const Map map = load_map(c.map, c.maps_dir);
   const std::vector<TripSpec> trips = case_trips(map.scenario, c);
-  const CaseResult r = run_sumo_case(c, map, static_cast<int>(trips.size()));
+  const CaseResult r = run_sumo_case(c, map, trips);
   write_case_result(c.result_file, r);
   return 0;
 }
@@ -96,9 +100,11 @@ std::string draw_plots(const std::string& dir) {
   return "";
 }
 
-// ALINEA's gain over no control in each simulator, per map and rate (alinea.md and stdout); the gains
-// agree when they differ by at most kGainTolPts.
-constexpr double kGainTolPts = 3.0;  // issue 17: SUMO shows the gain within 3 points of fastsim's
+// A controller's gain over no control in each simulator, per map and rate (alinea.md or policy.md, and
+// stdout). ALINEA's gains agree when they differ by at most kGainTolPts (issue 17); a policy's when
+// SUMO's gain is within kGainTolPts of fastsim's or at least half of it (issue 21: the learned gain
+// survives in SUMO).
+constexpr double kGainTolPts = 3.0;
 
 double throughput_of(const ConditionReport& r, int sim) {
   for (const Figure& g : r.figures)
@@ -106,34 +112,58 @@ double throughput_of(const ConditionReport& r, int sim) {
   return 0.0;
 }
 
+bool gains_agree(const std::string& controller, double gain_fastsim, double gain_sumo) {
+  if (std::fabs(gain_fastsim - gain_sumo) <= kGainTolPts) return true;
+  return controller == "policy" && gain_sumo >= 0.5 * gain_fastsim;
+}
+
+// "v=0 12.3 %, lanes 1.0 %": the share of decisions that stopped and that changed lanes.
+std::string action_shares(const std::array<long long, 6>& c) {
+  long long n = 0;
+  for (long long x : c) n += x;
+  if (n == 0) return "no decisions";
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "v=0 %.1f %%, lanes %.1f %%", 100.0 * c[2] / n, 100.0 * (c[0] + c[1]) / n);
+  return buf;
+}
+
+std::string controller_label(const std::string& controller) { return controller == "policy" ? "policy" : "ALINEA"; }
+
 void write_gain_table(const std::string& dir, const std::string& command, const std::vector<ConditionReport>& reports,
-                      const std::vector<std::string>& controller) {
+                      const std::vector<std::string>& controller, const std::string& ctl) {
+  const std::string label = controller_label(ctl);
+  const bool policy = ctl == "policy";
   std::ostringstream md;
-  md << "# ALINEA against no control, both simulators\n\n`" << command << "`\n\n"
-     << "| map | veh/h | NC fastsim | ALINEA fastsim | gain fastsim | NC SUMO | ALINEA SUMO | gain SUMO | "
-        "gains agree (<= "
-     << kGainTolPts << " pts) |\n|---|---|---|---|---|---|---|---|---|\n";
-  std::printf("  %-10s %8s %22s %22s %12s\n", "ALINEA", "veh/h", "gain fastsim (NC->AL)", "gain SUMO (NC->AL)",
+  md << "# " << label << " against no control, both simulators\n\n`" << command << "`\n\n"
+     << "| map | veh/h | NC fastsim | " << label << " fastsim | gain fastsim | NC SUMO | " << label
+     << " SUMO | gain SUMO | " << (policy ? "AV actions fastsim | AV actions SUMO | " : "") << "gains agree ("
+     << (policy ? "SUMO within 3 pts of fastsim or at least half" : "<= 3 pts") << ") |\n|---|---|---|---|---|---|---|---|"
+     << (policy ? "---|---|" : "") << "---|\n";
+  std::printf("  %-10s %8s %22s %22s %12s\n", label.c_str(), "veh/h", "gain fastsim (NC->ctl)", "gain SUMO (NC->ctl)",
               "agree");
   for (size_t a = 0; a < reports.size(); ++a) {
-    if (controller[a] != "alinea") continue;
+    if (controller[a] != ctl) continue;
     for (size_t n = 0; n < reports.size(); ++n) {
       if (controller[n] != "nc" || reports[n].demand_vph != reports[a].demand_vph ||
-          reports[a].map != reports[n].map + " (ALINEA)")
+          reports[a].map != reports[n].map + " (" + label + ")")
         continue;
       const double nf = throughput_of(reports[n], 0), af = throughput_of(reports[a], 0);
       const double ns = throughput_of(reports[n], 1), as = throughput_of(reports[a], 1);
-      const bool agree = std::fabs((af - nf) - (as - ns)) <= kGainTolPts;
+      const bool agree = gains_agree(ctl, af - nf, as - ns);
       char line[512];
-      std::snprintf(line, sizeof line, "| %s | %.0f | %.1f | %.1f | %+.1f | %.1f | %.1f | %+.1f | %s |\n",
-                    reports[n].map.c_str(), reports[n].demand_vph, nf, af, af - nf, ns, as, as - ns,
-                    agree ? "PASS" : "FAIL");
+      std::snprintf(line, sizeof line, "| %s | %.0f | %.1f | %.1f | %+.1f | %.1f | %.1f | %+.1f | ", reports[n].map.c_str(),
+                    reports[n].demand_vph, nf, af, af - nf, ns, as, as - ns);
       md << line;
+      if (policy) md << action_shares(reports[a].fastsim_actions) << " | " << action_shares(reports[a].sumo_actions) << " | ";
+      md << (agree ? "PASS" : "FAIL") << " |\n";
       std::printf("  %-10s %8.0f %10.1f -> %-8.1f %+5.1f %7.1f -> %-8.1f %+5.1f %6s\n", reports[n].map.c_str(),
                   reports[n].demand_vph, nf, af, af - nf, ns, as, as - ns, agree ? "PASS" : "FAIL");
+      if (policy)
+        std::printf("  %-10s %8s AV actions fastsim: %s; SUMO: %s\n", "", "", action_shares(reports[a].fastsim_actions).c_str(),
+                    action_shares(reports[a].sumo_actions).c_str());
     }
   }
-  AtomicFile f((fs::path(dir) / "alinea.md").string());
+  AtomicFile f((fs::path(dir) / (policy ? "policy.md" : "alinea.md")).string());
   f.stream() << md.str();
   f.commit();
 }
@@ -177,9 +207,14 @@ int main(int argc, char** argv) {
   app.add_option("--controller", o.controller,
                  "nc, or alinea: every case runs without control and with ALINEA metering the map's meter light\n"
                  "(the same controller code in both simulators, each reading its own detectors); alinea.md gives the\n"
-                 "gain in each simulator")
-      ->check(CLI::IsMember({"nc", "alinea"}))
+                 "gain in each simulator; policy: see --checkpoint")
+      ->check(CLI::IsMember({"nc", "alinea", "policy"}))
       ->capture_default_str();
+  app.add_option("--checkpoint", o.checkpoint,
+                 "A policy of fastsim-train (policy.bin or checkpoint.bin): every case runs without control and with\n"
+                 "the policy driving the activated AVs (greedy) in both simulators, each building the state tensors\n"
+                 "from its own vehicles; the episodes get the policy's AV share, --map defaults to its map, and\n"
+                 "policy.md gives the gain in each simulator with the AVs' action shares");
   add_alinea_options(app, o.alinea);
   app.add_option("--sumo-case", o.worker_case, "(internal) run one SUMO case file in this process")->group("");
 
@@ -188,9 +223,25 @@ int main(int argc, char** argv) {
     if (!sumo_available()) throw InputError("SUMO is " + sumo_version());
     check_step_length(o.step_length_s);
     if (o.capacity && app.count("--duration") == 0) o.duration_s = kCapacityDurationS;
+    if (!o.checkpoint.empty()) {
+      if (o.controller == "alinea") throw InputError("--checkpoint runs a policy; leave out --controller alinea");
+      o.controller = "policy";
+    }
+    if (o.controller == "policy" && o.checkpoint.empty()) throw InputError("--controller policy needs --checkpoint FILE");
     if (o.capacity && o.controller != "nc") throw InputError("--capacity measures the uncontrolled bottlenecks; leave out --controller");
+    double av_share = 0.0;
+    bool conservative_avs = false;
+    if (o.controller == "policy") {  // read now: a bad file is a one-line error before any case runs
+      o.checkpoint = fs::absolute(o.checkpoint).string();
+      const rl::LoadedPolicy p = rl::load_policy(o.checkpoint);
+      if (app.count("--map") == 0) o.map = p.run.map;
+      if (o.map != p.run.map)
+        throw InputError(o.checkpoint + ": a policy of map " + p.run.map + "; --map " + o.map + " cannot run it");
+      av_share = p.run.env.av_share;
+      conservative_avs = p.run.env.conservative_avs;
+    }
     const std::vector<std::string> controllers =
-        o.controller == "nc" ? std::vector<std::string>{"nc"} : std::vector<std::string>{"nc", "alinea"};
+        o.controller == "nc" ? std::vector<std::string>{"nc"} : std::vector<std::string>{"nc", o.controller};
     parse_car_follow(o.car_follow);
     const int jobs = o.jobs > 0 ? o.jobs : omp_get_num_procs();
     const std::string dir = maps_dir(o.maps_dir);
@@ -229,12 +280,13 @@ int main(int argc, char** argv) {
       const std::vector<double> demands = o.demands.empty() ? sc.demand_levels_vph : o.demands;
       for (const std::string& ctl : controllers)
         for (double d : demands) {
-          conditions.push_back({ctl == "nc" ? sc.name : sc.name + " (ALINEA)", d, o.duration_s, o.step_length_s, {}, {}, {}});
+          conditions.push_back({ctl == "nc" ? sc.name : sc.name + " (" + controller_label(ctl) + ")", d, o.duration_s,
+                                o.step_length_s, {}, {}, {}});
           condition_map.push_back(static_cast<int>(m));
           condition_controller.push_back(ctl);
           for (int e = 0; e < o.episodes; ++e) {
             char name[160];
-            std::snprintf(name, sizeof name, "%s_%s%g_%s%d", sc.name.c_str(), ctl == "nc" ? "" : "alinea_", d,
+            std::snprintf(name, sizeof name, "%s_%s%g_%s%d", sc.name.c_str(), ctl == "nc" ? "" : (ctl + "_").c_str(), d,
                           o.capacity ? "u" : "ep", e);
             Job j{static_cast<int>(m), (cases / name).string(), {}, {}, {}, {}};
             j.spec.map = sc.name;
@@ -247,6 +299,9 @@ int main(int argc, char** argv) {
             j.spec.seed = o.seed;
             j.spec.arrivals = o.capacity ? "uniform" : "episode";
             j.spec.controller = ctl;
+            j.spec.checkpoint = o.checkpoint;
+            j.spec.av_share = av_share;
+            j.spec.conservative_avs = conservative_avs;
             j.spec.alinea = o.alinea.params;
             j.spec.alinea_detector_edge = o.alinea.detector_edge;
             j.spec.alinea_detector_pos_m = o.alinea.detector_pos_m;
@@ -316,6 +371,10 @@ int main(int argc, char** argv) {
         cond.trips.push_back(work[k].trips);
         cond.fastsim.push_back(work[k].fastsim);
         cond.sumo.push_back(work[k].sumo);
+        for (int a = 0; a < 6; ++a) {
+          rep.fastsim_actions[a] += work[k].fastsim.action_counts[a];
+          rep.sumo_actions[a] += work[k].sumo.action_counts[a];
+        }
         sumo_ver = work[k].sumo.version;
         for (const DetectorBin& b : detector_bins(map.scenario, work[k].fastsim, o.step_length_s, o.duration_s))
           rep.fastsim_bins.push_back(b);
@@ -365,7 +424,8 @@ int main(int argc, char** argv) {
     for (const SpeedRow& s : speed)
       std::printf("  speed %-10s fastsim %.3g vs SUMO %.3g vehicle-steps/s: %.1fx\n", s.map.c_str(), s.fastsim_vps,
                   s.sumo_vps, s.sumo_vps > 0 ? s.fastsim_vps / s.sumo_vps : 0.0);
-    if (o.controller == "alinea") write_gain_table(out.string(), join_command(argc, argv), reports, condition_controller);
+    if (o.controller != "nc")
+      write_gain_table(out.string(), join_command(argc, argv), reports, condition_controller, o.controller);
     const Tally t = tally(reports);
     std::printf("  %d PASS, %d FAIL, %d n/a; report: %s/report.md%s\n", t.pass, t.fail, t.not_applicable, out.c_str(),
                 meta.plots.empty() ? "" : (" (plots " + meta.plots + ")").c_str());
