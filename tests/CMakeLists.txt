@@ -98,7 +98,11 @@ set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "--demand")
 add_test(NAME sumo.validate_short COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/validate_against_sumo.sh
          $<TARGET_FILE:validate-against-sumo>)
 set_tests_properties(sumo.validate_short PROPERTIES LABELS sumo SKIP_RETURN_CODE 77 TIMEOUT 600)
+# A trained policy driving the AVs in both simulators (issue 21).
+add_test(NAME sumo.policy COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/policy_in_sumo.sh
+         $<TARGET_FILE:validate-against-sumo> ${TRAIN})
+set_tests_properties(sumo.policy PROPERTIES LABELS sumo SKIP_RETURN_CODE 77 TIMEOUT 600)
 if(FASTSIM_SANITIZE)
   # libsumo (not instrumented) keeps process-wide singletons until exit: not leaks of ours.
-  set_tests_properties(sumo.validate_short PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  set_tests_properties(sumo.validate_short sumo.policy PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()

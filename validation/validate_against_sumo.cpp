@@ -117,13 +117,15 @@ bool gains_agree(const std::string& controller, double gain_fastsim, double gain
   return controller == "policy" && gain_sumo >= 0.5 * gain_fastsim;
 }
 
-// "v=0 12.3 %, lanes 1.0 %": the share of decisions that stopped and that changed lanes.
+// "v=0 12.3 %, slowed 20.1 %, lanes 1.0 %": the shares of decisions that stopped, that capped the speed
+// below full speed (stops included) and that requested a lane change.
 std::string action_shares(const std::array<long long, 6>& c) {
   long long n = 0;
   for (long long x : c) n += x;
   if (n == 0) return "no decisions";
   char buf[96];
-  std::snprintf(buf, sizeof buf, "v=0 %.1f %%, lanes %.1f %%", 100.0 * c[2] / n, 100.0 * (c[0] + c[1]) / n);
+  std::snprintf(buf, sizeof buf, "v=0 %.1f %%, slowed %.1f %%, lanes %.1f %%", 100.0 * c[2] / n,
+                100.0 * (c[2] + c[3] + c[4]) / n, 100.0 * (c[0] + c[1]) / n);
   return buf;
 }
 

@@ -1,0 +1,37 @@
+#!/usr/bin/env bash
+# usage: policy_in_sumo.sh VALIDATE_BINARY TRAIN_BINARY — a policy drives the activated AVs in both
+# simulators: the report must hold the policy's rows next to no control, slowed AVs in both simulators,
+# zero collisions in both, and bad input must be refused with one line. The policy is one PPO iteration
+# from a first policy that rarely takes full speed (--init-full-speed-prob 0.05), so that its greedy
+# actions slow AVs often. Skipped (exit 77) when the build has no SUMO.
+set -u
+bin=$1
+train=$2
+export SUMO_HOME=${SUMO_HOME:-/usr/share/sumo}
+out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
+if "$bin" --map lane_drop --episodes 1 --duration 1 --out "$out/probe" --no-plots 2>&1 | grep -q "SUMO is not available"; then
+  echo "skipped: this build has no SUMO (install the Debian package sumo and re-run cmake)"; exit 77
+fi
+fail=0
+"$train" --map three_way --iterations 1 --envs 2 --steps 300 --init-full-speed-prob 0.05 --threads 1 \
+  --out "$out/run" >/dev/null || { echo "FAIL: training the policy"; exit 1; }
+"$bin" --checkpoint "$out/run/policy.bin" --demand 1500 --episodes 1 --duration 300 --no-plots --out "$out/v"
+rc=$?
+if [ $rc -ne 0 ] && [ $rc -ne 3 ]; then echo "FAIL: exit status $rc"; exit 1; fi
+for f in report.md figures.csv policy.md; do [ -s "$out/v/$f" ] || { echo "FAIL: $f missing"; fail=1; }; done
+grep -q "^three_way (policy),1500,throughput_pct," "$out/v/figures.csv" || { echo "FAIL: no policy row"; fail=1; }
+grep -q "^three_way (policy),1500,collisions,0,0,.*,PASS" "$out/v/figures.csv" || { echo "FAIL: collisions"; fail=1; }
+grep -q "^three_way,1500,throughput_pct," "$out/v/figures.csv" || { echo "FAIL: no NC row"; fail=1; }
+# The AVs' actions in both simulators: a share of slowed decisions above 1 % in each.
+row=$(grep "^| three_way | 1500 |" "$out/v/policy.md")
+echo "$row"
+[ "$(echo "$row" | grep -oE "slowed ([1-9][0-9]*\.[0-9]) %" | wc -l)" -eq 2 ] ||
+  { echo "FAIL: the AVs should slow down in both simulators"; fail=1; }
+# Bad input: one line naming the problem, non-zero exit.
+msg=$("$bin" --checkpoint "$out/nothing.bin" --out "$out/bad" --no-plots 2>&1); rc=$?
+[ $rc -ne 0 ] && [ "$(echo "$msg" | wc -l)" -eq 1 ] && echo "$msg" | grep -q "nothing.bin" ||
+  { echo "FAIL: a missing checkpoint: '$msg' ($rc)"; fail=1; }
+msg=$("$bin" --checkpoint "$out/run/policy.bin" --map lane_drop --out "$out/bad" --no-plots 2>&1); rc=$?
+[ $rc -ne 0 ] && echo "$msg" | grep -q "a policy of map three_way" ||
+  { echo "FAIL: a policy on another map: '$msg' ($rc)"; fail=1; }
+exit $fail
