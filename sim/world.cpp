@@ -24,9 +24,16 @@ void check_step_length(double dt) {
   throw InputError("step length " + std::to_string(dt) + " s is not one of 1, 0.5, 0.25, 0.1");
 }
 
+std::array<VehicleType, kNumVehicleKinds> world_types(const SimConfig& cfg) {
+  std::array<VehicleType, kNumVehicleKinds> t = vehicle_types(cfg.car_follow);
+  if (cfg.sigma >= 0)
+    for (VehicleType& v : t) v.sigma = cfg.sigma;
+  return t;
+}
+
 World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig c) : net(n), sc(s), routes(r), cfg(c) {
   check_step_length(cfg.step_length_s);
-  types = vehicle_types(cfg.car_follow);
+  types = world_types(cfg);
   for (int k = 0; k < kNumVehicleKinds; ++k) cf[k] = car_follow_params(types[k], cfg.step_length_s);
   sg_decay = std::pow(0.5, cfg.step_length_s);
   sg_decay_equal = std::pow(0.8, cfg.step_length_s);

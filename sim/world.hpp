@@ -28,7 +28,13 @@ struct SimConfig {
   // Of every vehicle type. Krauss: SUMO's default and the paper's human drivers; under it the
   // bottlenecks show the congestion (capacity drop) the controllers relieve.
   CarFollowModel car_follow = CarFollowModel::Krauss;
+  // Krauss dawdling of every type; < 0: each type's own (0.5). 0 makes the drivers deterministic, for
+  // scenes compared with SUMO step by step.
+  double sigma = -1.0;
 };
+
+// The vehicle types of a world with this configuration (also what a .rou.xml export of it declares).
+std::array<VehicleType, kNumVehicleKinds> world_types(const SimConfig& cfg);
 
 // Checks a step length against the allowed values; throws InputError otherwise.
 void check_step_length(double dt);

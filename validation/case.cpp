@@ -31,6 +31,10 @@ void write_json(const std::string& path, const json& j) {
 
 }  // namespace
 
+std::string tensor_trace_path(const CaseSpec& c, const std::string& simulator) {
+  return c.rou_file + "." + simulator + ".tensors.json";
+}
+
 void write_case_spec(const std::string& path, const CaseSpec& c) {
   write_json(path, {{"map", c.map},
                     {"maps_dir", c.maps_dir},
@@ -45,6 +49,8 @@ void write_case_spec(const std::string& path, const CaseSpec& c) {
                     {"checkpoint", c.checkpoint},
                     {"av_share", c.av_share},
                     {"conservative_avs", c.conservative_avs},
+                    {"trace_decisions", c.trace_decisions},
+                    {"sigma", c.sigma},
                     {"alinea",
                      {{"gain_vph", c.alinea.gain_vph},
                       {"target_occupancy_pct", c.alinea.target_occupancy_pct},
@@ -80,6 +86,8 @@ CaseSpec read_case_spec(const std::string& path) {
     c.checkpoint = j.at("checkpoint");
     c.av_share = j.at("av_share");
     c.conservative_avs = j.at("conservative_avs");
+    c.trace_decisions = j.at("trace_decisions");
+    c.sigma = j.at("sigma");
     const json& a = j.at("alinea");
     c.alinea.gain_vph = a.at("gain_vph");
     c.alinea.target_occupancy_pct = a.at("target_occupancy_pct");

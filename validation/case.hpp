@@ -33,6 +33,8 @@ struct CaseSpec {
   std::string checkpoint;        // policy: its policy.bin / checkpoint.bin
   double av_share = 0.0;         // of the episode's vehicles (the policy's in policy comparisons)
   bool conservative_avs = false;
+  int trace_decisions = 0;  // policy: both sides write their first decisions' state tensors (tensor_trace_path)
+  double sigma = -1.0;      // Krauss dawdling of every type in both simulators; < 0: the types' own
   control::AlineaParams alinea;
   std::string alinea_detector_edge;  // empty: the map's
   double alinea_detector_pos_m = -1.0;
@@ -57,6 +59,9 @@ struct CaseResult {
   std::string simulator;     // "fastsim" | "sumo"
   std::string version;       // of the simulator
 };
+
+// Where a side ("fastsim" or "sumo") writes the tensors of a case's first decisions.
+std::string tensor_trace_path(const CaseSpec& c, const std::string& simulator);
 
 void write_case_spec(const std::string& path, const CaseSpec& c);
 CaseSpec read_case_spec(const std::string& path);

@@ -46,10 +46,12 @@ CaseResult run_policy_case(const CaseSpec& c, const Map& map, const RouteTable& 
   std::vector<int32_t> actions(env.N(), -1);
   nn::SampleCache<float> cache;
   BottleneckObserver bn(map.scenario.bottlenecks, static_cast<int>(trips.size()));
+  TensorTrace trace(c.trace_decisions);
   CaseResult r;
   double wall = 0.0;
   for (bool done = false; !done;) {
     env.observe(obs.view().at(0));
+    trace.add(env.world().time_s, obs.view().at(0), env.C(), env.N());
     rl::act(*policy.model, policy.params.data(), rl::sample_view(obs.view().at(0), env.C(), env.N()), cache, nullptr,
             actions.data());
     count_decisions(actions.data(), env.N(), r.action_counts);
@@ -59,6 +61,7 @@ CaseResult run_policy_case(const CaseSpec& c, const Map& map, const RouteTable& 
     observe(bn, map, env.world());
   }
   fill_result(r, env.world(), bn, wall);  // wall: the env's steps (simulation and actions), not the network
+  trace.write(tensor_trace_path(c, "fastsim"));
   return r;
 }
 
@@ -70,6 +73,7 @@ CaseResult run_fastsim_case(const CaseSpec& c, const Map& map, const RouteTable&
   SimConfig cfg;
   cfg.step_length_s = c.step_length_s;
   cfg.car_follow = parse_car_follow(c.car_follow);
+  cfg.sigma = c.sigma;
   World w(map.net, map.scenario, routes, cfg);
   w.reset(trips, episode_rng_seed(c.seed, c.episode));  // as fastsim-run: the same Krauss dawdling
   BottleneckObserver obs(map.scenario.bottlenecks, static_cast<int>(trips.size()));

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "sim/atomic_file.hpp"
 #include "sim/error.hpp"
 #include "sim/vehicle_type.hpp"
 
@@ -15,6 +16,7 @@ rl::EnvConfig policy_env_config(const rl::LoadedPolicy& policy, const CaseSpec& 
   cfg.episodes.duration_s = c.duration_s;
   cfg.sim.step_length_s = c.step_length_s;
   cfg.sim.car_follow = parse_car_follow(c.car_follow);
+  cfg.sim.sigma = c.sigma;
   cfg.control_avs = true;
   cfg.split = EpisodeSplit::Eval;
   cfg.eval_condition_vph = c.demand_vph;
@@ -23,6 +25,25 @@ rl::EnvConfig policy_env_config(const rl::LoadedPolicy& policy, const CaseSpec& 
                      " s; validation runs it once per simulation step (--step-length " +
                      std::to_string(c.step_length_s) + ")");
   return cfg;
+}
+
+void TensorTrace::add(double time_s, const rl::ObsView& o, int C, int N) {
+  if (static_cast<int>(steps_.size()) >= max_) return;
+  auto arr = [](const auto* p, int n) { return nlohmann::json(std::vector<double>(p, p + n)); };
+  steps_.push_back({{"time_s", time_s},
+                    {"state_mask", arr(o.state_mask, C)},
+                    {"features", arr(o.features, C * rl::kFeatures)},
+                    {"av_mask", arr(o.av_mask, N)},
+                    {"av_row", arr(o.av_row, N)},
+                    {"obs_mask", arr(o.obs_mask, N * C)},
+                    {"action_mask", arr(o.action_mask, N * rl::kActions)}});
+}
+
+void TensorTrace::write(const std::string& path) const {
+  if (steps_.empty()) return;
+  AtomicFile f(path);
+  f.stream() << steps_.dump() << '\n';
+  f.commit();
 }
 
 void count_decisions(const int32_t* actions, int n, std::array<long long, 6>& counts) {

@@ -79,7 +79,9 @@ class SumoPolicyDriver {
         obs_(1, map.scenario.max_vehicles_C, map.scenario.max_avs_N),
         actions_(map.scenario.max_avs_N, -1),
         xy_(map.scenario.max_vehicles_C),
-        own_max_mps_(trips.size(), 0.0) {
+        own_max_mps_(trips.size(), 0.0),
+        trace_(c.trace_decisions),
+        trace_path_(tensor_trace_path(c, "sumo")) {
     slots_.reset(static_cast<int>(trips.size()));
   }
 
@@ -140,6 +142,7 @@ class SumoPolicyDriver {
     const rl::ObsView o = obs_.view().at(0);
     rl::build_observation(map_, routes_, views_.data(), static_cast<int>(views_.size()), cfg_.obs_range_m, o,
                           xy_.data());
+    trace_.add(t, o, obs_.C, obs_.N);
     rl::act(*policy_.model, policy_.params.data(), rl::sample_view(o, obs_.C, obs_.N), cache_, nullptr,
             actions_.data());
     count_decisions(actions_.data(), obs_.N, counts);
@@ -149,6 +152,8 @@ class SumoPolicyDriver {
       apply(std::to_string(slots_.key(s)), slots_.key(s), a);
     }
   }
+
+  void finish() const { trace_.write(trace_path_); }
 
  private:
   struct Row {
@@ -193,6 +198,8 @@ class SumoPolicyDriver {
   std::unordered_set<int> present_;
   std::vector<int> released_;
   std::vector<rl::SlotActivation> activated_;
+  TensorTrace trace_;
+  std::string trace_path_;
 };
 
 }  // namespace
@@ -268,6 +275,7 @@ CaseResult run_sumo_case(const CaseSpec& c, const Map& map, const std::vector<Tr
     obs.end_step(t);
   }
   libsumo::Simulation::close();
+  if (driver) driver->finish();
   r.bottlenecks = obs.take();
   return r;
 }

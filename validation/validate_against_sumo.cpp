@@ -53,6 +53,8 @@ struct Options {
   std::string controller = "nc";
   AlineaOptions alinea;
   std::string checkpoint;  // controller "policy"
+  int trace_decisions = 0;
+  double sigma = -1.0;
   std::string worker_case;  // hidden: run one SUMO case (in a child process)
 };
 
@@ -218,6 +220,14 @@ int main(int argc, char** argv) {
                  "from its own vehicles; the episodes get the policy's AV share, --map defaults to its map, and\n"
                  "policy.md gives the gain in each simulator with the AVs' action shares");
   add_alinea_options(app, o.alinea);
+  app.add_option("--trace-tensors", o.trace_decisions,
+                 "With --checkpoint: each side writes the state tensors of its first K decisions per case\n"
+                 "(cases/*.fastsim.tensors.json and *.sumo.tensors.json), to compare what the policy saw in each")
+      ->check(CLI::NonNegativeNumber);
+  app.add_option("--sigma", o.sigma,
+                 "Krauss dawdling of every vehicle type in both simulators (default: the types' own, 0.5); 0 makes\n"
+                 "the drivers deterministic, for scenes compared step by step")
+      ->check(CLI::Range(0.0, 1.0));
   app.add_option("--sumo-case", o.worker_case, "(internal) run one SUMO case file in this process")->group("");
 
   return run_cli(app, argc, argv, [&]() -> int {
@@ -230,6 +240,7 @@ int main(int argc, char** argv) {
       o.controller = "policy";
     }
     if (o.controller == "policy" && o.checkpoint.empty()) throw InputError("--controller policy needs --checkpoint FILE");
+    if (o.trace_decisions > 0 && o.checkpoint.empty()) throw InputError("--trace-tensors traces a policy; give --checkpoint");
     if (o.capacity && o.controller != "nc") throw InputError("--capacity measures the uncontrolled bottlenecks; leave out --controller");
     double av_share = 0.0;
     bool conservative_avs = false;
@@ -304,13 +315,18 @@ int main(int argc, char** argv) {
             j.spec.checkpoint = o.checkpoint;
             j.spec.av_share = av_share;
             j.spec.conservative_avs = conservative_avs;
+            j.spec.trace_decisions = o.trace_decisions;
+            j.spec.sigma = o.sigma;
             j.spec.alinea = o.alinea.params;
             j.spec.alinea_detector_edge = o.alinea.detector_edge;
             j.spec.alinea_detector_pos_m = o.alinea.detector_pos_m;
             j.spec.rou_file = j.base + ".rou.xml";
             j.spec.result_file = j.base + ".sumo.json";
             j.trips = case_trips(sc, j.spec);
-            write_rou_xml(j.spec.rou_file, sc, maps[m].net, vehicle_types(parse_car_follow(o.car_follow)), j.trips);
+            SimConfig types_of;
+            types_of.car_follow = parse_car_follow(o.car_follow);
+            types_of.sigma = o.sigma;
+            write_rou_xml(j.spec.rou_file, sc, maps[m].net, world_types(types_of), j.trips);
             write_case_spec(j.base + ".case.json", j.spec);
             work.push_back(std::move(j));
           }

@@ -27,6 +27,38 @@ row=$(grep "^| three_way | 1500 |" "$out/v/policy.md")
 echo "$row"
 [ "$(echo "$row" | grep -oE "slowed ([1-9][0-9]*\.[0-9]) %" | wc -l)" -eq 2 ] ||
   { echo "FAIL: the AVs should slow down in both simulators"; fail=1; }
+# The same tensors from both simulators (issue 21): a lane drop policy (80 % AVs, one iteration from the
+# full-speed prior, so greedy it drives as the default driver) on deterministic drivers (--sigma 0) at
+# 1500 veh/h, where fastsim and SUMO agree to FCD precision for the first 25 s (measured: every tensor
+# equal to 1e-4; at 26 s one speed-gain change happens a step apart). Both sides build the tensors
+# from their own vehicles: the masks, slots and every feature must agree over those decisions.
+"$train" --map lane_drop --av-share 0.8 --iterations 1 --envs 2 --steps 300 --threads 1 --out "$out/ld" >/dev/null ||
+  { echo "FAIL: training the lane drop policy"; exit 1; }
+"$bin" --checkpoint "$out/ld/policy.bin" --demand 1500 --episodes 1 --duration 30 --sigma 0 --trace-tensors 30 \
+  --no-plots --out "$out/t" >/dev/null
+rc=$?
+if [ $rc -ne 0 ] && [ $rc -ne 3 ]; then echo "FAIL: tensor trace: exit status $rc"; fail=1; fi
+/usr/bin/env python3 - "$out/t/cases/lane_drop_policy_1500_ep0.rou.xml" <<'PY' || { echo "FAIL: the tensors differ"; fail=1; }
+import json, sys
+AGREE_UNTIL_S = 25.0   # the scene's trajectories agree to FCD precision until then
+FEATURE_TOL = 1e-3     # features are normalised (box ~1000 m, speed / limit): 1e-3 is ~1 m or 2 cm/s
+fa = json.load(open(sys.argv[1] + ".fastsim.tensors.json"))
+fs = json.load(open(sys.argv[1] + ".sumo.tensors.json"))
+checked = vehicles = activated = 0
+for a, b in zip(fa, fs):
+    if a["time_s"] > AGREE_UNTIL_S:
+        break
+    assert a["time_s"] == b["time_s"], (a["time_s"], b["time_s"])
+    for key in ("state_mask", "av_mask", "av_row", "obs_mask", "action_mask"):
+        assert a[key] == b[key], "t=%g: %s differs" % (a["time_s"], key)
+    worst = max(abs(x - y) for x, y in zip(a["features"], b["features"]))
+    assert worst <= FEATURE_TOL, "t=%g: a feature differs by %g" % (a["time_s"], worst)
+    checked += 1
+    vehicles = max(vehicles, int(sum(a["state_mask"])))
+    activated = max(activated, int(sum(a["av_mask"])))
+print("tensors equal over %d decisions (up to %d vehicles, %d activated AVs)" % (checked, vehicles, activated))
+sys.exit(0 if checked >= 25 and vehicles >= 5 and activated >= 1 else 1)
+PY
 # Bad input: one line naming the problem, non-zero exit.
 msg=$("$bin" --checkpoint "$out/nothing.bin" --out "$out/bad" --no-plots 2>&1); rc=$?
 [ $rc -ne 0 ] && [ "$(echo "$msg" | wc -l)" -eq 1 ] && echo "$msg" | grep -q "nothing.bin" ||
