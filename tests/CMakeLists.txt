@@ -61,7 +61,7 @@ add_test(NAME cli.run_duration_beyond_int COMMAND ${EXPECT_ERROR} "--duration: m
 add_test(NAME cli.run_episodes_huge COMMAND ${EXPECT_ERROR} "--episodes: must be a finite number in [1, 10000]" ${RUN} --map lane_drop --demand 100 --episodes 1000000000)
 add_test(NAME cli.train_episode_duration COMMAND ${EXPECT_ERROR} "--episode-duration must be" ${TRAIN} --episode-duration 0.5 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 add_test(NAME cli.train_decision_interval COMMAND ${EXPECT_ERROR} "--decision-interval (7.000000 s) must divide" ${TRAIN} --decision-interval 7 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
-add_test(NAME cli.train_teacher_iterations_alone COMMAND ${EXPECT_ERROR} "need --teacher av-hold" ${TRAIN} --teacher-iterations 3 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
+add_test(NAME cli.train_teacher_iterations_alone COMMAND ${EXPECT_ERROR} "need --teacher av-hold or av-yield" ${TRAIN} --teacher-iterations 3 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 add_test(NAME cli.train_teacher_bad_edge COMMAND ${EXPECT_ERROR} "--hold-edge: map lane_drop has no edge 'nowhere'" ${TRAIN} --teacher av-hold --teacher-iterations 2 --hold-edge nowhere --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 add_test(NAME cli.train_clip_nan COMMAND ${EXPECT_ERROR} "--clip must be in (0, 1)" ${TRAIN} --clip nan --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 add_test(NAME cli.train_grad_norm_negative COMMAND ${EXPECT_ERROR} "--max-grad-norm must be" ${TRAIN} --max-grad-norm -1 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
@@ -74,6 +74,8 @@ add_test(NAME cli.train_missing_resume COMMAND ${EXPECT_ERROR} "run.json" ${TRAI
 add_test(NAME cli.eval_missing_checkpoint COMMAND ${EXPECT_ERROR} "cannot open checkpoint" ${EVAL} --checkpoint /nonexistent/p.bin)
 add_test(NAME cli.eval_train_split_rate COMMAND ${EXPECT_ERROR} "training episodes have the map's input rates only" ${EVAL} --map lane_drop --controller nc --split train --demand 1750)
 add_test(NAME cli.eval_bad_demand COMMAND ${EXPECT_ERROR} "not a positive rate" ${EVAL} --map lane_drop --demand 2000,-5)
+add_test(NAME cli.eval_yield_with_checkpoint COMMAND ${EXPECT_ERROR} "--controller av-yield runs without a policy" ${EVAL} --map three_way --controller av-yield --checkpoint /nonexistent/p.bin)
+add_test(NAME cli.train_yield_bad_hold COMMAND ${EXPECT_ERROR} "--yield-max-hold" ${TRAIN} --map three_way --teacher av-yield --teacher-iterations 2 --yield-max-hold 0 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 # ALINEA (issue 17): where it cannot run, and bad parameters.
 add_test(NAME cli.alinea_no_meter COMMAND ${EXPECT_ERROR} "has no meter" ${EVAL} --map on_ramp --controller alinea)
 add_test(NAME cli.alinea_with_checkpoint COMMAND ${EXPECT_ERROR} "runs without a policy" ${EVAL} --controller alinea --checkpoint /nonexistent/p.bin)

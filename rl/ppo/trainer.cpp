@@ -102,7 +102,7 @@ TrainConfig validated(TrainConfig c) {
   if (c.teacher.iterations < 0 || c.teacher.relabel_iterations < 0)
     fail("--teacher-iterations and --teacher-relabel-iterations must be >= 0");
   if (rule.empty() && c.teacher.total() > 0)
-    fail("--teacher-iterations and --teacher-relabel-iterations need --teacher");
+    fail("--teacher-iterations and --teacher-relabel-iterations need --teacher av-hold or av-yield");
   if (!rule.empty() && c.teacher.total() == 0)
     fail("--teacher " + rule + " needs --teacher-iterations or --teacher-relabel-iterations > 0");
   if (const std::string problem = nn::model_config_problem(c.model); !problem.empty())
