@@ -114,11 +114,11 @@ class SumoPolicyDriver {
     for (const Row& r : table_) candidates_.push_back({r.key, r.v.is_av, zones_.active(r.v.lane, r.v.pos_m)});
     present_.clear();
     for (const Row& r : table_) present_.insert(r.key);
-    std::vector<int> before(slots_.size());
-    for (int s = 0; s < slots_.size(); ++s) before[s] = slots_.key(s);
+    before_.resize(slots_.size());
+    for (int s = 0; s < slots_.size(); ++s) before_[s] = slots_.key(s);
     slots_.update(candidates_, released_, activated_);
     for (int s : released_) {  // back to the default driver, if still on the road
-      const int k = before[s];
+      const int k = before_[s];
       if (!present_.count(k)) continue;
       const std::string id = std::to_string(k);
       libsumo::Vehicle::setMaxSpeed(id, own_max_mps_[k]);
@@ -196,6 +196,7 @@ class SumoPolicyDriver {
   std::vector<rl::VehicleView> views_;
   std::vector<rl::SlotCandidate> candidates_;
   std::unordered_set<int> present_;
+  std::vector<int> before_;  // each slot's key before this step's update
   std::vector<int> released_;
   std::vector<rl::SlotActivation> activated_;
   TensorTrace trace_;

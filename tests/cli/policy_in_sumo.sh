@@ -7,11 +7,7 @@
 set -u
 bin=$1
 train=$2
-export SUMO_HOME=${SUMO_HOME:-/usr/share/sumo}
-out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
-if "$bin" --map lane_drop --episodes 1 --duration 1 --out "$out/probe" --no-plots 2>&1 | grep -q "SUMO is not available"; then
-  echo "skipped: this build has no SUMO (install the Debian package sumo and re-run cmake)"; exit 77
-fi
+. "$(dirname "$0")/sumo_or_skip.sh"
 fail=0
 "$train" --map three_way --iterations 1 --envs 2 --steps 300 --init-full-speed-prob 0.05 --threads 1 \
   --out "$out/run" >/dev/null || { echo "FAIL: training the policy"; exit 1; }

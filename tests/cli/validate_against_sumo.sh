@@ -4,11 +4,7 @@
 # both simulators, and a speed ratio. Skipped (exit 77) when the build has no SUMO.
 set -u
 bin=$1
-export SUMO_HOME=${SUMO_HOME:-/usr/share/sumo}
-out=$(mktemp -d); trap 'rm -rf "$out"' EXIT
-if "$bin" --map lane_drop --episodes 1 --duration 1 --out "$out/probe" --no-plots 2>&1 | grep -q "SUMO is not available"; then
-  echo "skipped: this build has no SUMO (install the Debian package sumo and re-run cmake)"; exit 77
-fi
+. "$(dirname "$0")/sumo_or_skip.sh"
 fail=0
 for m in lane_drop on_ramp; do
   top=$(python3 -c "import json,sys; print(int(json.load(open(sys.argv[1]))['demand_vph'][-1]))" "$(dirname "$0")/../../maps/$m/scenario.json")

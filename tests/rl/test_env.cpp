@@ -27,6 +27,13 @@ EnvConfig quiet_config(double range_m = 100.0) {
   return cfg;
 }
 
+// The AV slot holding world vehicle `vehicle`, -1 if none.
+int slot_of(const Env& env, int vehicle) {
+  for (int s = 0; s < env.N(); ++s)
+    if (env.slot_vehicle(s) == vehicle) return s;
+  return -1;
+}
+
 struct Scene {
   explicit Scene(double range_m)
       : env(test::loaded_map("lane_drop").map, test::loaded_map("lane_drop").routes, quiet_config(range_m)) {
@@ -269,11 +276,7 @@ TEST_CASE("action masks forbid changes off the route", "[unit][env]") {
   env.step(none.data());
   BatchBuffers b(1, env.C(), env.N());
   env.observe(b.view().at(0));
-  int slot_fw = -1, slot_rp = -1;
-  for (int s = 0; s < env.N(); ++s) {
-    if (env.slot_vehicle(s) == fw) slot_fw = s;
-    if (env.slot_vehicle(s) == rp) slot_rp = s;
-  }
+  const int slot_fw = slot_of(env, fw), slot_rp = slot_of(env, rp);
   REQUIRE(slot_fw >= 0);
   REQUIRE(slot_rp >= 0);
   CHECK(b.action_mask[slot_fw * kActions + kActionRight] == 0.0f);
@@ -334,11 +337,7 @@ TEST_CASE("the AV yield rule: an AV on the main road stops for a minor-road vehi
   for (int v : {minor, from_w, from_e}) set_speed_cap(w, v, 0.0);
   std::vector<int32_t> none(env.N(), -1);
   env.step(none.data());  // activates the AVs
-  int slot_w = -1, slot_e = -1;
-  for (int s = 0; s < env.N(); ++s) {
-    if (env.slot_vehicle(s) == from_w) slot_w = s;
-    if (env.slot_vehicle(s) == from_e) slot_e = s;
-  }
+  const int slot_w = slot_of(env, from_w), slot_e = slot_of(env, from_e);
   REQUIRE(slot_w >= 0);
   REQUIRE(slot_e >= 0);
   std::vector<int32_t> a(env.N(), -1);
