@@ -36,6 +36,7 @@ void Alinea::reset() {
   cycle_ = cycle_for(rate_);
   cycle_start_s_ = elapsed_s_ = 0.0;
   occ_sum_ = occ_time_ = last_occ_ = 0.0;
+  cycles_.clear();
 }
 
 double Alinea::cycle_for(double rate) const {
@@ -60,6 +61,7 @@ void Alinea::observe(double occupancy_pct, double dt_s) {
   rate_ = std::clamp(rate_ + p_.gain_vph * (p_.target_occupancy_pct - last_occ_), min_rate_vph(), max_rate_vph());
   cycle_ = cycle_for(rate_);
   cycle_start_s_ = elapsed_s_;
+  cycles_.push_back({elapsed_s_, last_occ_, rate_, cycle_});
   occ_sum_ = occ_time_ = 0.0;
 }
 

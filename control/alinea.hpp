@@ -9,12 +9,13 @@
 // varying green does not meter here: under Krauss a queue starts so slowly that 1, 2 and 3 s of green
 // all release one vehicle per lane (docs/alinea.md).
 #pragma once
+#include <vector>
 
 namespace fastsim::control {
 
 struct AlineaParams {
   double gain_vph = 100.0;             // K_R, veh/h per occupancy point (lane drop sweep, docs/alinea.md)
-  double target_occupancy_pct = 6.0;   // o_target: the occupancy at which the bottleneck still flows
+  double target_occupancy_pct = 5.5;   // o_target: the occupancy (as SUMO's E1 reads it) at which the merges still flow
   double green_s = 1.0;                // green per cycle
   // Yellow after each green: with none, SUMO's vehicles that meet a sudden red brake at emergency decel
   // and collide (13 collisions in 5 episodes at 1500 veh/h); throughput is the same either way here.
@@ -28,6 +29,11 @@ struct AlineaParams {
 const char* alinea_params_problem(const AlineaParams& p);
 
 enum class MeterLight { Green, Yellow, Red };
+
+// One ended cycle: when it ended, the mean occupancy it measured and the rate and cycle it chose next.
+struct AlineaCycle {
+  double end_s = 0.0, occupancy_pct = 0.0, rate_vph = 0.0, next_cycle_s = 0.0;
+};
 
 class Alinea {
  public:
@@ -45,6 +51,8 @@ class Alinea {
   double max_rate_vph() const;
   double last_cycle_occupancy_pct() const { return last_occ_; }
   const AlineaParams& params() const { return p_; }
+  // Every cycle since reset, in order (a few hundred per episode): to compare the loop in two simulators.
+  const std::vector<AlineaCycle>& cycles() const { return cycles_; }
 
  private:
   double cycle_for(double rate) const;
@@ -52,6 +60,7 @@ class Alinea {
   double rate_ = 0.0, cycle_ = 0.0;
   double cycle_start_s_ = 0.0, elapsed_s_ = 0.0;
   double occ_sum_ = 0.0, occ_time_ = 0.0, last_occ_ = 0.0;
+  std::vector<AlineaCycle> cycles_;
 };
 
 }  // namespace fastsim::control

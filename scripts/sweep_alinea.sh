@@ -40,7 +40,7 @@ for det in "3 60" "4 50" "4 100" "4 150" "5 50"; do
   done
 done
 # Finer targets where the coarse grid peaks (edge 4 at 100 m).
-for target in 5 5.5 6.5 7 7.5; do
+for target in 4.5 5 5.5 6.5 7; do
   for gain in 50 100 200; do
     row "detectors edge 4 at 100 m, target $target %, gain $gain" --controller alinea \
       --alinea-detector-edge 4 --alinea-detector-pos 100 --alinea-target "$target" --alinea-gain "$gain"

@@ -31,14 +31,19 @@ LoopReading read_induction_loop(const World& w, const InductionLoop& loop) {
     const double f1 = w.pos_m[i], len = w.length_m[i];
     // Where the front was at the start of the step (a lane change moves a vehicle sideways, at once).
     const double f0 = w.changed_lane[i] ? f1 : f1 - w.speed_mps[i] * dt;
-    if (f0 < x && f1 >= x) ++r.entered;
-    // The point is covered while the front is within [x, x + len).
-    if (f1 <= f0) {
-      if (f1 >= x && f1 < x + len) covered_s += dt;
-    } else {
-      const double inside = std::min(f1, x + len) - std::max(f0, x);
-      if (inside > 0.0) covered_s += inside / (f1 - f0) * dt;
+    const bool entered = f0 < x && f1 >= x;
+    if (entered) ++r.entered;
+    // Within the step the vehicle moves at its new speed (SUMO's Euler passingTime): times from its start.
+    const double entry_s = entered ? (x - f0) / (f1 - f0) * dt : 0.0;
+    if (f1 >= x && f1 - len <= x) {
+      covered_s += dt - entry_s;  // still on the point at the end of the step
+    } else if (entered && f1 - len > x) {
+      covered_s += std::min(dt, (x + len - f0) / (f1 - f0) * dt) - entry_s;  // crossed it within the step
     }
+    // A vehicle that entered in an earlier step and left during this one adds nothing: SUMO 1.15's
+    // getLastStepOccupancy counts a vehicle that has left only if it also entered during the step
+    // (MSInductLoop::getOccupancy collects left vehicles by entry time). At 20 m/s a 5 m vehicle covers
+    // the point for 0.25 s, and this drops about an eighth of the free-flow occupancy, in SUMO as here.
   }
   r.occupancy_pct = 100.0 * std::min(covered_s, dt) / dt;
   return r;

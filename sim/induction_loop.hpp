@@ -1,7 +1,9 @@
 // An induction loop (SUMO's E1 detector) at a point of a lane. Read after each step: the share of the
 // step during which a vehicle covered the point (occupancy, %; SUMO's getLastStepOccupancy) and the
 // vehicles whose front crossed it. Within a step a vehicle moves at its new speed (the Euler update),
-// so the covered time follows from its positions at the start and the end of the step.
+// so the covered time follows from its positions at the start and the end of the step. The occupancy
+// is SUMO's, quirk included: a vehicle that entered in an earlier step adds nothing to the step in
+// which it leaves (induction_loop.cpp).
 #pragma once
 #include <string>
 

@@ -35,6 +35,14 @@ std::string tensor_trace_path(const CaseSpec& c, const std::string& simulator) {
   return c.rou_file + "." + simulator + ".tensors.json";
 }
 
+void write_alinea_trace(const CaseSpec& c, const std::string& simulator, const control::Alinea& alinea) {
+  AtomicFile f(c.rou_file + "." + simulator + ".alinea.csv");
+  f.stream() << "cycle_end_s,occupancy_pct,rate_vph,next_cycle_s\n";
+  for (const control::AlineaCycle& k : alinea.cycles())
+    f.stream() << k.end_s << ',' << k.occupancy_pct << ',' << k.rate_vph << ',' << k.next_cycle_s << '\n';
+  f.commit();
+}
+
 void write_case_spec(const std::string& path, const CaseSpec& c) {
   write_json(path, {{"map", c.map},
                     {"maps_dir", c.maps_dir},

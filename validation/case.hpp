@@ -63,6 +63,10 @@ struct CaseResult {
 // Where a side ("fastsim" or "sumo") writes the tensors of a case's first decisions.
 std::string tensor_trace_path(const CaseSpec& c, const std::string& simulator);
 
+// ALINEA's cycles (end time, measured occupancy, next rate and cycle) as CSV beside the case's routes
+// (cases/*.fastsim.alinea.csv and *.sumo.alinea.csv), to compare the loop in both simulators.
+void write_alinea_trace(const CaseSpec& c, const std::string& simulator, const control::Alinea& alinea);
+
 void write_case_spec(const std::string& path, const CaseSpec& c);
 CaseSpec read_case_spec(const std::string& path);
 void write_case_result(const std::string& path, const CaseResult& r);  // atomic

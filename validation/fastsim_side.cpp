@@ -92,6 +92,7 @@ CaseResult run_fastsim_case(const CaseSpec& c, const Map& map, const RouteTable&
   }
   CaseResult r;
   fill_result(r, w, obs, wall);
+  if (meter) write_alinea_trace(c, "fastsim", meter->alinea());
   return r;
 }
 

@@ -287,6 +287,7 @@ CaseResult run_sumo_case(const CaseSpec& c, const Map& map, const std::vector<Tr
   }
   libsumo::Simulation::close();
   if (driver) driver->finish();
+  if (alinea) write_alinea_trace(c, "sumo", *alinea);
   r.bottlenecks = obs.take();
   return r;
 }

@@ -47,4 +47,23 @@ gain_fastsim, gain_sumo = float(row[5]), float(row[8])
 print("gain of a 20 s / 100 s light: fastsim %+.1f, SUMO %+.1f" % (gain_fastsim, gain_sumo))
 sys.exit(0 if gain_fastsim < -5 and gain_sumo < -5 else 1)
 PY
+# Detectors in both: a fixed-rate meter (1800 veh/h) at 3000 veh/h keeps the merges flowing, and the
+# occupancy ALINEA reads from the loops on edge 4 (cases/*.alinea.csv, per cycle) must agree. Reading
+# the time a vehicle covers the loop in full reads ~12 % more than SUMO's getLastStepOccupancy (5.7 vs
+# 5.1 %), so a 6 % tolerance catches that rule; the rest is the two simulators' different dawdling draws.
+"$bin" --map lane_drop --demand 3000 --episodes 1 --duration 600 --out "$out/occupancy" --no-plots \
+  --controller alinea --alinea-gain 0 --alinea-initial-rate 1800 >/dev/null
+rc=$?
+if [ $rc -ne 0 ] && [ $rc -ne 3 ]; then echo "FAIL: occupancy: exit status $rc"; fail=1; fi
+/usr/bin/env python3 - "$out/occupancy/cases/lane_drop_alinea_3000_ep0.rou.xml" <<'PY' || { echo "FAIL: occupancy: the loops read differently"; fail=1; }
+import csv, sys
+kOccupancyRelTol = 0.06
+mean = {}
+for sim in ("fastsim", "sumo"):
+    rows = [float(r["occupancy_pct"]) for r in csv.DictReader(open(sys.argv[1] + "." + sim + ".alinea.csv"))
+            if float(r["cycle_end_s"]) > 60]  # after the first platoons reached the loops
+    mean[sim] = sum(rows) / len(rows)
+print("loop occupancy under a fixed meter: fastsim %.2f %%, SUMO %.2f %%" % (mean["fastsim"], mean["sumo"]))
+sys.exit(0 if abs(mean["fastsim"] - mean["sumo"]) <= kOccupancyRelTol * mean["sumo"] else 1)
+PY
 exit $fail

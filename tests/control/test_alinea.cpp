@@ -89,7 +89,7 @@ TEST_CASE("ALINEA: bad parameters are named", "[unit][alinea]") {
   CHECK(*alinea_params_problem(hand_params()) == '\0');
 }
 
-TEST_CASE("induction loop: a vehicle covers the point for length / speed", "[unit][alinea]") {
+TEST_CASE("induction loop: occupancy as SUMO 1.15's getLastStepOccupancy reads it", "[unit][alinea]") {
   auto w = test::empty_world("lane_drop", test::idm_config());
   const InductionLoop loop = make_induction_loop(w->net, "5_0", 50.0, 1.0, "test");
   const int route = test::route_index(*w, "through");
@@ -106,11 +106,28 @@ TEST_CASE("induction loop: a vehicle covers the point for length / speed", "[uni
   step(*w);
   const LoopReading r2 = read_induction_loop(*w, loop);
   CHECK(r2.entered == 0);
-  // Over both steps the point was covered for the vehicle's 5 m at its speeds.
-  const double v2 = w->speed_mps[i];
-  CHECK(r2.occupancy_pct == Approx(100.0 * std::max(0.0, 55.0 - (w->pos_m[i] - v2)) / v2));
+  // Its back left the point during this step (it was at ~57 m), but it entered in the step before: SUMO
+  // counts a vehicle that has left only in the step it entered (MSInductLoop::getOccupancy), so its
+  // remaining ~0.3 s on the point are not in this step's occupancy.
+  CHECK(w->pos_m[i] - 5.0 > 50.0);
+  CHECK(r2.occupancy_pct == 0.0);
   CHECK_THROWS_AS(make_induction_loop(w->net, "5_0", 150.0, 1.0, "test"), InputError);
   CHECK_THROWS_AS(make_induction_loop(w->net, "nope", 10.0, 1.0, "test"), InputError);
+}
+
+TEST_CASE("induction loop: a vehicle crossing within one step covers the point for length / speed", "[unit][alinea]") {
+  auto w = test::empty_world("lane_drop", test::idm_config());
+  const InductionLoop loop = make_induction_loop(w->net, "5_0", 50.0, 1.0, "test");
+  // Front at 35 m, 22 m/s: during the step its front and then its back pass 50 m (front at ~57 m).
+  w->spawn_vehicle(test::route_index(*w, "through"), VehicleKind::Human, test::lane_index(*w, "5_0"), 35.0, 22.0);
+  step(*w);
+  const int i = w->lane_vehicles[test::lane_index(*w, "5_0")].front();
+  const double v = w->speed_mps[i], f1 = w->pos_m[i], f0 = f1 - v;
+  REQUIRE(f0 < 50.0);
+  REQUIRE(f1 - 5.0 > 50.0);  // entered and left within the step
+  const LoopReading r = read_induction_loop(*w, loop);
+  CHECK(r.entered == 1);
+  CHECK(r.occupancy_pct == Approx(100.0 * 5.0 / v));  // a 5 m vehicle at v: 5 / v of the 1 s step
 }
 
 TEST_CASE("ALINEA meter: the lane drop's light shows the law's signal on all four links", "[sim][alinea]") {
