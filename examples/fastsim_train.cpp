@@ -114,7 +114,9 @@ int main(int argc, char** argv) {
   app.add_option("--collapse-guard", guard,
                  "on: stop when the training episodes' throughput stays below no control on the same episodes "
                  "by more than --collapse-margin for --collapse-patience rounds of episodes (PPO rounds only: not "
-                 "armed while imitating a --teacher); off: never")
+                 "armed while imitating a --teacher); policy.bin then holds the last checkpoint within the margin, or, "
+                 "after --teacher-select-episodes, the better of it and the best student judged greedily on the "
+                 "selection episodes; off: never")
       ->check(CLI::IsMember({"on", "off"}))
       ->capture_default_str();
   app.add_option("--collapse-margin", c.collapse.margin_pct, "Collapse guard margin, throughput points")

@@ -24,7 +24,6 @@ constexpr double kNoCap = std::numeric_limits<double>::infinity();
 struct SimConfig {
   double step_length_s = 1.0;                       // 1, 0.5, 0.25 or 0.1
   double zipper_visibility_m = 100.0;               // SUMO's visibility on zipper links
-  double lane_change_request_s = 5.0;               // default duration of a lane-change command
   // Of every vehicle type. Krauss: SUMO's default and the paper's human drivers; under it the
   // bottlenecks show the congestion (capacity drop) the controllers relieve.
   CarFollowModel car_follow = CarFollowModel::Krauss;

@@ -84,7 +84,6 @@ Trainer::Trainer(const Map& map, const RouteTable& routes, TrainConfig cfg, std:
           cfg_.envs),
       shuffle_rng_(cfg_.seed, 0x5EED),
       obs_(cfg_.envs, venv_.C(), venv_.N()),
-      next_obs_(cfg_.envs, venv_.C(), venv_.N()),
       final_obs_(cfg_.envs, venv_.C(), venv_.N()) {
   if (!cfg_.teacher.rule.name.empty())  // before anything is written: an unknown edge is an InputError
     for (int b = 0; b < cfg_.envs; ++b) teachers_.push_back(make_av_rule(map, cfg_.teacher.rule));
@@ -301,13 +300,7 @@ void Trainer::check_collapse(const IterationLog& log) {
                 "policy %.1f %%, NC %.1f %%)",
                 iteration_, bad_rounds_, cfg_.collapse.margin_pct, log.episode_throughput_pct,
                 log.nc_throughput_pct);
-  collapse_message_ = buf;
-  if (good_iteration_ >= 0)
-    collapse_message_ += "; the last good checkpoint is " + good_checkpoint_path() + " (iteration " +
-                         std::to_string(good_iteration_) + ") and " + policy_path() + " now holds its policy";
-  else
-    collapse_message_ += "; no checkpoint was within the margin, so no policy was written";
-  collapse_message_ += " (--collapse-guard off trains on regardless)";
+  collapse_message_ = buf;  // finish_collapsed() adds which policy is kept
 }
 
 void Trainer::update(IterationLog& log) {
@@ -439,10 +432,8 @@ RunOutcome Trainer::run(const std::function<void(const IterationLog&)>& progress
     }
     if (progress) progress(log);
     if (!collapse_message_.empty()) {
-      if (good_iteration_ >= 0) {
-        const nn::Checkpoint good = nn::load_checkpoint(good_checkpoint_path());
-        save_policy(good.params.data(), good.params.size(), good_iteration_);
-      }
+      finish_collapsed();
+      collapse_message_ += " (--collapse-guard off trains on regardless)";
       return RunOutcome::Collapsed;
     }
     if (stop && stop->load()) {

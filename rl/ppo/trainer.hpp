@@ -6,6 +6,7 @@
 #include <atomic>
 #include <cmath>
 #include <functional>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -74,6 +75,11 @@ class Trainer {
   bool selecting_student() const;
   void select_student();
   void write_selection_csv() const;
+  // Greedy on the selection episodes: each rate's throughput gain over no control (points), appended to
+  // `row` when given, and their mean.
+  double greedy_gain_pts(const float* params, std::ostringstream* row);
+  // After the collapse guard fired: which policy (if any) policy.bin gets, said in collapse_message_.
+  void finish_collapsed();
 
   const Map& map_;
   const RouteTable& routes_;
@@ -101,7 +107,7 @@ class Trainer {
   std::vector<std::string> selection_rows_;
 
   // rollout storage, [T x B] samples
-  BatchBuffers obs_, next_obs_, final_obs_;
+  BatchBuffers obs_, final_obs_;
   std::vector<float> s_state_mask_, s_features_, s_av_mask_, s_obs_mask_, s_action_mask_;
   std::vector<int32_t> s_av_row_, s_actions_;
   std::vector<double> s_logp_av_;  // [T x B x N] each slot's log-probability when sampled

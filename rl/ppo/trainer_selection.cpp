@@ -1,6 +1,8 @@
 // Student selection (TeacherConfig::select_episodes): DAgger's relabelled students are evaluated
 // greedily on training episodes next to no control, and the imitation ends with the best of them.
+#include <cstdio>
 #include <sstream>
+#include <vector>
 
 #include "rl/nn/checkpoint.hpp"
 #include "rl/ppo/evaluate.hpp"
@@ -17,7 +19,7 @@ bool Trainer::selecting_student() const {
   return iteration_ % cfg_.checkpoint_every == 0 || iteration_ == t.total();
 }
 
-void Trainer::select_student() {
+double Trainer::greedy_gain_pts(const float* params, std::ostringstream* row) {
   EnvConfig e = cfg_.env;
   e.episodes.seed = cfg_.seed;
   const std::vector<double>& rates = map_.scenario.demand_levels_vph;
@@ -26,16 +28,21 @@ void Trainer::select_student() {
     for (double r : rates)
       select_nc_pct_.push_back(evaluate(map_, routes_, e, r, k, PolicyRef{}, {}, nullptr, EpisodeSplit::Train)
                                    .metrics.throughput_pct);
-  const PolicyRef student{&model_, params_.data(), false};
-  std::ostringstream row;
-  row << iteration_;
+  const PolicyRef policy{&model_, params, false};
   double gain = 0.0;
   for (size_t i = 0; i < rates.size(); ++i) {
-    const double tp = evaluate(map_, routes_, e, rates[i], k, student, {}, nullptr, EpisodeSplit::Train)
+    const double tp = evaluate(map_, routes_, e, rates[i], k, policy, {}, nullptr, EpisodeSplit::Train)
                           .metrics.throughput_pct;
-    row << ',' << tp - select_nc_pct_[i];
+    if (row) *row << ',' << tp - select_nc_pct_[i];
     gain += (tp - select_nc_pct_[i]) / static_cast<double>(rates.size());
   }
+  return gain;
+}
+
+void Trainer::select_student() {
+  std::ostringstream row;
+  row << iteration_;
+  const double gain = greedy_gain_pts(params_.data(), &row);
   const bool best = best_student_iteration_ < 0 || gain > best_student_gain_pts_;
   row << ',' << gain << ',' << (best ? 1 : 0);
   selection_rows_.push_back(row.str());
@@ -49,6 +56,57 @@ void Trainer::select_student() {
   if (iteration_ == cfg_.teacher.total() && best_student_iteration_ != iteration_) {
     const nn::Checkpoint c = nn::load_checkpoint(best_student_path());
     params_.assign(c.params.begin(), c.params.end());
+  }
+}
+
+void Trainer::finish_collapsed() {
+  std::vector<float> good;  // the last checkpoint whose round of (sampled) episodes was within the margin
+  if (good_iteration_ >= 0) {
+    const nn::Checkpoint c = nn::load_checkpoint(good_checkpoint_path());
+    good.assign(c.params.begin(), c.params.end());
+  }
+  char buf[512];
+  if (best_student_iteration_ < 0) {  // no selection ran: the good checkpoint, judged by its round
+    if (good.empty()) {
+      collapse_message_ += "; no checkpoint was within the margin, so no policy was written";
+    } else {
+      save_policy(good.data(), good.size(), good_iteration_);
+      collapse_message_ += "; the last good checkpoint is " + good_checkpoint_path() + " (iteration " +
+                           std::to_string(good_iteration_) + ") and " + policy_path() + " now holds its policy";
+    }
+    return;
+  }
+  // A selection ran: judge the good checkpoint greedily on the same episodes as the students (a round of
+  // sampled episodes near no control can hide a greedy policy that stops half its AVs) and keep the
+  // better of the two, if it is within the margin.
+  const double good_gain = good.empty() ? -1e300 : greedy_gain_pts(good.data(), nullptr);
+  const bool student = best_student_gain_pts_ >= good_gain;
+  const double gain = student ? best_student_gain_pts_ : good_gain;
+  if (gain < -cfg_.collapse.margin_pct) {
+    std::snprintf(buf, sizeof buf,
+                  "; neither the imitation's best student (iteration %d, %+.1f points over no control greedily on "
+                  "the selection episodes) nor a good checkpoint is within the margin, so no policy was written",
+                  best_student_iteration_, best_student_gain_pts_);
+    collapse_message_ += buf;
+    return;
+  }
+  if (student) {
+    const nn::Checkpoint c = nn::load_checkpoint(best_student_path());
+    save_policy(c.params.data(), c.params.size(), best_student_iteration_);
+    std::snprintf(buf, sizeof buf, "; %s now holds the imitation's best student (iteration %d, %+.1f points over no "
+                  "control greedily on the selection episodes", policy_path().c_str(), best_student_iteration_, gain);
+    collapse_message_ += buf;
+    if (!good.empty()) {
+      std::snprintf(buf, sizeof buf, "; the last good checkpoint, iteration %d, %+.1f", good_iteration_, good_gain);
+      collapse_message_ += buf;
+    }
+    collapse_message_ += ")";
+  } else {
+    save_policy(good.data(), good.size(), good_iteration_);
+    std::snprintf(buf, sizeof buf, "; %s now holds the last good checkpoint (iteration %d, %+.1f points over no control "
+                  "greedily on the selection episodes; the best student %+.1f)", policy_path().c_str(), good_iteration_,
+                  gain, best_student_gain_pts_);
+    collapse_message_ += buf;
   }
 }
 

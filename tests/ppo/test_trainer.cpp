@@ -334,6 +334,52 @@ TEST_CASE("a teacher drives, then labels the student's states, then PPO runs; ru
   CHECK(std::memcmp(resumed.params().data(), straight.params().data(), straight.params().size() * sizeof(float)) == 0);
 }
 
+TEST_CASE("a collapse after a selected imitation keeps the best student, judged greedily, or no policy",
+          "[scenario][ppo]") {
+  const test::LoadedMap& m = test::loaded_map("lane_drop");
+  TrainConfig c = guard_config(0.001, 0.8);
+  c.iterations = 6;
+  c.teacher.rule.name = "av-hold";
+  c.teacher.iterations = 2;
+  c.teacher.relabel_iterations = 2;
+  c.teacher.select_episodes = 1;
+  c.teacher.rule.hold.hold_edge = "3";
+  c.teacher.rule.hold.density_edge = "3";
+  SECTION("a teacher that never holds: its student drives; a PPO step to a uniform policy blocks the road") {
+    c.teacher.rule.hold.on = c.teacher.rule.hold.off = 1.0;  // no density reaches 1: nobody stops
+    c.init_full_speed_prob = TrainConfig{}.init_full_speed_prob;  // and the first policy drives
+    const std::string dir = fresh_dir("collapse_student");
+    c.iterations = 4;  // the imitation only, its student chosen at its end
+    {
+      Trainer t(m.map, m.routes, c, dir, false);
+      REQUIRE(t.run(nullptr) == RunOutcome::Done);
+    }
+    // PPO then drives the policy to uniform (a third of the AVs stop): a huge entropy bonus, big steps, no KL stop.
+    c.iterations = 8;
+    c.ppo.entropy_coef = 100.0;
+    c.adam.lr = 0.05;
+    c.target_kl = 0.0;
+    Trainer t(m.map, m.routes, c, dir, true);
+    REQUIRE(t.run(nullptr) == RunOutcome::Collapsed);
+    REQUIRE(t.best_student_iteration() == 4);
+    CHECK(t.best_student_gain_pts() > -5.0);
+    CHECK_THAT(t.collapse_message(), Catch::Contains("best student (iteration 4"));
+    const nn::Checkpoint student = nn::load_checkpoint(dir + "/student-best.bin");
+    const nn::Checkpoint policy = nn::load_checkpoint(dir + "/policy.bin");
+    REQUIRE(student.params.size() == policy.params.size());
+    CHECK(std::memcmp(student.params.data(), policy.params.data(), policy.params.size() * sizeof(float)) == 0);
+  }
+  SECTION("a teacher that blocks the road: its student is below the margin, so no policy") {
+    c.teacher.rule.hold.on = c.teacher.rule.hold.off = 0.0;  // every AV on edge 3 stops
+    const std::string dir = fresh_dir("collapse_no_student");
+    Trainer t(m.map, m.routes, c, dir, false);
+    REQUIRE(t.run(nullptr) == RunOutcome::Collapsed);
+    CHECK(t.best_student_gain_pts() < -5.0);
+    CHECK_THAT(t.collapse_message(), Catch::Contains("no policy was written"));
+    CHECK_FALSE(std::filesystem::exists(dir + "/policy.bin"));
+  }
+}
+
 TEST_CASE("student selection: the imitation ends with the best relabelled student; resume keeps the choice",
           "[scenario][ppo][determinism]") {
   const test::LoadedMap& m = test::loaded_map("lane_drop");
