@@ -59,6 +59,7 @@ void write_case_spec(const std::string& path, const CaseSpec& c) {
                     {"conservative_avs", c.conservative_avs},
                     {"trace_decisions", c.trace_decisions},
                     {"sigma", c.sigma},
+                    {"trajectories", c.trajectories},
                     {"alinea",
                      {{"gain_vph", c.alinea.gain_vph},
                       {"target_occupancy_pct", c.alinea.target_occupancy_pct},
@@ -96,6 +97,7 @@ CaseSpec read_case_spec(const std::string& path) {
     c.conservative_avs = j.at("conservative_avs");
     c.trace_decisions = j.at("trace_decisions");
     c.sigma = j.at("sigma");
+    c.trajectories = j.at("trajectories");
     const json& a = j.at("alinea");
     c.alinea.gain_vph = a.at("gain_vph");
     c.alinea.target_occupancy_pct = a.at("target_occupancy_pct");

@@ -35,6 +35,9 @@ struct CaseSpec {
   bool conservative_avs = false;
   int trace_decisions = 0;  // policy: both sides write their first decisions' state tensors (tensor_trace_path)
   double sigma = -1.0;      // Krauss dawdling of every type in both simulators; < 0: the types' own
+  // Both sides write their trajectories as FCD (cases/*.fastsim.fcd.xml, *.sumo.fcd.xml) and SUMO its
+  // link approaches (*.sumo.links.xml: every vehicle's announced arrival and leave per junction link).
+  bool trajectories = false;
   control::AlineaParams alinea;
   std::string alinea_detector_edge;  // empty: the map's
   double alinea_detector_pos_m = -1.0;

@@ -8,6 +8,7 @@
 #include "rl/ppo/policy.hpp"
 #include "rl/vec_env.hpp"
 #include "sim/episode.hpp"
+#include "sim/fcd_writer.hpp"
 #include "sim/step.hpp"
 #include "sim/vehicle_type.hpp"
 #include "validation/policy_case.hpp"
@@ -82,10 +83,14 @@ CaseResult run_fastsim_case(const CaseSpec& c, const Map& map, const RouteTable&
     meter = std::make_unique<control::AlineaMeter>(map, c.alinea, c.step_length_s, c.alinea_detector_edge,
                                                    c.alinea_detector_pos_m);
   double wall = 0.0;
+  std::unique_ptr<FcdWriter> fcd;
+  if (c.trajectories) fcd = std::make_unique<FcdWriter>(c.rou_file + ".fastsim.fcd.xml");
   while (w.time_s < c.duration_s - 1e-9) {
     if (meter) meter->before_step(w);
     const auto t0 = std::chrono::steady_clock::now();
+    const double t_step = w.time_s;
     step(w);
+    if (fcd) fcd->write_step(w, t_step);
     if (meter) meter->after_step(w);
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     observe(obs, map, w);
@@ -93,6 +98,7 @@ CaseResult run_fastsim_case(const CaseSpec& c, const Map& map, const RouteTable&
   CaseResult r;
   fill_result(r, w, obs, wall);
   if (meter) write_alinea_trace(c, "fastsim", meter->alinea());
+  if (fcd) fcd->finish();
   return r;
 }
 

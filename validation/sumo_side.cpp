@@ -238,6 +238,8 @@ CaseResult run_sumo_case(const CaseSpec& c, const Map& map, const std::vector<Tr
                                 "0", "--xml-validation", "never", "--no-step-log", "true", "--no-warnings", std::getenv("FASTSIM_SUMO_WARNINGS") ? "false" : "true",
                                 "--duration-log.disable", "true"};
     args.insert(args.end(), extra.begin(), extra.end());
+    if (c.trajectories)
+      args.insert(args.end(), {"--fcd-output", c.rou_file + ".sumo.fcd.xml", "--link-output", c.rou_file + ".sumo.links.xml"});
     libsumo::Simulation::start(args);
   } catch (const std::exception& e) {
     throw InputError(c.rou_file + ": SUMO refused the case: " + e.what());

@@ -55,6 +55,7 @@ struct Options {
   std::string checkpoint;  // controller "policy"
   int trace_decisions = 0;
   double sigma = -1.0;
+  bool trajectories = false;
   std::string worker_case;  // hidden: run one SUMO case (in a child process)
 };
 
@@ -228,6 +229,10 @@ int main(int argc, char** argv) {
                  "Krauss dawdling of every vehicle type in both simulators (default: the types' own, 0.5); 0 makes\n"
                  "the drivers deterministic, for scenes compared step by step")
       ->check(CLI::Range(0.0, 1.0));
+  app.add_flag("--trajectories", o.trajectories,
+               "Keep the trajectories from both simulators (cases/*.fastsim.fcd.xml and *.sumo.fcd.xml, SUMO's FCD\n"
+               "format; fastsim's of the no-control and ALINEA cases) and SUMO's link approaches (*.sumo.links.xml: each vehicle's announced arrival\n"
+               "and leave times and speeds per junction link and step), to find where the two first differ");
   app.add_option("--sumo-case", o.worker_case, "(internal) run one SUMO case file in this process")->group("");
 
   return run_cli(app, argc, argv, [&]() -> int {
@@ -317,6 +322,7 @@ int main(int argc, char** argv) {
             j.spec.conservative_avs = conservative_avs;
             j.spec.trace_decisions = o.trace_decisions;
             j.spec.sigma = o.sigma;
+            j.spec.trajectories = o.trajectories;
             j.spec.alinea = o.alinea.params;
             j.spec.alinea_detector_edge = o.alinea.detector_edge;
             j.spec.alinea_detector_pos_m = o.alinea.detector_pos_m;

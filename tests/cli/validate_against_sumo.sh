@@ -66,4 +66,12 @@ for sim in ("fastsim", "sumo"):
 print("loop occupancy under a fixed meter: fastsim %.2f %%, SUMO %.2f %%" % (mean["fastsim"], mean["sumo"]))
 sys.exit(0 if abs(mean["fastsim"] - mean["sumo"]) <= kOccupancyRelTol * mean["sumo"] else 1)
 PY
+# Trajectories from both sides and SUMO's link approaches, for comparing a case step by step.
+"$bin" --map three_way --demand 1000 --episodes 1 --duration 120 --sigma 0 --trajectories --out "$out/traj" --no-plots >/dev/null
+rc=$?
+if [ $rc -ne 0 ] && [ $rc -ne 3 ]; then echo "FAIL: trajectories: exit status $rc"; fail=1; fi
+for f in fastsim.fcd.xml sumo.fcd.xml sumo.links.xml; do
+  grep -q "<timestep" "$out/traj/cases/three_way_1000_ep0.rou.xml.$f" || { echo "FAIL: trajectories: $f"; fail=1; }
+done
+grep -q "<approaching" "$out/traj/cases/three_way_1000_ep0.rou.xml.sumo.links.xml" || { echo "FAIL: no link approaches"; fail=1; }
 exit $fail
