@@ -132,6 +132,16 @@ TrainConfig guard_config(double full_speed_prob, double av_share) {
   return c;
 }
 
+// DAgger of the hold rule on edge 3, the students evaluated on one training episode per rate.
+void select_hold_students(TrainConfig& c, int relabel_iterations) {
+  c.teacher.rule.name = "av-hold";
+  c.teacher.iterations = 2;
+  c.teacher.relabel_iterations = relabel_iterations;
+  c.teacher.select_episodes = 1;
+  c.teacher.rule.hold.hold_edge = "3";
+  c.teacher.rule.hold.density_edge = "3";
+}
+
 }  // namespace
 
 TEST_CASE("the collapse guard stops a policy that blocks the road, not one that drives", "[scenario][ppo]") {
@@ -339,12 +349,7 @@ TEST_CASE("a collapse after a selected imitation keeps the best student, judged 
   const test::LoadedMap& m = test::loaded_map("lane_drop");
   TrainConfig c = guard_config(0.001, 0.8);
   c.iterations = 6;
-  c.teacher.rule.name = "av-hold";
-  c.teacher.iterations = 2;
-  c.teacher.relabel_iterations = 2;
-  c.teacher.select_episodes = 1;
-  c.teacher.rule.hold.hold_edge = "3";
-  c.teacher.rule.hold.density_edge = "3";
+  select_hold_students(c, 2);
   SECTION("a teacher that never holds: its student drives; a PPO step to a uniform policy blocks the road") {
     c.teacher.rule.hold.on = c.teacher.rule.hold.off = 1.0;  // no density reaches 1: nobody stops
     c.init_full_speed_prob = TrainConfig{}.init_full_speed_prob;  // and the first policy drives
@@ -387,12 +392,7 @@ TEST_CASE("student selection: the imitation ends with the best relabelled studen
   c.env.episodes.duration_s = 60.0;
   c.steps = 30;
   c.iterations = 6;
-  c.teacher.rule.name = "av-hold";
-  c.teacher.iterations = 2;
-  c.teacher.relabel_iterations = 4;
-  c.teacher.select_episodes = 1;
-  c.teacher.rule.hold.hold_edge = "3";
-  c.teacher.rule.hold.density_edge = "3";
+  select_hold_students(c, 4);
   const std::string a = fresh_dir("select_straight"), b = fresh_dir("select_resumed");
   Trainer straight(m.map, m.routes, c, a, false);
   straight.run(nullptr);
