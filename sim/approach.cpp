@@ -26,6 +26,27 @@ double minimal_arrival_time_s(double dist, double v, double arrival_speed, doubl
   return -(v - std::sqrt(std::max(0.0, v * v + 2.0 * a * dist))) / a;
 }
 
+double foe_arrival_braking_s(double arrival_s, double foe_decel, double foe_arrival_s, double impatience,
+                             double foe_dist_m, double dt, double* speed_braking) {
+  constexpr double kBrakingArrivalDelay_s = 30.0;  // SUMO: a foe that can stop arrives 30 s later
+  // Both enter the junction in the same step: no braking helps.
+  if (std::floor(arrival_s / dt + 1e-9) == std::floor(foe_arrival_s / dt + 1e-9)) return foe_arrival_s;
+  const double arrival = std::ceil(arrival_s / dt - 1e-9) * dt;  // the ego's actual arrival is on a step
+  const double m = foe_decel * impatience;                        // the braking the ego counts on
+  const double span = foe_arrival_s - arrival;
+  const double d = span * m, a = span * d / 2.0;
+  const double v = foe_dist_m / (foe_arrival_s + dt);  // the foe's mean speed to the link
+  const double dist2 = foe_dist_m - v * arrival;       // where it is when the ego arrives
+  const double disc = 4.0 * (v - d) * (v - d) - 8.0 * m * a;
+  if (0.5 * v * v / m <= dist2 || disc < 0.0) {  // (disc < 0: SUMO's NaN; it can stop then)
+    *speed_braking = 0.0;
+    return foe_arrival_s + kBrakingArrivalDelay_s;
+  }
+  const double x = (std::sqrt(disc) * -0.5 - d + v) / m;  // how much later it arrives braking
+  *speed_braking = v - (span + x) * m;
+  return to_ms(foe_arrival_s + x);
+}
+
 void announce_approach(World& w, int self, double v_link, double link_cap) {
   const VehicleType& t = w.type_of(self);
   const Link& lk = w.net.links[w.approach_link[self]];

@@ -21,6 +21,14 @@ inline bool unsafe_merge(double leader_speed, double follower_speed, double lead
   return leader_speed * leader_speed / leader_decel <= follower_speed * follower_speed / follower_decel;
 }
 
+// SUMO's MSLink::computeFoeArrivalTimeBraking, in times relative to now (s): when an impatient ego
+// (impatience > 0) arrives at `arrival_s`, before foe f's announced arrival, it counts on the foe braking
+// with decel x impatience only. Returns the foe's arrival then; *speed_braking becomes its arrival speed
+// (0, and 30 s later, if that gentle braking stops it before the link). With a small impatience the foe
+// barely slows: a waiting minor vehicle then sees it arrive at nearly full speed.
+double foe_arrival_braking_s(double arrival_s, double foe_decel, double foe_arrival_s, double impatience,
+                             double foe_dist_m, double dt, double* speed_braking);
+
 // SUMO's blockedByFoe: whether foe f's announced window conflicts with self's, given the junction's
 // look-ahead (1 s at priority links, 4 s at zipper links); following or leading a foe only conflicts
 // when both enter the same lane (then within the look-ahead or at speeds that could not be braked for).
@@ -28,23 +36,24 @@ inline bool unsafe_merge(double leader_speed, double follower_speed, double lead
 // Inline: the zipper and priority decisions call it for every foe in sight.
 inline bool approach_windows_conflict(const World& w, int self, int f, double lookahead_s, bool same_target,
                                       double impatience = 0.0) {
-  constexpr double kBrakingArrivalDelay_s = 30.0;  // SUMO: arrivalTimeBraking of a foe that can stop
   const VehicleType &t = w.type_of(self), &ft = w.type_of(f);
   const double t_ego = w.approach_arrival_s[self], ego_leave = w.approach_leave_s[self];
   const double foe_leave = w.approach_leave_s[f];
   double t_foe = w.approach_arrival_s[f];
-  // An impatient driver counts on a foe that can still stop to brake for it (SUMO: a foe that can stop
-  // arrives 30 s later when braking).
+  // The foe's arrival speed if it brakes (SUMO's arrivalSpeedBraking: 0 when it can stop before the link).
+  double foe_speed_braking = w.approach_can_stop[f] ? 0.0 : w.approach_arrival_speed_mps[f];
+  // An impatient driver counts on the foe braking gently for it.
   if (impatience > 0.0 && t_ego < t_foe)
-    t_foe = (1.0 - impatience) * t_foe + impatience * (w.approach_can_stop[f] ? t_foe + kBrakingArrivalDelay_s : t_foe);
+    t_foe = (1.0 - impatience) * t_foe +
+            impatience * foe_arrival_braking_s(t_ego, ft.decel_mps2, t_foe, impatience, w.approach_dist_m[f],
+                                               w.cfg.step_length_s, &foe_speed_braking);
   if (foe_leave < t_ego)  // we would follow it
     return same_target && (t_ego - foe_leave < lookahead_s ||
                            unsafe_merge(w.approach_leave_speed_mps[f], w.approach_arrival_speed_mps[self],
                                         ft.decel_mps2, t.decel_mps2));
   if (t_foe > ego_leave + lookahead_s)  // we would lead: unsafe only if it could not stop behind us
     return same_target &&
-           unsafe_merge(w.approach_leave_speed_mps[self],
-                        w.approach_can_stop[f] ? 0.0 : w.approach_arrival_speed_mps[f], t.decel_mps2, ft.decel_mps2);
+           unsafe_merge(w.approach_leave_speed_mps[self], foe_speed_braking, t.decel_mps2, ft.decel_mps2);
   return true;  // the windows overlap
 }
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <string>
 
+#include "sim/approach.hpp"
 #include "sim/episode.hpp"
 #include "sim/metrics.hpp"
 #include "sim/priority.hpp"
@@ -135,11 +136,11 @@ TEST_CASE("a main-road left turn waits inside the junction for oncoming traffic 
   CHECK(w->trips.exit_s[left_trip] > 0.0);  // and turned once the stream had passed
 }
 
-TEST_CASE("Krauss never has two vehicles inside crossing conflict lanes, zero collisions, no deadlock",
+TEST_CASE("Krauss rarely has two vehicles inside crossing conflict lanes (no more than SUMO), zero collisions, no deadlock",
           "[property][priority]") {
   // Conflict lanes: the last internal lane of each link (the second part of a split left turn). A
   // yielding link and a link it yields to, ending on different lanes, cross: their conflict lanes are
-  // never occupied at once (merging links follow each other onto one lane, checked by the overlap
+  // (nearly) never occupied at once (merging links follow each other onto one lane, checked by the overlap
   // counter; netconvert lets opposite main-road left turns pass each other). Krauss stops exactly at
   // the stop line; IDM vehicles, as SUMO's, can roll over a minor stop line at crawling speed and are
   // then let through (IDM: zero collisions and no deadlock are checked; its near-contacts inside the
@@ -185,7 +186,14 @@ TEST_CASE("Krauss never has two vehicles inside crossing conflict lanes, zero co
         REQUIRE(last_exit > spec.demand.duration_s - kMaxExitPause_s);
       }
       INFO(map);
-      if (cf == CarFollowModel::Krauss) CHECK(violations == 0);
+      // Rare, and no more often than in SUMO: an impatient minor-road vehicle counts on a main-road
+      // vehicle braking gently for it (SUMO's computeFoeArrivalTimeBraking), and one that then cannot
+      // stop at its stop line goes on (SUMO's brakes towards the crossing point instead; no collision in
+      // either). SUMO 1.15 on three_way at 2500 veh/h: 4 steps with both crossing lanes occupied in 5
+      // episodes of 1200 s (validate-against-sumo --map three_way --demand 2500 --episodes 5 --trajectories).
+      constexpr double kMaxCrossingStepsPer1000s = 4.0 / 6.0;
+      const double simulated_s = 30 * 1200.0;
+      if (cf == CarFollowModel::Krauss) CHECK(violations <= kMaxCrossingStepsPer1000s * simulated_s / 1000.0);
     }
 }
 
@@ -223,55 +231,95 @@ TEST_CASE("turn signals show the route's next turn near the junction", "[unit][p
   CHECK(w->turn_signal[far] == 0);  // a right turn 220 m ahead: beyond the signalling distance
 }
 
-TEST_CASE("three_way under Krauss: a minor road's two turns and the main road's streams as in SUMO",
-          "[scenario][priority][krauss]") {
-  // Krauss with sigma 0; expected: SUMO 1.15's FCD of the same scene (sumo --step-length 1, each vehicle
-  // departing at the given time, lane, position and speed). The left-turner m0 starts 7.8 m before
-  // the minor road's end: while farther than the 4.5 m visibility it stays ready to stop (SUMO's
-  // vLinkWait: 4.8 m/s at t = 2, not the free 5.2), then goes. Main-road vehicle a0 meets b0 (E_W),
-  // which entered CW through its own junction lane and hangs over that one, not over the left turn's:
-  // a0 passes at 13.89 m/s (it stopped for a phantom occupation before).
+namespace {
+
+// A scripted scene against SUMO 1.15's FCD of the same scene (sumo --step-length 1, each vehicle
+// departing at the given time, lane, position and speed, Krauss with sigma 0, speedDev 0).
+struct SceneDepart {
+  const char* route;
+  const char* lane;
+  double pos, speed;
+  int t;
+};
+struct SceneFcd {
+  int t, vehicle;
+  const char* lane;
+  double pos, speed;
+};
+void check_scene_against_sumo(World& w, const std::vector<SceneDepart>& departs, const std::vector<SceneFcd>& sumo) {
   constexpr double kFcdRounding = 0.011;  // SUMO writes FCD to 2 decimals
-  auto w = test::empty_world("three_way");
-  for (auto& c : w->cf) c.krauss.sigma = 0.0;
-  struct Depart {
-    const char* route;
-    const char* lane;
-    double pos, speed;
-    int t;
-  };
-  const std::vector<Depart> departs = {{"S_W", "SC_0", 235, 0, 0},    {"W_E", "WC_0", 100, 13.89, 0},
-                                       {"W_E", "WC_0", 60, 13.89, 0},   {"W_E", "WC_0", 5, 13.89, 2},
-                                       {"E_W", "EC_0", 120, 13.89, 0},  {"E_W", "EC_0", 50, 13.89, 0},
-                                       {"S_E", "SC_0", 200, 0, 0}};
-  enum { m0, a0, a1, a2, b0, b1, m1 };
-  struct Fcd {
-    int t, vehicle;
-    const char* lane;
-    double pos, speed;
-  };
-  const std::vector<Fcd> sumo = {
-      {2, m0, "SC_0", 242.40, 4.80},  {3, m0, ":C_3_0", 7.00, 7.40}, {4, m0, "CW_0", 0.81, 8.00},
-      {4, m1, "SC_0", 226.00, 10.40}, {9, b0, ":C_0_0", 2.21, 13.89}, {9, m1, "CE_0", 11.93, 9.11},
-      {11, a0, ":C_5_0", 9.99, 13.89}, {11, b0, "CW_0", 15.59, 13.89}, {12, a0, "CE_0", 9.48, 13.89},
-      {12, a1, "WC_0", 226.68, 13.89}, {13, a1, "WC_0", 240.57, 13.89}, {13, a2, "WC_0", 157.79, 13.89}};
+  for (auto& c : w.cf) c.krauss.sigma = 0.0;
   std::vector<int> slot(departs.size(), -1);
   int t = 0;
-  for (const Fcd& f : sumo) {
+  for (const SceneFcd& f : sumo) {
     while (true) {
       for (size_t k = 0; k < departs.size(); ++k)
         if (departs[k].t == t && slot[k] < 0)
-          slot[k] = w->spawn_vehicle(test::route_index(*w, departs[k].route), VehicleKind::Human,
-                                     lane_index(*w, departs[k].lane), departs[k].pos, departs[k].speed);
+          slot[k] = w.spawn_vehicle(test::route_index(w, departs[k].route), VehicleKind::Human,
+                                    lane_index(w, departs[k].lane), departs[k].pos, departs[k].speed);
       if (t == f.t) break;
-      step(*w);
+      step(w);
       ++t;
     }
     const int i = slot[f.vehicle];
     INFO("t = " << f.t << " s, vehicle " << f.vehicle);
-    CHECK(w->net.lanes[w->lane[i]].id == f.lane);
-    CHECK(w->pos_m[i] == Approx(f.pos).margin(kFcdRounding));
-    CHECK(w->speed_mps[i] == Approx(f.speed).margin(kFcdRounding));
+    CHECK(w.net.lanes[w.lane[i]].id == f.lane);
+    CHECK(w.pos_m[i] == Approx(f.pos).margin(kFcdRounding));
+    CHECK(w.speed_mps[i] == Approx(f.speed).margin(kFcdRounding));
   }
-  CHECK(w->stats.collisions == 0);
+  CHECK(w.stats.collisions == 0);
+}
+
+}  // namespace
+
+TEST_CASE("three_way under Krauss: a minor road's two turns and the main road's streams as in SUMO",
+          "[scenario][priority][krauss]") {
+  // The left-turner m0 starts 7.8 m before the minor road's end: while farther than the 4.5 m
+  // visibility it stays ready to stop (SUMO's vLinkWait: 4.8 m/s at t = 2, not the free 5.2), then goes.
+  // Main-road vehicle a0 meets b0 (E_W), which entered CW through its own junction lane and hangs over
+  // that one, not over the left turn's: a0 passes at 13.89 m/s (it stopped for a phantom occupation before).
+  auto w = test::empty_world("three_way");
+  enum { m0, a0, a1, a2, b0, b1, m1 };
+  check_scene_against_sumo(*w,
+                           {{"S_W", "SC_0", 235, 0, 0}, {"W_E", "WC_0", 100, 13.89, 0}, {"W_E", "WC_0", 60, 13.89, 0},
+                            {"W_E", "WC_0", 5, 13.89, 2}, {"E_W", "EC_0", 120, 13.89, 0}, {"E_W", "EC_0", 50, 13.89, 0},
+                            {"S_E", "SC_0", 200, 0, 0}},
+                           {{2, m0, "SC_0", 242.40, 4.80}, {3, m0, ":C_3_0", 7.00, 7.40}, {4, m0, "CW_0", 0.81, 8.00},
+                            {4, m1, "SC_0", 226.00, 10.40}, {9, b0, ":C_0_0", 2.21, 13.89}, {9, m1, "CE_0", 11.93, 9.11},
+                            {11, a0, ":C_5_0", 9.99, 13.89}, {11, b0, "CW_0", 15.59, 13.89}, {12, a0, "CE_0", 9.48, 13.89},
+                            {12, a1, "WC_0", 226.68, 13.89}, {13, a1, "WC_0", 240.57, 13.89}, {13, a2, "WC_0", 157.79, 13.89}});
+}
+
+TEST_CASE("an impatient minor vehicle does not lead a main-road vehicle that would have to brake hard, as in SUMO",
+          "[scenario][priority][krauss]") {
+  // m stands at the minor stop line (S_E, merging into CE) while a passes; b follows 75 m behind a.
+  // When a has passed, b is 63 m away (4.6 s): m's window (3 s from standstill, + 1 s) ends before b
+  // arrives, and b could stop with its full deceleration, but m has waited (impatience > 0) and so counts
+  // on b braking with decel x impatience only (SUMO's computeFoeArrivalTimeBraking): b would arrive at
+  // ~11 m/s, too fast to follow m, so m waits for b and enters in the step after b has passed (t = 10).
+  auto w = test::empty_world("three_way");
+  enum { m, a, b };
+  check_scene_against_sumo(*w, {{"S_E", "SC_0", 242.7, 0, 0}, {"W_E", "WC_0", 212.8, 13.89, 0}, {"W_E", "WC_0", 137.8, 13.89, 0}},
+                           {{3, a, ":C_5_0", 11.67, 13.89}, {4, m, "SC_0", 242.70, 0.0}, {4, a, "CE_0", 11.16, 13.89},
+                            {8, b, ":C_5_0", 6.12, 13.89}, {9, m, "SC_0", 242.70, 0.0}, {10, m, ":C_2_0", 2.50, 2.60},
+                            {11, m, ":C_2_0", 7.70, 5.20}, {12, m, "CE_0", 5.18, 6.51}});
+}
+
+
+TEST_CASE("an impatient driver's view of a foe's braking: SUMO's computeFoeArrivalTimeBraking on hand values",
+          "[unit][priority]") {
+  constexpr double kHand = 0.005;  // the hand values below are rounded to 3 decimals
+  double fasb = -1.0;
+  // The SUMO case of cases/three_way_1000_ep0 (vehicle 3 against vehicle 8 at t = 41): impatience 0.03,
+  // m = 0.135 m/s2, v = 67.9 / 5.8 = 11.707 m/s; it cannot stop gently (0.5 v^2 / m = 507.6 m > 56.2 m),
+  // x = 0.087 s, fasb = v - (3.8 + x) m = 11.182 m/s.
+  CHECK(foe_arrival_braking_s(0.04, 4.5, 4.80, 0.03, 67.9, 1.0, &fasb) == Approx(4.887).margin(kHand));
+  CHECK(fasb == Approx(11.182).margin(kHand));
+  // Far and impatient enough to stop gently (m = 2.25, 0.5 v^2 / m = 45.4 m <= 285.7 m): 30 s later, at 0.
+  CHECK(foe_arrival_braking_s(0.04, 4.5, 20.0, 0.5, 300.0, 1.0, &fasb) == Approx(50.0));
+  CHECK(fasb == 0.0);
+  // Both enter in the same step: unchanged.
+  fasb = 7.0;
+  CHECK(foe_arrival_braking_s(0.3, 4.5, 0.8, 0.5, 10.0, 1.0, &fasb) == 0.8);
+  CHECK(fasb == 7.0);
 }
