@@ -140,8 +140,8 @@ TEST_CASE("Krauss rarely has two vehicles inside crossing conflict lanes (no mor
           "[property][priority]") {
   // Conflict lanes: the last internal lane of each link (the second part of a split left turn). A
   // yielding link and a link it yields to, ending on different lanes, cross: their conflict lanes are
-  // (nearly) never occupied at once (merging links follow each other onto one lane, checked by the overlap
-  // counter; netconvert lets opposite main-road left turns pass each other). Krauss stops exactly at
+  // (nearly) never occupied at once (merging links follow each other onto one lane, checked by the
+  // overlap counter; netconvert lets opposite main-road left turns pass each other). Krauss stops exactly at
   // the stop line; IDM vehicles, as SUMO's, can roll over a minor stop line at crawling speed and are
   // then let through (IDM: zero collisions and no deadlock are checked; its near-contacts inside the
   // junction match SUMO's in number, see the issue notes).
@@ -165,12 +165,14 @@ TEST_CASE("Krauss rarely has two vehicles inside crossing conflict lanes (no mor
             crossing.push_back({conflict_lane(static_cast<int>(li)), conflict_lane(f)});
       REQUIRE_FALSE(crossing.empty());
       long long violations = 0;
+      double simulated_s = 0.0;
       for (int seed = 1; seed <= 30; ++seed) {
         EpisodeSpec spec;
         spec.demand.demand_vph = w->sc.demand_levels_vph.back();
         spec.demand.duration_s = 1200.0;
         spec.seed = seed;
         start_episode(*w, spec);
+        simulated_s += spec.demand.duration_s;
         double last_exit = 0.0;
         long long left = 0;
         while (w->time_s < spec.demand.duration_s - 1e-9) {
@@ -192,7 +194,6 @@ TEST_CASE("Krauss rarely has two vehicles inside crossing conflict lanes (no mor
       // either). SUMO 1.15 on three_way at 2500 veh/h: 4 steps with both crossing lanes occupied in 5
       // episodes of 1200 s (validate-against-sumo --map three_way --demand 2500 --episodes 5 --trajectories).
       constexpr double kMaxCrossingStepsPer1000s = 4.0 / 6.0;
-      const double simulated_s = 30 * 1200.0;
       if (cf == CarFollowModel::Krauss) CHECK(violations <= kMaxCrossingStepsPer1000s * simulated_s / 1000.0);
     }
 }
