@@ -14,6 +14,8 @@ add_library(fastsim_sim
   decide_junctions.cpp
   approach.cpp
   priority.cpp
+  junction_conflicts.cpp
+  crossing_leaders.cpp
   zipper.cpp
   lane_change_help.cpp
   lane_change_wants.cpp

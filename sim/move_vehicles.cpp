@@ -33,6 +33,7 @@ void move_vehicles(World& w) {
       }
       w.pos_m[i] -= w.net.lanes[w.lane[i]].length_m;
       w.back_lane[i] = w.lane[i];
+      if (!w.net.lanes[w.lane[i]].internal && w.net.lanes[st.next_lane].internal) w.junction_entry_s[i] = w.time_s;
       w.lane[i] = st.next_lane;
     }
   }

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "sim/error.hpp"
+#include "sim/junction_conflicts.hpp"
 #include "sim/signals.hpp"
 
 namespace fastsim {
@@ -241,6 +242,8 @@ Network network_from_document(const pugi::xml_document& doc, const std::string& 
       lane.speed_mps = r.number(l, "speed");
       if (lane.length_m <= 0.0) r.fail("<lane id='" + lane.id + "'> has non-positive length");
       if (lane.speed_mps <= 0.0) r.fail("<lane id='" + lane.id + "'> has non-positive speed");
+      if (l.attribute("width")) lane.width_m = r.number(l, "width");
+      if (lane.width_m <= 0.0) r.fail("<lane id='" + lane.id + "'> has non-positive width");
       lane.internal = edge.internal;
       const std::string acc = l.attribute("acceleration").value();
       lane.acceleration = acc == "1" || acc == "true";
@@ -451,6 +454,7 @@ Network network_from_document(const pugi::xml_document& doc, const std::string& 
       }
     }
   }
+  compute_junction_conflicts(nw);
   nw.min_x = nw.min_y = 1e300;
   nw.max_x = nw.max_y = -1e300;
   for (const Lane& lane : nw.lanes)

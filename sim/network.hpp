@@ -48,6 +48,7 @@ struct Lane {
   int index = 0;  // lane index within the edge, 0 = rightmost
   double length_m = 0.0;
   double speed_mps = 0.0;
+  double width_m = 3.2;   // SUMO's default lane width
   bool internal = false;  // a junction-internal lane
   bool acceleration = false;
   std::vector<Point> shape;
@@ -63,6 +64,21 @@ struct Edge {
   bool internal = false;
   std::vector<int> lanes;  // by lane index, rightmost first
   int from_junction = -1, to_junction = -1;
+};
+
+// How a link's internal lane meets one of its blocking lanes (SUMO's MSLink::setRequestInformation).
+enum class ConflictKind : uint8_t {
+  Follow,  // it merges into our target lane: its vehicles are followed by distance to the merge
+  Close,   // the link stays closed while it is occupied (a left turn waiting at its internal junction,
+           // and every conflict of a link out of an internal junction)
+  Cross,   // the paths cross: its vehicles are link leaders, braked for before the crossing point
+  None,    // a foe in the request table whose path does not meet ours: ignored
+};
+struct Conflict {
+  ConflictKind kind = ConflictKind::Close;
+  double own_m = 0.0;  // Cross: from the start of our internal lane to the crossing point (SUMO's lane length
+                       // minus lengthBehindCrossing: the intersection less half the foe lane's width)
+  double foe_m = 0.0;  // Cross: the same point from the start of the foe lane
 };
 
 struct Link {
@@ -83,6 +99,7 @@ struct Link {
   // blocking lanes (the conflict lanes of its foes, i.e. vehicles already inside the junction) is occupied.
   std::vector<int> must_yield;
   std::vector<int> blocking_lanes;
+  std::vector<Conflict> conflicts;  // parallel to blocking_lanes (sim/junction_conflicts.hpp)
   bool needs_decision() const { return state != LinkState::Major || !blocking_lanes.empty(); }
 };
 

@@ -6,6 +6,8 @@
 
 #include "sim/approach.hpp"
 #include "sim/braking.hpp"
+#include "sim/crossing_leaders.hpp"
+#include "sim/junction_conflicts.hpp"
 
 namespace fastsim {
 namespace {
@@ -44,14 +46,6 @@ double minor_approach_speed(const VehicleType& t, double dist, double dt) {
   return speed_after_distance(std::max(0.0, dist - kMinorVisibility_m), v_arr, t.decel_mps2);
 }
 
-// A lane merging into `target` whose vehicles we follow: it leads there directly (a left turn still
-// waiting before its internal junction yields to us instead).
-bool merges_into(const Network& net, int lane, int target) {
-  const Lane& l = net.lanes[lane];
-  if (l.links.empty() || net.links[l.links.front()].state == LinkState::Minor) return false;
-  return lane_target(net, lane) == target;
-}
-
 double priority_inside_speed(const World& w, int self, int link, double v_safe) {
   const Lane& own = w.net.lanes[w.lane[self]];
   const int target = lane_target(w.net, w.lane[self]);
@@ -69,16 +63,21 @@ double priority_inside_speed(const World& w, int self, int link, double v_safe) 
       break;
     }
   }
+  // Vehicles crossing our path that entered before us (or are in our way) are braked for up to the
+  // crossing point (the first internal lane of a link from a normal lane).
+  if (w.lane[self] == w.net.links[link].next_lane && !w.net.lanes[w.net.links[link].from_lane].internal)
+    v_safe = crossing_leaders_speed(w, self, link, -w.pos_m[self], v_safe);
   return v_safe;
 }
 
 bool priority_link_open(const World& w, int self, int link) {
   const Link& lk = w.net.links[link];
   const int target = w.net.links[link].target_lane;
-  // Vehicles merging into our target lane are followed (priority_speed), not waited for; crossing
-  // ones close the link until they have left the conflict lane.
-  for (int lane : lk.blocking_lanes)
-    if (!merges_into(w.net, lane, target) && lane_occupied(w, lane, self)) return false;
+  // Vehicles merging into our target lane are followed and crossing ones braked for (priority_speed),
+  // not waited for; a left turn waiting at its internal junction, and any conflict of a link out of
+  // one, close the link until they have left the conflict lane.
+  for (size_t k = 0; k < lk.blocking_lanes.size(); ++k)
+    if (lk.conflicts[k].kind == ConflictKind::Close && lane_occupied(w, lk.blocking_lanes[k], self)) return false;
   if (lk.state != LinkState::Minor) return true;
   const double impatience = std::min(1.0, w.waiting_s[self] / kTimeToImpatience_s);
   for (int fl : lk.must_yield) {
@@ -117,6 +116,9 @@ double priority_speed(const World& w, int self, double v_safe) {
                                          my_merge - foe_merge - w.length_m[f], w.follow_v0(self), w.cfg.step_length_s));
   }
   if (!priority_link_open(w, self, link)) return std::min(v_safe, v_stop);
+  // Open: vehicles crossing our path inside the junction bound the speed of passing (vLinkPass).
+  if (!w.net.lanes[w.net.links[link].from_lane].internal)
+    v_safe = crossing_leaders_speed(w, self, link, w.approach_dist_m[self], v_safe);
   // Open now, but a minor link's foes are not yet in sight (farther than the visibility distance): as
   // SUMO's processLinkApproaches, the vehicle stays ready to stop at it (vLinkWait) while it still can.
   const double dist = w.approach_dist_m[self], v = w.speed_mps[self], dt = w.cfg.step_length_s;

@@ -81,6 +81,7 @@ World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig
   size(approach_cap_mps, kNoCap);
   size(approach_can_stop, uint8_t{0});
   size(waiting_s, 0.0);
+  size(junction_entry_s, 0.0);
   size(back_lane, -1);
   size(route_signal, int8_t{0});
   size(v_next_mps, 0.0);
@@ -165,6 +166,7 @@ int World::add_vehicle(int trip_id, int lane_idx, double pos, double speed) {
   speed_gain_prob[s] = 0.0;
   waiting_s[s] = 0.0;
   back_lane[s] = -1;
+  junction_entry_s[s] = 0.0;
   keep_right_prob[s] = 0.0;
   turn_signal[s] = 0;
   policy_controlled[s] = 0;

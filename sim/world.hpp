@@ -111,6 +111,7 @@ struct World {
   std::vector<double> approach_cap_mps;     // leaders before the link bound the announced arrival speed
   std::vector<uint8_t> approach_can_stop;   // it could still stop before that link (SUMO: arrivalSpeedBraking 0)
   std::vector<double> waiting_s;            // consecutive time at <= 0.1 m/s (SUMO's waiting time, impatience)
+  std::vector<double> junction_entry_s;  // when it last entered a junction's internal lanes (who leads inside)
   std::vector<int> back_lane;  // the lane it entered its lane from, where its back may still hang (-1: none)
   std::vector<int8_t> route_signal;         // the next turn of the route within signalling distance
   std::vector<double> v_next_mps;

@@ -2,11 +2,13 @@
 // for main-road left turns waiting inside the junction, no two vehicles inside crossing conflict lanes at
 // once, minor throughput falling with the main flow, turn signals.
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 #include <string>
 
 #include "sim/approach.hpp"
 #include "sim/episode.hpp"
+#include "sim/junction_conflicts.hpp"
 #include "sim/metrics.hpp"
 #include "sim/priority.hpp"
 #include "sim/step.hpp"
@@ -136,35 +138,36 @@ TEST_CASE("a main-road left turn waits inside the junction for oncoming traffic 
   CHECK(w->trips.exit_s[left_trip] > 0.0);  // and turned once the stream had passed
 }
 
-TEST_CASE("Krauss rarely has two vehicles inside crossing conflict lanes (no more than SUMO), zero collisions, no deadlock",
+TEST_CASE("crossing vehicles never share their crossing point; crossing lanes are shared no more often than in SUMO",
           "[property][priority]") {
-  // Conflict lanes: the last internal lane of each link (the second part of a split left turn). A
-  // yielding link and a link it yields to, ending on different lanes, cross: their conflict lanes are
-  // (nearly) never occupied at once (merging links follow each other onto one lane, checked by the
-  // overlap counter; netconvert lets opposite main-road left turns pass each other). Krauss stops exactly at
-  // the stop line; IDM vehicles, as SUMO's, can roll over a minor stop line at crawling speed and are
-  // then let through (IDM: zero collisions and no deadlock are checked; its near-contacts inside the
-  // junction match SUMO's in number, see the issue notes).
+  // Paths that cross inside a junction (Link::conflicts of kind Cross): a vehicle may enter while a foe
+  // is still crossing ahead of it (SUMO's link leaders) and waits before the crossing point, so both
+  // lanes are occupied at once now and then, as in SUMO; both vehicles on the crossing point itself
+  // (each one's body over the other's lane) would be a collision. Zero same-lane collisions and no
+  // deadlock with both models.
   for (const CarFollowModel cf : {CarFollowModel::Krauss, CarFollowModel::Idm})
     for (const char* map : {"three_way", "four_way"}) {
       SimConfig cfg;
       cfg.car_follow = cf;
       auto w = test::empty_world(map, cfg);
       const Network& net = w->net;
-      // The conflict lane of a link: the last internal lane of its chain (the second part of a split left turn).
-      auto conflict_lane = [&](int li) {
-        int lane = net.links[li].next_lane;
-        while (!net.lanes[lane].links.empty() && net.lanes[net.links[net.lanes[lane].links.front()].next_lane].internal)
-          lane = net.links[net.lanes[lane].links.front()].next_lane;
-        return lane;
+      struct Pair {
+        int own, foe;
+        double own_m, foe_m;
       };
-      std::vector<std::pair<int, int>> crossing;  // pairs of conflict lanes
-      for (size_t li = 0; li < net.links.size(); ++li)
-        for (int f : net.links[li].must_yield)
-          if (net.links[li].target_lane != net.links[f].target_lane)
-            crossing.push_back({conflict_lane(static_cast<int>(li)), conflict_lane(f)});
+      std::vector<Pair> crossing;
+      for (const Link& lk : net.links)
+        for (size_t k = 0; k < lk.blocking_lanes.size(); ++k)
+          if (lk.conflicts[k].kind == ConflictKind::Cross)
+            crossing.push_back({lk.next_lane, lk.blocking_lanes[k], lk.conflicts[k].own_m, lk.conflicts[k].foe_m});
       REQUIRE_FALSE(crossing.empty());
-      long long violations = 0;
+      // Whether a vehicle on `lane` covers [at, at + width] with its body.
+      auto covers = [&](int lane, double at, double width) {
+        for (int v : w->lane_vehicles[lane])
+          if (w->pos_m[v] > at && w->pos_m[v] - w->length_m[v] < at + width) return true;
+        return false;
+      };
+      long long shared_lanes = 0, shared_points = 0;
       double simulated_s = 0.0;
       for (int seed = 1; seed <= 30; ++seed) {
         EpisodeSpec spec;
@@ -178,8 +181,12 @@ TEST_CASE("Krauss rarely has two vehicles inside crossing conflict lanes (no mor
         while (w->time_s < spec.demand.duration_s - 1e-9) {
           step(*w);
           if (w->stats.left != left) last_exit = w->time_s, left = w->stats.left;
-          for (auto [a, b] : crossing)
-            if (!w->lane_vehicles[a].empty() && !w->lane_vehicles[b].empty()) ++violations;
+          for (const Pair& p : crossing) {
+            if (w->lane_vehicles[p.own].empty() || w->lane_vehicles[p.foe].empty()) continue;
+            ++shared_lanes;
+            if (covers(p.own, p.own_m, net.lanes[p.foe].width_m) && covers(p.foe, p.foe_m, net.lanes[p.own].width_m))
+              ++shared_points;
+          }
         }
         INFO(map << " seed " << seed);
         REQUIRE(w->stats.collisions == 0);
@@ -187,14 +194,17 @@ TEST_CASE("Krauss rarely has two vehicles inside crossing conflict lanes (no mor
         constexpr double kMaxExitPause_s = 60.0;  // longer without any exit means the junction is stuck
         REQUIRE(last_exit > spec.demand.duration_s - kMaxExitPause_s);
       }
-      INFO(map);
-      // Rare, and no more often than in SUMO: an impatient minor-road vehicle counts on a main-road
-      // vehicle braking gently for it (SUMO's computeFoeArrivalTimeBraking), and one that then cannot
-      // stop at its stop line goes on (SUMO's brakes towards the crossing point instead; no collision in
-      // either). SUMO 1.15 on three_way at 2500 veh/h: 4 steps with both crossing lanes occupied in 5
-      // episodes of 1200 s (validate-against-sumo --map three_way --demand 2500 --episodes 5 --trajectories).
-      constexpr double kMaxCrossingStepsPer1000s = 4.0 / 6.0;
-      if (cf == CarFollowModel::Krauss) CHECK(violations <= kMaxCrossingStepsPer1000s * simulated_s / 1000.0);
+      INFO(map << (cf == CarFollowModel::Krauss ? " krauss" : " idm") << ": " << shared_lanes << " shared-lane steps, "
+               << shared_points << " shared-point steps in " << simulated_s << " s");
+      // IDM vehicles, as SUMO's, can creep over a stop line and into a crossing at crawling speed (the
+      // issue notes count them); under Krauss nobody does.
+      if (cf == CarFollowModel::Krauss) CHECK(shared_points == 0);
+      // SUMO 1.15 at the top rate, 5 episodes of 1200 s, steps with two vehicles on internal lanes whose
+      // shapes cross (validate-against-sumo --map M --demand 2500 --episodes 5 --trajectories, counted
+      // over the SUMO FCD): three_way 12, four_way 105 (fastsim: 15 and 43). Each pair of lanes is
+      // listed once per direction here, so a shared step counts twice.
+      const double sumo_per_1000s = std::string(map) == "three_way" ? 12.0 / 6.0 : 105.0 / 6.0;
+      if (cf == CarFollowModel::Krauss) CHECK(shared_lanes <= 2.0 * sumo_per_1000s * simulated_s / 1000.0);
     }
 }
 
@@ -306,6 +316,49 @@ TEST_CASE("an impatient minor vehicle does not lead a main-road vehicle that wou
                             {11, m, ":C_2_0", 7.70, 5.20}, {12, m, "CE_0", 5.18, 6.51}});
 }
 
+
+TEST_CASE("a minor left turn enters while the oncoming vehicle still crosses, braking for the crossing point, as in SUMO",
+          "[scenario][priority][krauss]") {
+  // o (E_W) starts from the minor stop line into the junction; l (W_N, minor left, yielding to o) comes
+  // up behind the oncoming lane. SUMO does not keep l at its stop line while o is inside: o is a link
+  // leader, and l enters at a speed that reaches the crossing point (6.66 m into :C_11_0) just after o
+  // has cleared it (SUMO's adaptToJunctionLeader). Reference: sumo on this scene, sigma 0.
+  auto w = test::empty_world("four_way");
+  enum { o, l };
+  check_scene_against_sumo(*w, {{"E_W", "EC_0", 242.7, 0, 0}, {"W_N", "WC_0", 220, 12, 0}},
+                           {{1, o, ":C_4_0", 2.50, 2.60}, {1, l, "WC_0", 232.07, 12.07}, {2, o, ":C_4_0", 7.70, 5.20},
+                            {2, l, "WC_0", 239.63, 7.57}, {3, o, "CW_0", 1.10, 7.80}, {3, l, ":C_11_0", 2.75, 5.91},
+                            {4, l, ":C_11_0", 10.75, 8.00}, {5, l, "CN_0", 4.56, 8.00}});
+}
+
+TEST_CASE("crossing points of a junction's internal lanes: SUMO's intersection less half the foe's width",
+          "[unit][priority]") {
+  // four_way: the W_N left turn :C_11_0 (-7.2,-1.6 -3.35,-1.05 -0.60,0.60 1.05,3.35 1.60,7.20; 14.19 m)
+  // meets the E_W straight :C_4_0 (7.2,1.6 -7.2,1.6) at (0, 1.6): 3.889 + 3.207 + 1.166 = 8.262 m along
+  // the turn, 7.2 m along the straight; less half the other's 3.2 m width: 6.662 and 5.6.
+  constexpr double kHand = 0.002;  // the hand values are rounded to 3 decimals
+  auto w = test::empty_world("four_way");
+  const Network& net = w->net;
+  const int turn = net.link_towards(lane_index(*w, "WC_0"), net.edge_index("CN"));
+  const int straight_lane = lane_index(*w, ":C_4_0");
+  const Link& lk = net.links[turn];
+  const auto it = std::find(lk.blocking_lanes.begin(), lk.blocking_lanes.end(), straight_lane);
+  REQUIRE(it != lk.blocking_lanes.end());
+  const Conflict& c = lk.conflicts[it - lk.blocking_lanes.begin()];
+  CHECK(c.kind == ConflictKind::Cross);
+  CHECK(c.own_m == Approx(6.662).margin(kHand));
+  CHECK(c.foe_m == Approx(5.6).margin(kHand));
+  // The right turn N_W merges into CW with the straight: followed, not crossed.
+  const int right = net.link_towards(lane_index(*w, "NC_0"), net.edge_index("CW"));
+  const Link& rk = net.links[right];
+  for (size_t k = 0; k < rk.blocking_lanes.size(); ++k)
+    if (rk.blocking_lanes[k] == straight_lane) CHECK(rk.conflicts[k].kind == ConflictKind::Follow);
+  // Polyline intersections: a square's diagonal crosses the other diagonal halfway.
+  const std::vector<double> at = intersections_along({{0, 0}, {2, 2}}, {{0, 2}, {2, 0}});
+  REQUIRE(at.size() == 1);
+  CHECK(at[0] == Approx(std::sqrt(2.0)));
+  CHECK(intersections_along({{0, 0}, {1, 0}}, {{0, 1}, {1, 1}}).empty());
+}
 
 TEST_CASE("an impatient driver's view of a foe's braking: SUMO's computeFoeArrivalTimeBraking on hand values",
           "[unit][priority]") {

@@ -1,0 +1,23 @@
+// Vehicles crossing our path inside a junction (SUMO 1.15's link leaders on crossing internal lanes:
+// MSLink::getLeaderInfo, MSVehicle::checkLinkLeader and adaptToJunctionLeader). A vehicle on a lane
+// that crosses ours and has not cleared the crossing point bounds our speed: we may go on towards the
+// point so as to arrive just after it has passed, and at worst stop minGap before the point. They do
+// not close the link: a minor vehicle whose gap in the main road is good enters the junction while a
+// foe is still crossing ahead of it, and waits inside if it must.
+#pragma once
+#include "sim/world.hpp"
+
+namespace fastsim {
+
+// The speed bound from the crossing leaders of `link` for vehicle `self`, `dist_to_link` from the start
+// of the link's internal lane (<= 0 once on it: then only the foes that entered the junction before us,
+// or that are in our way, lead).
+double crossing_leaders_speed(const World& w, int self, int link, double dist_to_link, double v_pass);
+
+// SUMO's adaptToJunctionLeader for one leader: `dist_to_crossing` from our front to the crossing point,
+// `gap` the net gap on the superimposed lanes (our distance to the point less minGap, the leader's back
+// distance to it and the width it needs), `dist_to_link` as above. Exposed for the hand-value tests.
+double junction_leader_speed(const World& w, int self, int leader, double gap, double dist_to_crossing,
+                             double dist_to_link);
+
+}  // namespace fastsim

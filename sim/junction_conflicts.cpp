@@ -1,0 +1,93 @@
+// Crossing points of internal lanes after SUMO 1.15's MSLink::setRequestInformation: the last
+// intersection of the two lane shapes, moved back by half the other lane's width, in lane length.
+#include "sim/junction_conflicts.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace fastsim {
+namespace {
+
+// The normal lane a lane leads to (itself when normal).
+int lane_target(const Network& net, int lane) {
+  return net.lanes[lane].internal ? net.links[net.lanes[lane].entered_by_link].target_lane : lane;
+}
+
+// A geometric distance along a lane's shape as a distance along the lane (SUMO's
+// interpolateGeometryPosToLanePos: shapes and lengths may differ).
+double geometry_to_lane_pos(const Lane& lane, double geo_m) {
+  const double geo_len = lane.shape_offset_m.empty() ? 0.0 : lane.shape_offset_m.back();
+  return geo_len > 0.0 ? geo_m * lane.length_m / geo_len : geo_m;
+}
+
+// The crossing point on `own` of a foe lane `foe`, as SUMO computes it: the last intersection along
+// `own`, less half the foe's width, not below 0. Negative when the shapes do not meet.
+double crossing_point(const Lane& own, const Lane& foe) {
+  std::vector<double> at = intersections_along(own.shape, foe.shape);
+  if (at.empty()) return -1.0;
+  const double last = *std::max_element(at.begin(), at.end());
+  return geometry_to_lane_pos(own, std::max(0.0, last - foe.width_m / 2.0));
+}
+
+}  // namespace
+
+std::vector<double> intersections_along(const std::vector<Point>& a, const std::vector<Point>& b) {
+  std::vector<double> out;
+  double along = 0.0;
+  for (size_t i = 0; i + 1 < a.size(); ++i) {
+    const double ax = a[i + 1].x - a[i].x, ay = a[i + 1].y - a[i].y;
+    const double seg = std::hypot(ax, ay);
+    for (size_t j = 0; j + 1 < b.size(); ++j) {
+      const double bx = b[j + 1].x - b[j].x, by = b[j + 1].y - b[j].y;
+      const double denom = ax * by - ay * bx;
+      if (std::fabs(denom) < 1e-12) continue;  // parallel segments do not cross
+      const double cx = b[j].x - a[i].x, cy = b[j].y - a[i].y;
+      const double t = (cx * by - cy * bx) / denom;  // along a's segment
+      const double u = (cx * ay - cy * ax) / denom;  // along b's segment
+      constexpr double kEps = 1e-9;
+      if (t < -kEps || t > 1.0 + kEps || u < -kEps || u > 1.0 + kEps) continue;
+      out.push_back(along + std::clamp(t, 0.0, 1.0) * seg);
+    }
+    along += seg;
+  }
+  return out;
+}
+
+bool merges_into(const Network& net, int lane, int target) {
+  const Lane& l = net.lanes[lane];
+  if (l.links.empty() || net.links[l.links.front()].state == LinkState::Minor) return false;
+  return lane_target(net, lane) == target;
+}
+
+void compute_junction_conflicts(Network& net) {
+  for (Link& link : net.links) {
+    link.conflicts.assign(link.blocking_lanes.size(), Conflict{});
+    const bool from_internal = net.lanes[link.from_lane].internal;
+    for (size_t k = 0; k < link.blocking_lanes.size(); ++k) {
+      const int foe = link.blocking_lanes[k];
+      Conflict& c = link.conflicts[k];
+      const Lane& foe_lane = net.lanes[foe];
+      // A foe lane whose vehicles go on to a further internal lane waits there (a split left turn).
+      const bool foe_waits_inside =
+          !foe_lane.links.empty() && net.lanes[net.links[foe_lane.links.front()].next_lane].internal;
+      if (merges_into(net, foe, link.target_lane)) {
+        c.kind = ConflictKind::Follow;
+      } else if (from_internal || foe_waits_inside || !net.lanes[link.next_lane].internal) {
+        c.kind = ConflictKind::Close;  // SUMO: stop at the internal junction / brake for a waiting turn at once
+      } else {
+        const Lane& own = net.lanes[link.next_lane];
+        const double own_m = crossing_point(own, foe_lane);
+        const double foe_m = crossing_point(foe_lane, own);
+        if (own_m < 0.0 || foe_m < 0.0) {
+          c.kind = ConflictKind::None;
+        } else {
+          c.kind = ConflictKind::Cross;
+          c.own_m = own_m;
+          c.foe_m = foe_m;
+        }
+      }
+    }
+  }
+}
+
+}  // namespace fastsim
