@@ -47,7 +47,7 @@ double foe_arrival_braking_s(double arrival_s, double foe_decel, double foe_arri
   return to_ms(foe_arrival_s + x);
 }
 
-void announce_approach(World& w, int self, double v_link, double link_cap) {
+void announce_approach(World& w, int self, double v_link, double link_cap, double leave_cap) {
   const VehicleType& t = w.type_of(self);
   const Link& lk = w.net.links[w.approach_link[self]];
   const double dist = w.approach_dist_m[self];
@@ -58,8 +58,8 @@ void announce_approach(World& w, int self, double v_link, double link_cap) {
   const double lane_max = w.net.lanes[lk.from_lane].speed_mps * w.speed_factor[self];
   const double arrival_speed = std::min({speed_after_distance(dist, v_link, t.accel_mps2), lane_max, link_cap});
   const double arrival = to_ms(minimal_arrival_time_s(dist, v_link, arrival_speed, t.accel_mps2, t.decel_mps2));
-  const double leave_speed = std::min(w.net.lanes[lk.next_lane].speed_mps * w.speed_factor[self],
-                                      speed_after_distance(via_len, arrival_speed, t.accel_mps2));
+  const double leave_speed = std::min({w.net.lanes[lk.next_lane].speed_mps * w.speed_factor[self],
+                                       speed_after_distance(via_len, arrival_speed, t.accel_mps2), leave_cap});
   w.approach_arrival_s[self] = arrival;
   w.approach_can_stop[self] = dist >= brake_gap_euler(v_link, t.decel_mps2, t.tau_s, w.cfg.step_length_s);
   w.approach_arrival_speed_mps[self] = arrival_speed;

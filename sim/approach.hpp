@@ -13,8 +13,8 @@ double minimal_arrival_time_s(double dist, double v, double arrival_speed, doubl
 // Planning: announces the vehicle's approach to its next decision link, zipper or priority (SUMO's
 // setApproaching): arrival speed from the speed planned so far `v_link` accelerating over the distance, bounded by the
 // lane's limit and by `link_cap` (the follow speeds of leaders before the link: a queued vehicle arrives at its current
-// pace), the minimal arrival time, and leave time and speed over the internal lane.
-void announce_approach(World& w, int self, double v_link, double link_cap);
+// pace), the minimal arrival time, and leave time and speed over the internal lane (bounded by `leave_cap`).
+void announce_approach(World& w, int self, double v_link, double link_cap, double leave_cap = kNoCap);
 
 // SUMO's unsafeMergeSpeeds: the follower could not stop behind a leader braking from its speed.
 inline bool unsafe_merge(double leader_speed, double follower_speed, double leader_decel, double follower_decel) {

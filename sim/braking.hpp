@@ -29,4 +29,17 @@ inline double safe_stop_speed_euler(double gap, double b, double t, double dt) {
   return std::max(0.0, n * B + (g - h) / (n * s + t));
 }
 
+// SUMO's MSCFModel::freeSpeed towards a lower limit `v_lim` at `seen` under the Euler update: braking
+// with b for y whole steps and driving v_lim in the last one covers (y^2 + y) b dt^2 / 2 + y v_lim dt;
+// what is left of `seen` is spread over the y + 1 steps.
+inline double free_speed_towards_limit_euler(double v_lim, double b, double seen, double dt) {
+  const double v = v_lim * dt;  // the distance of one step at the limit
+  if (seen < v) return v_lim;
+  const double bb = b * dt * dt;
+  const double y = std::max(0.0, ((std::sqrt((bb + 2.0 * v) * (bb + 2.0 * v) + 8.0 * bb * seen) - bb) * 0.5 - v) / bb);
+  const double y_full = std::floor(y);
+  const double exact_gap = (y_full * y_full + y_full) * 0.5 * bb + y_full * v + (y > y_full ? v : 0.0);
+  return std::max(0.0, seen - exact_gap) / (y_full + 1.0) / dt + y_full * b * dt + v_lim;
+}
+
 }  // namespace fastsim

@@ -17,9 +17,10 @@ constexpr double kApproachRange_m = 1000.0;      // announce every link of the l
 constexpr double kSignalDistance_m = 100.0;      // a turn is signalled this far ahead of its link
 constexpr double kRewindLookAheadLengths = 5.0;  // SUMO's CRLL_LOOK_AHEAD (vehicle lengths)
 
-// The highest speed towards a slower lane `seen` ahead: brake down to its limit over the distance, and
-// enter it within this step only at its limit (SUMO's freeSpeed towards a lower limit).
-double slower_lane_speed(double v_lim_next, double decel, double seen, double dt) {
+// The highest speed towards a slower lane `seen` ahead. IDM: brake down to its limit over the distance,
+// and enter it within this step only at its limit. Krauss: SUMO's freeSpeed under the Euler update.
+double slower_lane_speed(CarFollowModel model, double v_lim_next, double decel, double seen, double dt) {
+  if (model == CarFollowModel::Krauss) return free_speed_towards_limit_euler(v_lim_next, decel, seen, dt);
   return std::min(std::sqrt(v_lim_next * v_lim_next + 2.0 * decel * seen), std::max(v_lim_next, seen / dt));
 }
 
@@ -95,8 +96,10 @@ void announce_approaches(World& w, const std::vector<int>& announcing) {
     // A cautious approach to a minor link caps the announced arrival speed (SUMO's slowedDownForMinor).
     const bool cautious =
         w.net.links[w.approach_link[i]].state == LinkState::Minor && w.approach_dist_m[i] > kMinorVisibility_m;
+    const bool priority = w.net.links[w.approach_link[i]].state != LinkState::Zipper;
     announce_approach(w, i, std::max(v_link, floor_v),
-                      cautious ? std::min(approach_cap, minor_arrival_speed(type, dt)) : approach_cap);
+                      cautious ? std::min(approach_cap, minor_arrival_speed(type, dt)) : approach_cap,
+                      priority ? priority_leave_cap(w, i) : kNoCap);
   }
 }
 
@@ -180,7 +183,7 @@ void plan_speeds(World& w) {
         }
         if (st.next_lane >= 0) {
           const double v_lim_next = w.net.lanes[st.next_lane].speed_mps * w.speed_factor[i];
-          if (v_lim_next < v_max) v_pass = std::min(v_pass, slower_lane_speed(v_lim_next, type.decel_mps2, seen, dt));
+          if (v_lim_next < v_max) v_pass = std::min(v_pass, slower_lane_speed(p.model, v_lim_next, type.decel_mps2, seen, dt));
         }
       } else {
         // Walk the route ahead: lane ends, links, the first vehicle on a later lane.
@@ -227,7 +230,7 @@ void plan_speeds(World& w) {
           // A slower lane ahead: arrive there at its limit (braking with decel over the distance seen).
           const double v_lim_next = w.net.lanes[next].speed_mps * w.speed_factor[i];
           // Entering it within this step means entering at its limit (SUMO's freeSpeed towards a limit).
-          if (v_lim_next < v_max) v_pass = std::min(v_pass, slower_lane_speed(v_lim_next, type.decel_mps2, seen, dt));
+          if (v_lim_next < v_max) v_pass = std::min(v_pass, slower_lane_speed(p.model, v_lim_next, type.decel_mps2, seen, dt));
           // SUMO's end of the look-ahead, checked once this lane's link is processed.
           if (!w.net.lanes[next].internal) had_non_internal = true;
           if (seen > look_ahead && had_non_internal &&

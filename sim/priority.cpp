@@ -99,11 +99,9 @@ bool priority_link_open(const World& w, int self, int link) {
   return true;
 }
 
-double priority_speed(const World& w, int self, double v_safe) {
-  const int link = w.approach_link[self];
-  const double v_stop = w.approach_v_stop_mps[self];
-  // Junction leaders: vehicles inside the junction on lanes merging into our target lane are followed
-  // by their distance to the merge point (SUMO's link leaders).
+// Junction leaders: vehicles inside the junction on lanes merging into our target lane are followed
+// by their distance to the merge point (SUMO's link leaders).
+double merge_leaders_speed(const World& w, int self, int link, double v_safe) {
   const int target = w.net.links[link].target_lane;
   const double my_merge = w.approach_dist_m[self] + w.net.internal_length(link);
   for (int lane : w.net.links[link].blocking_lanes) {
@@ -115,6 +113,29 @@ double priority_speed(const World& w, int self, double v_safe) {
         std::min(v_safe, cf_follow_speed(w.cf_of(self), w.speed_mps[self], w.speed_mps[f], w.type_of(f).decel_mps2,
                                          my_merge - foe_merge - w.length_m[f], w.follow_v0(self), w.cfg.step_length_s));
   }
+  return v_safe;
+}
+
+double priority_leave_cap(const World& w, int self) {
+  const int link = w.approach_link[self];
+  const Link& lk = w.net.links[link];
+  double cap = merge_leaders_speed(w, self, link, kNoCap);
+  if (!w.net.lanes[lk.from_lane].internal) cap = crossing_leaders_speed(w, self, link, w.approach_dist_m[self], cap);
+  // The rearmost vehicle on our internal lane, followed from here.
+  if (w.net.lanes[lk.next_lane].internal && !w.lane_vehicles[lk.next_lane].empty()) {
+    const int f = w.lane_vehicles[lk.next_lane].front();
+    if (f != self)
+      cap = std::min(cap, cf_follow_speed(w.cf_of(self), w.speed_mps[self], w.speed_mps[f], w.type_of(f).decel_mps2,
+                                          w.approach_dist_m[self] + w.pos_m[f] - w.length_m[f], w.follow_v0(self),
+                                          w.cfg.step_length_s));
+  }
+  return cap;
+}
+
+double priority_speed(const World& w, int self, double v_safe) {
+  const int link = w.approach_link[self];
+  const double v_stop = w.approach_v_stop_mps[self];
+  v_safe = merge_leaders_speed(w, self, link, v_safe);
   if (!priority_link_open(w, self, link)) return std::min(v_safe, v_stop);
   // Open: vehicles crossing our path inside the junction bound the speed of passing (vLinkPass).
   if (!w.net.lanes[w.net.links[link].from_lane].internal)

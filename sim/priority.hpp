@@ -25,6 +25,12 @@ double minor_arrival_speed(const VehicleType& t, double dt);
 // The highest speed now, `dist` before a minor link, that still reaches it at minor_arrival_speed.
 double minor_approach_speed(const VehicleType& t, double dist, double dt);
 
+// The leaders inside the junction bound the speed a vehicle announces for leaving its link: the speed
+// it could follow them at from its current speed (SUMO's adaptLeaveSpeed with each junction leader's
+// vsafe, which includes the step's acceleration bound: a standing vehicle with a merging vehicle inside
+// announces a slow crossing, so a long window). kNoCap when there are none.
+double priority_leave_cap(const World& w, int self);
+
 // Planning, inside a priority junction on the internal lane entered by `link`: follow the vehicle ahead
 // on a lane merging into the same target lane, by distance to the merge point (SUMO's link leaders).
 double priority_inside_speed(const World& w, int self, int link, double v_safe);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "sim/episode.hpp"
+#include "sim/braking.hpp"
 #include "sim/krauss.hpp"
 #include "sim/phases.hpp"
 #include "sim/rng.hpp"
@@ -40,6 +41,19 @@ TEST_CASE("Krauss safe speeds by hand (sigma 0)", "[unit][krauss]") {
   CHECK(soft >= 20.0 - 4.5 - 1e-9);
   // Secure gap at equal speeds is about v * tau.
   CHECK(krauss_secure_gap(p, 10.0, 10.0, 4.5, 1.0) == Approx(10.0).margin(kHand));
+}
+
+TEST_CASE("Krauss towards a slower lane: SUMO's Euler freeSpeed by hand", "[unit][krauss]") {
+  constexpr double kHand3 = 0.005;  // the hand values are rounded to 3 decimals
+  // four_way, a right turner 21.6 m before its 6.33 m/s junction lane: y = ((sqrt(17.16^2 + 8 * 4.5 *
+  // 21.6) - 4.5) / 2 - 6.33) / 4.5 = 1.731, one whole braking step: exact gap 4.5 + 6.33 + 6.33 = 17.16,
+  // (21.6 - 17.16) / 2 + 4.5 + 6.33 = 13.05 (SUMO's speed there: 13.05; sqrt(6.33^2 + 2 * 4.5 * 21.6) =
+  // 15.3 would not brake yet).
+  CHECK(free_speed_towards_limit_euler(6.33, 4.5, 21.6, 1.0) == Approx(13.05).margin(kHand3));
+  // Closer than one step at the limit: the limit itself.
+  CHECK(free_speed_towards_limit_euler(6.33, 4.5, 5.0, 1.0) == 6.33);
+  // Exactly y = 2 whole steps (seen = 3 b + 2 v + v): the limit plus two steps of braking.
+  CHECK(free_speed_towards_limit_euler(5.0, 4.0, 3 * 4.0 + 3 * 5.0, 1.0) == Approx(5.0 + 2 * 4.0));
 }
 
 TEST_CASE("Krauss dawdling only slows, never below v - decel dt or 0", "[property][krauss]") {

@@ -10,6 +10,7 @@
 #include "sim/episode.hpp"
 #include "sim/junction_conflicts.hpp"
 #include "sim/metrics.hpp"
+#include "sim/phases.hpp"
 #include "sim/priority.hpp"
 #include "sim/step.hpp"
 #include "tests/test_helpers.hpp"
@@ -329,6 +330,23 @@ TEST_CASE("a minor left turn enters while the oncoming vehicle still crosses, br
                            {{1, o, ":C_4_0", 2.50, 2.60}, {1, l, "WC_0", 232.07, 12.07}, {2, o, ":C_4_0", 7.70, 5.20},
                             {2, l, "WC_0", 239.63, 7.57}, {3, o, "CW_0", 1.10, 7.80}, {3, l, ":C_11_0", 2.75, 5.91},
                             {4, l, ":C_11_0", 10.75, 8.00}, {5, l, "CN_0", 4.56, 8.00}});
+}
+
+TEST_CASE("a vehicle starting at a minor stop line announces a slow crossing while a merging vehicle is inside",
+          "[unit][priority][krauss]") {
+  // four_way, as in SUMO's link output (validate-against-sumo --map four_way --demand 1000 --episodes 1
+  // --sigma 0 --trajectories, vehicles 7 and 14 at t = 60): E_W stands at its stop line while the N_W
+  // right turner merging into CW is 7.08 m into :C_0_0 at 7.08 m/s. Following it from standstill allows
+  // 2.6 m/s (the step's acceleration), and SUMO announces that as the leave speed (adaptLeaveSpeed):
+  // leaveSpeed 2.60, a window of (14.4 + 5) / 2.65 = 7.3 s, where the free crossing would leave at 9.06.
+  auto w = test::empty_world("four_way");
+  for (auto& c : w->cf) c.krauss.sigma = 0.0;
+  const int e = w->spawn_vehicle(test::route_index(*w, "E_W"), VehicleKind::Human, lane_index(*w, "EC_0"), 242.7, 0.0);
+  w->spawn_vehicle(test::route_index(*w, "N_W"), VehicleKind::Human, lane_index(*w, ":C_0_0"), 7.08, 7.08);
+  plan_speeds(*w);
+  REQUIRE(w->approach_link[e] >= 0);
+  CHECK(w->approach_leave_speed_mps[e] == Approx(2.6));
+  CHECK(w->approach_leave_s[e] - w->approach_arrival_s[e] > 7.0);
 }
 
 TEST_CASE("crossing points of a junction's internal lanes: SUMO's intersection less half the foe's width",
