@@ -20,4 +20,22 @@ double crossing_leaders_speed(const World& w, int self, int link, double dist_to
 double junction_leader_speed(const World& w, int self, int leader, double gap, double dist_to_crossing,
                              double dist_to_link);
 
+// Vehicles on the internal lanes of the other links from our lane that have not yet passed the point
+// where those lanes part from ours (SUMO's same-source link leaders): followed on the superimposed
+// lanes, by our distance to that point less theirs (the rearmost one of each lane). Calls
+// follow(bumper_gap, leader); `dist_to_link` as above.
+template <class Follow>
+void for_each_sibling_leader(const World& w, int self, int link, double dist_to_link, Follow&& follow) {
+  for (const Sibling& sb : w.net.links[link].siblings) {
+    if (dist_to_link + sb.own_m < 0.0) continue;  // we are past the divergence point
+    for (int f : w.lane_vehicles[sb.lane]) {
+      if (f == self) continue;
+      const double back_dist = sb.foe_m - (w.pos_m[f] - w.length_m[f]);
+      if (back_dist < 0.0) break;  // it has parted from our lane, and so have those ahead of it
+      follow(dist_to_link + sb.own_m - back_dist, f);
+      break;
+    }
+  }
+}
+
 }  // namespace fastsim

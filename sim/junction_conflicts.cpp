@@ -29,7 +29,55 @@ double crossing_point(const Lane& own, const Lane& foe) {
   return geometry_to_lane_pos(own, std::max(0.0, last - foe.width_m / 2.0));
 }
 
+double dist2d(const Point& a, const Point& b) { return std::hypot(a.x - b.x, a.y - b.y); }
+
+// Distance from p to the polyline (its nearest point, ends included).
+double distance_to_polyline(const Point& p, const std::vector<Point>& line) {
+  double best = line.empty() ? 0.0 : dist2d(p, line.front());
+  for (size_t i = 0; i + 1 < line.size(); ++i) {
+    const double dx = line[i + 1].x - line[i].x, dy = line[i + 1].y - line[i].y;
+    const double len2 = dx * dx + dy * dy;
+    const double t = len2 > 0.0 ? std::clamp(((p.x - line[i].x) * dx + (p.y - line[i].y) * dy) / len2, 0.0, 1.0) : 0.0;
+    best = std::min(best, dist2d(p, {line[i].x + t * dx, line[i].y + t * dy}));
+  }
+  return best;
+}
+
+// From the end of `line` backwards, the length over which its points stay more than min_dist from the
+// other lane (`dist[k]`: point k's distance to it), interpolating the segment where it comes closer.
+double length_behind_divergence(const std::vector<Point>& line, const std::vector<double>& dist, double min_dist) {
+  double lbc = 0.0;
+  for (int k = static_cast<int>(line.size()) - 2; k >= 0; --k) {
+    const double seg = dist2d(line[k], line[k + 1]);
+    if (dist[k] > min_dist) {
+      lbc += seg;
+    } else {
+      lbc += seg - (min_dist - dist[k]) * seg / (dist[k + 1] - dist[k]);
+      break;
+    }
+  }
+  return lbc;
+}
+
 }  // namespace
+
+double divergence_distance(const Lane& lane, const Lane& sibling, double min_dist) {
+  const std::vector<Point>&l = lane.shape, &s = sibling.shape;
+  const double length = l.empty() ? 0.0 : lane.shape_offset_m.back();
+  const double sib_length = s.empty() ? 0.0 : sibling.shape_offset_m.back();
+  double lbc_lane = 0.0, lbc_sibling = 0.0;
+  if (l.size() >= 2 && s.size() >= 2 && dist2d(l.back(), s.back()) > min_dist) {
+    std::vector<double> dl(l.size()), ds(s.size());
+    for (size_t k = 0; k < l.size(); ++k) dl[k] = distance_to_polyline(l[k], s);
+    for (size_t k = 0; k < s.size(); ++k) ds[k] = distance_to_polyline(s[k], l);
+    if (ds.back() > min_dist && dl.back() > min_dist) {
+      lbc_sibling = length_behind_divergence(s, ds, min_dist);
+      lbc_lane = length_behind_divergence(l, dl, min_dist);
+    }
+  }
+  const double d1 = sibling.length_m - lbc_sibling, d2 = lane.length_m - lbc_lane;
+  return std::min({std::max(d1, d2), sib_length, length});
+}
 
 std::vector<double> intersections_along(const std::vector<Point>& a, const std::vector<Point>& b) {
   std::vector<double> out;
@@ -60,7 +108,22 @@ bool merges_into(const Network& net, int lane, int target) {
 }
 
 void compute_junction_conflicts(Network& net) {
+  constexpr double kDivergenceMinWidth_m = 2.5;  // SUMO's DIVERGENCE_MIN_WIDTH
   for (Link& link : net.links) {
+    link.siblings.clear();
+    const Lane& own = net.lanes[link.next_lane];
+    if (!net.lanes[link.from_lane].internal && own.internal)
+      for (int other : net.lanes[link.from_lane].links) {
+        const Lane& sib = net.lanes[net.links[other].next_lane];
+        if (&sib == &own || !sib.internal || own.shape.empty() || sib.shape.empty()) continue;
+        const double min_dist = std::min(kDivergenceMinWidth_m, 0.5 * (own.width_m + sib.width_m));
+        if (dist2d(own.shape.front(), sib.shape.front()) >= min_dist) continue;  // laterally apart from the start
+        Sibling sb;
+        sb.lane = net.links[other].next_lane;
+        sb.own_m = std::min(own.length_m, geometry_to_lane_pos(own, divergence_distance(own, sib, min_dist)));
+        sb.foe_m = std::min(sib.length_m, geometry_to_lane_pos(sib, divergence_distance(sib, own, min_dist)));
+        link.siblings.push_back(sb);
+      }
     link.conflicts.assign(link.blocking_lanes.size(), Conflict{});
     const bool from_internal = net.lanes[link.from_lane].internal;
     for (size_t k = 0; k < link.blocking_lanes.size(); ++k) {

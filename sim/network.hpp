@@ -81,6 +81,14 @@ struct Conflict {
   double foe_m = 0.0;  // Cross: the same point from the start of the foe lane
 };
 
+// Another link from the same lane (SUMO's same-source foe): the two internal lanes start together and
+// part at the divergence point, up to which their vehicles follow each other.
+struct Sibling {
+  int lane = -1;       // the other link's internal lane
+  double own_m = 0.0;  // from the start of our internal lane to the divergence point
+  double foe_m = 0.0;  // from the start of the other lane to it
+};
+
 struct Link {
   int from_lane = -1;
   int next_lane = -1;    // the lane entered next: the internal (via) lane, or the target lane
@@ -100,6 +108,7 @@ struct Link {
   std::vector<int> must_yield;
   std::vector<int> blocking_lanes;
   std::vector<Conflict> conflicts;  // parallel to blocking_lanes (sim/junction_conflicts.hpp)
+  std::vector<Sibling> siblings;    // links from the same normal lane into internal lanes
   bool needs_decision() const { return state != LinkState::Major || !blocking_lanes.empty(); }
 };
 

@@ -2,6 +2,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "sim/crossing_leaders.hpp"
 #include "sim/phases.hpp"
 #include "sim/priority.hpp"
 #include "sim/signals.hpp"
@@ -165,6 +166,10 @@ void plan_speeds(World& w) {
         v_pass = zipper_inside_speed(w, i, entered_by, v_pass);
       else if (entered_by >= 0 && !w.net.links[entered_by].blocking_lanes.empty())
         v_pass = priority_inside_speed(w, i, entered_by, v_pass);
+      // Inside, before the point where our lane parts from the other lanes out of the same lane.
+      if (entered_by >= 0 && !w.net.links[entered_by].siblings.empty())
+        for_each_sibling_leader(w, i, entered_by, -w.pos_m[i],
+                                [&](double gap, int j) { v_pass = std::min(v_pass, follow(gap, j)); });
 
       const std::vector<int>& lv = w.lane_vehicles[lane];
       const int k = w.rank[i];
@@ -214,6 +219,9 @@ void plan_speeds(World& w) {
               if (w.pos_m[j] - w.length_m[j] < 0.0)
                 v_pass = std::min(v_pass, follow(seen + w.pos_m[j] - w.length_m[j], j));
             }
+          // Vehicles that took another link from this lane end are followed until their lane parts from ours.
+          if (!w.net.lanes[cur].internal)
+            for_each_sibling_leader(w, i, st.link, seen, [&](double gap, int j) { v_pass = std::min(v_pass, follow(gap, j)); });
           if (wait_link < 0 && signal_stops(w, i, st.link, seen)) {
             wait_link = st.link;
             v_stop_at_link = cf_stop_speed(p, v, seen - kStoplineGap_m, v0, dt);

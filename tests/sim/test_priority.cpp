@@ -349,6 +349,20 @@ TEST_CASE("a vehicle starting at a minor stop line announces a slow crossing whi
   CHECK(w->approach_leave_s[e] - w->approach_arrival_s[e] > 7.0);
 }
 
+TEST_CASE("a straight-on vehicle follows a right turner from its lane until their junction lanes part, as in SUMO",
+          "[scenario][priority][krauss]") {
+  // r (N_W) turns right from NC_0 onto :C_0_0; s (N_S) follows it onto :C_1_0. Both junction lanes
+  // start at the same point and part 5.80 m in (SUMO's computeDistToDivergence): while r's back has not
+  // passed that point, s follows r on the superimposed lanes (SUMO's same-source link leader) and
+  // slows to 6.54 m/s at t = 4 instead of accelerating into the junction. Reference: sumo, sigma 0.
+  auto w = test::empty_world("four_way");
+  enum { r, s };
+  check_scene_against_sumo(*w, {{"N_W", "NC_0", 221.2, 13.5, 0}, {"N_S", "NC_0", 200, 13.5, 0}},
+                           {{1, r, "NC_0", 234.25, 13.05}, {2, r, "NC_0", 242.80, 8.55}, {3, r, ":C_0_0", 6.51, 6.51},
+                            {3, s, "NC_0", 235.25, 8.60}, {4, s, "NC_0", 241.78, 6.54}, {5, s, ":C_1_0", 8.12, 9.14},
+                            {6, s, "CS_0", 5.46, 11.74}});
+}
+
 TEST_CASE("crossing points of a junction's internal lanes: SUMO's intersection less half the foe's width",
           "[unit][priority]") {
   // four_way: the W_N left turn :C_11_0 (-7.2,-1.6 -3.35,-1.05 -0.60,0.60 1.05,3.35 1.60,7.20; 14.19 m)
@@ -371,6 +385,20 @@ TEST_CASE("crossing points of a junction's internal lanes: SUMO's intersection l
   const Link& rk = net.links[right];
   for (size_t k = 0; k < rk.blocking_lanes.size(); ++k)
     if (rk.blocking_lanes[k] == straight_lane) CHECK(rk.conflicts[k].kind == ConflictKind::Follow);
+  // The straight :C_1_0 (-1.6,7.2 -1.6,-7.2) and the right turn :C_0_0 (-1.60,7.20 -1.95,4.75 -3.00,3.00
+  // -4.75,1.95 -7.20,1.60; 9.03 m) start together; the turn's points are 0.35, 1.4, 3.15 and 5.6 m from
+  // the straight: it comes within 2.5 m (1.1 / 1.75 of the way back along its second segment of 2.04 m)
+  // 2.475 + 0.758 = 3.233 m before its end: they part 9.03 - 3.233 = 5.797 m in (the straight's own
+  // measure, 3.72 m, is the smaller one; SUMO takes the larger).
+  const int straight = net.link_towards(lane_index(*w, "NC_0"), net.edge_index("CS"));
+  bool found = false;
+  for (const Sibling& sb : net.links[straight].siblings)
+    if (sb.lane == lane_index(*w, ":C_0_0")) {
+      found = true;
+      CHECK(sb.own_m == Approx(5.797).margin(kHand));
+      CHECK(sb.foe_m == Approx(5.797).margin(kHand));
+    }
+  CHECK(found);
   // Polyline intersections: a square's diagonal crosses the other diagonal halfway.
   const std::vector<double> at = intersections_along({{0, 0}, {2, 2}}, {{0, 2}, {2, 0}});
   REQUIRE(at.size() == 1);
