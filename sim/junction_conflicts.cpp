@@ -126,6 +126,10 @@ void compute_junction_conflicts(Network& net) {
       }
     link.conflicts.assign(link.blocking_lanes.size(), Conflict{});
     const bool from_internal = net.lanes[link.from_lane].internal;
+    // A link into a split left turn (SUMO's cont link) goes on to wait at its internal junction.
+    const Lane& own_lane = net.lanes[link.next_lane];
+    const bool own_waits_inside = !from_internal && own_lane.internal && !own_lane.links.empty() &&
+                                  net.lanes[net.links[own_lane.links.front()].next_lane].internal;
     for (size_t k = 0; k < link.blocking_lanes.size(); ++k) {
       const int foe = link.blocking_lanes[k];
       Conflict& c = link.conflicts[k];
@@ -135,6 +139,8 @@ void compute_junction_conflicts(Network& net) {
           !foe_lane.links.empty() && net.lanes[net.links[foe_lane.links.front()].next_lane].internal;
       if (merges_into(net, foe, link.target_lane)) {
         c.kind = ConflictKind::Follow;
+      } else if (own_waits_inside && foe_waits_inside) {
+        c.kind = ConflictKind::None;  // opposite split left turns pass each other (SUMO: a cont link is always open)
       } else if (from_internal || foe_waits_inside || !net.lanes[link.next_lane].internal) {
         c.kind = ConflictKind::Close;  // SUMO: stop at the internal junction / brake for a waiting turn at once
       } else {

@@ -230,7 +230,7 @@ void plan_speeds(World& w) {
             // A minor link beyond the announced one (a left turn's waiting point inside the junction).
             if (approach_link >= 0 && link.state == LinkState::Minor) {
               // It is decided only once it is the next link: until then be able to stop before it.
-              v_pass = std::min(v_pass, cf_stop_speed(p, v, std::max(0.0, seen - kStoplineGap_m), v0, dt));
+              v_pass = std::min(v_pass, cf_stop_speed(p, v, std::max(0.0, seen - stop_offset(link)), v0, dt));
               if (seen > kMinorVisibility_m) v_pass = std::min(v_pass, minor_approach_speed(type, seen, dt));
             }
             announce(st.link, seen);

@@ -363,6 +363,18 @@ TEST_CASE("a straight-on vehicle follows a right turner from its lane until thei
                             {6, s, "CS_0", 5.46, 11.74}});
 }
 
+TEST_CASE("opposite main-road left turns enter their waiting lanes together, as in SUMO", "[scenario][priority][krauss]") {
+  // a (N_E) and b (S_W) turn left from the main road; each waits, if it must, at its internal junction.
+  // A link into such a split turn is always open in SUMO (a cont link): b enters :C_8_0 while a is on
+  // :C_2_0 (t = 4 -> 5), where we had kept b at its stop line. Reference: sumo on this scene, sigma 0.
+  auto w = test::empty_world("four_way");
+  enum { a, b };
+  check_scene_against_sumo(*w, {{"N_E", "NC_0", 200, 11.6, 0}, {"S_W", "SC_0", 190, 13.89, 0}},
+                           {{3, a, "NC_0", 238.61, 10.83}, {3, b, "SC_0", 231.67, 13.89}, {4, a, ":C_2_0", 2.14, 6.33},
+                            {4, b, "SC_0", 241.20, 9.53}, {5, a, ":C_12_0", 6.07, 8.00}, {5, b, ":C_8_0", 3.44, 5.03},
+                            {6, b, ":C_13_0", 7.00, 7.63}, {7, b, "CW_0", 4.87, 8.00}});
+}
+
 TEST_CASE("crossing points of a junction's internal lanes: SUMO's intersection less half the foe's width",
           "[unit][priority]") {
   // four_way: the W_N left turn :C_11_0 (-7.2,-1.6 -3.35,-1.05 -0.60,0.60 1.05,3.35 1.60,7.20; 14.19 m)
