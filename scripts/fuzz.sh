@@ -1,19 +1,17 @@
 #!/usr/bin/env bash
-# Fuzzing (SPEC §12): builds the libFuzzer harnesses of fuzz/ with clang, ASan and UBSan in build-fuzz/,
+# Fuzzing (SPEC §12): builds the libFuzzer harnesses of fuzz/ with clang, ASan and UBSan in build-asan/
+# (scripts/sanitizer_build.sh, the build the test command's SANITIZE=1 pass uses),
 # seeds each corpus from the committed files (maps' .net.xml and scenario.json; the checkpoint, policy
 # and run.json of a tiny training run made here), replays the kept reproducers of fuzz/regressions/,
 # then runs every harness for RUNS executions (default 10^6) and prints the executions and crashes of
-# each. A crash stops the script (exit 1) and leaves its input in build-fuzz/crashes/.
+# each. A crash stops the script (exit 1) and leaves its input in build-asan/crashes/.
 #   usage: bash scripts/fuzz.sh [RUNS]
 set -euo pipefail
 cd "$(dirname "$0")/.."
 runs=${1:-1000000}
-WITH_FUZZ=1 bash scripts/install_deps.sh
-b=build-fuzz
+b=build-asan
 harnesses=(net_xml scenario_json checkpoint run_json)
-cmake -S . -B "$b" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=clang++ -DFASTSIM_FUZZ=ON \
-      -DFASTSIM_BUILD_TESTS=OFF >/dev/null
-cmake --build "$b" -j"$(nproc)" --target fastsim-train $(printf 'fuzz-%s ' "${harnesses[@]}") >/dev/null
+bash scripts/sanitizer_build.sh fastsim-train $(printf 'fuzz-%s ' "${harnesses[@]}") >/dev/null
 seeds=$b/seeds
 rm -rf "$seeds" && mkdir -p "$seeds"/{net_xml,scenario_json,checkpoint,run_json} "$b/crashes"
 cp maps/*/*.net.xml "$seeds/net_xml/"

@@ -1,11 +1,12 @@
 #!/usr/bin/env bash
 # The test command: installs what is missing, builds, runs every test (ctest).
-# SANITIZE=1 builds into build-asan with AddressSanitizer + UndefinedBehaviorSanitizer instead.
+# SANITIZE=1 builds into build-asan with AddressSanitizer + UndefinedBehaviorSanitizer instead (clang,
+# scripts/sanitizer_build.sh; property tests run fewer seeds there).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
 if [ "${SANITIZE:-0}" = 1 ]; then
-  BUILD_DIR=build-asan CMAKE_ARGS="-DFASTSIM_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo" bash scripts/build.sh
+  bash scripts/sanitizer_build.sh
   cd build-asan
 else
   bash scripts/build.sh

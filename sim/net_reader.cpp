@@ -359,9 +359,17 @@ Network network_from_document(const pugi::xml_document& doc, const std::string& 
     const int lidx = static_cast<int>(nw.links.size());
     nw.lanes[link.from_lane].links.push_back(lidx);
     nw.lanes[link.next_lane].incoming.push_back(link.from_lane);
-    if (nw.lanes[link.next_lane].internal) nw.lanes[link.next_lane].entered_by_link = lidx;
+    if (nw.lanes[link.next_lane].internal) {
+      // SUMO builds one internal lane per connection; the junction rules look a lane's link up by it.
+      if (nw.lanes[link.next_lane].entered_by_link >= 0)
+        r.fail("internal lane '" + nw.lanes[link.next_lane].id + "' is the via of two connections");
+      nw.lanes[link.next_lane].entered_by_link = lidx;
+    }
     nw.links.push_back(link);
   }
+  for (const Lane& lane : nw.lanes)
+    if (lane.internal && lane.entered_by_link < 0)
+      r.fail("internal lane '" + lane.id + "' is the via of no connection");
   read_traffic_lights(r, net, nw);
   // Request index of each junction link: its via lane, or for a left turn split by an internal junction
   // the later internal lane of the chain, is the junction's intLane at that index.

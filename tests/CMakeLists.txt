@@ -31,6 +31,9 @@ add_executable(fastsim_tests
 )
 target_link_libraries(fastsim_tests PRIVATE fastsim_ppo fastsim_validation Catch2::Catch2)
 target_compile_definitions(fastsim_tests PRIVATE FASTSIM_TEST_MAPS_DIR="${FASTSIM_MAPS_DIR}")
+if(FASTSIM_SANITIZE)
+  target_compile_definitions(fastsim_tests PRIVATE FASTSIM_SANITIZED_BUILD=1)
+endif()
 catch_discover_tests(fastsim_tests)
 
 # Bad input to the built program: a one-line error and a non-zero exit.

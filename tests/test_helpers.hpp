@@ -1,5 +1,6 @@
 // Shared test fixtures: the committed maps loaded once, worlds on them, scripted vehicles.
 #pragma once
+#include <algorithm>
 #include <memory>
 #include <string>
 
@@ -8,6 +9,16 @@
 #include "sim/world.hpp"
 
 namespace fastsim::test {
+
+// Property tests run all their seeds in the plain build. Under the sanitizers (ASan + UBSan at -O1,
+// ~10x slower) they run a quarter of them, at least three: memory errors show on any seed, and the
+// plain pass of the same CI run covers every seed.
+#ifdef FASTSIM_SANITIZED_BUILD
+constexpr bool kSanitizedBuild = true;
+#else
+constexpr bool kSanitizedBuild = false;
+#endif
+constexpr int property_seeds(int plain) { return kSanitizedBuild ? std::max(3, plain / 4) : plain; }
 
 struct LoadedMap {
   Map map;

@@ -12,8 +12,14 @@ std::atomic<bool> g_counting{false};
 std::atomic<long> g_allocations{0};
 }  // namespace
 
-// AddressSanitizer owns operator new in its builds; the count runs in the plain build.
-#if defined(__SANITIZE_ADDRESS__)
+// AddressSanitizer owns operator new in its builds; the count runs in the plain build. GCC says
+// __SANITIZE_ADDRESS__, clang 14 only __has_feature(address_sanitizer).
+#if defined(__has_feature)
+#if __has_feature(address_sanitizer)
+#define FASTSIM_UNDER_ASAN 1
+#endif
+#endif
+#if defined(__SANITIZE_ADDRESS__) || defined(FASTSIM_UNDER_ASAN)
 #define FASTSIM_COUNT_ALLOCATIONS 0
 #else
 #define FASTSIM_COUNT_ALLOCATIONS 1

@@ -15,7 +15,7 @@ using namespace fastsim;
 
 namespace {
 
-constexpr int kSeeds = 50;
+const int kSeeds = test::property_seeds(50);
 constexpr double kSpeedTol = 1e-9;  // speeds are compared with the limit they were computed from
 constexpr double kGapTol = 1e-9;    // the plan keeps exactly minGap / 2 behind an emergency stop, up to rounding
 
@@ -30,7 +30,7 @@ EpisodeSpec highest_input(const World& w, uint64_t seed, double av_share = 0.2) 
 
 }  // namespace
 
-TEST_CASE("invariants hold over 50 seeds on every map at the highest input", "[property][invariants]") {
+TEST_CASE("invariants hold over many seeds on every map at the highest input", "[property][invariants]") {
   for (const char* map : {"lane_drop", "on_ramp", "three_way", "four_way"}) {
     auto w = test::empty_world(map);
     double worst_gap_after_first = 1e9;

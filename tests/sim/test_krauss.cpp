@@ -77,7 +77,7 @@ TEST_CASE("Krauss dawdling only slows, never below v - decel dt or 0", "[propert
 }
 
 TEST_CASE("invariants and determinism with Krauss on every map", "[property][krauss][invariants]") {
-  constexpr int kKraussSeeds = 20;
+  const int kKraussSeeds = test::property_seeds(20);
   for (const char* map : {"lane_drop", "on_ramp", "three_way", "four_way"}) {
     SimConfig cfg;
     cfg.car_follow = CarFollowModel::Krauss;

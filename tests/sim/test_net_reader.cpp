@@ -96,3 +96,24 @@ TEST_CASE("malformed and unsupported networks are rejected with the file named",
   CHECK_THROWS_WITH(read_net_xml(minor), Catch::Contains("link state '='"));  // right-before-left: not modelled
   CHECK_THROWS_AS(read_net_xml(minor), InputError);
 }
+
+// The junction rules find an internal lane's link through it: one connection per internal lane, as
+// netconvert builds them (a fuzzed net with a dangling internal lane once indexed links[-1]).
+TEST_CASE("an internal lane must be the via of exactly one connection", "[unit][net]") {
+  const std::string head = R"(<net>
+<edge id=":J_0" function="internal"><lane id=":J_0_0" index="0" speed="10" length="5" shape="10,0 15,0"/></edge>
+<edge id="a" from="J0" to="J"><lane id="a_0" index="0" speed="10" length="10" shape="0,0 10,0"/><lane id="a_1" index="1" speed="10" length="10" shape="0,3 10,3"/></edge>
+<edge id="b" from="J" to="J2"><lane id="b_0" index="0" speed="10" length="10" shape="15,0 25,0"/></edge>
+<junction id="J0" type="dead_end" x="0" y="0" incLanes="" intLanes=""/>
+<junction id="J" type="priority" x="10" y="0" incLanes="a_0 a_1" intLanes=":J_0_0"><request index="0" response="0" foes="0" cont="0"/></junction>
+<junction id="J2" type="dead_end" x="25" y="0" incLanes="b_0" intLanes=""/>
+)";
+  const std::string exit_link = R"(<connection from=":J_0" to="b" fromLane="0" toLane="0" dir="s" state="M"/>)";
+  const std::string entry0 = R"(<connection from="a" to="b" fromLane="0" toLane="0" via=":J_0_0" dir="s" state="M"/>)";
+  const std::string entry1 = R"(<connection from="a" to="b" fromLane="1" toLane="0" via=":J_0_0" dir="s" state="M"/>)";
+  CHECK_NOTHROW(read_net_xml(write_temp("one_via.net.xml", head + entry0 + exit_link + "</net>")));
+  CHECK_THROWS_WITH(read_net_xml(write_temp("no_via.net.xml", head + exit_link + "</net>")),
+                    Catch::Contains("no_via.net.xml: internal lane ':J_0_0' is the via of no connection"));
+  CHECK_THROWS_WITH(read_net_xml(write_temp("two_vias.net.xml", head + entry0 + entry1 + exit_link + "</net>")),
+                    Catch::Contains("internal lane ':J_0_0' is the via of two connections"));
+}
