@@ -35,8 +35,10 @@ double foe_arrival_braking_s(double arrival_s, double foe_decel, double foe_arri
   const double m = foe_decel * impatience;                        // the braking the ego counts on
   const double span = foe_arrival_s - arrival;
   const double d = span * m, a = span * d / 2.0;
-  const double v = foe_dist_m / (foe_arrival_s + dt);  // the foe's mean speed to the link
-  const double dist2 = foe_dist_m - v * arrival;       // where it is when the ego arrives
+  // Times here count from the step's start, SUMO's from its end (SIMSTEP; arrivals are announced as
+  // SIMSTEP - DELTA_T + t): the foe's mean speed to the link, and where it is when the ego arrives.
+  const double v = foe_dist_m / foe_arrival_s;
+  const double dist2 = foe_dist_m - v * (arrival - dt);
   const double disc = 4.0 * (v - d) * (v - d) - 8.0 * m * a;
   if (0.5 * v * v / m <= dist2 || disc < 0.0) {  // (disc < 0: SUMO's NaN; it can stop then)
     *speed_braking = 0.0;
@@ -51,17 +53,34 @@ void announce_approach(World& w, int self, double v_link, double link_cap, doubl
   const VehicleType& t = w.type_of(self);
   const Link& lk = w.net.links[w.approach_link[self]];
   const double dist = w.approach_dist_m[self];
-  // The window lasts until the vehicle has left the whole junction: a split left turn crosses its foes
-  // on its second internal lane, beyond the first one (a minor vehicle let in behind the first part
-  // met it there).
-  const double via_len = w.net.internal_length(w.approach_link[self]);
   const double lane_max = w.net.lanes[lk.from_lane].speed_mps * w.speed_factor[self];
-  const double arrival_speed = std::min({speed_after_distance(dist, v_link, t.accel_mps2), lane_max, link_cap});
-  const double arrival = to_ms(minimal_arrival_time_s(dist, v_link, arrival_speed, t.accel_mps2, t.decel_mps2));
-  const double leave_speed = std::min({w.net.lanes[lk.next_lane].speed_mps * w.speed_factor[self],
+  double arrival_speed = std::min({speed_after_distance(dist, v_link, t.accel_mps2), lane_max, link_cap});
+  double window_dist = dist;
+  int lane = lk.next_lane;  // the internal lane the window is announced for
+  // A split left turn (SUMO's cont link, always open) is a foe of the minor links at its internal
+  // junction, where it crosses them: SUMO's foe link there is the one out of the first internal lane,
+  // approached at the speed it leaves that lane with (the minor vehicle yields to that window).
+  const Lane& first = w.net.lanes[lane];
+  if (first.internal && !first.links.empty() && w.net.lanes[w.net.links[first.links.front()].next_lane].internal) {
+    arrival_speed = std::min(first.speed_mps * w.speed_factor[self],
+                             speed_after_distance(first.length_m, arrival_speed, t.accel_mps2));
+    window_dist = dist + first.length_m;
+    lane = w.net.links[first.links.front()].next_lane;
+  }
+  // The window lasts until the vehicle has left the junction from there.
+  double via_len = 0.0;
+  for (int l = lane, guard = 0; guard < 8 && w.net.lanes[l].internal; ++guard) {
+    via_len += w.net.lanes[l].length_m;
+    if (w.net.lanes[l].links.empty()) break;
+    l = w.net.links[w.net.lanes[l].links.front()].next_lane;
+  }
+  const double arrival =
+      to_ms(minimal_arrival_time_s(window_dist, v_link, arrival_speed, t.accel_mps2, t.decel_mps2));
+  const double leave_speed = std::min({w.net.lanes[lane].speed_mps * w.speed_factor[self],
                                        speed_after_distance(via_len, arrival_speed, t.accel_mps2), leave_cap});
   w.approach_arrival_s[self] = arrival;
-  w.approach_can_stop[self] = dist >= brake_gap_euler(v_link, t.decel_mps2, t.tau_s, w.cfg.step_length_s);
+  w.approach_window_dist_m[self] = window_dist;
+  w.approach_can_stop[self] = window_dist >= brake_gap_euler(v_link, t.decel_mps2, t.tau_s, w.cfg.step_length_s);
   w.approach_arrival_speed_mps[self] = arrival_speed;
   w.approach_leave_speed_mps[self] = leave_speed;
   w.approach_leave_s[self] =

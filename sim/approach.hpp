@@ -45,7 +45,7 @@ inline bool approach_windows_conflict(const World& w, int self, int f, double lo
   // An impatient driver counts on the foe braking gently for it.
   if (impatience > 0.0 && t_ego < t_foe)
     t_foe = (1.0 - impatience) * t_foe +
-            impatience * foe_arrival_braking_s(t_ego, ft.decel_mps2, t_foe, impatience, w.approach_dist_m[f],
+            impatience * foe_arrival_braking_s(t_ego, ft.decel_mps2, t_foe, impatience, w.approach_window_dist_m[f],
                                                w.cfg.step_length_s, &foe_speed_braking);
   if (foe_leave < t_ego)  // we would follow it
     return same_target && (t_ego - foe_leave < lookahead_s ||

@@ -24,17 +24,38 @@ double junction_leader_speed(const World& w, int self, int leader, double gap, d
 // where those lanes part from ours (SUMO's same-source link leaders): followed on the superimposed
 // lanes, by our distance to that point less theirs (the rearmost one of each lane). Calls
 // follow(bumper_gap, leader); `dist_to_link` as above.
+// The rearmost vehicle occupying a junction lane other than `self`: the first one on it, or on an
+// empty lane one whose back still hangs over it from the lane it leads to (SUMO's partial occupation,
+// which its link leaders count). -1 if none; *front_m is its front in that lane's coordinates (beyond
+// the lane's length for a partial occupant).
+inline int rearmost_occupant(const World& w, int lane, int self, double* front_m) {
+  for (int f : w.lane_vehicles[lane])
+    if (f != self) {
+      *front_m = w.pos_m[f];
+      return f;
+    }
+  const Lane& l = w.net.lanes[lane];
+  for (int link : l.links)
+    for (int f : w.lane_vehicles[w.net.links[link].next_lane]) {
+      if (w.pos_m[f] - w.length_m[f] >= 0.0) break;  // sorted back first: the rest are clear of it
+      if (f != self && w.back_lane[f] == lane) {
+        *front_m = l.length_m + w.pos_m[f];
+        return f;
+      }
+    }
+  return -1;
+}
+
 template <class Follow>
 void for_each_sibling_leader(const World& w, int self, int link, double dist_to_link, Follow&& follow) {
   for (const Sibling& sb : w.net.links[link].siblings) {
     if (dist_to_link + sb.own_m < 0.0) continue;  // we are past the divergence point
-    for (int f : w.lane_vehicles[sb.lane]) {
-      if (f == self) continue;
-      const double back_dist = sb.foe_m - (w.pos_m[f] - w.length_m[f]);
-      if (back_dist < 0.0) break;  // it has parted from our lane, and so have those ahead of it
-      follow(dist_to_link + sb.own_m - back_dist, f);
-      break;
-    }
+    double front = 0.0;
+    const int f = rearmost_occupant(w, sb.lane, self, &front);
+    if (f < 0) continue;
+    const double back_dist = sb.foe_m - (front - w.length_m[f]);
+    if (back_dist < 0.0) continue;  // it has parted from our lane, and so have those ahead of it
+    follow(dist_to_link + sb.own_m - back_dist, f);
   }
 }
 

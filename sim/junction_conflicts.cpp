@@ -143,6 +143,10 @@ void compute_junction_conflicts(Network& net) {
         c.kind = ConflictKind::None;  // opposite split left turns pass each other (SUMO: a cont link is always open)
       } else if (from_internal || foe_waits_inside || !net.lanes[link.next_lane].internal) {
         c.kind = ConflictKind::Close;  // SUMO: stop at the internal junction / brake for a waiting turn at once
+        // Where the shapes cross, a foe whose back has cleared that point no longer closes the link.
+        const Lane& own = net.lanes[link.next_lane];
+        c.own_m = crossing_point(own, foe_lane);
+        c.foe_m = crossing_point(foe_lane, own);
       } else {
         const Lane& own = net.lanes[link.next_lane];
         const double own_m = crossing_point(own, foe_lane);

@@ -76,9 +76,10 @@ enum class ConflictKind : uint8_t {
 };
 struct Conflict {
   ConflictKind kind = ConflictKind::Close;
-  double own_m = 0.0;  // Cross: from the start of our internal lane to the crossing point (SUMO's lane length
-                       // minus lengthBehindCrossing: the intersection less half the foe lane's width)
-  double foe_m = 0.0;  // Cross: the same point from the start of the foe lane
+  double own_m = 0.0;  // Cross (and Close where the shapes cross, else -1): from the start of our internal
+                       // lane to the crossing point (SUMO's lane length minus lengthBehindCrossing: the
+                       // intersection less half the foe lane's width)
+  double foe_m = 0.0;  // the same point from the start of the foe lane
 };
 
 // Another link from the same lane (SUMO's same-source foe): the two internal lanes start together and

@@ -29,6 +29,24 @@ bool lane_occupied(const World& w, int lane, int self) {
   return false;
 }
 
+// A Close conflict keeps our link shut while its lane is occupied, except by a vehicle whose back has
+// cleared the crossing point (by the foe lane's width, as SUMO's link leaders ignore such a foe).
+bool close_conflict_occupied(const World& w, const Link& lk, size_t k, int self) {
+  const int lane = lk.blocking_lanes[k];
+  const Conflict& c = lk.conflicts[k];
+  if (c.foe_m < 0.0 || c.own_m < 0.0) return lane_occupied(w, lane, self);
+  const double clear_m = c.foe_m + w.net.lanes[lk.next_lane].width_m;
+  for (int o : w.lane_vehicles[lane])
+    if (o != self && w.pos_m[o] - w.length_m[o] <= clear_m) return true;
+  const Lane& l = w.net.lanes[lane];
+  for (int out : l.links)
+    for (int o : w.lane_vehicles[w.net.links[out].next_lane]) {
+      if (w.pos_m[o] - w.length_m[o] >= 0.0) break;  // sorted back first: the rest are clear too
+      if (o != self && w.back_lane[o] == lane && l.length_m + w.pos_m[o] - w.length_m[o] <= clear_m) return true;
+    }
+  return false;
+}
+
 // The normal lane a lane leads to (itself when normal).
 int lane_target(const Network& net, int lane) {
   return net.lanes[lane].internal ? net.links[net.lanes[lane].entered_by_link].target_lane : lane;
@@ -77,7 +95,7 @@ bool priority_link_open(const World& w, int self, int link) {
   // not waited for; a left turn waiting at its internal junction, and any conflict of a link out of
   // one, close the link until they have left the conflict lane.
   for (size_t k = 0; k < lk.blocking_lanes.size(); ++k)
-    if (lk.conflicts[k].kind == ConflictKind::Close && lane_occupied(w, lk.blocking_lanes[k], self)) return false;
+    if (lk.conflicts[k].kind == ConflictKind::Close && close_conflict_occupied(w, lk, k, self)) return false;
   if (lk.state != LinkState::Minor) return true;
   const double impatience = std::min(1.0, w.waiting_s[self] / kTimeToImpatience_s);
   for (int fl : lk.must_yield) {
@@ -105,10 +123,11 @@ double merge_leaders_speed(const World& w, int self, int link, double v_safe) {
   const int target = w.net.links[link].target_lane;
   const double my_merge = w.approach_dist_m[self] + w.net.internal_length(link);
   for (int lane : w.net.links[link].blocking_lanes) {
-    if (!merges_into(w.net, lane, target) || w.lane_vehicles[lane].empty()) continue;
-    const int f = w.lane_vehicles[lane].front();  // the rearmost one
-    if (f == self) continue;
-    const double foe_merge = w.net.lanes[lane].length_m - w.pos_m[f];
+    if (!merges_into(w.net, lane, target)) continue;
+    double front = 0.0;
+    const int f = rearmost_occupant(w, lane, self, &front);
+    if (f < 0) continue;
+    const double foe_merge = w.net.lanes[lane].length_m - front;
     v_safe =
         std::min(v_safe, cf_follow_speed(w.cf_of(self), w.speed_mps[self], w.speed_mps[f], w.type_of(f).decel_mps2,
                                          my_merge - foe_merge - w.length_m[f], w.follow_v0(self), w.cfg.step_length_s));

@@ -80,6 +80,7 @@ World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig
   size(approach_v_stop_mps, 0.0);
   size(approach_cap_mps, kNoCap);
   size(approach_can_stop, uint8_t{0});
+  size(approach_window_dist_m, 0.0);
   size(waiting_s, 0.0);
   size(junction_entry_s, 0.0);
   size(back_lane, -1);

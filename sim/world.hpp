@@ -110,6 +110,9 @@ struct World {
   std::vector<double> approach_v_stop_mps;  // the speed that stops at that link's stop line
   std::vector<double> approach_cap_mps;     // leaders before the link bound the announced arrival speed
   std::vector<uint8_t> approach_can_stop;   // it could still stop before that link (SUMO: arrivalSpeedBraking 0)
+  // The distance the announced window is measured to: the link, or for a split left turn the internal
+  // junction inside (its foes yield to it there), used by the foes' impatience.
+  std::vector<double> approach_window_dist_m;
   std::vector<double> waiting_s;            // consecutive time at <= 0.1 m/s (SUMO's waiting time, impatience)
   std::vector<double> junction_entry_s;  // when it last entered a junction's internal lanes (who leads inside)
   std::vector<int> back_lane;  // the lane it entered its lane from, where its back may still hang (-1: none)

@@ -422,16 +422,123 @@ TEST_CASE("an impatient driver's view of a foe's braking: SUMO's computeFoeArriv
           "[unit][priority]") {
   constexpr double kHand = 0.005;  // the hand values below are rounded to 3 decimals
   double fasb = -1.0;
-  // The SUMO case of cases/three_way_1000_ep0 (vehicle 3 against vehicle 8 at t = 41): impatience 0.03,
-  // m = 0.135 m/s2, v = 67.9 / 5.8 = 11.707 m/s; it cannot stop gently (0.5 v^2 / m = 507.6 m > 56.2 m),
-  // x = 0.087 s, fasb = v - (3.8 + x) m = 11.182 m/s.
-  CHECK(foe_arrival_braking_s(0.04, 4.5, 4.80, 0.03, 67.9, 1.0, &fasb) == Approx(4.887).margin(kHand));
-  CHECK(fasb == Approx(11.182).margin(kHand));
-  // Far and impatient enough to stop gently (m = 2.25, 0.5 v^2 / m = 45.4 m <= 285.7 m): 30 s later, at 0.
+  // Times count from the step's start; SUMO's SIMSTEP is the step's end, so its v = dist / (foe's
+  // arrival - SIMSTEP + DELTA_T) is dist / foe_arrival_s here, and the ego's rounded-up arrival lies
+  // `arrival - dt` after SIMSTEP. The case of cases/three_way_1000_ep0 (vehicle 3 against vehicle 8 at
+  // t = 41): impatience 0.03, m = 0.135 m/s2, v = 67.9 / 4.8 = 14.146 m/s; it cannot stop gently
+  // (0.5 v^2 / m = 741 m > 67.9 m), x = 0.071 s, fasb = v - (3.8 + x) m = 13.623 m/s.
+  CHECK(foe_arrival_braking_s(0.04, 4.5, 4.80, 0.03, 67.9, 1.0, &fasb) == Approx(4.871).margin(kHand));
+  CHECK(fasb == Approx(13.623).margin(kHand));
+  // cases/three_way_2500_ep0 at t = 40 (sigma 0): minor vehicle 2 (window 0.04 - 3.46 s, leave speed
+  // 8.52 m/s, impatience 0.117) against main-road vehicle 24 at 134.75 m arriving at 9.16 s: m = 0.5265,
+  // v = 14.711, x = 1.761 s, fasb = 9.488 m/s, too fast to brake behind 2 (8.52^2 / 4.5 <= 9.488^2 / 4.5):
+  // 2 waits, as in SUMO (removing 24 there lets 2 go). The old v = dist / (arrival + dt) gave 7.68.
+  CHECK(foe_arrival_braking_s(0.04, 4.5, 9.16, 0.117, 134.75, 1.0, &fasb) == Approx(10.921).margin(kHand));
+  CHECK(fasb == Approx(9.488).margin(kHand));
+  CHECK(unsafe_merge(8.52, fasb, 4.5, 4.5));
+  // Far and impatient enough to stop gently (m = 2.25, 0.5 v^2 / m = 50 m <= 300 m): 30 s later, at 0.
   CHECK(foe_arrival_braking_s(0.04, 4.5, 20.0, 0.5, 300.0, 1.0, &fasb) == Approx(50.0));
   CHECK(fasb == 0.0);
   // Both enter in the same step: unchanged.
   fasb = 7.0;
   CHECK(foe_arrival_braking_s(0.3, 4.5, 0.8, 0.5, 10.0, 1.0, &fasb) == 0.8);
   CHECK(fasb == 7.0);
+}
+
+// The cases below are situations of validate-against-sumo --map M --demand D --episodes 1 --sigma 0
+// --trajectories (ep0) where fastsim first parted from SUMO; the SUMO values are from its link output
+// (cases/*.sumo.links.xml), and each blocker was confirmed by removing it through TraCI at that step.
+namespace {
+World& krauss_sigma0(World& w) {
+  for (auto& c : w.cf) c.krauss.sigma = 0.0;
+  return w;
+}
+}  // namespace
+
+TEST_CASE("a main-road left turn announces its window at the internal junction, where minor vehicles yield to it",
+          "[unit][priority][krauss]") {
+  // four_way 1000, t = 292 (vehicles 74, 75, 85): S_W stands 11.03 m before its stop line and starts
+  // (2.6 m/s) while the left turner ahead of it merges on :C_13_0. SUMO's foe of the minor E_W link is
+  // the link out of the left turn's first internal lane (:C_8_0, 4.07 m, limit 8 m/s): the window there
+  // starts 15.10 m away, reached at min(8.0, the speed after accelerating) = 8.0 m/s in
+  // (8.0 - 2.6) / 2.6 = 2.077 s over 11.01 m, then 4.09 m at 8.0 m/s: 2.588 s. (In the episode the
+  // right turner ahead on SC_0 held it to 2.6 m/s: 5.28 m/s at 3.12 s, as SUMO's link output shows.)
+  // E_W, at its stop line after 27 s of waiting (impatience 0.15), yields to that window.
+  auto w = test::empty_world("four_way");
+  krauss_sigma0(*w);
+  const int s = w->spawn_vehicle(route_index(*w, "S_W"), VehicleKind::Human, lane_index(*w, "SC_0"), 231.77, 0.0);
+  w->spawn_vehicle(route_index(*w, "S_W"), VehicleKind::Human, lane_index(*w, ":C_13_0"), 7.70, 5.2);
+  const int e = w->spawn_vehicle(route_index(*w, "E_W"), VehicleKind::Human, lane_index(*w, "EC_0"), 242.7, 0.0);
+  w->waiting_s[e] = 27.0;
+  plan_speeds(*w);
+  REQUIRE(w->approach_link[s] >= 0);
+  CHECK(w->approach_window_dist_m[s] == Approx(11.03 + 4.07).margin(0.01));
+  CHECK(w->approach_arrival_speed_mps[s] == Approx(8.0));
+  CHECK(w->approach_arrival_s[s] == Approx(2.588).margin(0.001));
+  step(*w);
+  CHECK(w->lane[e] == lane_index(*w, "EC_0"));
+  // Without the waiting left turner it goes (behind the one merging ahead).
+  auto alone = test::empty_world("four_way");
+  krauss_sigma0(*alone);
+  alone->spawn_vehicle(route_index(*alone, "S_W"), VehicleKind::Human, lane_index(*alone, ":C_13_0"), 7.70, 5.2);
+  const int e2 = alone->spawn_vehicle(route_index(*alone, "E_W"), VehicleKind::Human, lane_index(*alone, "EC_0"), 242.7, 0.0);
+  alone->waiting_s[e2] = 27.0;
+  step(*alone);
+  CHECK(alone->lane[e2] == lane_index(*alone, ":C_4_0"));
+}
+
+TEST_CASE("a vehicle whose back still hangs over a merging junction lane is a junction leader, as in SUMO",
+          "[unit][priority][krauss]") {
+  // three_way 2500, t = 39: E_W is 2.11 m into CW_0 at 13.38 m/s, its back 2.89 m over :C_0_0. The
+  // minor left turner S_W at its stop line follows it from standstill (SUMO's link leaders count partial
+  // occupants): leave speed 2.60 (the step's acceleration), as SUMO announces, not the free 8.0 (SUMO's
+  // 8.52 there is that vehicle's speed factor).
+  auto w = test::empty_world("three_way");
+  krauss_sigma0(*w);
+  const int m = w->spawn_vehicle(route_index(*w, "S_W"), VehicleKind::Human, lane_index(*w, "SC_0"), 242.7, 0.0);
+  const int a = w->spawn_vehicle(route_index(*w, "E_W"), VehicleKind::Human, lane_index(*w, "CW_0"), 2.11, 13.38);
+  w->back_lane[a] = lane_index(*w, ":C_0_0");
+  plan_speeds(*w);
+  REQUIRE(w->approach_link[m] >= 0);
+  CHECK(w->approach_leave_speed_mps[m] == Approx(2.6));
+  w->back_lane[a] = -1;  // wholly on CW_0: no junction leader
+  plan_speeds(*w);
+  CHECK(w->approach_leave_speed_mps[m] == Approx(8.0));
+}
+
+TEST_CASE("a right turner whose back hangs over its junction lane is followed until the lanes part, as in SUMO",
+          "[unit][priority][krauss]") {
+  // four_way 1000, t = 303: E_N has left :C_3_0 (front 1.03 m into CN_0 at 6.08 m/s), its back 5.06 m
+  // into :C_3_0, 0.74 m short of where :C_3_0 parts from E_W's :C_4_0 (5.797 m). E_W, 3.52 m before the
+  // stop line at 5.89 m/s, follows it over a bumper gap of 3.52 + 5.797 - 0.74 = 8.58 m: 6.08 m/s, as in
+  // SUMO (it accelerated to 8.49 before).
+  auto w = test::empty_world("four_way");
+  krauss_sigma0(*w);
+  const int s = w->spawn_vehicle(route_index(*w, "E_W"), VehicleKind::Human, lane_index(*w, "EC_0"), 239.28, 5.89);
+  const int r = w->spawn_vehicle(route_index(*w, "E_N"), VehicleKind::Human, lane_index(*w, "CN_0"), 1.03, 6.08);
+  w->back_lane[r] = lane_index(*w, ":C_3_0");
+  plan_speeds(*w);
+  CHECK(w->v_pass_mps[s] == Approx(6.08).margin(0.01));
+}
+
+TEST_CASE("a left turn waiting inside goes once the crossing vehicle's back has cleared the crossing point",
+          "[unit][priority][krauss]") {
+  // four_way 2500, t = 42: N_E waits at its internal junction (:C_2_0, 3.97 m). S_N is 0.28 m into CN_0,
+  // its back 9.68 m into :C_7_0, past the crossing point with :C_12_0 (5.6 m) by more than a lane width:
+  // SUMO lets N_E go (we had kept its link closed while :C_7_0 was occupied at all). A S_N vehicle whose
+  // back is at 7.0 m still keeps it.
+  for (const double front_on_cn : {0.28, -2.4}) {
+    auto w = test::empty_world("four_way");
+    krauss_sigma0(*w);
+    const int l = w->spawn_vehicle(route_index(*w, "N_E"), VehicleKind::Human, lane_index(*w, ":C_2_0"), 3.97, 0.0);
+    if (front_on_cn > 0.0) {
+      const int c = w->spawn_vehicle(route_index(*w, "S_N"), VehicleKind::Human, lane_index(*w, "CN_0"), front_on_cn, 12.1);
+      w->back_lane[c] = lane_index(*w, ":C_7_0");
+    } else {
+      w->spawn_vehicle(route_index(*w, "S_N"), VehicleKind::Human, lane_index(*w, ":C_7_0"), 14.4 + front_on_cn, 12.1);
+    }
+    step(*w);
+    INFO("S_N front " << front_on_cn << " m into CN_0");
+    CHECK((w->lane[l] == lane_index(*w, ":C_12_0")) == (front_on_cn > 0.0));
+  }
 }
