@@ -20,10 +20,6 @@ double crossing_leaders_speed(const World& w, int self, int link, double dist_to
 double junction_leader_speed(const World& w, int self, int leader, double gap, double dist_to_crossing,
                              double dist_to_link);
 
-// Vehicles on the internal lanes of the other links from our lane that have not yet passed the point
-// where those lanes part from ours (SUMO's same-source link leaders): followed on the superimposed
-// lanes, by our distance to that point less theirs (the rearmost one of each lane). Calls
-// follow(bumper_gap, leader); `dist_to_link` as above.
 // The rearmost vehicle occupying a junction lane other than `self`: the first one on it, or on an
 // empty lane one whose back still hangs over it from the lane it leads to (SUMO's partial occupation,
 // which its link leaders count). -1 if none; *front_m is its front in that lane's coordinates (beyond
@@ -46,6 +42,10 @@ inline int rearmost_occupant(const World& w, int lane, int self, double* front_m
   return -1;
 }
 
+// Vehicles on the internal lanes of the other links from our lane that have not yet passed the point
+// where those lanes part from ours (SUMO's same-source link leaders): followed on the superimposed
+// lanes, by our distance to that point less theirs (the rearmost one of each lane). Calls
+// follow(bumper_gap, leader); `dist_to_link` as above.
 template <class Follow>
 void for_each_sibling_leader(const World& w, int self, int link, double dist_to_link, Follow&& follow) {
   for (const Sibling& sb : w.net.links[link].siblings) {

@@ -29,8 +29,8 @@ bool lane_occupied(const World& w, int lane, int self) {
   return false;
 }
 
-// A Close conflict keeps our link shut while its lane is occupied, except by a vehicle whose back has
-// cleared the crossing point (by the foe lane's width, as SUMO's link leaders ignore such a foe).
+// A Close conflict keeps our link shut while its lane is occupied, except by a vehicle whose back is
+// past the crossing point by our lane's width (SUMO's link leaders ignore such a foe: pastTheCrossingPoint).
 bool close_conflict_occupied(const World& w, const Link& lk, size_t k, int self) {
   const int lane = lk.blocking_lanes[k];
   const Conflict& c = lk.conflicts[k];
