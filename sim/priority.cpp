@@ -19,32 +19,20 @@ constexpr double kTimeToImpatience_s = 180.0;  // SUMO 1.15's --time-to-impatien
 // hangs over it from the lane it leads to (SUMO's partial occupation; a vehicle that entered that lane
 // from another junction lane hangs over that one).
 bool lane_occupied(const World& w, int lane, int self) {
-  for (int o : w.lane_vehicles[lane])
-    if (o != self) return true;
-  for (int l : w.net.lanes[lane].links)
-    for (int o : w.lane_vehicles[w.net.links[l].next_lane]) {
-      if (w.pos_m[o] - w.length_m[o] >= 0.0) break;  // sorted back first: the rest are clear too
-      if (o != self && w.back_lane[o] == lane) return true;
-    }
-  return false;
+  double front = 0.0;
+  return rearmost_occupant(w, lane, self, &front) >= 0;
 }
 
 // A Close conflict keeps our link shut while its lane is occupied, except by a vehicle whose back is
 // past the crossing point by our lane's width (SUMO's link leaders ignore such a foe: pastTheCrossingPoint).
+// The rearmost occupant has the rearmost back: if it is past, so are the others.
 bool close_conflict_occupied(const World& w, const Link& lk, size_t k, int self) {
-  const int lane = lk.blocking_lanes[k];
   const Conflict& c = lk.conflicts[k];
-  if (c.foe_m < 0.0 || c.own_m < 0.0) return lane_occupied(w, lane, self);
-  const double clear_m = c.foe_m + w.net.lanes[lk.next_lane].width_m;
-  for (int o : w.lane_vehicles[lane])
-    if (o != self && w.pos_m[o] - w.length_m[o] <= clear_m) return true;
-  const Lane& l = w.net.lanes[lane];
-  for (int out : l.links)
-    for (int o : w.lane_vehicles[w.net.links[out].next_lane]) {
-      if (w.pos_m[o] - w.length_m[o] >= 0.0) break;  // sorted back first: the rest are clear too
-      if (o != self && w.back_lane[o] == lane && l.length_m + w.pos_m[o] - w.length_m[o] <= clear_m) return true;
-    }
-  return false;
+  double front = 0.0;
+  const int f = rearmost_occupant(w, lk.blocking_lanes[k], self, &front);
+  if (f < 0) return false;
+  if (c.foe_m < 0.0 || c.own_m < 0.0) return true;  // the shapes do not cross: any occupant closes it
+  return front - w.length_m[f] <= c.foe_m + w.net.lanes[lk.next_lane].width_m;
 }
 
 // The normal lane a lane leads to (itself when normal).
