@@ -56,24 +56,21 @@ void announce_approach(World& w, int self, double v_link, double link_cap, doubl
   const double lane_max = w.net.lanes[lk.from_lane].speed_mps * w.speed_factor[self];
   double arrival_speed = std::min({speed_after_distance(dist, v_link, t.accel_mps2), lane_max, link_cap});
   double window_dist = dist;
-  int lane = lk.next_lane;  // the internal lane the window is announced for
+  int window_link = w.approach_link[self];  // the link whose internal lanes the window is announced for
   // A split left turn (SUMO's cont link, always open) is a foe of the minor links at its internal
   // junction, where it crosses them: SUMO's foe link there is the one out of the first internal lane,
   // approached at the speed it leaves that lane with (the minor vehicle yields to that window).
-  const Lane& first = w.net.lanes[lane];
-  if (first.internal && !first.links.empty() && w.net.lanes[w.net.links[first.links.front()].next_lane].internal) {
+  const int inner = w.net.internal_junction_link(window_link);
+  if (inner >= 0) {
+    const Lane& first = w.net.lanes[lk.next_lane];
     arrival_speed = std::min(first.speed_mps * w.speed_factor[self],
                              speed_after_distance(first.length_m, arrival_speed, t.accel_mps2));
     window_dist = dist + first.length_m;
-    lane = w.net.links[first.links.front()].next_lane;
+    window_link = inner;
   }
   // The window lasts until the vehicle has left the junction from there.
-  double via_len = 0.0;
-  for (int l = lane, guard = 0; guard < 8 && w.net.lanes[l].internal; ++guard) {
-    via_len += w.net.lanes[l].length_m;
-    if (w.net.lanes[l].links.empty()) break;
-    l = w.net.links[w.net.lanes[l].links.front()].next_lane;
-  }
+  const int lane = w.net.links[window_link].next_lane;
+  const double via_len = w.net.internal_length(window_link);
   const double arrival =
       to_ms(minimal_arrival_time_s(window_dist, v_link, arrival_speed, t.accel_mps2, t.decel_mps2));
   const double leave_speed = std::min({w.net.lanes[lane].speed_mps * w.speed_factor[self],

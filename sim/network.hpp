@@ -150,6 +150,14 @@ struct Network {
     }
     return len;
   }
+  // The link out of a link's first internal lane when it leads to another internal lane (a split left
+  // turn's internal junction, where it waits for the oncoming traffic), else -1.
+  int internal_junction_link(int link) const {
+    const Lane& first = lanes[links[link].next_lane];
+    if (!first.internal || first.links.empty()) return -1;
+    const int inner = first.links.front();
+    return lanes[links[inner].next_lane].internal ? inner : -1;
+  }
   // Position and heading (radians, mathematical: 0 = +x, counter-clockwise) at `pos_m` along a lane.
   Point position_at(int lane, double pos_m, double* heading_rad = nullptr) const;
 };

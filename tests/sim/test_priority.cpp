@@ -542,3 +542,23 @@ TEST_CASE("a left turn waiting inside goes once the crossing vehicle's back has 
     CHECK((w->lane[l] == lane_index(*w, ":C_12_0")) == (front_on_cn > 0.0));
   }
 }
+
+TEST_CASE("junction leaders brake an approaching vehicle at most to stopping before its link, as in SUMO",
+          "[unit][priority][krauss]") {
+  // three_way 1000, t = 70 (vehicles 16, 17, 20): the main-road left turner E_S is 2.27 m before its stop
+  // line at 9.87 m/s; W_S turns right ahead of it into the same target (0.91 m into :C_4_0 at 5.55 m/s,
+  // its leader 4.93 m into CS_0). SUMO checks link leaders only at links out of internal lanes, each
+  // floored by the wait speed at the link before; E_S can still stop before its internal junction
+  // (6.34 m ahead, 0.1 m before it: Euler stop speed 4.5 + (6.24 - 4.5) / 2 = 5.37 m/s) and does so,
+  // 3.10 m into :C_1_0 at 5.37 m/s as in SUMO (following W_S over its merge gave 1.89 m/s). SUMO's
+  // speed is the same with W_S removed (TraCI).
+  auto w = test::empty_world("three_way");
+  krauss_sigma0(*w);
+  const int e = w->spawn_vehicle(route_index(*w, "E_S"), VehicleKind::Human, lane_index(*w, "EC_0"), 240.53, 9.87);
+  w->spawn_vehicle(route_index(*w, "W_S"), VehicleKind::Human, lane_index(*w, ":C_4_0"), 0.91, 5.55);
+  w->spawn_vehicle(route_index(*w, "W_S"), VehicleKind::Human, lane_index(*w, "CS_0"), 4.93, 5.55);
+  step(*w);
+  CHECK(w->lane[e] == lane_index(*w, ":C_1_0"));
+  CHECK(w->speed_mps[e] == Approx(5.37).margin(0.005));
+  CHECK(w->pos_m[e] == Approx(3.10).margin(0.005));
+}
