@@ -12,9 +12,26 @@ namespace fastsim {
 namespace {
 
 constexpr double kInsertionLookAhead_m = 250.0;  // far enough to see a queue reaching back to the entry
-constexpr int kInsertionSafetyIterations = 8;
-constexpr double kInsertionMarginFactor = 0.5;  // keep minGap / 2 (the invariant of SPEC 2) in that step    // each
-                                                // lowers the speed by the overshoot of the last
+constexpr int kInsertionSafetyIterations = 8;  // each lowers the speed by the overshoot of the last
+constexpr double kInsertionMarginFactor = 0.5;  // keep minGap / 2 (the invariant of SPEC 2) in that step
+
+// IDM's insertion margin: the speed lowered until one reaction step at the model's next speed ends
+// behind a leader stopping as hard as it can (emergencyDecel), minGap / 2 clear.
+double idm_insertion_margin(const World& w, const CarFollowParams& p, const VehicleType& type, int leader,
+                            double bumper_gap, double v, double v0) {
+  const double dt = w.cfg.step_length_s;
+  const double e_lead = w.type_of(leader).emergency_decel_mps2;
+  const double leader_emergency_stop = brake_gap_euler(w.speed_mps[leader], e_lead, 0.0, dt);
+  v = std::min(v, safe_stop_speed_euler(bumper_gap + leader_emergency_stop, type.emergency_decel_mps2, dt, dt));
+  const double leader_next = std::max(0.0, w.speed_mps[leader] - e_lead * dt);
+  for (int k = 0; k < kInsertionSafetyIterations && v > 0.0; ++k) {
+    const double v_next = cf_follow_speed(p, v, w.speed_mps[leader], w.type_of(leader).decel_mps2, bumper_gap, v0, dt);
+    const double room = bumper_gap - kInsertionMarginFactor * type.min_gap_m + leader_next * dt;
+    if (v_next * dt <= room) break;
+    v = std::max(0.0, v - (v_next * dt - room) / dt);
+  }
+  return v;
+}
 
 // Tries to insert one trip now; false when no lane has room (the trip stays in the backlog).
 bool try_insert(World& w, int trip_id) {
@@ -58,23 +75,12 @@ bool try_insert(World& w, int trip_id) {
     if (net_gap < 0.0) return false;
     const int leader = chosen_leader.slot;
     v = cf_insertion_follow_speed(p, v, net_gap, w.speed_mps[leader], w.type_of(leader).decel_mps2, v, dt);
-    // Close behind a leader, also survive its emergency stop with one step of reaction (our addition to
-    // SUMO's check: IDM leaders at the tail of a stop-and-go queue do brake at emergencyDecel, and an
-    // insertion a few metres behind such a leader at its IDM secure gap could not avoid it).
-    const double e_lead = w.type_of(leader).emergency_decel_mps2;
-    const double leader_emergency_stop = brake_gap_euler(w.speed_mps[leader], e_lead, 0.0, dt);
-    const double bumper_gap = chosen_leader.gap_m - pos;
-    v = std::min(v, safe_stop_speed_euler(bumper_gap + leader_emergency_stop, type.emergency_decel_mps2, dt, dt));
-    // The reaction step is driven at the model's next speed (which may still grow): lower the insertion
-    // speed until that step ends behind a leader stopping as hard as it can.
-    const double leader_next = std::max(0.0, w.speed_mps[leader] - e_lead * dt);
-    for (int k = 0; k < kInsertionSafetyIterations && v > 0.0; ++k) {
-      const double v_next = cf_follow_speed(p, v, w.speed_mps[leader], w.type_of(leader).decel_mps2, bumper_gap,
-                                            w.net.lanes[chosen].speed_mps * spec.speed_factor, dt);
-      const double room = bumper_gap - kInsertionMarginFactor * type.min_gap_m + leader_next * dt;
-      if (v_next * dt <= room) break;
-      v = std::max(0.0, v - (v_next * dt - room) / dt);
-    }
+    // IDM: close behind a leader, also survive its emergency stop with one step of reaction (our addition
+    // to SUMO's check: IDM leaders at the tail of a stop-and-go queue do brake at emergencyDecel, and an
+    // insertion a few metres behind such a leader at its IDM secure gap could not avoid it). Krauss
+    // inserts at SUMO's speed: its secure gap already holds a leader braking at decel.
+    if (p.model == CarFollowModel::Idm) v = idm_insertion_margin(w, p, type, leader, chosen_leader.gap_m - pos, v,
+                                                                 w.net.lanes[chosen].speed_mps * spec.speed_factor);
   }
   // Be able to stop before a dead end of the route ahead.
   const double cont = w.routes.continuation(route, chosen);

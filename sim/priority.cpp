@@ -142,19 +142,15 @@ double priority_leave_cap(const World& w, int self) {
 double priority_speed(const World& w, int self, double v_safe) {
   const int link = w.approach_link[self];
   const double v_stop = w.approach_v_stop_mps[self];
-  // Leaders inside the junction brake us at most down to stopping before the link (SUMO: link leaders
-  // are checked at the links out of internal lanes, each floored by the wait speed at the link before:
-  // "at least we can drive up to the previous link and stop there").
-  const double floor_before_link = std::min(v_safe, v_stop);
-  // Vehicles crossing our path inside the junction bound the speed of passing (vLinkPass).
-  if (!w.net.lanes[w.net.links[link].from_lane].internal)
-    v_safe = std::min(v_safe, std::max(crossing_leaders_speed(w, self, link, w.approach_dist_m[self], v_safe),
-                                       floor_before_link));
-  // A split left turn meets the vehicles merging into its target only beyond its internal junction, and
-  // it can stop there (v_safe holds that stop already, plan_speeds): they do not bind from here.
-  if (w.net.internal_junction_link(link) < 0)
-    v_safe = std::min(v_safe, std::max(merge_leaders_speed(w, self, link, v_safe), floor_before_link));
+  // A split left turn meets the vehicles merging into its target only beyond its internal junction,
+  // and v_safe already holds stopping there (plan_speeds): SUMO checks those link leaders at the link
+  // out of the junction, floored by the wait speed at the internal junction, so they do not bind from
+  // here.
+  if (w.net.internal_junction_link(link) < 0) v_safe = merge_leaders_speed(w, self, link, v_safe);
   if (!priority_link_open(w, self, link)) return std::min(v_safe, v_stop);
+  // Open: vehicles crossing our path inside the junction bound the speed of passing (vLinkPass).
+  if (!w.net.lanes[w.net.links[link].from_lane].internal)
+    v_safe = crossing_leaders_speed(w, self, link, w.approach_dist_m[self], v_safe);
   // Open now, but a minor link's foes are not yet in sight (farther than the visibility distance): as
   // SUMO's processLinkApproaches, the vehicle stays ready to stop at it (vLinkWait) while it still can.
   const double dist = w.approach_dist_m[self], v = w.speed_mps[self], dt = w.cfg.step_length_s;

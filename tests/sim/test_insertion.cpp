@@ -1,6 +1,7 @@
 // Insertion: best lane, highest safe speed, FIFO backlog per entry.
 #include <catch2/catch.hpp>
 
+#include "sim/phases.hpp"
 #include "sim/step.hpp"
 #include "tests/test_helpers.hpp"
 
@@ -44,4 +45,24 @@ TEST_CASE("a blocked entry keeps a FIFO backlog and counts the waiting in travel
   // FIFO: insertion times never decrease along the schedule order of one entry.
   for (size_t k = 1; k < trips.size(); ++k) CHECK(w->trips.inserted_s[k] >= w->trips.inserted_s[k - 1]);
   CHECK(w->trips.inserted_s.back() > 0.0);
+}
+
+TEST_CASE("Krauss inserts behind a leader at SUMO's safe speed", "[unit][insertion][krauss]") {
+  // three_way 1500, t = 65 (vehicles 26, 27): the leader is 16.85 m into EC_0 at 11.75 m/s, the new
+  // vehicle enters at 5.10 m: net gap 16.85 - 5 - 5.10 - 2.5 = 4.25 m. SUMO's insertion speed is the
+  // Euler safe follow speed: stop within 4.25 + brakeGap(11.75) = 14.25 m with tau 1, i.e. two braking
+  // steps (13.5 m) plus (14.25 - 13.5) / 3: 9.25 m/s, as SUMO inserts it (our IDM margin gave 5.65).
+  constexpr double kFcdPrecision_mps = 0.005;  // SUMO's FCD rounds to 0.01; its gap is 0.001 m short (NUMERICAL_EPS)
+  auto w = test::empty_world("three_way");
+  const int route = test::route_index(*w, "E_W");
+  std::vector<TripSpec> trips(1);
+  trips[0].route = route;
+  trips[0].scheduled_s = 0.0;
+  trips[0].speed_factor = 0.88282;
+  w->reset(trips);
+  w->spawn_vehicle(route, VehicleKind::Human, test::lane_index(*w, "EC_0"), 16.85, 11.75);
+  insert_vehicles(*w);
+  REQUIRE(w->trips.inserted_s[0] == 0.0);
+  for (int i = 0; i < w->capacity; ++i)
+    if (w->alive[i] && w->trip[i] == 0) CHECK(w->speed_mps[i] == Approx(9.25).margin(kFcdPrecision_mps));
 }
