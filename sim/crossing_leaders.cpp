@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <limits>
+#include <string>
 
 namespace fastsim {
 namespace {
@@ -10,18 +11,42 @@ namespace {
 constexpr double kPositionEps_m = 0.1;      // SUMO's POSITION_EPS
 constexpr double kHaltingSpeed_mps = 0.1;   // SUMO_const_haltingSpeed
 
-// Inside the junction the vehicle that entered first goes first (SUMO's isLeader by junction entry
-// time); in the same step the link that does not yield, then the lower link index.
-bool foe_leads_inside(const World& w, int self, int own_link, int foe, int foe_lane) {
-  if (w.junction_entry_s[foe] != w.junction_entry_s[self]) return w.junction_entry_s[foe] < w.junction_entry_s[self];
-  const int foe_link = w.net.lanes[foe_lane].entered_by_link;
-  const bool own_minor = w.net.links[own_link].state == LinkState::Minor;
-  const bool foe_minor = w.net.links[foe_link].state == LinkState::Minor;
-  if (own_minor != foe_minor) return own_minor;
-  return foe_link < own_link;
+// The link by which the vehicle on `lane` entered its junction (from a normal lane).
+int entry_link_of(const Network& net, int lane) {
+  int link = net.lanes[lane].entered_by_link;
+  for (int guard = 0; guard < 8 && net.lanes[net.links[link].from_lane].internal; ++guard)
+    link = net.lanes[net.links[link].from_lane].entered_by_link;
+  return link;
+}
+
+bool responds(const Link& link, int foe_link) {
+  return std::find(link.responds_to.begin(), link.responds_to.end(), foe_link) != link.responds_to.end();
 }
 
 }  // namespace
+
+bool foe_leads_inside(const World& w, int self, int foe, int foe_lane) {
+  if (w.lane[foe] != foe_lane || !w.net.lanes[foe_lane].internal) return true;  // only its back is inside
+  const int own_entry = entry_link_of(w.net, w.lane[self]), foe_entry = entry_link_of(w.net, foe_lane);
+  const Link &own = w.net.links[own_entry], &fl = w.net.links[foe_entry];
+  double ego_t = w.conflict_entry_s[self], foe_t = w.junction_entry_s[foe];
+  if (own.from_lane == fl.from_lane) {  // from the same lane: who entered first
+    ego_t = w.junction_entry_s[self];
+  } else {
+    const bool response = own.has_priority != fl.has_priority ? !own.has_priority : responds(own, foe_entry);
+    const bool response2 = own.has_priority != fl.has_priority ? !fl.has_priority : responds(fl, own_entry);
+    if (!response) {  // we have the right of way: its entry into the conflict area against ours into the junction
+      foe_t = w.conflict_entry_s[foe];
+      ego_t = w.junction_entry_s[self];
+    } else if (response2) {  // both yield: who reached the conflict area first
+      foe_t = w.conflict_entry_s[foe];
+    }
+  }
+  if (ego_t != foe_t) return ego_t > foe_t;
+  // Same time: the faster one first, then SUMO's order of the ids (strings, as SUMO compares them).
+  if (w.speed_mps[self] != w.speed_mps[foe]) return w.speed_mps[self] < w.speed_mps[foe];
+  return std::to_string(w.trip[self]) < std::to_string(w.trip[foe]);
+}
 
 double junction_leader_speed(const World& w, int self, int leader, double gap, double dist_to_crossing,
                              double dist_to_link) {
@@ -64,7 +89,7 @@ double crossing_leaders_speed(const World& w, int self, int link, double dist_to
       const bool in_the_way = dist_to_crossing > 0.0 && back_dist < w.length_m[f];
       if (on_junction) {
         if (dist_to_crossing < -kPositionEps_m && !in_the_way) return;  // we are in the conflict area
-        if (!in_the_way && !foe_leads_inside(w, self, link, f, foe_lane)) return;
+        if (!in_the_way && !foe_leads_inside(w, self, f, foe_lane)) return;
       }
       const double gap = dist_to_crossing - w.type_of(self).min_gap_m - back_dist - own_width;
       v_pass = std::min(v_pass, junction_leader_speed(w, self, f, gap, dist_to_crossing, dist_to_link));

@@ -14,6 +14,13 @@ namespace fastsim {
 // or that are in our way, lead).
 double crossing_leaders_speed(const World& w, int self, int link, double dist_to_link, double v_pass);
 
+// Inside the junction, whether foe f (on or hanging over junction lane `foe_lane`) leads `self`
+// (SUMO's MSVehicle::isLeader): from the same lane, the one that entered first; else the one with the
+// right of way by the junction logic counts from its entry into the junction, the yielding one from its
+// entry into the conflict area, and the earlier goes first; ties by speed, then by id. A vehicle whose
+// front has left the junction always leads.
+bool foe_leads_inside(const World& w, int self, int foe, int foe_lane);
+
 // SUMO's adaptToJunctionLeader for one leader: `dist_to_crossing` from our front to the crossing point,
 // `gap` the net gap on the superimposed lanes (our distance to the point less minGap, the leader's back
 // distance to it and the width it needs), `dist_to_link` as above. Exposed for the hand-value tests.

@@ -33,7 +33,12 @@ void move_vehicles(World& w) {
       }
       w.pos_m[i] -= w.net.lanes[w.lane[i]].length_m;
       w.back_lane[i] = w.lane[i];
-      if (!w.net.lanes[w.lane[i]].internal && w.net.lanes[st.next_lane].internal) w.junction_entry_s[i] = w.time_s;
+      if (!w.net.lanes[w.lane[i]].internal && w.net.lanes[st.next_lane].internal) {
+        w.junction_entry_s[i] = w.time_s;
+        w.conflict_entry_s[i] = w.net.internal_junction_link(st.link) >= 0 ? kNotYet_s : w.time_s;
+      } else if (w.net.lanes[w.lane[i]].internal && w.net.lanes[st.next_lane].internal) {
+        w.conflict_entry_s[i] = w.time_s;  // past a split left turn's internal junction
+      }
       w.lane[i] = st.next_lane;
     }
   }

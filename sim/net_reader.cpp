@@ -422,9 +422,11 @@ Network network_from_document(const pugi::xml_document& doc, const std::string& 
       // A link with an internal junction (cont="1", a main-road left turn) enters without yielding and
       // yields at its waiting point inside the junction.
       // (At a traffic light the signal gives the right of way: nobody yields, see read_traffic_lights.)
-      for (size_t k = 0; k < resp.size() && !cont_of[j][i] && junc.type == JunctionType::Priority; ++k)
+      nw.links[li].has_priority = nw.links[li].state != LinkState::Minor;
+      for (size_t k = 0; k < resp.size(); ++k)
         if (resp[resp.size() - 1 - k] == '1' && junc.request_links[k] >= 0)
-          nw.links[li].must_yield.push_back(junc.request_links[k]);
+          nw.links[li].responds_to.push_back(junc.request_links[k]);
+      if (!cont_of[j][i] && junc.type == JunctionType::Priority) nw.links[li].must_yield = nw.links[li].responds_to;
       for (int f : nw.links[li].foes) {
         const int conflict = int_lanes_of[j][nw.links[f].request_index];
         nw.links[li].blocking_lanes.push_back(conflict);

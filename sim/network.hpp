@@ -107,6 +107,11 @@ struct Link {
   // junction, the oncoming links through its internal junction). Any link stays closed while one of its
   // blocking lanes (the conflict lanes of its foes, i.e. vehicles already inside the junction) is occupied.
   std::vector<int> must_yield;
+  // SUMO's junction logic for the order inside the junction (MSVehicle::isLeader): whether the net gives
+  // this link priority ('M', before any rewriting of state) and the links its response bits name, also
+  // for a left turn that yields only inside.
+  bool has_priority = true;
+  std::vector<int> responds_to;
   std::vector<int> blocking_lanes;
   std::vector<Conflict> conflicts;  // parallel to blocking_lanes (sim/junction_conflicts.hpp)
   std::vector<Sibling> siblings;    // links from the same normal lane into internal lanes

@@ -56,18 +56,28 @@ double priority_inside_speed(const World& w, int self, int link, double v_safe) 
   const Lane& own = w.net.lanes[w.lane[self]];
   const int target = lane_target(w.net, w.lane[self]);
   const double my_merge = own.length_m - w.pos_m[self];
+  const double min_gap = w.type_of(self).min_gap_m;
+  // Waiting at a split left turn's internal junction, the merging vehicles beyond it are its approach
+  // link's junction leaders (priority_speed), floored by stopping at that internal junction.
+  const bool before_internal_junction = w.net.internal_junction_link(link) >= 0 && w.lane[self] == w.net.links[link].next_lane;
   for (int lane : w.net.links[link].blocking_lanes) {
+    if (before_internal_junction) break;
     if (lane == w.lane[self] || !merges_into(w.net, lane, target)) continue;
     const double len = w.net.lanes[lane].length_m;
-    // The rearmost vehicle on that lane that merges before us; exact ties go to the lower link index.
-    for (int f : w.lane_vehicles[lane]) {
-      const double d = len - w.pos_m[f];
-      if (d > my_merge || (d == my_merge && w.net.lanes[lane].entered_by_link > link)) continue;
-      v_safe =
-          std::min(v_safe, cf_follow_speed(w.cf_of(self), w.speed_mps[self], w.speed_mps[f], w.type_of(f).decel_mps2,
-                                           my_merge - d - w.length_m[f], w.follow_v0(self), w.cfg.step_length_s));
-      break;
-    }
+    // Every vehicle on (or with its back over) that lane that leads us by SUMO's order inside the
+    // junction is followed by its back's distance to the merge point; one that leads but is not ahead
+    // makes us stop (SUMO: the in-lapping leader occupies the lane ahead).
+    auto consider = [&](int f, double back_on_lane) {
+      if (f == self || !foe_leads_inside(w, self, f, lane)) return;
+      const double gap = my_merge - min_gap - (len - back_on_lane);
+      v_safe = std::min(v_safe, junction_leader_speed(w, self, f, gap, -1.0, -w.pos_m[self]));
+    };
+    for (int f : w.lane_vehicles[lane]) consider(f, w.pos_m[f] - w.length_m[f]);
+    for (int l : w.net.lanes[lane].links)
+      for (int f : w.lane_vehicles[w.net.links[l].next_lane]) {
+        if (w.pos_m[f] - w.length_m[f] >= 0.0) break;  // sorted back first: the rest are clear of it
+        if (w.back_lane[f] == lane) consider(f, len + w.pos_m[f] - w.length_m[f]);
+      }
   }
   // Vehicles crossing our path that entered before us (or are in our way) are braked for up to the
   // crossing point (the first internal lane of a link from a normal lane).
@@ -142,15 +152,18 @@ double priority_leave_cap(const World& w, int self) {
 double priority_speed(const World& w, int self, double v_safe) {
   const int link = w.approach_link[self];
   const double v_stop = w.approach_v_stop_mps[self];
-  // A split left turn meets the vehicles merging into its target only beyond its internal junction,
-  // and v_safe already holds stopping there (plan_speeds): SUMO checks those link leaders at the link
-  // out of the junction, floored by the wait speed at the internal junction, so they do not bind from
-  // here.
-  if (w.net.internal_junction_link(link) < 0) v_safe = merge_leaders_speed(w, self, link, v_safe);
+  // Leaders inside the junction brake us at most down to stopping before our link (SUMO checks them at
+  // the links out of internal lanes, each floored by the wait speed at the link before: "at least we can
+  // drive up to the previous link and stop there"). A split left turn meets the merging ones only beyond
+  // its internal junction, and v_safe already holds stopping there (plan_speeds).
+  const double floor_before_link = std::min(v_safe, v_stop);
+  if (w.net.internal_junction_link(link) < 0)
+    v_safe = std::min(v_safe, std::max(merge_leaders_speed(w, self, link, v_safe), floor_before_link));
   if (!priority_link_open(w, self, link)) return std::min(v_safe, v_stop);
   // Open: vehicles crossing our path inside the junction bound the speed of passing (vLinkPass).
   if (!w.net.lanes[w.net.links[link].from_lane].internal)
-    v_safe = crossing_leaders_speed(w, self, link, w.approach_dist_m[self], v_safe);
+    v_safe = std::min(v_safe, std::max(crossing_leaders_speed(w, self, link, w.approach_dist_m[self], v_safe),
+                                       floor_before_link));
   // Open now, but a minor link's foes are not yet in sight (farther than the visibility distance): as
   // SUMO's processLinkApproaches, the vehicle stays ready to stop at it (vLinkWait) while it still can.
   const double dist = w.approach_dist_m[self], v = w.speed_mps[self], dt = w.cfg.step_length_s;

@@ -83,6 +83,7 @@ World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig
   size(approach_window_dist_m, 0.0);
   size(waiting_s, 0.0);
   size(junction_entry_s, 0.0);
+  size(conflict_entry_s, 0.0);
   size(back_lane, -1);
   size(route_signal, int8_t{0});
   size(v_next_mps, 0.0);
@@ -168,6 +169,7 @@ int World::add_vehicle(int trip_id, int lane_idx, double pos, double speed) {
   waiting_s[s] = 0.0;
   back_lane[s] = -1;
   junction_entry_s[s] = 0.0;
+  conflict_entry_s[s] = 0.0;
   keep_right_prob[s] = 0.0;
   turn_signal[s] = 0;
   policy_controlled[s] = 0;

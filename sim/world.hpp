@@ -20,6 +20,7 @@
 namespace fastsim {
 
 constexpr double kNoCap = std::numeric_limits<double>::infinity();
+constexpr double kNotYet_s = std::numeric_limits<double>::infinity();  // a time that has not come yet
 
 struct SimConfig {
   double step_length_s = 1.0;                       // 1, 0.5, 0.25 or 0.1
@@ -115,6 +116,9 @@ struct World {
   std::vector<double> approach_window_dist_m;
   std::vector<double> waiting_s;            // consecutive time at <= 0.1 m/s (SUMO's waiting time, impatience)
   std::vector<double> junction_entry_s;  // when it last entered a junction's internal lanes (who leads inside)
+  // When it entered the junction's conflict area: with the junction for most links, at its internal
+  // junction for a split left turn (SUMO's myJunctionConflictEntryTime; kNotYet_s before).
+  std::vector<double> conflict_entry_s;
   std::vector<int> back_lane;  // the lane it entered its lane from, where its back may still hang (-1: none)
   std::vector<int8_t> route_signal;         // the next turn of the route within signalling distance
   std::vector<double> v_next_mps;

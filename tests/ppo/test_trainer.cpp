@@ -451,7 +451,8 @@ TEST_CASE("evaluation counts the AVs' actions per edge: they add up, and the hol
   EnvConfig env;
   env.av_share = 0.2;
   env.episodes.duration_s = 600.0;
-  AvRuleSpec hold{"av-hold"};  // edge 3 holds while edge 4 is dense
+  AvRuleSpec hold;  // edge 3 holds while edge 4 is dense
+  hold.name = "av-hold";
   const Evaluation ev = evaluate(m.map, m.routes, env, 3000.0, 2, PolicyRef{}, MeterRef{}, &hold);
   std::array<long long, kActions> sum{};
   for (const auto& [edge, c] : ev.action_counts_by_edge)

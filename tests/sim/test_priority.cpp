@@ -7,6 +7,7 @@
 #include <string>
 
 #include "sim/approach.hpp"
+#include "sim/crossing_leaders.hpp"
 #include "sim/episode.hpp"
 #include "sim/junction_conflicts.hpp"
 #include "sim/metrics.hpp"
@@ -561,4 +562,43 @@ TEST_CASE("junction leaders brake an approaching vehicle at most to stopping bef
   CHECK(w->lane[e] == lane_index(*w, ":C_1_0"));
   CHECK(w->speed_mps[e] == Approx(5.37).margin(0.005));
   CHECK(w->pos_m[e] == Approx(3.10).margin(0.005));
+}
+
+TEST_CASE("a vehicle merging inside the junction brakes an approaching one at most to its stop line, as in SUMO",
+          "[unit][priority][krauss]") {
+  // four_way 1500, t = 185 (vehicles 16, 45): W_S (a minor right turn) is 4.90 m before its stop line at
+  // 2.60 m/s; the left turner E_S has just entered :C_5_0 (0.20 m, 0.30 m/s), merging into the same
+  // target, its back farther from the merge point than W_S's front. SUMO counts it as a junction leader
+  // of W_S's link out of the junction, floored by the wait speed at the stop line: W_S drives up to the
+  // line (4.70 m/s, to 242.50 m) and waits there; following over the negative gap stopped it at once.
+  auto w = test::empty_world("four_way");
+  krauss_sigma0(*w);
+  const int m = w->spawn_vehicle(route_index(*w, "W_S"), VehicleKind::Human, lane_index(*w, "WC_0"), 237.80, 2.60);
+  const int l = w->spawn_vehicle(route_index(*w, "E_S"), VehicleKind::Human, lane_index(*w, ":C_5_0"), 0.20, 0.30);
+  w->back_lane[l] = lane_index(*w, "EC_0");
+  step(*w);
+  CHECK(w->speed_mps[m] == Approx(4.70).margin(0.005));
+  CHECK(w->pos_m[m] == Approx(242.50).margin(0.005));
+}
+
+TEST_CASE("inside the junction the vehicle with the right of way leads from its entry, as SUMO's isLeader",
+          "[unit][priority]") {
+  // four_way: W_N (minor left) and S_N (major straight) entered in the same step and merge into CN. The
+  // major one leads (it counts from its junction entry, the minor one from its conflict entry), so the
+  // minor one waits behind it even when it is nearer the merge point; and a vehicle whose front has left
+  // the junction leads anyone inside.
+  auto w = test::empty_world("four_way");
+  const int minor = w->spawn_vehicle(route_index(*w, "W_N"), VehicleKind::Human, lane_index(*w, ":C_11_0"), 3.37, 0.0);
+  const int major = w->spawn_vehicle(route_index(*w, "S_N"), VehicleKind::Human, lane_index(*w, ":C_7_0"), 0.13, 0.0);
+  w->junction_entry_s[minor] = w->conflict_entry_s[minor] = 676.0;
+  w->junction_entry_s[major] = w->conflict_entry_s[major] = 676.0;
+  CHECK(foe_leads_inside(*w, minor, major, lane_index(*w, ":C_7_0")));
+  CHECK_FALSE(foe_leads_inside(*w, major, minor, lane_index(*w, ":C_11_0")));
+  // Entered earlier, the minor one leads the major one (which counts from its entry into the junction).
+  w->junction_entry_s[minor] = w->conflict_entry_s[minor] = 670.0;
+  CHECK(foe_leads_inside(*w, major, minor, lane_index(*w, ":C_11_0")));
+  CHECK_FALSE(foe_leads_inside(*w, minor, major, lane_index(*w, ":C_7_0")));
+  const int gone = w->spawn_vehicle(route_index(*w, "E_N"), VehicleKind::Human, lane_index(*w, "CN_0"), 1.0, 6.0);
+  w->back_lane[gone] = lane_index(*w, ":C_3_0");
+  CHECK(foe_leads_inside(*w, major, gone, lane_index(*w, ":C_3_0")));
 }
