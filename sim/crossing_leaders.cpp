@@ -25,21 +25,30 @@ bool responds(const Link& link, int foe_link) {
 
 }  // namespace
 
+bool blocked_by_long_waiter(const World& w, int leader, double v_leader) {
+  constexpr double kJunctionBlockage_s = 5.0;  // SUMO's JUNCTION_BLOCKAGE_TIME
+  return v_leader < kHaltingSpeed_mps && w.waiting_s[leader] > kJunctionBlockage_s;
+}
+
 bool foe_leads_inside(const World& w, int self, int foe, int foe_lane) {
   if (w.lane[foe] != foe_lane || !w.net.lanes[foe_lane].internal) return true;  // only its back is inside
   const int own_entry = entry_link_of(w.net, w.lane[self]), foe_entry = entry_link_of(w.net, foe_lane);
   const Link &own = w.net.links[own_entry], &fl = w.net.links[foe_entry];
-  double ego_t = w.conflict_entry_s[self], foe_t = w.junction_entry_s[foe];
-  if (own.from_lane == fl.from_lane) {  // from the same lane: who entered first
+  // A vehicle that withdrew its request inside no longer counts its entry (SUMO: SUMOTime_MAX).
+  auto entry = [&](int v) { return w.entry_yielded[v] ? kNotYet_s : w.junction_entry_s[v]; };
+  auto conflict_entry = [&](int v) { return w.entry_yielded[v] ? kNotYet_s : w.conflict_entry_s[v]; };
+  double ego_t = conflict_entry(self), foe_t = entry(foe);
+  if (own.from_lane == fl.from_lane) {  // from the same lane: who entered first (never yielded)
     ego_t = w.junction_entry_s[self];
+    foe_t = w.junction_entry_s[foe];
   } else {
     const bool response = own.has_priority != fl.has_priority ? !own.has_priority : responds(own, foe_entry);
     const bool response2 = own.has_priority != fl.has_priority ? !fl.has_priority : responds(fl, own_entry);
     if (!response) {  // we have the right of way: its entry into the conflict area against ours into the junction
-      foe_t = w.conflict_entry_s[foe];
-      ego_t = w.junction_entry_s[self];
+      foe_t = conflict_entry(foe);
+      ego_t = entry(self);
     } else if (response2) {  // both yield: who reached the conflict area first
-      foe_t = w.conflict_entry_s[foe];
+      foe_t = conflict_entry(foe);
     }
   }
   if (ego_t != foe_t) return ego_t > foe_t;
@@ -70,7 +79,8 @@ double junction_leader_speed(const World& w, int self, int leader, double gap, d
   return v_safe;
 }
 
-double crossing_leaders_speed(const World& w, int self, int link, double dist_to_link, double v_pass) {
+double crossing_leaders_speed(const World& w, int self, int link, double dist_to_link, double v_pass,
+                              bool* blocked_by_waiting) {
   const Link& lk = w.net.links[link];
   const bool on_junction = dist_to_link <= 0.0;
   const double own_width = w.net.lanes[lk.next_lane].width_m;
@@ -92,7 +102,9 @@ double crossing_leaders_speed(const World& w, int self, int link, double dist_to
         if (!in_the_way && !foe_leads_inside(w, self, f, foe_lane)) return;
       }
       const double gap = dist_to_crossing - w.type_of(self).min_gap_m - back_dist - own_width;
-      v_pass = std::min(v_pass, junction_leader_speed(w, self, f, gap, dist_to_crossing, dist_to_link));
+      const double v_leader = junction_leader_speed(w, self, f, gap, dist_to_crossing, dist_to_link);
+      if (blocked_by_waiting && on_junction && blocked_by_long_waiter(w, f, v_leader)) *blocked_by_waiting = true;
+      v_pass = std::min(v_pass, v_leader);
     };
     for (int f : w.lane_vehicles[foe_lane]) consider(f, w.pos_m[f] - w.length_m[f]);
     for (int l : fl.links)

@@ -12,7 +12,15 @@ namespace fastsim {
 // The speed bound from the crossing leaders of `link` for vehicle `self`, `dist_to_link` from the start
 // of the link's internal lane (<= 0 once on it: then only the foes that entered the junction before us,
 // or that are in our way, lead).
-double crossing_leaders_speed(const World& w, int self, int link, double dist_to_link, double v_pass);
+// *blocked_by_waiting (if given) becomes true when, on the junction, a leader that has waited over 5 s
+// stops us (see blocked_by_long_waiter).
+double crossing_leaders_speed(const World& w, int self, int link, double dist_to_link, double v_pass,
+                              bool* blocked_by_waiting = nullptr);
+
+// SUMO's JUNCTION_BLOCKAGE_TIME: a junction leader that holds us at a standstill (v_leader, the speed it
+// allows us) and has itself waited over 5 s makes us withdraw our request inside the junction, so that
+// we stop counting as anyone's leader there (which breaks a circle of vehicles waiting for each other).
+bool blocked_by_long_waiter(const World& w, int leader, double v_leader);
 
 // Inside the junction, whether foe f (on or hanging over junction lane `foe_lane`) leads `self`
 // (SUMO's MSVehicle::isLeader): from the same lane, the one that entered first; else the one with the

@@ -30,6 +30,8 @@ void decide_junctions(World& w) {
       const CarFollowParams& cf = w.cf_of(i);
       if (cf.model == CarFollowModel::Krauss) v = krauss_dawdle(cf.krauss, w.speed_mps[i], v, w.rng.uniform(), dt);
       w.v_next_mps[i] = v;
+      // Having withdrawn its request inside, its entry times stop counting from here (read next step).
+      if (w.blocked_inside[i]) w.entry_yielded[i] = 1;
     }
 }
 

@@ -36,8 +36,10 @@ void move_vehicles(World& w) {
       if (!w.net.lanes[w.lane[i]].internal && w.net.lanes[st.next_lane].internal) {
         w.junction_entry_s[i] = w.time_s;
         w.conflict_entry_s[i] = w.net.internal_junction_link(st.link) >= 0 ? kNotYet_s : w.time_s;
+        w.entry_yielded[i] = 0;
       } else if (w.net.lanes[w.lane[i]].internal && w.net.lanes[st.next_lane].internal) {
         w.conflict_entry_s[i] = w.time_s;  // past a split left turn's internal junction
+        w.entry_yielded[i] = 0;            // SUMO restores the entry time there (NeverYield)
       }
       w.lane[i] = st.next_lane;
     }

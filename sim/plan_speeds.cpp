@@ -125,6 +125,7 @@ void plan_speeds(World& w) {
       double v_stop_at_link = kNoCap;
       int wait_link = -1;
       bool followed = false;  // an interaction term bounds the speed: the free road term cannot bind
+      bool blocked_inside = false;  // a long-waiting junction leader stops us inside (priority_inside_speed)
       // The speed behind `leader` at `gap`, given the model's follow speed behind it.
       auto follow_given = [&](double gap, int leader, double follow_speed) {
         followed = true;
@@ -165,7 +166,7 @@ void plan_speeds(World& w) {
       if (entered_by >= 0 && w.net.links[entered_by].state == LinkState::Zipper)
         v_pass = zipper_inside_speed(w, i, entered_by, v_pass);
       else if (entered_by >= 0 && !w.net.links[entered_by].blocking_lanes.empty())
-        v_pass = priority_inside_speed(w, i, entered_by, v_pass);
+        v_pass = priority_inside_speed(w, i, entered_by, v_pass, &blocked_inside);
       // Inside, before the point where our lane parts from the other lanes out of the same lane.
       if (entered_by >= 0 && !w.net.links[entered_by].siblings.empty())
         for_each_sibling_leader(w, i, entered_by, -w.pos_m[i],
@@ -282,6 +283,7 @@ void plan_speeds(World& w) {
       w.v_pass_mps[i] = std::max(v_pass, floor_v);
       w.v_wait_mps[i] = std::max(std::min(v_pass, v_stop_at_link), floor_v);
       w.wait_link[i] = wait_link;
+      w.blocked_inside[i] = blocked_inside;
       w.approach_link[i] = approach_link;
       w.approach_dist_m[i] = approach_dist;
       w.approach_v_stop_mps[i] = std::max(approach_v_stop, floor_v);

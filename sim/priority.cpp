@@ -52,7 +52,7 @@ double minor_approach_speed(const VehicleType& t, double dist, double dt) {
   return speed_after_distance(std::max(0.0, dist - kMinorVisibility_m), v_arr, t.decel_mps2);
 }
 
-double priority_inside_speed(const World& w, int self, int link, double v_safe) {
+double priority_inside_speed(const World& w, int self, int link, double v_safe, bool* blocked_by_waiting) {
   const Lane& own = w.net.lanes[w.lane[self]];
   const int target = lane_target(w.net, w.lane[self]);
   const double my_merge = own.length_m - w.pos_m[self];
@@ -70,7 +70,9 @@ double priority_inside_speed(const World& w, int self, int link, double v_safe) 
     auto consider = [&](int f, double back_on_lane) {
       if (f == self || !foe_leads_inside(w, self, f, lane)) return;
       const double gap = my_merge - min_gap - (len - back_on_lane);
-      v_safe = std::min(v_safe, junction_leader_speed(w, self, f, gap, -1.0, -w.pos_m[self]));
+      const double v_leader = junction_leader_speed(w, self, f, gap, -1.0, -w.pos_m[self]);
+      if (blocked_by_long_waiter(w, f, v_leader)) *blocked_by_waiting = true;
+      v_safe = std::min(v_safe, v_leader);
     };
     for (int f : w.lane_vehicles[lane]) consider(f, w.pos_m[f] - w.length_m[f]);
     for (int l : w.net.lanes[lane].links)
@@ -82,7 +84,7 @@ double priority_inside_speed(const World& w, int self, int link, double v_safe) 
   // Vehicles crossing our path that entered before us (or are in our way) are braked for up to the
   // crossing point (the first internal lane of a link from a normal lane).
   if (w.lane[self] == w.net.links[link].next_lane && !w.net.lanes[w.net.links[link].from_lane].internal)
-    v_safe = crossing_leaders_speed(w, self, link, -w.pos_m[self], v_safe);
+    v_safe = crossing_leaders_speed(w, self, link, -w.pos_m[self], v_safe, blocked_by_waiting);
   return v_safe;
 }
 

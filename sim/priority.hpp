@@ -33,6 +33,7 @@ double priority_leave_cap(const World& w, int self);
 
 // Planning, inside a priority junction on the internal lane entered by `link`: follow the vehicle ahead
 // on a lane merging into the same target lane, by distance to the merge point (SUMO's link leaders).
-double priority_inside_speed(const World& w, int self, int link, double v_safe);
+// *blocked_by_waiting becomes true when a junction leader that has waited over 5 s stops us.
+double priority_inside_speed(const World& w, int self, int link, double v_safe, bool* blocked_by_waiting);
 
 }  // namespace fastsim

@@ -84,6 +84,8 @@ World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig
   size(waiting_s, 0.0);
   size(junction_entry_s, 0.0);
   size(conflict_entry_s, 0.0);
+  size(blocked_inside, uint8_t{0});
+  size(entry_yielded, uint8_t{0});
   size(back_lane, -1);
   size(route_signal, int8_t{0});
   size(v_next_mps, 0.0);
@@ -170,6 +172,8 @@ int World::add_vehicle(int trip_id, int lane_idx, double pos, double speed) {
   back_lane[s] = -1;
   junction_entry_s[s] = 0.0;
   conflict_entry_s[s] = 0.0;
+  blocked_inside[s] = 0;
+  entry_yielded[s] = 0;
   keep_right_prob[s] = 0.0;
   turn_signal[s] = 0;
   policy_controlled[s] = 0;

@@ -119,6 +119,11 @@ struct World {
   // When it entered the junction's conflict area: with the junction for most links, at its internal
   // junction for a split left turn (SUMO's myJunctionConflictEntryTime; kNotYet_s before).
   std::vector<double> conflict_entry_s;
+  // Stopped inside the junction by a junction leader that has waited over 5 s: it withdraws its request
+  // (plan_speeds), and from the junction decisions on its entry times no longer count against others
+  // (SUMO's JUNCTION_BLOCKAGE_TIME and myJunctionEntryTime = SUMOTime_MAX), until its next entry.
+  std::vector<uint8_t> blocked_inside;
+  std::vector<uint8_t> entry_yielded;
   std::vector<int> back_lane;  // the lane it entered its lane from, where its back may still hang (-1: none)
   std::vector<int8_t> route_signal;         // the next turn of the route within signalling distance
   std::vector<double> v_next_mps;

@@ -602,3 +602,27 @@ TEST_CASE("inside the junction the vehicle with the right of way leads from its 
   w->back_lane[gone] = lane_index(*w, ":C_3_0");
   CHECK(foe_leads_inside(*w, major, gone, lane_index(*w, ":C_3_0")));
 }
+
+TEST_CASE("a vehicle held inside the junction by a leader waiting over 5 s withdraws its entry, as in SUMO",
+          "[unit][priority]") {
+  // SUMO's JUNCTION_BLOCKAGE_TIME: W_N (minor) stands on :C_11_0 behind S_N, which leads it inside (same
+  // entry step, the right of way) and stands itself. Once S_N has waited over 5 s, W_N withdraws its
+  // request and its entry stops counting (SUMO sets its junction entry time to the end of time): it
+  // leads nobody inside any more, which breaks a circle of vehicles waiting for each other.
+  for (const double leader_waited : {3.0, 6.0}) {
+    auto w = test::empty_world("four_way");
+    const int minor = w->spawn_vehicle(route_index(*w, "W_N"), VehicleKind::Human, lane_index(*w, ":C_11_0"), 3.37, 0.0);
+    const int major = w->spawn_vehicle(route_index(*w, "S_N"), VehicleKind::Human, lane_index(*w, ":C_7_0"), 0.13, 0.0);
+    for (const int v : {minor, major}) w->junction_entry_s[v] = w->conflict_entry_s[v] = 676.0;
+    w->waiting_s[major] = leader_waited;
+    plan_speeds(*w);
+    decide_junctions(*w);
+    INFO("leader waited " << leader_waited << " s");
+    CHECK(w->entry_yielded[minor] == (leader_waited > 5.0 ? 1 : 0));
+    CHECK(w->entry_yielded[major] == 0);
+    const int straight = w->spawn_vehicle(route_index(*w, "E_W"), VehicleKind::Human, lane_index(*w, ":C_4_0"), 1.0, 0.0);
+    w->junction_entry_s[straight] = w->conflict_entry_s[straight] = 680.0;
+    // E_W entered later and is minor as W_N: W_N leads it only while its entry counts.
+    CHECK(foe_leads_inside(*w, straight, minor, lane_index(*w, ":C_11_0")) == (leader_waited <= 5.0));
+  }
+}
