@@ -12,8 +12,8 @@ namespace fastsim {
 namespace {
 
 constexpr double kInsertionLookAhead_m = 250.0;  // far enough to see a queue reaching back to the entry
-constexpr int kInsertionSafetyIterations = 8;  // each lowers the speed by the overshoot of the last
-constexpr double kInsertionMarginFactor = 0.5;  // keep minGap / 2 (the invariant of SPEC 2) in that step
+constexpr int kInsertionSafetyIterations = 8;    // each lowers the speed by the overshoot of the last
+constexpr double kInsertionMarginFactor = 0.5;   // keep minGap / 2 (the invariant of SPEC 2) in that step
 
 // IDM's insertion margin: the speed lowered until one reaction step at the model's next speed ends
 // behind a leader stopping as hard as it can (emergencyDecel), minGap / 2 clear.
@@ -79,8 +79,9 @@ bool try_insert(World& w, int trip_id) {
     // to SUMO's check: IDM leaders at the tail of a stop-and-go queue do brake at emergencyDecel, and an
     // insertion a few metres behind such a leader at its IDM secure gap could not avoid it). Krauss
     // inserts at SUMO's speed: its secure gap already holds a leader braking at decel.
-    if (p.model == CarFollowModel::Idm) v = idm_insertion_margin(w, p, type, leader, chosen_leader.gap_m - pos, v,
-                                                                 w.net.lanes[chosen].speed_mps * spec.speed_factor);
+    if (p.model == CarFollowModel::Idm)
+      v = idm_insertion_margin(w, p, type, leader, chosen_leader.gap_m - pos, v,
+                               w.net.lanes[chosen].speed_mps * spec.speed_factor);
   }
   // Be able to stop before a dead end of the route ahead.
   const double cont = w.routes.continuation(route, chosen);

@@ -59,10 +59,10 @@ double priority_inside_speed(const World& w, int self, int link, double v_safe, 
   const double min_gap = w.type_of(self).min_gap_m;
   // Waiting at a split left turn's internal junction, the merging vehicles beyond it are its approach
   // link's junction leaders (priority_speed), floored by stopping at that internal junction.
-  const bool before_internal_junction = w.net.internal_junction_link(link) >= 0 && w.lane[self] == w.net.links[link].next_lane;
+  const bool before_internal_junction =
+      w.net.internal_junction_link(link) >= 0 && w.lane[self] == w.net.links[link].next_lane;
   for (int lane : w.net.links[link].blocking_lanes) {
-    if (before_internal_junction) break;
-    if (lane == w.lane[self] || !merges_into(w.net, lane, target)) continue;
+    if (before_internal_junction || lane == w.lane[self] || !merges_into(w.net, lane, target)) continue;
     const double len = w.net.lanes[lane].length_m;
     // Every vehicle on (or with its back over) that lane that leads us by SUMO's order inside the
     // junction is followed by its back's distance to the merge point; one that leads but is not ahead
