@@ -59,6 +59,28 @@ double length_behind_divergence(const std::vector<Point>& line, const std::vecto
   return lbc;
 }
 
+// Where `lane` starts to overlap `other` before they merge: from the lane's start, the first point of
+// the stretch at its end over which its centre line stays within min_dist of the other's (interpolated
+// like length_behind_divergence). The lane's end when even its end is farther.
+double merge_zone_start(const Lane& lane, const Lane& other, double min_dist) {
+  const std::vector<Point>& l = lane.shape;
+  if (l.size() < 2 || other.shape.size() < 2) return lane.length_m;
+  std::vector<double> d(l.size());
+  for (size_t k = 0; k < l.size(); ++k) d[k] = distance_to_polyline(l[k], other.shape);
+  if (d.back() > min_dist) return lane.length_m;
+  double inside = 0.0;  // geometric length at the end within min_dist
+  for (int k = static_cast<int>(l.size()) - 2; k >= 0; --k) {
+    const double seg = dist2d(l[k], l[k + 1]);
+    if (d[k] <= min_dist) {
+      inside += seg;
+    } else {
+      inside += (min_dist - d[k + 1]) * seg / (d[k] - d[k + 1]);
+      break;
+    }
+  }
+  return geometry_to_lane_pos(lane, std::max(0.0, lane.shape_offset_m.back() - inside));
+}
+
 }  // namespace
 
 double divergence_distance(const Lane& lane, const Lane& sibling, double min_dist) {
@@ -139,6 +161,10 @@ void compute_junction_conflicts(Network& net) {
           !foe_lane.links.empty() && net.lanes[net.links[foe_lane.links.front()].next_lane].internal;
       if (merges_into(net, foe, link.target_lane)) {
         c.kind = ConflictKind::Follow;
+        // Where the two lanes start to overlap (a vehicle past it is in the way of the other).
+        const double overlap = 0.5 * (net.lanes[link.next_lane].width_m + foe_lane.width_m);
+        c.own_m = merge_zone_start(net.lanes[link.next_lane], foe_lane, overlap);
+        c.foe_m = merge_zone_start(foe_lane, net.lanes[link.next_lane], overlap);
       } else if (own_waits_inside && foe_waits_inside) {
         c.kind = ConflictKind::None;  // opposite split left turns pass each other (SUMO: a cont link is always open)
       } else if (from_internal || foe_waits_inside || !net.lanes[link.next_lane].internal) {

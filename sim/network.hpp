@@ -80,6 +80,7 @@ struct Conflict {
                        // lane to the crossing point (SUMO's lane length minus lengthBehindCrossing: the
                        // intersection less half the foe lane's width)
   double foe_m = 0.0;  // the same point from the start of the foe lane
+  // (Follow: own_m / foe_m are where each lane starts to overlap the other before the merge point.)
 };
 
 // Another link from the same lane (SUMO's same-source foe): the two internal lanes start together and

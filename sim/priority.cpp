@@ -61,15 +61,28 @@ double priority_inside_speed(const World& w, int self, int link, double v_safe, 
   // link's junction leaders (priority_speed), floored by stopping at that internal junction.
   const bool before_internal_junction =
       w.net.internal_junction_link(link) >= 0 && w.lane[self] == w.net.links[link].next_lane;
-  for (int lane : w.net.links[link].blocking_lanes) {
+  const Link& lk = w.net.links[link];
+  for (size_t k = 0; k < lk.blocking_lanes.size(); ++k) {
+    const int lane = lk.blocking_lanes[k];
     if (before_internal_junction || lane == w.lane[self] || !merges_into(w.net, lane, target)) continue;
     const double len = w.net.lanes[lane].length_m;
+    const bool follow_conflict = lk.conflicts[k].kind == ConflictKind::Follow;
+    const double overlap_from = follow_conflict ? lk.conflicts[k].foe_m : len;
+    const double own_overlap_from = follow_conflict ? lk.conflicts[k].own_m : own.length_m;
     // Every vehicle on (or with its back over) that lane that leads us by SUMO's order inside the
     // junction is followed by its back's distance to the merge point; one that leads but is not ahead
     // makes us stop (SUMO: the in-lapping leader occupies the lane ahead).
     auto consider = [&](int f, double back_on_lane) {
-      if (f == self || !foe_leads_inside(w, self, f, lane)) return;
-      const double gap = my_merge - min_gap - (len - back_on_lane);
+      if (f == self) return;
+      const double back_dist = len - back_on_lane;  // from its back to the merge point
+      // Nearer the merge point than our front and into the stretch where the lanes overlap, it is in our
+      // way whatever the order (SUMO's inTheWay: past the conflict point of the two lanes).
+      const double front_on_lane = back_on_lane + w.length_m[f];
+      const bool in_the_way = front_on_lane > overlap_from && len - front_on_lane < my_merge;
+      // Whoever is ahead in that stretch is not held by the one behind (else each waits for the other).
+      const bool we_in_its_way = w.pos_m[self] > own_overlap_from && my_merge < len - front_on_lane;
+      if (!in_the_way && (we_in_its_way || !foe_leads_inside(w, self, f, lane))) return;
+      const double gap = my_merge - min_gap - back_dist;
       const double v_leader = junction_leader_speed(w, self, f, gap, -1.0, -w.pos_m[self]);
       if (blocked_by_long_waiter(w, f, v_leader)) *blocked_by_waiting = true;
       v_safe = std::min(v_safe, v_leader);

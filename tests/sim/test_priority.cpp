@@ -626,3 +626,23 @@ TEST_CASE("a vehicle held inside the junction by a leader waiting over 5 s withd
     CHECK(foe_leads_inside(*w, straight, minor, lane_index(*w, ":C_11_0")) == (leader_waited <= 5.0));
   }
 }
+
+TEST_CASE("a vehicle that withdrew its entry still holds those behind it where the merging lanes overlap",
+          "[unit][priority]") {
+  // three_way: S_W (minor left) stands on :C_3_0 with its entry withdrawn (a leader waited over 5 s), its
+  // front 3.77 m before the merge point with E_W's :C_0_0, where the two lanes already overlap. E_W,
+  // inside on :C_0_0 7.4 m before the merge, must not run into it (the soak's collision); with S_W still
+  // short of the overlap (front 1 m into its lane), E_W goes by SUMO's order (S_W leads nobody).
+  for (const double sw_front : {10.425, 1.0}) {
+    auto w = test::empty_world("three_way");
+    krauss_sigma0(*w);
+    const int sw = w->spawn_vehicle(route_index(*w, "S_W"), VehicleKind::Human, lane_index(*w, ":C_3_0"), sw_front, 0.0);
+    const int ew = w->spawn_vehicle(route_index(*w, "E_W"), VehicleKind::Human, lane_index(*w, ":C_0_0"), 7.0, 7.3);
+    w->junction_entry_s[sw] = w->conflict_entry_s[sw] = 751.0;
+    w->entry_yielded[sw] = 1;
+    w->junction_entry_s[ew] = w->conflict_entry_s[ew] = 767.0;
+    plan_speeds(*w);
+    INFO("S_W front " << sw_front << " m into :C_3_0");
+    CHECK((w->v_pass_mps[ew] < 1.0) == (sw_front > 5.0));
+  }
+}
