@@ -129,10 +129,14 @@ void plan_speeds(World& w) {
       // The speed behind `leader` at `gap`, given the model's follow speed behind it.
       auto follow_given = [&](double gap, int leader, double follow_speed) {
         followed = true;
+        // IDM only, our one addition to the model: end the step at least minGap / 2 behind the leader
+        // even if it stops as hard as it can (emergencyDecel) during the step. It binds only below a ~1 s
+        // time gap, where SUMO's IDM can collide after a chain of emergency stops. Krauss follows as
+        // SUMO's (its safe speed already holds a leader braking at decel; the soak and the invariant
+        // tests find no overlap without the margin, and with it a vehicle just inserted at SUMO's speed
+        // lagged SUMO's by a step).
+        if (p.model == CarFollowModel::Krauss) return follow_speed;
         const double v_lead = w.speed_mps[leader];
-        // Our one addition to the models: end the step at least minGap / 2 behind the leader even if it
-        // stops as hard as it can (emergencyDecel) during the step. It binds only below a ~1 s time
-        // gap, where SUMO's IDM and Krauss can collide after a chain of emergency stops.
         const double v_survive = (gap - kLeaderStopMarginFactor * type.min_gap_m) / dt +
                                  std::max(0.0, v_lead - w.type_of(leader).emergency_decel_mps2 * dt);
         return std::min(follow_speed, std::max(0.0, v_survive));
