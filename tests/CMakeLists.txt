@@ -18,6 +18,7 @@ add_executable(fastsim_tests
   sim/test_episodes.cpp
   sim/test_krauss.cpp
   sim/test_priority.cpp
+  sim/test_junction_cases.cpp
   rl/test_activation_slots.cpp
   rl/test_env.cpp
   rl/test_no_alloc.cpp
