@@ -7,22 +7,37 @@
 
 using namespace fastsim;
 
-TEST_CASE("insertion uses the freest lane at the highest safe speed", "[scenario][insertion]") {
-  auto w = test::empty_world("lane_drop");
-  const int route = test::route_index(*w, "through");
+namespace {
+
+// A world on `map` with one trip on `route`, scheduled at 0 s.
+std::unique_ptr<World> one_trip_world(const std::string& map, const std::string& route, double speed_factor) {
+  auto w = test::empty_world(map);
   std::vector<TripSpec> trips(1);
-  trips[0].route = route;
+  trips[0].route = test::route_index(*w, route);
   trips[0].scheduled_s = 0.0;
-  trips[0].speed_factor = 1.0;
+  trips[0].speed_factor = speed_factor;
   w->reset(trips);
+  return w;
+}
+
+// The slot of trip 0 once inserted, -1 before.
+int slot_of_first_trip(const World& w) {
+  for (int i = 0; i < w.capacity; ++i)
+    if (w.alive[i] && w.trip[i] == 0) return i;
+  return -1;
+}
+
+}  // namespace
+
+TEST_CASE("insertion uses the freest lane at the highest safe speed", "[scenario][insertion]") {
+  auto w = one_trip_world("lane_drop", "through", 1.0);
+  const int route = test::route_index(*w, "through");
   // Lanes 0..2 of the first edge hold a slow vehicle near the start; lane 3 is free.
   for (int l = 0; l < 3; ++l)
     w->spawn_vehicle(route, VehicleKind::Human, w->net.edges[w->net.edge_index("1")].lanes[l], 30.0, 5.0);
   step(*w);
   REQUIRE(w->trips.inserted_s[0] == 0.0);
-  int slot = -1;
-  for (int i = 0; i < w->capacity; ++i)
-    if (w->alive[i] && w->trip[i] == 0) slot = i;
+  const int slot = slot_of_first_trip(*w);
   REQUIRE(slot >= 0);
   CHECK(w->lane[slot] == test::lane_index(*w, "1_3"));
   CHECK(w->speed_mps[slot] == Approx(23.0));  // departSpeed="max": speed limit x speedFactor 1
@@ -53,16 +68,11 @@ TEST_CASE("Krauss inserts behind a leader at SUMO's safe speed", "[unit][inserti
   // Euler safe follow speed: stop within 4.25 + brakeGap(11.75) = 14.25 m with tau 1, i.e. two braking
   // steps (13.5 m) plus (14.25 - 13.5) / 3: 9.25 m/s, as SUMO inserts it (our IDM margin gave 5.65).
   constexpr double kFcdPrecision_mps = 0.005;  // SUMO's FCD rounds to 0.01; its gap is 0.001 m short (NUMERICAL_EPS)
-  auto w = test::empty_world("three_way");
-  const int route = test::route_index(*w, "E_W");
-  std::vector<TripSpec> trips(1);
-  trips[0].route = route;
-  trips[0].scheduled_s = 0.0;
-  trips[0].speed_factor = 0.88282;
-  w->reset(trips);
-  w->spawn_vehicle(route, VehicleKind::Human, test::lane_index(*w, "EC_0"), 16.85, 11.75);
+  auto w = one_trip_world("three_way", "E_W", 0.88282);
+  w->spawn_vehicle(test::route_index(*w, "E_W"), VehicleKind::Human, test::lane_index(*w, "EC_0"), 16.85, 11.75);
   insert_vehicles(*w);
   REQUIRE(w->trips.inserted_s[0] == 0.0);
-  for (int i = 0; i < w->capacity; ++i)
-    if (w->alive[i] && w->trip[i] == 0) CHECK(w->speed_mps[i] == Approx(9.25).margin(kFcdPrecision_mps));
+  const int slot = slot_of_first_trip(*w);
+  REQUIRE(slot >= 0);
+  CHECK(w->speed_mps[slot] == Approx(9.25).margin(kFcdPrecision_mps));
 }
