@@ -98,6 +98,7 @@ add_test(NAME cli.soak_short COMMAND $<TARGET_FILE:fastsim-soak> --vehicle-steps
 set_tests_properties(cli.soak_short PROPERTIES PASS_REGULAR_EXPRESSION " 0 invariant violations")
 add_test(NAME cli.train_then_eval COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_then_eval.sh ${TRAIN} ${EVAL})
 add_test(NAME cli.experiments COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/experiments.sh $<TARGET_FILE:fastsim-experiments>)
+add_test(NAME cli.sumo_noise_floor COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sumo_noise_floor.sh ${PROJECT_SOURCE_DIR}/scripts/sumo_noise_floor.py)
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "--demand")
 
 # SUMO (label "sumo"): a short validation against SUMO through libsumo; skipped (77) without SUMO.

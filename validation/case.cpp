@@ -52,6 +52,7 @@ void write_case_spec(const std::string& path, const CaseSpec& c) {
                     {"duration_s", c.duration_s},
                     {"step_length_s", c.step_length_s},
                     {"seed", c.seed},
+                    {"sumo_seed", c.sumo_seed},
                     {"arrivals", c.arrivals},
                     {"controller", c.controller},
                     {"checkpoint", c.checkpoint},
@@ -87,6 +88,7 @@ CaseSpec read_case_spec(const std::string& path) {
     c.duration_s = j.at("duration_s");
     c.step_length_s = j.at("step_length_s");
     c.seed = j.at("seed");
+    c.sumo_seed = j.at("sumo_seed");
     c.arrivals = j.at("arrivals");
     if (c.arrivals != "episode" && c.arrivals != "uniform") throw InputError(path + ": unknown arrivals '" + c.arrivals + "'");
     c.controller = j.at("controller");

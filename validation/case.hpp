@@ -23,6 +23,7 @@ struct CaseSpec {
   double duration_s = 1200.0;
   double step_length_s = 1.0;
   uint64_t seed = 1;
+  uint64_t sumo_seed = 1;  // SUMO's own random seed (its dawdling): --sumo-seed, by default the episode set's
   // "episode": evaluation episode `episode` of the rate (SPEC 4); "uniform": evenly spaced arrivals at
   // the rate, random stream `episode` (the capacity measurement).
   std::string arrivals = "episode";

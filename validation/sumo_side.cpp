@@ -231,7 +231,7 @@ CaseResult run_sumo_case(const CaseSpec& c, const Map& map, const std::vector<Tr
   }
   try {
     std::vector<std::string> args = {"sumo", "-n", map.net_file, "-r", c.rou_file, "--begin", "0", "--end",
-                                std::to_string(c.duration_s), "--step-length", dt, "--seed", std::to_string(c.seed),
+                                std::to_string(c.duration_s), "--step-length", dt, "--seed", std::to_string(c.sumo_seed),
                                 // teleports are not modelled in fastsim, so SUMO's are switched off;
                                 // a collision is an overlap, as in fastsim
                                 "--time-to-teleport", "-1", "--collision.action", "warn", "--collision.mingap-factor",

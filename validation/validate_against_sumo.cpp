@@ -45,6 +45,7 @@ struct Options {
   double step_length_s = 1.0;
   std::string car_follow = "krauss";
   uint64_t seed = 1;
+  int64_t sumo_seed = -1;  // -1: the same as seed
   std::string out = "validation-report";
   int jobs = 0;
   std::string maps_dir;
@@ -198,6 +199,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--seed", o.seed, "Seed of the evaluation episode set (and of SUMO)")
       ->check(non_negative_number())->capture_default_str();
+  app.add_option("--sumo-seed", o.sumo_seed,
+                 "SUMO's own random seed (its drivers' dawdling), default --seed: a second run with another one "
+                 "measures how much SUMO disagrees with itself on the same episodes (scripts/sumo_noise_floor.py)")
+      ->check(non_negative_number());
   app.add_option("--out", o.out, "Report directory (created; its cases/ keeps every .rou.xml and log)")
       ->capture_default_str();
   app.add_option("--jobs", o.jobs, "Parallel SUMO processes and fastsim threads (0 = all cores)")
@@ -315,6 +320,7 @@ int main(int argc, char** argv) {
             j.spec.duration_s = o.duration_s;
             j.spec.step_length_s = o.step_length_s;
             j.spec.seed = o.seed;
+            j.spec.sumo_seed = o.sumo_seed < 0 ? o.seed : static_cast<uint64_t>(o.sumo_seed);
             j.spec.arrivals = o.capacity ? "uniform" : "episode";
             j.spec.controller = ctl;
             j.spec.checkpoint = o.checkpoint;

@@ -93,6 +93,24 @@ TEST_CASE("case result files round-trip, a damaged one names the file", "[unit][
   std::filesystem::remove(path);
 }
 
+TEST_CASE("case specs round-trip; SUMO's seed travels apart from the episode set's", "[unit][validation]") {
+  CaseSpec c;
+  c.map = "three_way";
+  c.demand_vph = 1500;
+  c.episode = 4;
+  c.seed = 8715736;
+  c.sumo_seed = 2;
+  const std::string path = (std::filesystem::temp_directory_path() / "fastsim_case_spec.json").string();
+  write_case_spec(path, c);
+  const CaseSpec back = read_case_spec(path);
+  CHECK(back.map == "three_way");
+  CHECK(back.demand_vph == 1500);
+  CHECK(back.episode == 4);
+  CHECK(back.seed == 8715736u);
+  CHECK(back.sumo_seed == 2u);
+  std::filesystem::remove(path);
+}
+
 TEST_CASE("the fastsim side runs the episode exactly as fastsim-run does", "[scenario][validation]") {
   const auto& lm = test::loaded_map("lane_drop");
   const Map& map = lm.map;
