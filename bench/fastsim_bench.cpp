@@ -19,12 +19,12 @@
 #include "examples/cli_common.hpp"
 #include "rl/ppo/train_config.hpp"
 #include "rl/vec_env.hpp"
-#include "sim/episode.hpp"
-#include "sim/error.hpp"
-#include "sim/phases.hpp"
-#include "sim/route_table.hpp"
-#include "sim/scenario.hpp"
-#include "sim/step.hpp"
+#include "sim/traffic/episode.hpp"
+#include "sim/common/error.hpp"
+#include "sim/step/phases.hpp"
+#include "sim/net/route_table.hpp"
+#include "sim/net/scenario.hpp"
+#include "sim/step/step.hpp"
 
 using namespace fastsim;
 

@@ -8,8 +8,8 @@
 
 #include "rl/nn/actor_critic.hpp"
 #include "rl/ppo/train_config.hpp"
-#include "sim/error.hpp"
-#include "sim/rng.hpp"
+#include "sim/common/error.hpp"
+#include "sim/common/rng.hpp"
 
 namespace fastsim::bench {
 namespace {

@@ -6,7 +6,7 @@
 #include <filesystem>
 
 #include "rl/ppo/trainer.hpp"
-#include "sim/error.hpp"
+#include "sim/common/error.hpp"
 
 namespace fastsim::bench {
 

@@ -5,8 +5,8 @@
 #include <vector>
 
 #include "bench/nn_bench.hpp"
-#include "sim/route_table.hpp"
-#include "sim/scenario.hpp"
+#include "sim/net/route_table.hpp"
+#include "sim/net/scenario.hpp"
 
 namespace fastsim::bench {
 

@@ -3,8 +3,8 @@
 
 #include <stdexcept>
 
-#include "sim/error.hpp"
-#include "sim/signals.hpp"
+#include "sim/common/error.hpp"
+#include "sim/junctions/signals.hpp"
 
 namespace fastsim::control {
 

@@ -5,10 +5,10 @@
 #include <vector>
 
 #include "control/alinea.hpp"
-#include "sim/episode.hpp"
-#include "sim/induction_loop.hpp"
-#include "sim/scenario.hpp"
-#include "sim/world.hpp"
+#include "sim/traffic/episode.hpp"
+#include "sim/metrics/induction_loop.hpp"
+#include "sim/net/scenario.hpp"
+#include "sim/step/world.hpp"
 
 namespace fastsim::control {
 

@@ -9,7 +9,7 @@
 #include <functional>
 #include <string>
 
-#include "sim/error.hpp"
+#include "sim/common/error.hpp"
 
 #if defined(__GLIBC__)
 #include <malloc.h>

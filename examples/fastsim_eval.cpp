@@ -16,8 +16,8 @@
 #include "rl/ppo/loaded_policy.hpp"
 #include "rl/ppo/evaluate.hpp"
 #include "rl/ppo/train_config.hpp"
-#include "sim/atomic_file.hpp"
-#include "sim/scenario.hpp"
+#include "sim/common/atomic_file.hpp"
+#include "sim/net/scenario.hpp"
 
 using namespace fastsim;
 using namespace fastsim::rl;

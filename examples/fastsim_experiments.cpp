@@ -13,7 +13,7 @@
 #include "harness/grid.hpp"
 #include "harness/report.hpp"
 #include "harness/runner.hpp"
-#include "sim/scenario.hpp"
+#include "sim/net/scenario.hpp"
 
 #ifndef FASTSIM_SOURCE_DIR
 #define FASTSIM_SOURCE_DIR "."

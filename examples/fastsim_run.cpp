@@ -13,12 +13,12 @@
 #include "examples/alinea_options.hpp"
 #include "examples/cli_common.hpp"
 #include "examples/metrics_json.hpp"
-#include "sim/episode.hpp"
-#include "sim/episodes.hpp"
-#include "sim/metrics.hpp"
-#include "sim/rou_writer.hpp"
-#include "sim/route_table.hpp"
-#include "sim/scenario.hpp"
+#include "sim/traffic/episode.hpp"
+#include "sim/traffic/episodes.hpp"
+#include "sim/metrics/metrics.hpp"
+#include "sim/io/rou_writer.hpp"
+#include "sim/net/route_table.hpp"
+#include "sim/net/scenario.hpp"
 
 using namespace fastsim;
 

@@ -18,10 +18,10 @@
 
 #include "examples/cli_common.hpp"
 #include "rl/env.hpp"
-#include "sim/episode.hpp"
-#include "sim/phases.hpp"
-#include "sim/route_table.hpp"
-#include "sim/scenario.hpp"
+#include "sim/traffic/episode.hpp"
+#include "sim/step/phases.hpp"
+#include "sim/net/route_table.hpp"
+#include "sim/net/scenario.hpp"
 
 using namespace fastsim;
 

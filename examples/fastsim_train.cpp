@@ -11,7 +11,7 @@
 #include "examples/av_rule_options.hpp"
 #include "examples/cli_common.hpp"
 #include "rl/ppo/trainer.hpp"
-#include "sim/scenario.hpp"
+#include "sim/net/scenario.hpp"
 
 using namespace fastsim;
 using namespace fastsim::rl;

@@ -9,10 +9,10 @@
 #include <memory>
 
 #include "examples/cli_common.hpp"
-#include "sim/fcd_writer.hpp"
-#include "sim/route_table.hpp"
-#include "sim/scenario.hpp"
-#include "sim/step.hpp"
+#include "sim/io/fcd_writer.hpp"
+#include "sim/net/route_table.hpp"
+#include "sim/net/scenario.hpp"
+#include "sim/step/step.hpp"
 
 using namespace fastsim;
 

@@ -9,7 +9,7 @@
 
 #include "rl/nn/actor_critic.hpp"
 #include "rl/nn/checkpoint.hpp"
-#include "sim/error.hpp"
+#include "sim/common/error.hpp"
 
 namespace {
 

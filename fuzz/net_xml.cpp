@@ -4,9 +4,9 @@
 #include <cstdint>
 #include <string>
 
-#include "sim/error.hpp"
-#include "sim/net_reader.hpp"
-#include "sim/route_table.hpp"
+#include "sim/common/error.hpp"
+#include "sim/net/net_reader.hpp"
+#include "sim/net/route_table.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

@@ -7,7 +7,7 @@
 
 #include "rl/nn/actor_critic.hpp"
 #include "rl/ppo/train_config.hpp"
-#include "sim/error.hpp"
+#include "sim/common/error.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

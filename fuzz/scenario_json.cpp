@@ -4,10 +4,10 @@
 #include <cstdint>
 #include <string>
 
-#include "sim/error.hpp"
-#include "sim/net_reader.hpp"
-#include "sim/route_table.hpp"
-#include "sim/scenario.hpp"
+#include "sim/common/error.hpp"
+#include "sim/net/net_reader.hpp"
+#include "sim/net/route_table.hpp"
+#include "sim/net/scenario.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size) {
   static const fastsim::Network net = fastsim::read_net_xml(fastsim::maps_dir() + "/lane_drop/lane_drop.net.xml");

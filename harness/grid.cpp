@@ -7,8 +7,8 @@
 #include <sstream>
 #include <toml++/toml.h>
 
-#include "sim/error.hpp"
-#include "sim/scenario.hpp"
+#include "sim/common/error.hpp"
+#include "sim/net/scenario.hpp"
 
 namespace fastsim::harness {
 namespace {

@@ -11,8 +11,8 @@
 #include <set>
 #include <sstream>
 
-#include "sim/atomic_file.hpp"
-#include "sim/error.hpp"
+#include "sim/common/atomic_file.hpp"
+#include "sim/common/error.hpp"
 
 namespace fastsim::harness {
 namespace {

@@ -19,8 +19,8 @@
 #include <mutex>
 #include <thread>
 
-#include "sim/atomic_file.hpp"
-#include "sim/error.hpp"
+#include "sim/common/atomic_file.hpp"
+#include "sim/common/error.hpp"
 
 namespace fastsim::harness {
 namespace {

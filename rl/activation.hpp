@@ -4,8 +4,8 @@
 #pragma once
 #include <vector>
 
-#include "sim/network.hpp"
-#include "sim/scenario.hpp"
+#include "sim/net/network.hpp"
+#include "sim/net/scenario.hpp"
 
 namespace fastsim::rl {
 

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "sim/error.hpp"
+#include "sim/common/error.hpp"
 
 namespace fastsim::rl {
 

@@ -1,6 +1,6 @@
 #include "rl/av_rules.hpp"
 
-#include "sim/error.hpp"
+#include "sim/common/error.hpp"
 
 namespace fastsim::rl {
 

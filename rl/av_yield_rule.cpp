@@ -4,7 +4,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sim/error.hpp"
+#include "sim/common/error.hpp"
 
 namespace fastsim::rl {
 namespace {

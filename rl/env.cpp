@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "sim/error.hpp"
-#include "sim/step.hpp"
+#include "sim/common/error.hpp"
+#include "sim/step/step.hpp"
 
 namespace fastsim::rl {
 

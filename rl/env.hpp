@@ -6,14 +6,14 @@
 #include <cstdint>
 #include <vector>
 
-#include "sim/episode.hpp"
+#include "sim/traffic/episode.hpp"
 #include "rl/activation.hpp"
 #include "rl/activation_slots.hpp"
 #include "rl/env_config.hpp"
 #include "rl/observation.hpp"
-#include "sim/route_table.hpp"
-#include "sim/scenario.hpp"
-#include "sim/world.hpp"
+#include "sim/net/route_table.hpp"
+#include "sim/net/scenario.hpp"
+#include "sim/step/world.hpp"
 
 namespace fastsim::rl {
 

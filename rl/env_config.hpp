@@ -2,8 +2,8 @@
 #pragma once
 #include <cstdint>
 
-#include "sim/episodes.hpp"
-#include "sim/world.hpp"
+#include "sim/traffic/episodes.hpp"
+#include "sim/step/world.hpp"
 
 namespace fastsim::rl {
 

@@ -6,9 +6,9 @@
 #include <cstdint>
 
 #include "rl/env_config.hpp"
-#include "sim/network.hpp"
-#include "sim/route_table.hpp"
-#include "sim/scenario.hpp"
+#include "sim/net/network.hpp"
+#include "sim/net/route_table.hpp"
+#include "sim/net/scenario.hpp"
 
 namespace fastsim::rl {
 

@@ -3,7 +3,7 @@
 
 #include <string>
 
-#include "sim/error.hpp"
+#include "sim/common/error.hpp"
 
 namespace fastsim::rl {
 

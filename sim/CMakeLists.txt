@@ -1,35 +1,43 @@
-# The simulator library: knows nothing about RL, CLI11, Catch2 or libsumo.
+# The simulator library: knows nothing about RL, CLI11, Catch2 or libsumo. Its rooms (README, "Layout"):
+# common/ (errors, randomness, atomic files: also used by rl/nn, which links only fastsim_common),
+# net/ (the immutable network and map), models/ (car following), lane_change/ (LC2013), junctions/
+# (approaches, right of way, zipper, signals), step/ (the world's state and the step's phases),
+# traffic/ (demand, episode sets, the episode runner), io/ (FCD and .rou.xml), metrics/ (figures, detectors).
+add_library(fastsim_common
+  common/atomic_file.cpp
+)
+target_include_directories(fastsim_common PUBLIC ${PROJECT_SOURCE_DIR})
+
 add_library(fastsim_sim
-  net_reader.cpp
-  scenario.cpp
-  route_table.cpp
-  demand.cpp
-  episodes.cpp
-  rou_writer.cpp
-  world.cpp
-  signals.cpp
-  induction_loop.cpp
-  neighbours.cpp
-  plan_speeds.cpp
-  decide_junctions.cpp
-  approach.cpp
-  priority.cpp
-  junction_conflicts.cpp
-  crossing_leaders.cpp
-  zipper.cpp
-  lane_change_help.cpp
-  lane_change_wants.cpp
-  lane_change_prepass.cpp
-  move_vehicles.cpp
-  change_lanes.cpp
-  insert_vehicles.cpp
-  remove_arrived.cpp
-  step.cpp
-  episode.cpp
-  metrics.cpp
-  fcd_writer.cpp
-  atomic_file.cpp
+  net/net_reader.cpp
+  net/scenario.cpp
+  net/route_table.cpp
+  net/junction_conflicts.cpp
+  traffic/demand.cpp
+  traffic/episodes.cpp
+  traffic/episode.cpp
+  io/rou_writer.cpp
+  io/fcd_writer.cpp
+  step/world.cpp
+  step/neighbours.cpp
+  step/plan_speeds.cpp
+  step/move_vehicles.cpp
+  step/insert_vehicles.cpp
+  step/remove_arrived.cpp
+  step/step.cpp
+  junctions/signals.cpp
+  junctions/decide_junctions.cpp
+  junctions/approach.cpp
+  junctions/priority.cpp
+  junctions/crossing_leaders.cpp
+  junctions/zipper.cpp
+  lane_change/lane_change_help.cpp
+  lane_change/lane_change_wants.cpp
+  lane_change/lane_change_prepass.cpp
+  lane_change/change_lanes.cpp
+  metrics/metrics.cpp
+  metrics/induction_loop.cpp
 )
 target_include_directories(fastsim_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(fastsim_sim PRIVATE FASTSIM_DEFAULT_MAPS_DIR="${FASTSIM_MAPS_DIR}")
-target_link_libraries(fastsim_sim PUBLIC pugixml::pugixml nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+target_link_libraries(fastsim_sim PUBLIC fastsim_common pugixml::pugixml nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)

@@ -4,9 +4,9 @@
 #include <memory>
 #include <string>
 
-#include "sim/route_table.hpp"
-#include "sim/scenario.hpp"
-#include "sim/world.hpp"
+#include "sim/net/route_table.hpp"
+#include "sim/net/scenario.hpp"
+#include "sim/step/world.hpp"
 
 namespace fastsim::test {
 

@@ -6,7 +6,7 @@
 #include <map>
 #include <sstream>
 
-#include "sim/atomic_file.hpp"
+#include "sim/common/atomic_file.hpp"
 #include "validation/figures.hpp"
 
 namespace fastsim::validation {

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "sim/scenario.hpp"
+#include "sim/net/scenario.hpp"
 #include "validation/case.hpp"
 
 namespace fastsim::validation {

@@ -4,8 +4,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "sim/atomic_file.hpp"
-#include "sim/error.hpp"
+#include "sim/common/atomic_file.hpp"
+#include "sim/common/error.hpp"
 
 namespace fastsim::validation {
 

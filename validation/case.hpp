@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "control/alinea.hpp"
-#include "sim/world.hpp"
+#include "sim/step/world.hpp"
 
 namespace fastsim::validation {
 

@@ -11,7 +11,7 @@
 #include <filesystem>
 #include <map>
 
-#include "sim/error.hpp"
+#include "sim/common/error.hpp"
 
 extern char** environ;
 

@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <map>
 
-#include "sim/metrics.hpp"
+#include "sim/metrics/metrics.hpp"
 
 namespace fastsim::validation {
 

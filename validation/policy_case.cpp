@@ -2,9 +2,9 @@
 
 #include <cmath>
 
-#include "sim/atomic_file.hpp"
-#include "sim/error.hpp"
-#include "sim/vehicle_type.hpp"
+#include "sim/common/atomic_file.hpp"
+#include "sim/common/error.hpp"
+#include "sim/models/vehicle_type.hpp"
 
 namespace fastsim::validation {
 

@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "sim/atomic_file.hpp"
+#include "sim/common/atomic_file.hpp"
 
 namespace fastsim::validation {
 

@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "sim/route_table.hpp"
-#include "sim/scenario.hpp"
+#include "sim/net/route_table.hpp"
+#include "sim/net/scenario.hpp"
 #include "validation/case.hpp"
 
 namespace fastsim::validation {

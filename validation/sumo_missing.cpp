@@ -1,5 +1,5 @@
 // Built instead of sumo_side.cpp when CMake found no SUMO: validate-against-sumo says so and stops.
-#include "sim/error.hpp"
+#include "sim/common/error.hpp"
 #include "validation/simulators.hpp"
 
 namespace fastsim::validation {

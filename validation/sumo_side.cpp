@@ -19,7 +19,7 @@
 #include "rl/vec_env.hpp"
 #include "validation/policy_case.hpp"
 
-#include "sim/error.hpp"
+#include "sim/common/error.hpp"
 #include "validation/simulators.hpp"
 
 namespace fastsim::validation {

@@ -6,4 +6,4 @@ add_library(fastsim_nn
   checkpoint.cpp
 )
 target_include_directories(fastsim_nn PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(fastsim_nn PUBLIC Eigen3::Eigen fastsim_sim OpenMP::OpenMP_CXX)
+target_link_libraries(fastsim_nn PUBLIC Eigen3::Eigen fastsim_common OpenMP::OpenMP_CXX)

@@ -4,8 +4,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "sim/error.hpp"
-#include "sim/rng.hpp"
+#include "sim/common/error.hpp"
+#include "sim/common/rng.hpp"
 
 namespace fastsim::nn {
 std::string model_config_problem(const ModelConfig& m) {

@@ -4,7 +4,7 @@
 #include <cmath>
 #include <limits>
 
-#include "sim/rng.hpp"
+#include "sim/common/rng.hpp"
 
 namespace fastsim::nn {
 

@@ -6,8 +6,8 @@
 #include <fstream>
 #include <iterator>
 
-#include "sim/atomic_file.hpp"
-#include "sim/error.hpp"
+#include "sim/common/atomic_file.hpp"
+#include "sim/common/error.hpp"
 
 namespace fastsim::nn {
 namespace {

@@ -6,10 +6,10 @@
 #include <numeric>
 
 #include "control/meter.hpp"
-#include "sim/fcd_writer.hpp"
+#include "sim/io/fcd_writer.hpp"
 #include "rl/ppo/policy.hpp"
 #include "rl/vec_env.hpp"
-#include "sim/error.hpp"
+#include "sim/common/error.hpp"
 
 namespace fastsim::rl {
 

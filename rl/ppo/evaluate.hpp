@@ -12,8 +12,8 @@
 #include "rl/env.hpp"
 #include "rl/env_config.hpp"
 #include "rl/nn/actor_critic.hpp"
-#include "sim/metrics.hpp"
-#include "sim/route_table.hpp"
+#include "sim/metrics/metrics.hpp"
+#include "sim/net/route_table.hpp"
 
 namespace fastsim::rl {
 

@@ -3,7 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "rl/ppo/evaluate.hpp"
-#include "sim/error.hpp"
+#include "sim/common/error.hpp"
 
 namespace fastsim::rl {
 

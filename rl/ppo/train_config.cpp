@@ -5,7 +5,7 @@
 #include <string>
 
 #include "rl/nn/actor_critic.hpp"
-#include "sim/error.hpp"
+#include "sim/common/error.hpp"
 
 namespace fastsim::rl {
 

@@ -11,7 +11,7 @@
 #include "rl/nn/actor_critic.hpp"
 #include "rl/nn/adam.hpp"
 #include "rl/nn/ppo_loss.hpp"
-#include "sim/error.hpp"
+#include "sim/common/error.hpp"
 
 namespace fastsim::rl {
 

@@ -17,8 +17,8 @@
 #include "rl/ppo/evaluate.hpp"
 #include "rl/ppo/policy.hpp"
 #include "rl/ppo/schedule.hpp"
-#include "sim/atomic_file.hpp"
-#include "sim/error.hpp"
+#include "sim/common/atomic_file.hpp"
+#include "sim/common/error.hpp"
 
 namespace fastsim::rl {
 namespace {

@@ -16,7 +16,7 @@
 #include "rl/ppo/train_config.hpp"
 #include "rl/ppo/train_log.hpp"
 #include "rl/vec_env.hpp"
-#include "sim/rng.hpp"
+#include "sim/common/rng.hpp"
 
 namespace fastsim::rl {
 

@@ -7,7 +7,7 @@
 #include "rl/nn/checkpoint.hpp"
 #include "rl/ppo/evaluate.hpp"
 #include "rl/ppo/trainer.hpp"
-#include "sim/atomic_file.hpp"
+#include "sim/common/atomic_file.hpp"
 
 namespace fastsim::rl {
 

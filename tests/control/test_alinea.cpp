@@ -4,9 +4,9 @@
 
 #include "control/alinea.hpp"
 #include "control/meter.hpp"
-#include "sim/error.hpp"
-#include "sim/induction_loop.hpp"
-#include "sim/step.hpp"
+#include "sim/common/error.hpp"
+#include "sim/metrics/induction_loop.hpp"
+#include "sim/step/step.hpp"
 #include "tests/test_helpers.hpp"
 
 using namespace fastsim;

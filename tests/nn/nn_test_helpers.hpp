@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "rl/nn/actor_critic.hpp"
-#include "sim/rng.hpp"
+#include "sim/common/rng.hpp"
 
 namespace fastsim::nn::test {
 

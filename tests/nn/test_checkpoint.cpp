@@ -6,7 +6,7 @@
 #include <iterator>
 
 #include "rl/nn/checkpoint.hpp"
-#include "sim/error.hpp"
+#include "sim/common/error.hpp"
 
 using namespace fastsim;
 using namespace fastsim::nn;

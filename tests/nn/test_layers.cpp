@@ -2,7 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include "rl/nn/layers.hpp"
-#include "sim/rng.hpp"
+#include "sim/common/rng.hpp"
 #include "tests/nn/nn_test_helpers.hpp"
 
 using namespace fastsim;

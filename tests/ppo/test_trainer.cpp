@@ -9,7 +9,7 @@
 #include "rl/ppo/evaluate.hpp"
 #include "rl/ppo/schedule.hpp"
 #include "rl/ppo/trainer.hpp"
-#include "sim/error.hpp"
+#include "sim/common/error.hpp"
 #include "tests/test_helpers.hpp"
 
 using namespace fastsim;

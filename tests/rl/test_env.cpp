@@ -7,7 +7,7 @@
 #include "rl/av_hold_rule.hpp"
 #include "rl/av_yield_rule.hpp"
 #include "rl/vec_env.hpp"
-#include "sim/step.hpp"
+#include "sim/step/step.hpp"
 #include "tests/test_helpers.hpp"
 
 using namespace fastsim;

@@ -5,8 +5,8 @@
 #include <pugixml.hpp>
 #include <set>
 
-#include "sim/episodes.hpp"
-#include "sim/rou_writer.hpp"
+#include "sim/traffic/episodes.hpp"
+#include "sim/io/rou_writer.hpp"
 #include "tests/test_helpers.hpp"
 
 using namespace fastsim;

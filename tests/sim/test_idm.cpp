@@ -2,10 +2,10 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "sim/braking.hpp"
-#include "sim/car_following.hpp"
-#include "sim/idm.hpp"
-#include "sim/rng.hpp"
+#include "sim/models/braking.hpp"
+#include "sim/models/car_following.hpp"
+#include "sim/models/idm.hpp"
+#include "sim/common/rng.hpp"
 
 using namespace fastsim;
 

@@ -1,8 +1,8 @@
 // Insertion: best lane, highest safe speed, FIFO backlog per entry.
 #include <catch2/catch.hpp>
 
-#include "sim/phases.hpp"
-#include "sim/step.hpp"
+#include "sim/step/phases.hpp"
+#include "sim/step/step.hpp"
 #include "tests/test_helpers.hpp"
 
 using namespace fastsim;

@@ -6,9 +6,9 @@
 #include <cmath>
 #include <vector>
 
-#include "sim/episode.hpp"
-#include "sim/phases.hpp"
-#include "sim/step.hpp"
+#include "sim/traffic/episode.hpp"
+#include "sim/step/phases.hpp"
+#include "sim/step/step.hpp"
 #include "tests/test_helpers.hpp"
 
 using namespace fastsim;

@@ -2,10 +2,10 @@
 // from SUMO in validate-against-sumo, with SUMO's numbers; and the order of vehicles inside the junction.
 #include <catch2/catch.hpp>
 
-#include "sim/approach.hpp"
-#include "sim/crossing_leaders.hpp"
-#include "sim/phases.hpp"
-#include "sim/step.hpp"
+#include "sim/junctions/approach.hpp"
+#include "sim/junctions/crossing_leaders.hpp"
+#include "sim/step/phases.hpp"
+#include "sim/step/step.hpp"
 #include "tests/test_helpers.hpp"
 
 using namespace fastsim;

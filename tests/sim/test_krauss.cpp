@@ -3,12 +3,12 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 
-#include "sim/episode.hpp"
-#include "sim/braking.hpp"
-#include "sim/krauss.hpp"
-#include "sim/phases.hpp"
-#include "sim/rng.hpp"
-#include "sim/step.hpp"
+#include "sim/traffic/episode.hpp"
+#include "sim/models/braking.hpp"
+#include "sim/models/krauss.hpp"
+#include "sim/step/phases.hpp"
+#include "sim/common/rng.hpp"
+#include "sim/step/step.hpp"
 #include "tests/test_helpers.hpp"
 
 using namespace fastsim;

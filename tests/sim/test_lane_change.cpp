@@ -3,7 +3,7 @@
 // SUMO's IDM runs of the same scenes.
 #include <catch2/catch.hpp>
 
-#include "sim/step.hpp"
+#include "sim/step/step.hpp"
 #include "tests/test_helpers.hpp"
 
 using namespace fastsim;

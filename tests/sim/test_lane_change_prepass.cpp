@@ -2,11 +2,11 @@
 // and integrate itself; the pass uses it while the vehicle's lanes are unchanged. Both must agree exactly.
 #include <catch2/catch.hpp>
 
-#include "sim/episode.hpp"
-#include "sim/lane_change_prepass.hpp"
-#include "sim/lane_change_wants.hpp"
-#include "sim/phases.hpp"
-#include "sim/step.hpp"
+#include "sim/traffic/episode.hpp"
+#include "sim/lane_change/lane_change_prepass.hpp"
+#include "sim/lane_change/lane_change_wants.hpp"
+#include "sim/step/phases.hpp"
+#include "sim/step/step.hpp"
 #include "tests/test_helpers.hpp"
 
 using namespace fastsim;

@@ -4,8 +4,8 @@
 #include <fstream>
 #include <string>
 
-#include "sim/error.hpp"
-#include "sim/net_reader.hpp"
+#include "sim/common/error.hpp"
+#include "sim/net/net_reader.hpp"
 #include "tests/test_helpers.hpp"
 
 using namespace fastsim;

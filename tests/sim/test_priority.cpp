@@ -6,14 +6,14 @@
 #include <cmath>
 #include <string>
 
-#include "sim/approach.hpp"
-#include "sim/crossing_leaders.hpp"
-#include "sim/episode.hpp"
-#include "sim/junction_conflicts.hpp"
-#include "sim/metrics.hpp"
-#include "sim/phases.hpp"
-#include "sim/priority.hpp"
-#include "sim/step.hpp"
+#include "sim/junctions/approach.hpp"
+#include "sim/junctions/crossing_leaders.hpp"
+#include "sim/traffic/episode.hpp"
+#include "sim/net/junction_conflicts.hpp"
+#include "sim/metrics/metrics.hpp"
+#include "sim/step/phases.hpp"
+#include "sim/junctions/priority.hpp"
+#include "sim/step/step.hpp"
 #include "tests/test_helpers.hpp"
 
 using namespace fastsim;

@@ -3,9 +3,9 @@
 // a static program switches by itself.
 #include <catch2/catch.hpp>
 
-#include "sim/error.hpp"
-#include "sim/signals.hpp"
-#include "sim/step.hpp"
+#include "sim/common/error.hpp"
+#include "sim/junctions/signals.hpp"
+#include "sim/step/step.hpp"
 #include "tests/test_helpers.hpp"
 
 using namespace fastsim;

@@ -8,8 +8,8 @@
 #include <set>
 #include <vector>
 
-#include "sim/step.hpp"
-#include "sim/zipper.hpp"
+#include "sim/step/step.hpp"
+#include "sim/junctions/zipper.hpp"
 #include "tests/test_helpers.hpp"
 
 using namespace fastsim;

@@ -1,0 +1,223 @@
+// Scenario file reading (nlohmann::json) and map loading.
+#include "sim/net/scenario.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+
+#include "sim/common/error.hpp"
+#include "sim/net/net_reader.hpp"
+
+#ifndef FASTSIM_DEFAULT_MAPS_DIR
+#define FASTSIM_DEFAULT_MAPS_DIR "maps"
+#endif
+
+namespace fastsim {
+namespace {
+
+using nlohmann::json;
+
+struct Fields {
+  std::string path;
+  [[noreturn]] void fail(const std::string& what) const { throw InputError(path + ": " + what); }
+
+  const json& need(const json& obj, const char* key, const std::string& ctx) const {
+    if (!obj.is_object() || !obj.contains(key)) fail(ctx + ": missing field '" + key + "'");
+    return obj.at(key);
+  }
+  double num(const json& obj, const char* key, const std::string& ctx) const {
+    const json& v = need(obj, key, ctx);
+    if (!v.is_number() || !std::isfinite(v.get<double>())) fail(ctx + ": field '" + key + "' must be a number");
+    return v.get<double>();
+  }
+  std::string str(const json& obj, const char* key, const std::string& ctx) const {
+    const json& v = need(obj, key, ctx);
+    if (!v.is_string()) fail(ctx + ": field '" + key + "' must be a string");
+    return v.get<std::string>();
+  }
+  int edge(const Network& net, const std::string& id, const std::string& ctx) const {
+    const int e = net.edge_index(id);
+    if (e < 0 || net.edges[e].internal) fail(ctx + ": unknown edge '" + id + "'");
+    return e;
+  }
+};
+
+bool edges_connected(const Network& net, int from, int to) {
+  for (int lane : net.edges[from].lanes)
+    if (net.link_towards(lane, to) >= 0) return true;
+  return false;
+}
+
+}  // namespace
+
+int Scenario::entry_of_route(int route) const {
+  const auto it = std::find(entry_edges.begin(), entry_edges.end(), routes[route].edges.front());
+  return static_cast<int>(it - entry_edges.begin());
+}
+
+// The checks of read_scenario on parsed JSON.
+Scenario scenario_from_json(const json& j, const std::string& path, const Network& net);
+
+Scenario read_scenario(const std::string& path, const Network& net) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open scenario file");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parse_scenario(text, path, net);
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& source, const Network& net) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for a number beyond double
+    throw InputError(source + ": malformed JSON: " + e.what());
+  }
+  return scenario_from_json(j, source, net);
+}
+
+Scenario scenario_from_json(const json& j, const std::string& path, const Network& net) {
+  Fields f{path};
+  Scenario sc;
+  sc.source_file = path;
+  sc.name = f.str(j, "map", "scenario");
+  const json& routes = f.need(j, "routes", "scenario");
+  if (!routes.is_array() || routes.empty()) f.fail("'routes' must be a non-empty array");
+  double share_sum = 0.0;
+  for (size_t i = 0; i < routes.size(); ++i) {
+    const std::string ctx = "route " + std::to_string(i);
+    Route r;
+    r.id = f.str(routes[i], "id", ctx);
+    for (const Route& other : sc.routes)
+      if (other.id == r.id) f.fail(ctx + ": duplicate route id '" + r.id + "'");
+    r.group = f.str(routes[i], "group", ctx);
+    r.share = f.num(routes[i], "share", ctx);
+    if (r.share <= 0.0) f.fail(ctx + " ('" + r.id + "'): share must be positive");
+    const json& edges = f.need(routes[i], "edges", ctx);
+    if (!edges.is_array() || edges.empty()) f.fail(ctx + " ('" + r.id + "'): 'edges' must be a non-empty array");
+    for (const json& e : edges) {
+      if (!e.is_string()) f.fail(ctx + " ('" + r.id + "'): edge ids must be strings");
+      r.edges.push_back(f.edge(net, e.get<std::string>(), ctx));
+    }
+    for (size_t k = 0; k + 1 < r.edges.size(); ++k)
+      if (!edges_connected(net, r.edges[k], r.edges[k + 1]))
+        f.fail("route '" + r.id + "': edge '" + net.edges[r.edges[k]].id + "' does not lead to '" +
+               net.edges[r.edges[k + 1]].id + "'");
+    share_sum += r.share;
+    if (std::find(sc.entry_edges.begin(), sc.entry_edges.end(), r.edges.front()) == sc.entry_edges.end())
+      sc.entry_edges.push_back(r.edges.front());
+    sc.routes.push_back(std::move(r));
+  }
+  constexpr double kShareSumTol = 1e-6;  // shares are written with a few decimals
+  if (std::fabs(share_sum - 1.0) > kShareSumTol) f.fail("route shares sum to " + std::to_string(share_sum) + ", not 1");
+
+  const json& levels = f.need(j, "demand_vph", "scenario");
+  if (!levels.is_array() || levels.empty()) f.fail("'demand_vph' must be a non-empty array of input rates");
+  for (const json& d : levels) {
+    if (!d.is_number() || d.get<double>() <= 0) f.fail("'demand_vph' entries must be positive numbers");
+    sc.demand_levels_vph.push_back(d.get<double>());
+  }
+  const json& box = f.need(j, "normalisation_box", "scenario");
+  sc.box_min_x = f.num(box, "x_min", "normalisation_box");
+  sc.box_min_y = f.num(box, "y_min", "normalisation_box");
+  sc.box_max_x = f.num(box, "x_max", "normalisation_box");
+  sc.box_max_y = f.num(box, "y_max", "normalisation_box");
+  if (sc.box_max_x <= sc.box_min_x || sc.box_max_y <= sc.box_min_y) f.fail("normalisation_box is empty");
+  const json& zones = f.need(j, "activation_zones", "scenario");
+  if (!zones.is_array()) f.fail("'activation_zones' must be an array");
+  for (size_t i = 0; i < zones.size(); ++i) {
+    const std::string ctx = "activation zone " + std::to_string(i);
+    ActivationZone z;
+    z.edge = f.edge(net, f.str(zones[i], "edge", ctx), ctx);
+    const double len = net.lanes[net.edges[z.edge].lanes.front()].length_m;
+    z.from_m = zones[i].contains("from_m") ? f.num(zones[i], "from_m", ctx) : 0.0;
+    z.to_m = zones[i].contains("to_m") ? f.num(zones[i], "to_m", ctx) : len;
+    if (z.from_m < 0 || z.to_m <= z.from_m) f.fail(ctx + ": need 0 <= from_m < to_m");
+    sc.activation_zones.push_back(z);
+  }
+  const double c = f.num(j, "max_vehicles_C", "scenario"), n = f.num(j, "max_avs_N", "scenario");
+  if (c < 1 || n < 1 || c != std::floor(c) || n != std::floor(n)) f.fail("C and N must be positive integers");
+  sc.max_vehicles_C = static_cast<int>(c);
+  sc.max_avs_N = static_cast<int>(n);
+  if (j.contains("bottlenecks")) {
+    const json& bns = j.at("bottlenecks");
+    if (!bns.is_array()) f.fail("'bottlenecks' must be an array");
+    for (size_t i = 0; i < bns.size(); ++i) {
+      const std::string ctx = "bottleneck " + std::to_string(i);
+      Bottleneck b;
+      b.name = f.str(bns[i], "name", ctx);
+      b.detector_edge = f.edge(net, f.str(bns[i], "detector_edge", ctx), ctx);
+      b.detector_pos_m = f.num(bns[i], "detector_pos_m", ctx);
+      const double len = net.lanes[net.edges[b.detector_edge].lanes.front()].length_m;
+      if (b.detector_pos_m < 0 || b.detector_pos_m > len)
+        f.fail(ctx + ": detector_pos_m must lie on the detector edge (0.." + std::to_string(len) + " m)");
+      const json& q = f.need(bns[i], "queue_edges", ctx);
+      if (!q.is_array() || q.empty()) f.fail(ctx + ": 'queue_edges' must be a non-empty array of edge ids");
+      for (const json& e : q) {
+        if (!e.is_string()) f.fail(ctx + ": edge ids must be strings");
+        b.queue_edges.push_back(f.edge(net, e.get<std::string>(), ctx));
+      }
+      sc.bottlenecks.push_back(std::move(b));
+    }
+  }
+  if (j.contains("own_lane_changes")) {
+    const json& v = j.at("own_lane_changes");
+    if (!v.is_boolean()) f.fail("scenario: field 'own_lane_changes' must be true or false");
+    sc.own_lane_changes = v.get<bool>();
+  }
+  if (j.contains("meter")) {
+    const json& m = j.at("meter");
+    const std::string tl = f.str(m, "traffic_light", "meter");
+    sc.meter.traffic_light = net.traffic_light_index(tl);
+    if (sc.meter.traffic_light < 0) f.fail("meter: the network has no traffic light '" + tl + "'");
+    sc.meter.detector_edge = f.edge(net, f.str(m, "detector_edge", "meter"), "meter");
+    sc.meter.detector_pos_m = f.num(m, "detector_pos_m", "meter");
+  }
+  return sc;
+}
+
+std::string maps_dir(const std::string& override_dir) {
+  if (!override_dir.empty()) return override_dir;
+  if (const char* env = std::getenv("FASTSIM_MAPS_DIR"); env && *env) return env;
+  return FASTSIM_DEFAULT_MAPS_DIR;
+}
+
+std::vector<std::string> available_maps(const std::string& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec))
+    if (entry.is_directory() && std::filesystem::exists(entry.path() / "scenario.json"))
+      names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+Map load_map(const std::string& name, const std::string& dir) {
+  const std::filesystem::path folder = std::filesystem::path(dir) / name;
+  const std::filesystem::path scenario_file = folder / "scenario.json";
+  if (!std::filesystem::exists(scenario_file)) {
+    std::string known;
+    for (const std::string& m : available_maps(dir)) known += (known.empty() ? "" : ", ") + m;
+    throw InputError("unknown map '" + name + "' (no " + scenario_file.string() +
+                     "); available: " + (known.empty() ? "none in " + dir : known));
+  }
+  std::ifstream in(scenario_file);
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range (1e999)
+    throw InputError(scenario_file.string() + ": malformed JSON: " + e.what());
+  }
+  if (!j.is_object() || !j.contains("net_file") || !j["net_file"].is_string())
+    throw InputError(scenario_file.string() + ": missing string field 'net_file'");
+  Map m;
+  m.net_file = (folder / j["net_file"].get<std::string>()).string();
+  m.net = read_net_xml(m.net_file);
+  m.scenario = read_scenario(scenario_file.string(), m.net);
+  return m;
+}
+
+}  // namespace fastsim
