@@ -104,196 +104,237 @@ void announce_approaches(World& w, const std::vector<int>& announcing) {
   }
 }
 
+// One vehicle's plan for this step: the speed bounds every term sets (the model's follow speeds, stops,
+// slower lanes, the junction rules), gathered in the order SUMO's planMove applies them, then written to
+// the world's planning columns.
+class VehiclePlan {
+ public:
+  VehiclePlan(World& w, int i)
+      : w_(w),
+        i_(i),
+        type_(w.type_of(i)),
+        p_(w.cf_of(i)),
+        lane_(w.lane[i]),
+        dt_(w.cfg.step_length_s),
+        v_(w.speed_mps[i]),
+        v_max_(w.max_speed(i)),
+        cap_(w.speed_cap_mps[i]),
+        v0_(w.follow_v0(i)),
+        comfortable_floor_(std::max(0.0, v_ - type_.decel_mps2 * dt_)) {}
+
+  // Already on a junction's internal lane: the merge order at a zipper, the vehicles ahead inside a
+  // priority junction, and before the point where our lane parts from the others out of the same lane.
+  void inside_junction() {
+    const int entered_by = w_.net.lanes[lane_].entered_by_link;
+    if (entered_by < 0) return;
+    const Link& link = w_.net.links[entered_by];
+    if (link.state == LinkState::Zipper)
+      v_pass_ = zipper_inside_speed(w_, i_, entered_by, v_pass_);
+    else if (!link.blocking_lanes.empty())
+      v_pass_ = priority_inside_speed(w_, i_, entered_by, v_pass_, &blocked_inside_);
+    if (!link.siblings.empty())
+      for_each_sibling_leader(w_, i_, entered_by, -w_.pos_m[i_],
+                              [&](double gap, int j) { v_pass_ = std::min(v_pass_, follow(gap, j)); });
+  }
+
+  // With a leader on the own lane: follow it (its follow speed integrated in the batch before); it
+  // shields us from lane ends and links, but not from zipper foes that merge between us nor from a
+  // signal that closes for us while it still passes (yellow).
+  void behind_lane_leader(int j) {
+    v_pass_ = std::min(v_pass_, follow_given(w_.pos_m[j] - w_.length_m[j] - w_.pos_m[i_], j, w_.lane_leader_follow_mps[i_]));
+    const RouteStep& st = w_.routes.step(w_.route[i_], lane_);
+    const double seen = w_.net.lanes[lane_].length_m - w_.pos_m[i_];
+    if (st.link >= 0 && w_.net.links[st.link].needs_decision()) announce(st.link, seen);
+    if (st.link >= 0 && signal_stops(w_, i_, st.link, seen)) {
+      wait_link_ = st.link;
+      v_stop_at_link_ = cf_stop_speed(p_, v_, seen - kStoplineGap_m, v0_, dt_);
+    }
+    if (st.next_lane >= 0) {
+      const double v_lim_next = w_.net.lanes[st.next_lane].speed_mps * w_.speed_factor[i_];
+      if (v_lim_next < v_max_) v_pass_ = std::min(v_pass_, slower_lane_speed(p_.model, v_lim_next, type_.decel_mps2, seen, dt_));
+    }
+  }
+
+  // Without a leader on the own lane: walk the route ahead through lane ends, links and later lanes
+  // up to SUMO's look-ahead or the first vehicle on a later lane.
+  void walk_route_ahead() {
+    const double look_ahead =
+        std::max(v_max_ * dt_ + brake_gap_euler(v_max_, type_.decel_mps2, type_.tau_s, dt_), w_.cfg.zipper_visibility_m);
+    double seen = w_.net.lanes[lane_].length_m - w_.pos_m[i_];
+    // SUMO looks at least through the whole next non-internal lane (for checkRewindLinkLanes), so a
+    // dead end there (an acceleration lane's end) is felt from the ramp already.
+    double seen_internal = w_.net.lanes[lane_].internal ? seen : 0.0, seen_non_internal = 0.0;
+    bool had_non_internal = false;
+    int cur = lane_;
+    while (true) {
+      const RouteStep& st = w_.routes.step(w_.route[i_], cur);
+      if (st.next_lane == kRouteExit) break;
+      if (st.next_lane < 0) {  // dead end for this route: stop at the lane end and wait to change lanes
+        followed_ = true;
+        v_pass_ = std::min(v_pass_, cf_stop_speed(p_, v_, seen, v0_, dt_));
+        break;
+      }
+      at_lane_end(cur, st, seen);
+      const int next = st.next_lane;
+      // A slower lane ahead: arrive there at its limit (braking with decel over the distance seen).
+      const double v_lim_next = w_.net.lanes[next].speed_mps * w_.speed_factor[i_];
+      // Entering it within this step means entering at its limit (SUMO's freeSpeed towards a limit).
+      if (v_lim_next < v_max_) v_pass_ = std::min(v_pass_, slower_lane_speed(p_.model, v_lim_next, type_.decel_mps2, seen, dt_));
+      // SUMO's end of the look-ahead, checked once this lane's link is processed.
+      if (!w_.net.lanes[next].internal) had_non_internal = true;
+      if (seen > look_ahead && had_non_internal &&
+          seen_non_internal > std::max(kRewindLookAheadLengths * w_.length_m[i_], w_.length_m[i_] + seen_internal))
+        break;
+      const std::vector<int>& nv = w_.lane_vehicles[next];
+      if (!nv.empty()) {
+        const int j = nv.front();
+        v_pass_ = std::min(v_pass_, follow(seen + w_.pos_m[j] - w_.length_m[j], j));
+        break;
+      }
+      const double next_len = w_.net.lanes[next].length_m;
+      if (w_.net.lanes[next].internal) {
+        seen_internal += next_len;
+      } else {
+        seen_non_internal += next_len;
+      }
+      seen += next_len;
+      cur = next;
+    }
+  }
+
+  // Free road towards min(desired, cap), the cap, the lane-change advice and SUMO's finalizeSpeed, then
+  // the planning columns. Returns whether the vehicle announces an approach.
+  bool finish() {
+    // A cap below the current speed brakes comfortably. With a leader the follow speed (same v0, an
+    // extra braking term) is never above the free speed.
+    if (!followed_ || cap_ < v_max_) {
+      double v_free = cf_free_speed(p_, v_, std::min(v_max_, cap_), dt_);
+      if (cap_ < v_) v_free = std::max(v_free, comfortable_floor_);
+      v_pass_ = std::min(v_pass_, v_free);
+    }
+    // The cap is a hard target: never above it, except while braking down to it comfortably.
+    v_pass_ = std::min(v_pass_, std::max(cap_, comfortable_floor_));
+    // Lane-change negotiation advised a speed (an urgent changer asked us to open a gap, or we fall
+    // in behind a target-lane leader): blend it by our cooperativeness (SUMO's patchSpeed).
+    if (w_.coop_speed_mps[i_] < kNoCap) {
+      const double c = type_.lc_cooperative;
+      v_pass_ = std::min(v_pass_, std::max(comfortable_floor_, c * w_.coop_speed_mps[i_] + (1.0 - c) * v_pass_));
+    }
+    w_.coop_speed_mps[i_] = kNoCap;
+
+    // SUMO's finalizeSpeed: never brake harder than the emergency deceleration, never below 0.
+    const double floor_v = std::max(0.0, v_ - type_.emergency_decel_mps2 * dt_);
+    w_.v_pass_mps[i_] = std::max(v_pass_, floor_v);
+    w_.v_wait_mps[i_] = std::max(std::min(v_pass_, v_stop_at_link_), floor_v);
+    w_.wait_link[i_] = wait_link_;
+    w_.blocked_inside[i_] = blocked_inside_;
+    w_.approach_link[i_] = approach_link_;
+    w_.approach_dist_m[i_] = approach_dist_;
+    w_.approach_v_stop_mps[i_] = std::max(approach_v_stop_, floor_v);
+    w_.approach_cap_mps[i_] = approach_cap_;
+    w_.route_signal[i_] = route_turn_signal(w_, i_);
+    return approach_link_ >= 0;
+  }
+
+ private:
+  // The speed behind `leader` at `gap`, given the model's follow speed behind it.
+  double follow_given(double gap, int leader, double follow_speed) {
+    followed_ = true;  // an interaction term bounds the speed: the free road term cannot bind
+    // IDM only, our one addition to the model: end the step at least minGap / 2 behind the leader even
+    // if it stops as hard as it can (emergencyDecel) during the step. It binds only below a ~1 s time
+    // gap, where SUMO's IDM can collide after a chain of emergency stops. Krauss follows as SUMO's (its
+    // safe speed already holds a leader braking at decel; the soak and the invariant tests find no
+    // overlap without the margin, and with it a vehicle just inserted at SUMO's speed lagged SUMO's by
+    // a step).
+    if (p_.model == CarFollowModel::Krauss) return follow_speed;
+    const double v_lead = w_.speed_mps[leader];
+    const double v_survive = (gap - kLeaderStopMarginFactor * type_.min_gap_m) / dt_ +
+                             std::max(0.0, v_lead - w_.type_of(leader).emergency_decel_mps2 * dt_);
+    return std::min(follow_speed, std::max(0.0, v_survive));
+  }
+  double follow(double gap, int leader) {
+    return follow_given(gap, leader,
+                        cf_follow_speed(p_, v_, w_.speed_mps[leader], w_.type_of(leader).decel_mps2, gap, v0_, dt_));
+  }
+
+  // The first link ahead that needs a decision (zipper, yield, occupied conflict lanes) is announced
+  // (SUMO's setApproaching) and decided in decide_junctions. At a zipper, vehicles already on the
+  // foe's internal lane are followed now.
+  void announce(int link, double dist_to_link) {
+    const bool zipper = w_.net.links[link].state == LinkState::Zipper;
+    if (approach_link_ >= 0 || dist_to_link > (zipper ? w_.cfg.zipper_visibility_m : kApproachRange_m)) return;
+    approach_link_ = link;
+    approach_dist_ = dist_to_link;
+    if (zipper)
+      v_pass_ = zipper_junction_leader_speed(w_, i_, link, dist_to_link, v_pass_);
+    else
+      approach_v_stop_ = cf_stop_speed(p_, v_, std::max(0.0, dist_to_link - stop_offset(w_.net.links[link])), v0_, dt_, false);
+    approach_cap_ = v_pass_;
+  }
+
+  // At the end of lane `cur` (`seen` ahead), taking route step `st`: what hangs over the lane end from
+  // other links, the signal, and the junction decision of its link.
+  void at_lane_end(int cur, const RouteStep& st, double seen) {
+    const Link& link = w_.net.links[st.link];
+    if (!w_.net.lanes[cur].internal) {
+      // A vehicle that entered another internal lane from this lane end and still hangs over it with
+      // its back (a left turn waiting inside the junction) blocks us too (SUMO's partial occupation).
+      for (int other : w_.net.lanes[cur].links) {
+        if (other == st.link || w_.lane_vehicles[w_.net.links[other].next_lane].empty()) continue;
+        const int j = w_.lane_vehicles[w_.net.links[other].next_lane].front();
+        if (w_.pos_m[j] - w_.length_m[j] < 0.0) v_pass_ = std::min(v_pass_, follow(seen + w_.pos_m[j] - w_.length_m[j], j));
+      }
+      // Vehicles that took another link from this lane end are followed until their lane parts from ours.
+      for_each_sibling_leader(w_, i_, st.link, seen, [&](double gap, int j) { v_pass_ = std::min(v_pass_, follow(gap, j)); });
+    }
+    if (wait_link_ < 0 && signal_stops(w_, i_, st.link, seen)) {
+      wait_link_ = st.link;
+      v_stop_at_link_ = cf_stop_speed(p_, v_, seen - kStoplineGap_m, v0_, dt_);
+    }
+    if (link.needs_decision()) {
+      // A minor link beyond the announced one (a left turn's waiting point inside the junction).
+      if (approach_link_ >= 0 && link.state == LinkState::Minor) {
+        // It is decided only once it is the next link: until then be able to stop before it.
+        v_pass_ = std::min(v_pass_, cf_stop_speed(p_, v_, std::max(0.0, seen - stop_offset(link)), v0_, dt_));
+        if (seen > kMinorVisibility_m) v_pass_ = std::min(v_pass_, minor_approach_speed(type_, seen, dt_));
+      }
+      announce(st.link, seen);
+    }
+  }
+
+  World& w_;
+  const int i_;
+  const VehicleType& type_;
+  const CarFollowParams& p_;
+  const int lane_;
+  const double dt_, v_, v_max_, cap_, v0_, comfortable_floor_;
+  double v_pass_ = kNoCap;
+  double v_stop_at_link_ = kNoCap;
+  int wait_link_ = -1;
+  bool followed_ = false;
+  bool blocked_inside_ = false;  // a long-waiting junction leader stops us inside (priority_inside_speed)
+  int approach_link_ = -1;
+  double approach_dist_ = 0.0;
+  double approach_cap_ = kNoCap;  // leaders before the link bound the announced arrival speed
+  double approach_v_stop_ = kNoCap;
+};
+
 }  // namespace
 
 void plan_speeds(World& w) {
-  const double dt = w.cfg.step_length_s;
   follow_lane_leaders(w);
   w.scratch.clear();  // the vehicles that announce an approach
   for (const std::vector<int>& on_lane : w.lane_vehicles)
     for (const int i : on_lane) {
-      const VehicleType& type = w.type_of(i);
-      const CarFollowParams& p = w.cf_of(i);
-      const int lane = w.lane[i];
-      const double v = w.speed_mps[i];
-      const double v_max = w.max_speed(i);
-      const double cap = w.speed_cap_mps[i];
-      const double v0 = w.follow_v0(i);
-      const double comfortable_floor = std::max(0.0, v - type.decel_mps2 * dt);
-
-      double v_pass = kNoCap;
-      double v_stop_at_link = kNoCap;
-      int wait_link = -1;
-      bool followed = false;  // an interaction term bounds the speed: the free road term cannot bind
-      bool blocked_inside = false;  // a long-waiting junction leader stops us inside (priority_inside_speed)
-      // The speed behind `leader` at `gap`, given the model's follow speed behind it.
-      auto follow_given = [&](double gap, int leader, double follow_speed) {
-        followed = true;
-        // IDM only, our one addition to the model: end the step at least minGap / 2 behind the leader
-        // even if it stops as hard as it can (emergencyDecel) during the step. It binds only below a ~1 s
-        // time gap, where SUMO's IDM can collide after a chain of emergency stops. Krauss follows as
-        // SUMO's (its safe speed already holds a leader braking at decel; the soak and the invariant
-        // tests find no overlap without the margin, and with it a vehicle just inserted at SUMO's speed
-        // lagged SUMO's by a step).
-        if (p.model == CarFollowModel::Krauss) return follow_speed;
-        const double v_lead = w.speed_mps[leader];
-        const double v_survive = (gap - kLeaderStopMarginFactor * type.min_gap_m) / dt +
-                                 std::max(0.0, v_lead - w.type_of(leader).emergency_decel_mps2 * dt);
-        return std::min(follow_speed, std::max(0.0, v_survive));
-      };
-      auto follow = [&](double gap, int leader) {
-        return follow_given(gap, leader,
-                            cf_follow_speed(p, v, w.speed_mps[leader], w.type_of(leader).decel_mps2, gap, v0, dt));
-      };
-
-      // The first link ahead that needs a decision (zipper, yield, occupied conflict lanes) is announced
-      // (SUMO's setApproaching) and decided in decide_junctions. At a zipper, vehicles already on the
-      // foe's internal lane are followed now.
-      int approach_link = -1;
-      double approach_dist = 0.0;
-      double approach_cap = kNoCap;  // leaders before the link bound the announced arrival speed
-      double approach_v_stop = kNoCap;
-      auto announce = [&](int link, double dist_to_link) {
-        const bool zipper = w.net.links[link].state == LinkState::Zipper;
-        if (approach_link >= 0 || dist_to_link > (zipper ? w.cfg.zipper_visibility_m : kApproachRange_m)) return;
-        approach_link = link;
-        approach_dist = dist_to_link;
-        if (zipper)
-          v_pass = zipper_junction_leader_speed(w, i, link, dist_to_link, v_pass);
-        else
-          approach_v_stop =
-              cf_stop_speed(p, v, std::max(0.0, dist_to_link - stop_offset(w.net.links[link])), v0, dt, false);
-        approach_cap = v_pass;
-      };
-      // Already on a zipper's internal lane: keep the merge order up to the merge point.
-      const int entered_by = w.net.lanes[lane].entered_by_link;
-      if (entered_by >= 0 && w.net.links[entered_by].state == LinkState::Zipper)
-        v_pass = zipper_inside_speed(w, i, entered_by, v_pass);
-      else if (entered_by >= 0 && !w.net.links[entered_by].blocking_lanes.empty())
-        v_pass = priority_inside_speed(w, i, entered_by, v_pass, &blocked_inside);
-      // Inside, before the point where our lane parts from the other lanes out of the same lane.
-      if (entered_by >= 0 && !w.net.links[entered_by].siblings.empty())
-        for_each_sibling_leader(w, i, entered_by, -w.pos_m[i],
-                                [&](double gap, int j) { v_pass = std::min(v_pass, follow(gap, j)); });
-
-      const std::vector<int>& lv = w.lane_vehicles[lane];
+      VehiclePlan plan(w, i);
+      plan.inside_junction();
+      const std::vector<int>& lv = w.lane_vehicles[w.lane[i]];
       const int k = w.rank[i];
-      const bool has_lane_leader = k + 1 < static_cast<int>(lv.size());
-      if (has_lane_leader) {
-        const int j = lv[k + 1];
-        v_pass = std::min(v_pass, follow_given(w.pos_m[j] - w.length_m[j] - w.pos_m[i], j, w.lane_leader_follow_mps[i]));
-        // The leader shields us from lane ends and links, but not from zipper foes that merge between us.
-        const RouteStep& st = w.routes.step(w.route[i], lane);
-        const double seen = w.net.lanes[lane].length_m - w.pos_m[i];
-        if (st.link >= 0 && w.net.links[st.link].needs_decision()) announce(st.link, seen);
-        // A signal closes the link for us even when the leader still passes it (yellow).
-        if (st.link >= 0 && signal_stops(w, i, st.link, seen)) {
-          wait_link = st.link;
-          v_stop_at_link = cf_stop_speed(p, v, seen - kStoplineGap_m, v0, dt);
-        }
-        if (st.next_lane >= 0) {
-          const double v_lim_next = w.net.lanes[st.next_lane].speed_mps * w.speed_factor[i];
-          if (v_lim_next < v_max) v_pass = std::min(v_pass, slower_lane_speed(p.model, v_lim_next, type.decel_mps2, seen, dt));
-        }
-      } else {
-        // Walk the route ahead: lane ends, links, the first vehicle on a later lane.
-        const double look_ahead =
-            std::max(v_max * dt + brake_gap_euler(v_max, type.decel_mps2, type.tau_s, dt), w.cfg.zipper_visibility_m);
-        double seen = w.net.lanes[lane].length_m - w.pos_m[i];
-        // SUMO looks at least through the whole next non-internal lane (for checkRewindLinkLanes), so a
-        // dead end there (an acceleration lane's end) is felt from the ramp already.
-        double seen_internal = w.net.lanes[lane].internal ? seen : 0.0, seen_non_internal = 0.0;
-        bool had_non_internal = false;
-        int cur = lane;
-        while (true) {
-          const RouteStep& st = w.routes.step(w.route[i], cur);
-          if (st.next_lane == kRouteExit) break;
-          if (st.next_lane < 0) {  // dead end for this route: stop at the lane end and wait to change lanes
-            followed = true;
-            v_pass = std::min(v_pass, cf_stop_speed(p, v, seen, v0, dt));
-            break;
-          }
-          const Link& link = w.net.links[st.link];
-          const int next = st.next_lane;
-          // A vehicle that entered another internal lane from this lane end and still hangs over it with
-          // its back (a left turn waiting inside the junction) blocks us too (SUMO's partial occupation).
-          if (!w.net.lanes[cur].internal)
-            for (int other : w.net.lanes[cur].links) {
-              if (other == st.link || w.lane_vehicles[w.net.links[other].next_lane].empty()) continue;
-              const int j = w.lane_vehicles[w.net.links[other].next_lane].front();
-              if (w.pos_m[j] - w.length_m[j] < 0.0)
-                v_pass = std::min(v_pass, follow(seen + w.pos_m[j] - w.length_m[j], j));
-            }
-          // Vehicles that took another link from this lane end are followed until their lane parts from ours.
-          if (!w.net.lanes[cur].internal)
-            for_each_sibling_leader(w, i, st.link, seen, [&](double gap, int j) { v_pass = std::min(v_pass, follow(gap, j)); });
-          if (wait_link < 0 && signal_stops(w, i, st.link, seen)) {
-            wait_link = st.link;
-            v_stop_at_link = cf_stop_speed(p, v, seen - kStoplineGap_m, v0, dt);
-          }
-          if (link.needs_decision()) {
-            // A minor link beyond the announced one (a left turn's waiting point inside the junction).
-            if (approach_link >= 0 && link.state == LinkState::Minor) {
-              // It is decided only once it is the next link: until then be able to stop before it.
-              v_pass = std::min(v_pass, cf_stop_speed(p, v, std::max(0.0, seen - stop_offset(link)), v0, dt));
-              if (seen > kMinorVisibility_m) v_pass = std::min(v_pass, minor_approach_speed(type, seen, dt));
-            }
-            announce(st.link, seen);
-          }
-          // A slower lane ahead: arrive there at its limit (braking with decel over the distance seen).
-          const double v_lim_next = w.net.lanes[next].speed_mps * w.speed_factor[i];
-          // Entering it within this step means entering at its limit (SUMO's freeSpeed towards a limit).
-          if (v_lim_next < v_max) v_pass = std::min(v_pass, slower_lane_speed(p.model, v_lim_next, type.decel_mps2, seen, dt));
-          // SUMO's end of the look-ahead, checked once this lane's link is processed.
-          if (!w.net.lanes[next].internal) had_non_internal = true;
-          if (seen > look_ahead && had_non_internal &&
-              seen_non_internal > std::max(kRewindLookAheadLengths * w.length_m[i], w.length_m[i] + seen_internal))
-            break;
-          const std::vector<int>& nv = w.lane_vehicles[next];
-          if (!nv.empty()) {
-            const int j = nv.front();
-            v_pass = std::min(v_pass, follow(seen + w.pos_m[j] - w.length_m[j], j));
-            break;
-          }
-          const double next_len = w.net.lanes[next].length_m;
-          if (w.net.lanes[next].internal) {
-            seen_internal += next_len;
-          } else {
-            seen_non_internal += next_len;
-          }
-          seen += next_len;
-          cur = next;
-        }
-      }
-      // Free road towards min(desired, cap); a cap below the current speed brakes comfortably. With a
-      // leader the follow speed (same v0, an extra braking term) is never above the free speed.
-      if (!followed || cap < v_max) {
-        double v_free = cf_free_speed(p, v, std::min(v_max, cap), dt);
-        if (cap < v) v_free = std::max(v_free, comfortable_floor);
-        v_pass = std::min(v_pass, v_free);
-      }
-      // The cap is a hard target: never above it, except while braking down to it comfortably.
-      v_pass = std::min(v_pass, std::max(cap, comfortable_floor));
-      // Lane-change negotiation advised a speed (an urgent changer asked us to open a gap, or we fall
-      // in behind a target-lane leader): blend it by our cooperativeness (SUMO's patchSpeed).
-      if (w.coop_speed_mps[i] < kNoCap) {
-        const double c = type.lc_cooperative;
-        v_pass = std::min(v_pass, std::max(comfortable_floor, c * w.coop_speed_mps[i] + (1.0 - c) * v_pass));
-      }
-      w.coop_speed_mps[i] = kNoCap;
-
-      // SUMO's finalizeSpeed: never brake harder than the emergency deceleration, never below 0.
-      const double floor_v = std::max(0.0, v - type.emergency_decel_mps2 * dt);
-      w.v_pass_mps[i] = std::max(v_pass, floor_v);
-      w.v_wait_mps[i] = std::max(std::min(v_pass, v_stop_at_link), floor_v);
-      w.wait_link[i] = wait_link;
-      w.blocked_inside[i] = blocked_inside;
-      w.approach_link[i] = approach_link;
-      w.approach_dist_m[i] = approach_dist;
-      w.approach_v_stop_mps[i] = std::max(approach_v_stop, floor_v);
-      w.approach_cap_mps[i] = approach_cap;
-      if (approach_link >= 0) w.scratch.push_back(i);  // announced below, all at once
-      w.route_signal[i] = route_turn_signal(w, i);
+      if (k + 1 < static_cast<int>(lv.size()))
+        plan.behind_lane_leader(lv[k + 1]);
+      else
+        plan.walk_route_ahead();
+      if (plan.finish()) w.scratch.push_back(i);  // announced below, all at once
     }
   announce_approaches(w, w.scratch);
 }
