@@ -9,7 +9,9 @@ add_library(fastsim_common
 target_include_directories(fastsim_common PUBLIC ${PROJECT_SOURCE_DIR})
 
 add_library(fastsim_sim
+  net/network.cpp
   net/net_reader.cpp
+  net/junction_requests.cpp
   net/scenario.cpp
   net/route_table.cpp
   net/junction_conflicts.cpp

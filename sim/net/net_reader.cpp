@@ -10,6 +10,7 @@
 
 #include "sim/common/error.hpp"
 #include "sim/net/junction_conflicts.hpp"
+#include "sim/net/junction_requests.hpp"
 #include "sim/junctions/signals.hpp"
 
 namespace fastsim {
@@ -165,65 +166,8 @@ void read_traffic_lights(const Reader& r, const pugi::xml_node& net, Network& nw
   }
 }
 
-}  // namespace
-
-int Network::traffic_light_index(const std::string& id) const {
-  for (size_t i = 0; i < traffic_lights.size(); ++i)
-    if (traffic_lights[i].id == id) return static_cast<int>(i);
-  return -1;
-}
-
-int Network::edge_index(const std::string& id) const {
-  const auto it = edge_by_id.find(id);
-  return it == edge_by_id.end() ? -1 : it->second;
-}
-
-Point Network::position_at(int lane_idx, double pos_m, double* heading_rad) const {
-  const Lane& lane = lanes[lane_idx];
-  // SUMO lane lengths may differ from the geometric shape length; positions scale onto the shape.
-  const double geo_len = lane.shape_offset_m.back();
-  const double s = std::clamp(pos_m * (geo_len > 0 ? geo_len / lane.length_m : 0.0), 0.0, geo_len);
-  size_t i = 1;
-  while (i + 1 < lane.shape.size() && lane.shape_offset_m[i] < s) ++i;
-  const Point a = lane.shape[i - 1], b = lane.shape[i];
-  const double seg = lane.shape_offset_m[i] - lane.shape_offset_m[i - 1];
-  const double f = seg > 0 ? (s - lane.shape_offset_m[i - 1]) / seg : 0.0;
-  if (heading_rad) *heading_rad = std::atan2(b.y - a.y, b.x - a.x);
-  return {a.x + f * (b.x - a.x), a.y + f * (b.y - a.y)};
-}
-
-namespace {
-Network network_from_document(const pugi::xml_document& doc, const std::string& path);
-}  // namespace
-
-Network read_net_xml(const std::string& path) {
-  pugi::xml_document doc;
-  const pugi::xml_parse_result res = doc.load_file(path.c_str());
-  if (!res) {
-    if (res.status == pugi::status_file_not_found || res.status == pugi::status_io_error)
-      throw InputError(path + ": cannot open network file");
-    throw InputError(path + ": malformed XML at byte " + std::to_string(res.offset) + ": " + res.description());
-  }
-  return network_from_document(doc, path);
-}
-
-Network parse_net_xml(const std::string& text, const std::string& source) {
-  pugi::xml_document doc;
-  const pugi::xml_parse_result res = doc.load_buffer(text.data(), text.size());
-  if (!res)
-    throw InputError(source + ": malformed XML at byte " + std::to_string(res.offset) + ": " + res.description());
-  return network_from_document(doc, source);
-}
-
-namespace {
-
-Network network_from_document(const pugi::xml_document& doc, const std::string& path) {
-  Reader r{path};
-  const pugi::xml_node net = doc.child("net");
-  if (!net) r.fail("no <net> root element (is this a SUMO .net.xml?)");
-
-  Network nw;
-  nw.source_file = path;
+// The <edge> elements with their lanes (geometry, neighbours by index).
+void read_edges(const Reader& r, const pugi::xml_node& net, Network& nw) {
   for (pugi::xml_node e : net.children("edge")) {
     Edge edge;
     edge.id = r.attr(e, "id");
@@ -267,14 +211,11 @@ Network network_from_document(const pugi::xml_document& doc, const std::string& 
     nw.edges.push_back(std::move(edge));
   }
   if (nw.edges.empty()) r.fail("no <edge> elements");
+}
 
-  // Junctions: request tables map request index -> internal lane; foes are read per index.
-  std::unordered_map<std::string, int> junction_by_id;
-  std::unordered_map<int, std::pair<int, int>> request_of_via;  // via lane -> (junction, request index)
-  std::vector<std::vector<std::string>> foes_of;                // per junction, per request: foes bitstring
-  std::vector<std::vector<std::string>> response_of;            // per junction, per request: response bitstring
-  std::vector<std::vector<uint8_t>> cont_of;                    // per junction, per request: may enter to wait inside
-  std::vector<std::vector<int>> int_lanes_of, inc_lanes_of;     // per junction
+// The <junction> elements with their request tables (read per request index).
+JunctionRequests read_junctions(const Reader& r, const pugi::xml_node& net, Network& nw) {
+  JunctionRequests t;
   for (pugi::xml_node j : net.children("junction")) {
     Junction junc;
     junc.id = r.attr(j, "id");
@@ -308,27 +249,35 @@ Network network_from_document(const pugi::xml_document& doc, const std::string& 
         r.fail("junction '" + junc.id + "': request " + std::to_string(idx) + " foes/response has the wrong length");
     }
     if (junc.type != JunctionType::Internal)
-      for (size_t i = 0; i < int_lanes.size(); ++i) request_of_via[int_lanes[i]] = {jidx, static_cast<int>(i)};
-    int_lanes_of.push_back(int_lanes);
-    inc_lanes_of.push_back(inc_lanes);
-    response_of.push_back(std::move(response));
-    cont_of.push_back(std::move(cont));
+      for (size_t i = 0; i < int_lanes.size(); ++i) t.request_of_via[int_lanes[i]] = {jidx, static_cast<int>(i)};
+    t.int_lanes_of.push_back(int_lanes);
+    t.inc_lanes_of.push_back(inc_lanes);
+    t.response_of.push_back(std::move(response));
+    t.cont_of.push_back(std::move(cont));
     junc.request_links.assign(int_lanes.size(), -1);
-    junction_by_id[junc.id] = jidx;
-    foes_of.push_back(std::move(foes));
+    t.junction_by_id[junc.id] = jidx;
+    t.foes_of.push_back(std::move(foes));
     nw.junctions.push_back(std::move(junc));
   }
+  return t;
+}
+
+// Each normal edge's junctions at both ends.
+void attach_edges_to_junctions(const Reader& r, const pugi::xml_node& net, Network& nw, const JunctionRequests& t) {
   for (pugi::xml_node e : net.children("edge")) {
     const std::string from = e.attribute("from").value(), to = e.attribute("to").value();
     Edge& edge = nw.edges[nw.edge_by_id.at(e.attribute("id").value())];
     if (edge.internal) continue;
-    const auto jf = junction_by_id.find(from), jt = junction_by_id.find(to);
-    if (jf == junction_by_id.end() || jt == junction_by_id.end())
+    const auto jf = t.junction_by_id.find(from), jt = t.junction_by_id.find(to);
+    if (jf == t.junction_by_id.end() || jt == t.junction_by_id.end())
       r.fail("edge '" + edge.id + "' refers to an unknown junction");
     edge.from_junction = jf->second;
     edge.to_junction = jt->second;
   }
+}
 
+// The <connection> elements as links: from lane, via (internal) lane, target edge, state and direction.
+void read_connections(const Reader& r, const pugi::xml_node& net, Network& nw) {
   for (pugi::xml_node c : net.children("connection")) {
     const std::string from = r.attr(c, "from"), to = r.attr(c, "to");
     const int fe = nw.edge_index(from), te = nw.edge_index(to);
@@ -370,100 +319,21 @@ Network network_from_document(const pugi::xml_document& doc, const std::string& 
   for (const Lane& lane : nw.lanes)
     if (lane.internal && lane.entered_by_link < 0)
       r.fail("internal lane '" + lane.id + "' is the via of no connection");
+}
+
+Network network_from_document(const pugi::xml_document& doc, const std::string& path) {
+  Reader r{path};
+  const pugi::xml_node net = doc.child("net");
+  if (!net) r.fail("no <net> root element (is this a SUMO .net.xml?)");
+
+  Network nw;
+  nw.source_file = path;
+  read_edges(r, net, nw);
+  const JunctionRequests requests = read_junctions(r, net, nw);
+  attach_edges_to_junctions(r, net, nw, requests);
+  read_connections(r, net, nw);
   read_traffic_lights(r, net, nw);
-  // Request index of each junction link: its via lane, or for a left turn split by an internal junction
-  // the later internal lane of the chain, is the junction's intLane at that index.
-  for (size_t li = 0; li < nw.links.size(); ++li) {
-    Link& link = nw.links[li];
-    if (nw.lanes[link.from_lane].internal) continue;
-    int lane = link.next_lane;
-    auto req = request_of_via.find(lane);
-    for (int guard = 0;
-         guard < 8 && req == request_of_via.end() && nw.lanes[lane].internal && !nw.lanes[lane].links.empty();
-         ++guard) {
-      lane = nw.links[nw.lanes[lane].links.front()].next_lane;
-      req = request_of_via.find(lane);
-    }
-    if (req == request_of_via.end())
-      r.fail("via lane '" + nw.lanes[link.next_lane].id + "' is in no junction's intLanes");
-    link.junction = req->second.first;
-    link.request_index = req->second.second;
-    nw.junctions[link.junction].request_links[link.request_index] = static_cast<int>(li);
-  }
-  // Links out of internal lanes towards further internal lanes take the final edge of their chain.
-  for (Link& link : nw.links)
-    if (link.to_edge < 0) {
-      int lane = link.next_lane;
-      for (int guard = 0; guard < 8 && nw.lanes[lane].internal && !nw.lanes[lane].links.empty(); ++guard)
-        lane = nw.links[nw.lanes[lane].links.front()].next_lane;
-      link.to_edge = nw.lanes[lane].edge;
-    }
-  for (Link& link : nw.links) {
-    int lane = link.next_lane;
-    for (int guard = 0; guard < 8 && nw.lanes[lane].internal && !nw.lanes[lane].links.empty(); ++guard)
-      lane = nw.links[nw.lanes[lane].links.front()].next_lane;
-    link.target_lane = lane;
-  }
-  // Foes from the request tables (bit i from the right is request index i).
-  for (size_t j = 0; j < nw.junctions.size(); ++j) {
-    const Junction& junc = nw.junctions[j];
-    for (size_t i = 0; i < junc.request_links.size(); ++i) {
-      const int li = junc.request_links[i];
-      if (li < 0) continue;
-      const std::string& bits = foes_of[j][i];
-      for (size_t k = 0; k < bits.size(); ++k)
-        if (bits[bits.size() - 1 - k] == '1' && junc.request_links[k] >= 0)
-          nw.links[li].foes.push_back(junc.request_links[k]);
-      if (nw.links[li].state == LinkState::Zipper && nw.links[li].foes.size() != 1)
-        r.fail("junction '" + junc.id + "': a zipper link must have exactly one foe (two lanes merging into one)");
-      if (junc.type != JunctionType::Priority && junc.type != JunctionType::TrafficLight) continue;
-      // Priority junctions: yield per the response bits; blocked while a foe's conflict lane is occupied.
-      const std::string& resp = response_of[j][i];
-      // A link with an internal junction (cont="1", a main-road left turn) enters without yielding and
-      // yields at its waiting point inside the junction.
-      // (At a traffic light the signal gives the right of way: nobody yields, see read_traffic_lights.)
-      nw.links[li].has_priority = nw.links[li].state != LinkState::Minor;
-      for (size_t k = 0; k < resp.size(); ++k)
-        if (resp[resp.size() - 1 - k] == '1' && junc.request_links[k] >= 0)
-          nw.links[li].responds_to.push_back(junc.request_links[k]);
-      if (!cont_of[j][i] && junc.type == JunctionType::Priority) nw.links[li].must_yield = nw.links[li].responds_to;
-      for (int f : nw.links[li].foes) {
-        const int conflict = int_lanes_of[j][nw.links[f].request_index];
-        nw.links[li].blocking_lanes.push_back(conflict);
-        // A yielding link whose path crosses a foe left turn also waits while that turn waits inside the
-        // junction before its conflict lane: both would otherwise start into the crossing at once.
-        // (Merging ones are followed instead; major links never wait for it, so it cannot block them.)
-        if (nw.links[li].state == LinkState::Minor && nw.links[f].next_lane != conflict &&
-            nw.links[f].to_edge != nw.links[li].to_edge)
-          nw.links[li].blocking_lanes.push_back(nw.links[f].next_lane);
-      }
-      if (nw.links[li].state == LinkState::Minor && nw.links[li].must_yield.empty())
-        nw.links[li].state = LinkState::Major;  // 'm' without anybody to yield to
-    }
-  }
-  // Internal junctions (a left turn waiting inside the junction): the link out of the waiting internal
-  // lane yields to the links of the junction's incoming lanes that cross it and to the internal lanes
-  // listed as its foes.
-  for (size_t j = 0; j < nw.junctions.size(); ++j) {
-    if (nw.junctions[j].type != JunctionType::Internal) continue;
-    const auto own = nw.lane_by_id.find(nw.junctions[j].id);
-    if (own == nw.lane_by_id.end()) r.fail("internal junction '" + nw.junctions[j].id + "' names no internal lane");
-    const std::vector<int>& ints = int_lanes_of[j];
-    for (int from : inc_lanes_of[j]) {
-      if (!nw.lanes[from].internal) continue;
-      for (int li : nw.lanes[from].links) {
-        Link& link = nw.links[li];
-        if (link.next_lane != own->second) continue;
-        link.blocking_lanes = ints;
-        for (int other : inc_lanes_of[j])
-          if (!nw.lanes[other].internal)
-            for (int ol : nw.lanes[other].links)
-              if (std::find(ints.begin(), ints.end(), nw.links[ol].next_lane) != ints.end())
-                link.must_yield.push_back(ol);
-        if (link.must_yield.empty() && link.state == LinkState::Minor) link.state = LinkState::Major;
-      }
-    }
-  }
+  apply_junction_requests(nw, requests);
   compute_junction_conflicts(nw);
   nw.min_x = nw.min_y = 1e300;
   nw.max_x = nw.max_y = -1e300;
@@ -478,5 +348,24 @@ Network network_from_document(const pugi::xml_document& doc, const std::string& 
 }
 
 }  // namespace
+
+Network read_net_xml(const std::string& path) {
+  pugi::xml_document doc;
+  const pugi::xml_parse_result res = doc.load_file(path.c_str());
+  if (!res) {
+    if (res.status == pugi::status_file_not_found || res.status == pugi::status_io_error)
+      throw InputError(path + ": cannot open network file");
+    throw InputError(path + ": malformed XML at byte " + std::to_string(res.offset) + ": " + res.description());
+  }
+  return network_from_document(doc, path);
+}
+
+Network parse_net_xml(const std::string& text, const std::string& source) {
+  pugi::xml_document doc;
+  const pugi::xml_parse_result res = doc.load_buffer(text.data(), text.size());
+  if (!res)
+    throw InputError(source + ": malformed XML at byte " + std::to_string(res.offset) + ": " + res.description());
+  return network_from_document(doc, source);
+}
 
 }  // namespace fastsim
