@@ -11,17 +11,18 @@
 #include <string>
 #include <vector>
 
-#include "examples/alinea_options.hpp"
 #include "control/meter.hpp"
+#include "examples/alinea_options.hpp"
 #include "examples/cli_common.hpp"
-#include "sim/common/atomic_file.hpp"
-#include "sim/traffic/episodes.hpp"
-#include "sim/io/rou_writer.hpp"
 #include "rl/ppo/loaded_policy.hpp"
+#include "sim/common/atomic_file.hpp"
+#include "sim/io/rou_writer.hpp"
 #include "sim/net/route_table.hpp"
 #include "sim/net/scenario.hpp"
+#include "sim/traffic/episodes.hpp"
 #include "validation/capacity.hpp"
 #include "validation/child_processes.hpp"
+#include "validation/gain_table.hpp"
 #include "validation/report.hpp"
 #include "validation/simulators.hpp"
 
@@ -104,86 +105,8 @@ std::string draw_plots(const std::string& dir) {
   return "";
 }
 
-// A controller's gain over no control in each simulator, per map and rate (alinea.md or policy.md, and
-// stdout). ALINEA's gains agree when they differ by at most kGainTolPts (issue 17); a policy's when
-// SUMO's gain is within kGainTolPts of fastsim's or at least half of it (issue 21: the learned gain
-// survives in SUMO).
-constexpr double kGainTolPts = 3.0;
-
-double throughput_of(const ConditionReport& r, int sim) {
-  for (const Figure& g : r.figures)
-    if (g.name == "throughput_pct") return sim == 0 ? g.fastsim : g.sumo;
-  return 0.0;
-}
-
-bool gains_agree(const std::string& controller, double gain_fastsim, double gain_sumo) {
-  if (std::fabs(gain_fastsim - gain_sumo) <= kGainTolPts) return true;
-  return controller == "policy" && gain_sumo >= 0.5 * gain_fastsim;
-}
-
-// "v=0 12.3 %, slowed 20.1 %, lanes 1.0 %": the shares of decisions that stopped, that capped the speed
-// below full speed (stops included) and that requested a lane change.
-std::string action_shares(const std::array<long long, 6>& c) {
-  long long n = 0;
-  for (long long x : c) n += x;
-  if (n == 0) return "no decisions";
-  char buf[96];
-  std::snprintf(buf, sizeof buf, "v=0 %.1f %%, slowed %.1f %%, lanes %.1f %%", 100.0 * c[2] / n,
-                100.0 * (c[2] + c[3] + c[4]) / n, 100.0 * (c[0] + c[1]) / n);
-  return buf;
-}
-
-std::string controller_label(const std::string& controller) { return controller == "policy" ? "policy" : "ALINEA"; }
-
-void write_gain_table(const std::string& dir, const std::string& command, const std::vector<ConditionReport>& reports,
-                      const std::vector<std::string>& controller, const std::string& ctl) {
-  const std::string label = controller_label(ctl);
-  const bool policy = ctl == "policy";
-  std::ostringstream md;
-  md << "# " << label << " against no control, both simulators\n\n`" << command << "`\n\n"
-     << "| map | veh/h | NC fastsim | " << label << " fastsim | gain fastsim | NC SUMO | " << label
-     << " SUMO | gain SUMO | " << (policy ? "AV actions fastsim | AV actions SUMO | " : "") << "gains agree ("
-     << (policy ? "SUMO within 3 pts of fastsim or at least half" : "<= 3 pts") << ") |\n|---|---|---|---|---|---|---|---|"
-     << (policy ? "---|---|" : "") << "---|\n";
-  std::printf("  %-10s %8s %22s %22s %12s\n", label.c_str(), "veh/h", "gain fastsim (NC->ctl)", "gain SUMO (NC->ctl)",
-              "agree");
-  for (size_t a = 0; a < reports.size(); ++a) {
-    if (controller[a] != ctl) continue;
-    for (size_t n = 0; n < reports.size(); ++n) {
-      if (controller[n] != "nc" || reports[n].demand_vph != reports[a].demand_vph ||
-          reports[a].map != reports[n].map + " (" + label + ")")
-        continue;
-      const double nf = throughput_of(reports[n], 0), af = throughput_of(reports[a], 0);
-      const double ns = throughput_of(reports[n], 1), as = throughput_of(reports[a], 1);
-      const bool agree = gains_agree(ctl, af - nf, as - ns);
-      char line[512];
-      std::snprintf(line, sizeof line, "| %s | %.0f | %.1f | %.1f | %+.1f | %.1f | %.1f | %+.1f | ", reports[n].map.c_str(),
-                    reports[n].demand_vph, nf, af, af - nf, ns, as, as - ns);
-      md << line;
-      if (policy) md << action_shares(reports[a].fastsim_actions) << " | " << action_shares(reports[a].sumo_actions) << " | ";
-      md << (agree ? "PASS" : "FAIL") << " |\n";
-      std::printf("  %-10s %8.0f %10.1f -> %-8.1f %+5.1f %7.1f -> %-8.1f %+5.1f %6s\n", reports[n].map.c_str(),
-                  reports[n].demand_vph, nf, af, af - nf, ns, as, as - ns, agree ? "PASS" : "FAIL");
-      if (policy)
-        std::printf("  %-10s %8s AV actions fastsim: %s; SUMO: %s\n", "", "", action_shares(reports[a].fastsim_actions).c_str(),
-                    action_shares(reports[a].sumo_actions).c_str());
-    }
-  }
-  AtomicFile f((fs::path(dir) / (policy ? "policy.md" : "alinea.md")).string());
-  f.stream() << md.str();
-  f.commit();
-}
-
-}  // namespace
-
-int main(int argc, char** argv) {
-  CLI::App app{
-      "Run the same maps and evaluation episodes in fastsim and in SUMO (libsumo, one child process per SUMO\n"
-      "case) and write a side-by-side agreement report to DIR: report.md (PASS/FAIL per figure with its\n"
-      "tolerance), figures.csv, detector.csv, speed.csv and plots. Exit status 0 when every figure passes, 3\n"
-      "when the report holds a FAIL, 1 on an error.",
-      "validate-against-sumo"};
-  Options o;
+// The command line, parsed into o.
+void add_options(CLI::App& app, Options& o) {
   app.add_option("--map", o.map, "A map name, or all (every map of the maps directory)")->capture_default_str();
   app.add_option("--demand", o.demands, "Input rates, veh/h, comma separated (default: the map's four levels)")
       ->delimiter(',')
@@ -198,7 +121,8 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"idm", "krauss"}))
       ->capture_default_str();
   app.add_option("--seed", o.seed, "Seed of the evaluation episode set (and of SUMO)")
-      ->check(non_negative_number())->capture_default_str();
+      ->check(non_negative_number())
+      ->capture_default_str();
   app.add_option("--sumo-seed", o.sumo_seed,
                  "SUMO's own random seed (its drivers' dawdling), default --seed: a second run with another one "
                  "measures how much SUMO disagrees with itself on the same episodes (scripts/sumo_noise_floor.py)")
@@ -236,36 +160,282 @@ int main(int argc, char** argv) {
       ->check(CLI::Range(0.0, 1.0));
   app.add_flag("--trajectories", o.trajectories,
                "Keep the trajectories from both simulators (cases/*.fastsim.fcd.xml and *.sumo.fcd.xml, SUMO's FCD\n"
-               "format; fastsim's of the no-control and ALINEA cases) and SUMO's link approaches (*.sumo.links.xml: each vehicle's announced arrival\n"
+               "format; fastsim's of the no-control and ALINEA cases) and SUMO's link approaches (*.sumo.links.xml: "
+               "each vehicle's announced arrival\n"
                "and leave times and speeds per junction link and step), to find where the two first differ");
   app.add_option("--sumo-case", o.worker_case, "(internal) run one SUMO case file in this process")->group("");
+}
 
+// What the options say beyond their own checks: the controller, and the policy's AV share (a bad policy
+// file is a one-line error before any case runs).
+struct Controlled {
+  std::vector<std::string> controllers;  // "nc" first, then the controller compared with it
+  double av_share = 0.0;
+  bool conservative_avs = false;
+};
+
+Controlled check_options(const CLI::App& app, Options& o) {
+  check_step_length(o.step_length_s);
+  if (o.capacity && app.count("--duration") == 0) o.duration_s = kCapacityDurationS;
+  if (!o.checkpoint.empty()) {
+    if (o.controller == "alinea") throw InputError("--checkpoint runs a policy; leave out --controller alinea");
+    o.controller = "policy";
+  }
+  if (o.controller == "policy" && o.checkpoint.empty()) throw InputError("--controller policy needs --checkpoint FILE");
+  if (o.trace_decisions > 0 && o.checkpoint.empty())
+    throw InputError("--trace-tensors traces a policy; give --checkpoint");
+  if (o.capacity && o.controller != "nc")
+    throw InputError("--capacity measures the uncontrolled bottlenecks; leave out --controller");
+  Controlled c;
+  if (o.controller == "policy") {  // read now: a bad file is a one-line error before any case runs
+    o.checkpoint = fs::absolute(o.checkpoint).string();
+    const rl::LoadedPolicy p = rl::load_policy(o.checkpoint);
+    if (app.count("--map") == 0) o.map = p.run.map;
+    if (o.map != p.run.map)
+      throw InputError(o.checkpoint + ": a policy of map " + p.run.map + "; --map " + o.map + " cannot run it");
+    c.av_share = p.run.env.av_share;
+    c.conservative_avs = p.run.env.conservative_avs;
+  }
+  c.controllers = o.controller == "nc" ? std::vector<std::string>{"nc"} : std::vector<std::string>{"nc", o.controller};
+  parse_car_follow(o.car_follow);
+  return c;
+}
+
+struct Job {
+  int map;
+  std::string base;  // cases/<map>_<demand>_ep<k>: .rou.xml, .case.json, .sumo.json, .sumo.log
+  CaseSpec spec;
+  std::vector<TripSpec> trips;
+  CaseResult fastsim, sumo;
+};
+
+// Every case of every map and controller, its routes exported for SUMO and its case file written; a
+// condition per (map, controller, rate) holding o.episodes consecutive jobs.
+struct Plan {
+  std::vector<Map> maps;
+  std::vector<RouteTable> tables;
+  std::vector<Job> work;
+  std::vector<Condition> conditions;
+  std::vector<int> condition_map;
+  std::vector<std::string> condition_controller;
+};
+
+Plan plan_cases(const Options& o, const Controlled& ctl_of, const std::vector<std::string>& names,
+                const std::string& dir, const fs::path& cases) {
+  Plan plan;
+  std::vector<Map>& maps = plan.maps;
+  std::vector<RouteTable>& tables = plan.tables;
+  std::vector<Job>& work = plan.work;
+  std::vector<Condition>& conditions = plan.conditions;
+  std::vector<int>& condition_map = plan.condition_map;
+  std::vector<std::string>& condition_controller = plan.condition_controller;
+  const std::vector<std::string>& controllers = ctl_of.controllers;
+  const double av_share = ctl_of.av_share;
+  const bool conservative_avs = ctl_of.conservative_avs;
+  // Every case of every map, the routes exported for SUMO.
+  for (const std::string& n : names) {
+    maps.push_back(load_map(n, dir));
+    tables.push_back(build_route_table(maps.back().net, maps.back().scenario));
+    if (maps.back().scenario.bottlenecks.empty())
+      throw InputError(maps.back().scenario.source_file + ": no 'bottlenecks' to measure (validation needs one)");
+    if (o.controller == "alinea")  // the meter must exist on every map (one-line error otherwise)
+      control::AlineaMeter(maps.back(), o.alinea.params, o.step_length_s, o.alinea.detector_edge,
+                           o.alinea.detector_pos_m);
+  }
+  for (size_t m = 0; m < maps.size(); ++m) {
+    const Scenario& sc = maps[m].scenario;
+    const std::vector<double> demands = o.demands.empty() ? sc.demand_levels_vph : o.demands;
+    for (const std::string& ctl : controllers)
+      for (double d : demands) {
+        conditions.push_back({ctl == "nc" ? sc.name : sc.name + " (" + controller_label(ctl) + ")",
+                              d,
+                              o.duration_s,
+                              o.step_length_s,
+                              {},
+                              {},
+                              {}});
+        condition_map.push_back(static_cast<int>(m));
+        condition_controller.push_back(ctl);
+        for (int e = 0; e < o.episodes; ++e) {
+          char name[160];
+          std::snprintf(name, sizeof name, "%s_%s%g_%s%d", sc.name.c_str(), ctl == "nc" ? "" : (ctl + "_").c_str(), d,
+                        o.capacity ? "u" : "ep", e);
+          Job j{static_cast<int>(m), (cases / name).string(), {}, {}, {}, {}};
+          j.spec.map = sc.name;
+          j.spec.maps_dir = dir;
+          j.spec.car_follow = o.car_follow;
+          j.spec.demand_vph = d;
+          j.spec.episode = e;
+          j.spec.duration_s = o.duration_s;
+          j.spec.step_length_s = o.step_length_s;
+          j.spec.seed = o.seed;
+          j.spec.sumo_seed = o.sumo_seed < 0 ? o.seed : static_cast<uint64_t>(o.sumo_seed);
+          j.spec.arrivals = o.capacity ? "uniform" : "episode";
+          j.spec.controller = ctl;
+          j.spec.checkpoint = o.checkpoint;
+          j.spec.av_share = av_share;
+          j.spec.conservative_avs = conservative_avs;
+          j.spec.trace_decisions = o.trace_decisions;
+          j.spec.sigma = o.sigma;
+          j.spec.trajectories = o.trajectories;
+          j.spec.alinea = o.alinea.params;
+          j.spec.alinea_detector_edge = o.alinea.detector_edge;
+          j.spec.alinea_detector_pos_m = o.alinea.detector_pos_m;
+          j.spec.rou_file = j.base + ".rou.xml";
+          j.spec.result_file = j.base + ".sumo.json";
+          j.trips = case_trips(sc, j.spec);
+          SimConfig types_of;
+          types_of.car_follow = parse_car_follow(o.car_follow);
+          types_of.sigma = o.sigma;
+          write_rou_xml(j.spec.rou_file, sc, maps[m].net, world_types(types_of), j.trips);
+          write_case_spec(j.base + ".case.json", j.spec);
+          work.push_back(std::move(j));
+        }
+      }
+  }
+  return plan;
+}
+
+// fastsim first, `jobs` cases at a time (the same load on the machine as the SUMO processes), then SUMO
+// in child processes.
+void run_cases(Plan& plan, int jobs) {
+  std::vector<Job>& work = plan.work;
+  const std::vector<Map>& maps = plan.maps;
+  const std::vector<RouteTable>& tables = plan.tables;
+  std::vector<std::string> errors(work.size());
+#pragma omp parallel for schedule(dynamic) num_threads(jobs)
+  for (size_t k = 0; k < work.size(); ++k) {
+    try {
+      work[k].fastsim = run_fastsim_case(work[k].spec, maps[work[k].map], tables[work[k].map], work[k].trips);
+    } catch (const std::exception& e) {
+      errors[k] = e.what();
+    }
+  }
+  for (const std::string& e : errors)
+    if (!e.empty()) throw InputError(e);
+  std::printf("  fastsim: %zu cases done; SUMO running ...\n", work.size());
+  std::fflush(stdout);
+
+  std::vector<ChildJob> children;
+  const std::string self = self_executable();
+  for (const Job& j : work) children.push_back({{self, "--sumo-case", j.base + ".case.json"}, j.base + ".sumo.log"});
+  const std::vector<int> failed = run_children(children, jobs);
+  if (!failed.empty())
+    throw InputError(std::to_string(failed.size()) + " SUMO case(s) failed, first: see " +
+                     children[failed.front()].log_file);
+  for (Job& j : work) j.sumo = read_case_result(j.spec.result_file);
+}
+
+// Capacity mode: capacity.md / capacity.csv and the table on stdout.
+int report_capacity(const Options& o, const Plan& plan, const fs::path& out, const std::string& command) {
+  const std::vector<Map>& maps = plan.maps;
+  const std::vector<Job>& work = plan.work;
+  std::vector<Scenario> scenarios;
+  for (const Map& m : maps) scenarios.push_back(m.scenario);
+  std::vector<CapacityRun> runs;
+  for (const Job& j : work) runs.push_back({j.map, j.spec.demand_vph, &j.fastsim, &j.sumo});
+  const std::vector<CapacityFigures> figs =
+      write_capacity_report(out.string(), command, scenarios, runs, o.step_length_s, o.duration_s, o.car_follow);
+  std::printf("  %-10s %-28s %22s %22s %16s\n", "map", "bottleneck", "free-flow fast/SUMO", "discharge fast/SUMO",
+              "drop % fast/SUMO");
+  for (const CapacityFigures& f : figs)
+    std::printf("  %-10s %-28s %10.0f / %-9.0f %10.0f / %-9.0f %7.1f / %-6.1f\n", f.map.c_str(), f.bottleneck.c_str(),
+                f.free_flow_vph[0], f.free_flow_vph[1], f.discharge_vph[0], f.discharge_vph[1], f.drop_pct(0),
+                f.drop_pct(1));
+  std::printf("  report: %s/capacity.md\n", out.c_str());
+  return 0;
+}
+
+// The agreement report (report.md, CSVs, plots), the controller's gain table, and the headline on stdout.
+// Returns 3 when a figure fails.
+int report_agreement(const Options& o, Plan& plan, const fs::path& out, const std::string& command, int jobs) {
+  const std::vector<Map>& maps = plan.maps;
+  const std::vector<RouteTable>& tables = plan.tables;
+  std::vector<Job>& work = plan.work;
+  std::vector<Condition>& conditions = plan.conditions;
+  const std::vector<int>& condition_map = plan.condition_map;
+  const std::vector<std::string>& condition_controller = plan.condition_controller;
+  // Figures per condition, speed per map.
+  std::vector<ConditionReport> reports;
+  std::string sumo_ver;
+  size_t k = 0;
+  for (size_t c = 0; c < conditions.size(); ++c) {
+    Condition& cond = conditions[c];
+    const Map& map = maps[condition_map[c]];
+    ConditionReport rep{cond.map, cond.demand_vph, {}, {}, {}};
+    for (int e = 0; e < o.episodes; ++e, ++k) {
+      cond.trips.push_back(work[k].trips);
+      cond.fastsim.push_back(work[k].fastsim);
+      cond.sumo.push_back(work[k].sumo);
+      for (int a = 0; a < 6; ++a) {
+        rep.fastsim_actions[a] += work[k].fastsim.action_counts[a];
+        rep.sumo_actions[a] += work[k].sumo.action_counts[a];
+      }
+      sumo_ver = work[k].sumo.version;
+      for (const DetectorBin& b : detector_bins(map.scenario, work[k].fastsim, o.step_length_s, o.duration_s))
+        rep.fastsim_bins.push_back(b);
+      for (const DetectorBin& b : detector_bins(map.scenario, work[k].sumo, o.step_length_s, o.duration_s))
+        rep.sumo_bins.push_back(b);
+    }
+    rep.figures = condition_figures(map, tables[condition_map[c]], cond);
+    reports.push_back(std::move(rep));
+  }
+  std::vector<SpeedRow> speed;
+  for (size_t m = 0; m < maps.size(); ++m) {
+    std::vector<const CaseResult*> f, s;
+    for (const Job& j : work)
+      if (j.map == static_cast<int>(m)) {
+        f.push_back(&j.fastsim);
+        s.push_back(&j.sumo);
+      }
+    speed.push_back({maps[m].scenario.name, vehicle_steps_per_s(f), vehicle_steps_per_s(s)});
+  }
+  ReportMeta meta{command,      sumo_ver,   o.car_follow, o.step_length_s,
+                  o.duration_s, o.episodes, jobs,         o.no_plots ? "skipped (--no-plots)" : ""};
+  write_report(out.string(), meta, reports, speed);
+  if (!o.no_plots) {
+    meta.plots = draw_plots(out.string());
+    if (!meta.plots.empty()) write_report(out.string(), meta, reports, speed);
+  }
+
+  // The headline on stdout.
+  std::printf("  %-10s %8s %14s %14s %16s %16s  %s\n", "map", "veh/h", "thr% fastsim", "thr% SUMO", "discharge fast",
+              "discharge SUMO", "verdicts (P/F/na)");
+  for (const ConditionReport& r : reports) {
+    const Tally t = tally({r});
+    double tf = 0, ts = 0, df = 0, ds = 0;
+    for (const Figure& g : r.figures) {
+      if (g.name == "throughput_pct") tf = g.fastsim, ts = g.sumo;
+      if (g.name.rfind("discharge_vph", 0) == 0 && df == 0) df = g.fastsim, ds = g.sumo;
+    }
+    std::printf("  %-10s %8.0f %14.1f %14.1f %16.0f %16.0f  %d/%d/%d\n", r.map.c_str(), r.demand_vph, tf, ts, df, ds,
+                t.pass, t.fail, t.not_applicable);
+  }
+  for (const SpeedRow& s : speed)
+    std::printf("  speed %-10s fastsim %.3g vs SUMO %.3g vehicle-steps/s: %.1fx\n", s.map.c_str(), s.fastsim_vps,
+                s.sumo_vps, s.sumo_vps > 0 ? s.fastsim_vps / s.sumo_vps : 0.0);
+  if (o.controller != "nc") write_gain_table(out.string(), command, reports, condition_controller, o.controller);
+  const Tally t = tally(reports);
+  std::printf("  %d PASS, %d FAIL, %d n/a; report: %s/report.md%s\n", t.pass, t.fail, t.not_applicable, out.c_str(),
+              meta.plots.empty() ? "" : (" (plots " + meta.plots + ")").c_str());
+  return t.fail > 0 ? 3 : 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{
+      "Run the same maps and evaluation episodes in fastsim and in SUMO (libsumo, one child process per SUMO\n"
+      "case) and write a side-by-side agreement report to DIR: report.md (PASS/FAIL per figure with its\n"
+      "tolerance), figures.csv, detector.csv, speed.csv and plots. Exit status 0 when every figure passes, 3\n"
+      "when the report holds a FAIL, 1 on an error.",
+      "validate-against-sumo"};
+  Options o;
+  add_options(app, o);
   return run_cli(app, argc, argv, [&]() -> int {
     if (!o.worker_case.empty()) return run_worker(o.worker_case);
     if (!sumo_available()) throw InputError("SUMO is " + sumo_version());
-    check_step_length(o.step_length_s);
-    if (o.capacity && app.count("--duration") == 0) o.duration_s = kCapacityDurationS;
-    if (!o.checkpoint.empty()) {
-      if (o.controller == "alinea") throw InputError("--checkpoint runs a policy; leave out --controller alinea");
-      o.controller = "policy";
-    }
-    if (o.controller == "policy" && o.checkpoint.empty()) throw InputError("--controller policy needs --checkpoint FILE");
-    if (o.trace_decisions > 0 && o.checkpoint.empty()) throw InputError("--trace-tensors traces a policy; give --checkpoint");
-    if (o.capacity && o.controller != "nc") throw InputError("--capacity measures the uncontrolled bottlenecks; leave out --controller");
-    double av_share = 0.0;
-    bool conservative_avs = false;
-    if (o.controller == "policy") {  // read now: a bad file is a one-line error before any case runs
-      o.checkpoint = fs::absolute(o.checkpoint).string();
-      const rl::LoadedPolicy p = rl::load_policy(o.checkpoint);
-      if (app.count("--map") == 0) o.map = p.run.map;
-      if (o.map != p.run.map)
-        throw InputError(o.checkpoint + ": a policy of map " + p.run.map + "; --map " + o.map + " cannot run it");
-      av_share = p.run.env.av_share;
-      conservative_avs = p.run.env.conservative_avs;
-    }
-    const std::vector<std::string> controllers =
-        o.controller == "nc" ? std::vector<std::string>{"nc"} : std::vector<std::string>{"nc", o.controller};
-    parse_car_follow(o.car_follow);
+    const Controlled ctl = check_options(app, o);
     const int jobs = o.jobs > 0 ? o.jobs : omp_get_num_procs();
     const std::string dir = maps_dir(o.maps_dir);
     const std::vector<std::string> names = o.map == "all" ? available_maps(dir) : std::vector<std::string>{o.map};
@@ -275,190 +445,12 @@ int main(int argc, char** argv) {
     fs::create_directories(cases, ec);
     if (ec) throw InputError(cases.string() + ": cannot create the report directory: " + ec.message());
 
-    // Every case of every map, the routes exported for SUMO.
-    std::vector<Map> maps;
-    std::vector<RouteTable> tables;
-    for (const std::string& n : names) {
-      maps.push_back(load_map(n, dir));
-      tables.push_back(build_route_table(maps.back().net, maps.back().scenario));
-      if (maps.back().scenario.bottlenecks.empty())
-        throw InputError(maps.back().scenario.source_file + ": no 'bottlenecks' to measure (validation needs one)");
-      if (o.controller == "alinea")  // the meter must exist on every map (one-line error otherwise)
-        control::AlineaMeter(maps.back(), o.alinea.params, o.step_length_s, o.alinea.detector_edge,
-                             o.alinea.detector_pos_m);
-    }
-    struct Job {
-      int map;
-      std::string base;  // cases/<map>_<demand>_ep<k>: .rou.xml, .case.json, .sumo.json, .sumo.log
-      CaseSpec spec;
-      std::vector<TripSpec> trips;
-      CaseResult fastsim, sumo;
-    };
-    std::vector<Job> work;
-    std::vector<Condition> conditions;
-    std::vector<int> condition_map;
-    std::vector<std::string> condition_controller;
-    for (size_t m = 0; m < maps.size(); ++m) {
-      const Scenario& sc = maps[m].scenario;
-      const std::vector<double> demands = o.demands.empty() ? sc.demand_levels_vph : o.demands;
-      for (const std::string& ctl : controllers)
-        for (double d : demands) {
-          conditions.push_back({ctl == "nc" ? sc.name : sc.name + " (" + controller_label(ctl) + ")", d, o.duration_s,
-                                o.step_length_s, {}, {}, {}});
-          condition_map.push_back(static_cast<int>(m));
-          condition_controller.push_back(ctl);
-          for (int e = 0; e < o.episodes; ++e) {
-            char name[160];
-            std::snprintf(name, sizeof name, "%s_%s%g_%s%d", sc.name.c_str(), ctl == "nc" ? "" : (ctl + "_").c_str(), d,
-                          o.capacity ? "u" : "ep", e);
-            Job j{static_cast<int>(m), (cases / name).string(), {}, {}, {}, {}};
-            j.spec.map = sc.name;
-            j.spec.maps_dir = dir;
-            j.spec.car_follow = o.car_follow;
-            j.spec.demand_vph = d;
-            j.spec.episode = e;
-            j.spec.duration_s = o.duration_s;
-            j.spec.step_length_s = o.step_length_s;
-            j.spec.seed = o.seed;
-            j.spec.sumo_seed = o.sumo_seed < 0 ? o.seed : static_cast<uint64_t>(o.sumo_seed);
-            j.spec.arrivals = o.capacity ? "uniform" : "episode";
-            j.spec.controller = ctl;
-            j.spec.checkpoint = o.checkpoint;
-            j.spec.av_share = av_share;
-            j.spec.conservative_avs = conservative_avs;
-            j.spec.trace_decisions = o.trace_decisions;
-            j.spec.sigma = o.sigma;
-            j.spec.trajectories = o.trajectories;
-            j.spec.alinea = o.alinea.params;
-            j.spec.alinea_detector_edge = o.alinea.detector_edge;
-            j.spec.alinea_detector_pos_m = o.alinea.detector_pos_m;
-            j.spec.rou_file = j.base + ".rou.xml";
-            j.spec.result_file = j.base + ".sumo.json";
-            j.trips = case_trips(sc, j.spec);
-            SimConfig types_of;
-            types_of.car_follow = parse_car_follow(o.car_follow);
-            types_of.sigma = o.sigma;
-            write_rou_xml(j.spec.rou_file, sc, maps[m].net, world_types(types_of), j.trips);
-            write_case_spec(j.base + ".case.json", j.spec);
-            work.push_back(std::move(j));
-          }
-        }
-    }
-    std::printf("validate-against-sumo: %zu map(s), %zu case(s) per simulator, %d job(s); report in %s\n", maps.size(),
-                work.size(), jobs, out.c_str());
+    Plan plan = plan_cases(o, ctl, names, dir, cases);
+    std::printf("validate-against-sumo: %zu map(s), %zu case(s) per simulator, %d job(s); report in %s\n",
+                plan.maps.size(), plan.work.size(), jobs, out.c_str());
     std::fflush(stdout);
-
-    // fastsim first, `jobs` cases at a time (the same load on the machine as the SUMO processes).
-    std::vector<std::string> errors(work.size());
-#pragma omp parallel for schedule(dynamic) num_threads(jobs)
-    for (size_t k = 0; k < work.size(); ++k) {
-      try {
-        work[k].fastsim = run_fastsim_case(work[k].spec, maps[work[k].map], tables[work[k].map], work[k].trips);
-      } catch (const std::exception& e) {
-        errors[k] = e.what();
-      }
-    }
-    for (const std::string& e : errors)
-      if (!e.empty()) throw InputError(e);
-    std::printf("  fastsim: %zu cases done; SUMO running ...\n", work.size());
-    std::fflush(stdout);
-
-    std::vector<ChildJob> children;
-    const std::string self = self_executable();
-    for (const Job& j : work) children.push_back({{self, "--sumo-case", j.base + ".case.json"}, j.base + ".sumo.log"});
-    const std::vector<int> failed = run_children(children, jobs);
-    if (!failed.empty())
-      throw InputError(std::to_string(failed.size()) + " SUMO case(s) failed, first: see " +
-                       children[failed.front()].log_file);
-    for (Job& j : work) j.sumo = read_case_result(j.spec.result_file);
-
-    if (o.capacity) {
-      std::vector<Scenario> scenarios;
-      for (const Map& m : maps) scenarios.push_back(m.scenario);
-      std::vector<CapacityRun> runs;
-      for (const Job& j : work) runs.push_back({j.map, j.spec.demand_vph, &j.fastsim, &j.sumo});
-      const std::vector<CapacityFigures> figs = write_capacity_report(
-          out.string(), join_command(argc, argv), scenarios, runs, o.step_length_s, o.duration_s, o.car_follow);
-      std::printf("  %-10s %-28s %22s %22s %16s\n", "map", "bottleneck", "free-flow fast/SUMO", "discharge fast/SUMO",
-                  "drop % fast/SUMO");
-      for (const CapacityFigures& f : figs)
-        std::printf("  %-10s %-28s %10.0f / %-9.0f %10.0f / %-9.0f %7.1f / %-6.1f\n", f.map.c_str(),
-                    f.bottleneck.c_str(), f.free_flow_vph[0], f.free_flow_vph[1], f.discharge_vph[0],
-                    f.discharge_vph[1], f.drop_pct(0), f.drop_pct(1));
-      std::printf("  report: %s/capacity.md\n", out.c_str());
-      return 0;
-    }
-
-    // Figures per condition, speed per map.
-    std::vector<ConditionReport> reports;
-    std::string sumo_ver;
-    size_t k = 0;
-    for (size_t c = 0; c < conditions.size(); ++c) {
-      Condition& cond = conditions[c];
-      const Map& map = maps[condition_map[c]];
-      ConditionReport rep{cond.map, cond.demand_vph, {}, {}, {}};
-      for (int e = 0; e < o.episodes; ++e, ++k) {
-        cond.trips.push_back(work[k].trips);
-        cond.fastsim.push_back(work[k].fastsim);
-        cond.sumo.push_back(work[k].sumo);
-        for (int a = 0; a < 6; ++a) {
-          rep.fastsim_actions[a] += work[k].fastsim.action_counts[a];
-          rep.sumo_actions[a] += work[k].sumo.action_counts[a];
-        }
-        sumo_ver = work[k].sumo.version;
-        for (const DetectorBin& b : detector_bins(map.scenario, work[k].fastsim, o.step_length_s, o.duration_s))
-          rep.fastsim_bins.push_back(b);
-        for (const DetectorBin& b : detector_bins(map.scenario, work[k].sumo, o.step_length_s, o.duration_s))
-          rep.sumo_bins.push_back(b);
-      }
-      rep.figures = condition_figures(map, tables[condition_map[c]], cond);
-      reports.push_back(std::move(rep));
-    }
-    std::vector<SpeedRow> speed;
-    for (size_t m = 0; m < maps.size(); ++m) {
-      std::vector<const CaseResult*> f, s;
-      for (const Job& j : work)
-        if (j.map == static_cast<int>(m)) {
-          f.push_back(&j.fastsim);
-          s.push_back(&j.sumo);
-        }
-      speed.push_back({maps[m].scenario.name, vehicle_steps_per_s(f), vehicle_steps_per_s(s)});
-    }
-    ReportMeta meta{join_command(argc, argv),
-                    sumo_ver,
-                    o.car_follow,
-                    o.step_length_s,
-                    o.duration_s,
-                    o.episodes,
-                    jobs,
-                    o.no_plots ? "skipped (--no-plots)" : ""};
-    write_report(out.string(), meta, reports, speed);
-    if (!o.no_plots) {
-      meta.plots = draw_plots(out.string());
-      if (!meta.plots.empty()) write_report(out.string(), meta, reports, speed);
-    }
-
-    // The headline on stdout.
-    std::printf("  %-10s %8s %14s %14s %16s %16s  %s\n", "map", "veh/h", "thr% fastsim", "thr% SUMO", "discharge fast",
-                "discharge SUMO", "verdicts (P/F/na)");
-    for (const ConditionReport& r : reports) {
-      const Tally t = tally({r});
-      double tf = 0, ts = 0, df = 0, ds = 0;
-      for (const Figure& g : r.figures) {
-        if (g.name == "throughput_pct") tf = g.fastsim, ts = g.sumo;
-        if (g.name.rfind("discharge_vph", 0) == 0 && df == 0) df = g.fastsim, ds = g.sumo;
-      }
-      std::printf("  %-10s %8.0f %14.1f %14.1f %16.0f %16.0f  %d/%d/%d\n", r.map.c_str(), r.demand_vph, tf, ts, df, ds,
-                  t.pass, t.fail, t.not_applicable);
-    }
-    for (const SpeedRow& s : speed)
-      std::printf("  speed %-10s fastsim %.3g vs SUMO %.3g vehicle-steps/s: %.1fx\n", s.map.c_str(), s.fastsim_vps,
-                  s.sumo_vps, s.sumo_vps > 0 ? s.fastsim_vps / s.sumo_vps : 0.0);
-    if (o.controller != "nc")
-      write_gain_table(out.string(), join_command(argc, argv), reports, condition_controller, o.controller);
-    const Tally t = tally(reports);
-    std::printf("  %d PASS, %d FAIL, %d n/a; report: %s/report.md%s\n", t.pass, t.fail, t.not_applicable, out.c_str(),
-                meta.plots.empty() ? "" : (" (plots " + meta.plots + ")").c_str());
-    return t.fail > 0 ? 3 : 0;
+    run_cases(plan, jobs);
+    const std::string command = join_command(argc, argv);
+    return o.capacity ? report_capacity(o, plan, out, command) : report_agreement(o, plan, out, command, jobs);
   });
 }

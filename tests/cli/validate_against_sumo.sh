@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # usage: validate_against_sumo.sh VALIDATE_BINARY — a short validation (one 300 s episode per map at the
-# top input rate) must complete and write the whole report: every map, zero collisions in
+# top input rate) must complete and write the whole report: every map, throughput agreeing (PASS), zero collisions in
 # both simulators, and a speed ratio. Skipped (exit 77) when the build has no SUMO.
 set -u
 bin=$1
@@ -15,7 +15,8 @@ for m in lane_drop on_ramp; do
     [ -s "$out/$m/$f" ] || { echo "FAIL: $m: $f missing"; fail=1; }
   done
   grep -q "^$m,$top,collisions,0,0,.*,PASS" "$out/$m/figures.csv" || { echo "FAIL: $m: collisions"; fail=1; }
-  grep -q "^$m,$top,throughput_pct," "$out/$m/figures.csv" || { echo "FAIL: $m: no throughput row"; fail=1; }
+  # The two simulators agree where it matters most (exit 3 alone would accept any disagreement).
+  grep -q "^$m,$top,throughput_pct,.*,PASS" "$out/$m/figures.csv" || { echo "FAIL: $m: throughput disagrees"; fail=1; }
   # Both simulators moved vehicles and were timed: a positive ratio.
   awk -F, -v m=$m 'NR > 1 && $1 == m && $2 > 0 && $3 > 0 { ok = 1 } END { exit !ok }' "$out/$m/speed.csv" ||
     { echo "FAIL: $m: speed row"; fail=1; }

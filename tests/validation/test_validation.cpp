@@ -93,7 +93,7 @@ TEST_CASE("case result files round-trip, a damaged one names the file", "[unit][
   std::filesystem::remove(path);
 }
 
-TEST_CASE("case specs round-trip; SUMO's seed travels apart from the episode set's", "[unit][validation]") {
+TEST_CASE("case specs round-trip, and SUMO's seed travels apart from the episode set's", "[unit][validation]") {
   CaseSpec c;
   c.map = "three_way";
   c.demand_vph = 1500;
