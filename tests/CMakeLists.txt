@@ -14,6 +14,7 @@ add_executable(fastsim_tests
   sim/test_signals.cpp
   control/test_alinea.cpp
   sim/test_insertion.cpp
+  sim/test_world.cpp
   sim/test_invariants.cpp
   sim/test_episodes.cpp
   sim/test_krauss.cpp

@@ -55,7 +55,152 @@ struct TripRecords {
   std::vector<double> exit_s;
 };
 
-struct World {
+// The vehicle columns, indexed by slot, in groups. Each group lists every column once with the value a
+// slot starts from (`each_column`): the world sizes all of them from that list and add_vehicle resets a
+// reused slot from it, so a new column is declared and listed in one place (a test checks that every
+// column is listed and reset).
+
+// Who the vehicle is and where: identity, kinematics, lane order.
+struct VehicleColumns {
+  std::vector<uint8_t> alive;
+  std::vector<int> trip;  // index into trips
+  std::vector<int> route;
+  std::vector<uint8_t> kind;  // VehicleKind
+  std::vector<int> lane;
+  std::vector<double> pos_m;  // front bumper along the lane
+  std::vector<double> speed_mps;
+  std::vector<double> accel_mps2;
+  std::vector<double> length_m;
+  std::vector<double> speed_factor;
+  std::vector<int> back_lane;  // the lane it entered its lane from, where its back may still hang (-1: none)
+  std::vector<int> rank;       // index in lane_vehicles[lane]
+  std::vector<double> waiting_s;  // consecutive time at <= 0.1 m/s (SUMO's waiting time, impatience)
+  std::vector<uint8_t> arrived;   // passed the end of its route this step
+
+  template <class F>
+  void each_column(F&& f) {
+    f(alive, uint8_t{0});
+    f(trip, -1);
+    f(route, 0);
+    f(kind, uint8_t{0});
+    f(lane, -1);
+    f(pos_m, 0.0);
+    f(speed_mps, 0.0);
+    f(accel_mps2, 0.0);
+    f(length_m, 0.0);
+    f(speed_factor, 1.0);
+    f(back_lane, -1);
+    f(rank, -1);
+    f(waiting_s, 0.0);
+    f(arrived, uint8_t{0});
+  }
+};
+
+// LC2013's state between steps, and the requests between vehicles consumed by the next plan.
+struct LaneChangeColumns {
+  std::vector<double> lookahead_speed_mps;  // slowly decaying maximum of the own speed (LC2013)
+  std::vector<double> speed_gain_prob;      // > 0: left is better, < 0: right is better
+  std::vector<double> keep_right_prob;
+  std::vector<int8_t> turn_signal;          // -1 right, 0 none, +1 left
+  std::vector<int8_t> route_signal;         // the next turn of the route within signalling distance
+  std::vector<uint8_t> changed_lane;        // changed lane this step (at most one change)
+  std::vector<double> coop_speed_mps;         // speed advice from lane-change negotiation, for the next step
+  std::vector<int8_t> blocking_follower_dir;  // blocks an urgent changer going this way (this pass only)
+
+  template <class F>
+  void each_column(F&& f) {
+    f(lookahead_speed_mps, 0.0);
+    f(speed_gain_prob, 0.0);
+    f(keep_right_prob, 0.0);
+    f(turn_signal, int8_t{0});
+    f(route_signal, int8_t{0});
+    f(changed_lane, uint8_t{0});
+    f(coop_speed_mps, kNoCap);
+    f(blocking_follower_dir, int8_t{0});
+  }
+};
+
+// The planning results of the current step (plan_speeds, decide_junctions, move_vehicles).
+struct PlanColumns {
+  std::vector<double> v_pass_mps;  // speed if every link ahead may be passed
+  std::vector<double> v_wait_mps;  // speed if the first closed link ahead must be respected
+  std::vector<int> wait_link;      // that link, -1 if none within look-ahead
+  std::vector<double> v_next_mps;
+  std::vector<double> lane_leader_follow_mps;  // the car-following speed behind the lane leader (batched)
+
+  template <class F>
+  void each_column(F&& f) {
+    f(v_pass_mps, 0.0);
+    f(v_wait_mps, 0.0);
+    f(wait_link, -1);
+    f(v_next_mps, 0.0);
+    f(lane_leader_follow_mps, 0.0);
+  }
+};
+
+// At junctions: the approach announced at the next link that needs a decision, and the vehicle's
+// history inside the junction (who leads inside, blockage).
+struct JunctionColumns {
+  std::vector<int> approach_link;       // the first link ahead that needs a decision (zipper, yield), -1 if none
+  std::vector<double> approach_dist_m;  // distance from the front bumper to it
+  // The approach announced at that link (SUMO's ApproachingVehicleInformation), from which the
+  // junction decision compares vehicles: times relative to the step start, rounded to SUMO's ms.
+  std::vector<double> approach_arrival_s;
+  std::vector<double> approach_leave_s;
+  std::vector<double> approach_arrival_speed_mps;
+  std::vector<double> approach_leave_speed_mps;
+  std::vector<double> approach_v_stop_mps;  // the speed that stops at that link's stop line
+  std::vector<double> approach_cap_mps;     // leaders before the link bound the announced arrival speed
+  std::vector<uint8_t> approach_can_stop;   // it could still stop before that link (SUMO: arrivalSpeedBraking 0)
+  // The distance the announced window is measured to: the link, or for a split left turn the internal
+  // junction inside (its foes yield to it there), used by the foes' impatience.
+  std::vector<double> approach_window_dist_m;
+  std::vector<double> junction_entry_s;  // when it last entered a junction's internal lanes (who leads inside)
+  // When it entered the junction's conflict area: with the junction for most links, at its internal
+  // junction for a split left turn (SUMO's myJunctionConflictEntryTime).
+  std::vector<double> conflict_entry_s;
+  // Stopped inside the junction by a junction leader that has waited over 5 s: it withdraws its request
+  // (plan_speeds), and from the junction decisions on its entry times no longer count against others
+  // (SUMO's JUNCTION_BLOCKAGE_TIME and myJunctionEntryTime = SUMOTime_MAX), until its next entry.
+  std::vector<uint8_t> blocked_inside;
+  std::vector<uint8_t> entry_yielded;
+
+  template <class F>
+  void each_column(F&& f) {
+    f(approach_link, -1);
+    f(approach_dist_m, 0.0);
+    f(approach_arrival_s, 0.0);
+    f(approach_leave_s, 0.0);
+    f(approach_arrival_speed_mps, 0.0);
+    f(approach_leave_speed_mps, 0.0);
+    f(approach_v_stop_mps, 0.0);
+    f(approach_cap_mps, kNoCap);
+    f(approach_can_stop, uint8_t{0});
+    f(approach_window_dist_m, 0.0);
+    f(junction_entry_s, 0.0);
+    f(conflict_entry_s, 0.0);
+    f(blocked_inside, uint8_t{0});
+    f(entry_yielded, uint8_t{0});
+  }
+};
+
+// Commands (TraCI-like): what a controller set for the vehicle.
+struct CommandColumns {
+  std::vector<uint8_t> policy_controlled;  // speed-gain and keep-right replaced by a controller
+  std::vector<double> speed_cap_mps;
+  std::vector<int8_t> lc_request_dir;
+  std::vector<double> lc_request_until_s;
+
+  template <class F>
+  void each_column(F&& f) {
+    f(policy_controlled, uint8_t{0});
+    f(speed_cap_mps, kNoCap);
+    f(lc_request_dir, int8_t{0});
+    f(lc_request_until_s, 0.0);
+  }
+};
+
+struct World : VehicleColumns, LaneChangeColumns, PlanColumns, JunctionColumns, CommandColumns {
   World(const Network& net, const Scenario& sc, const RouteTable& routes, SimConfig cfg = {});
 
   // Starts a new episode with these trips (sorted by scheduled time); keeps all capacity. The seed
@@ -77,70 +222,22 @@ struct World {
   StepStats stats;
   TripRecords trips;
 
-  // --- vehicle columns, indexed by slot ---
+  // --- vehicle columns, indexed by slot: the groups above, and the free slots ---
   int capacity = 0;
-  std::vector<uint8_t> alive;
-  std::vector<int> trip;  // index into trips
-  std::vector<int> route;
-  std::vector<uint8_t> kind;  // VehicleKind
-  std::vector<int> lane;
-  std::vector<double> pos_m;  // front bumper along the lane
-  std::vector<double> speed_mps;
-  std::vector<double> accel_mps2;
-  std::vector<double> length_m;
-  std::vector<double> speed_factor;
-  std::vector<double> lookahead_speed_mps;  // slowly decaying maximum of the own speed (LC2013)
-  std::vector<double> speed_gain_prob;      // > 0: left is better, < 0: right is better
-  std::vector<double> keep_right_prob;
-  std::vector<int8_t> turn_signal;         // -1 right, 0 none, +1 left
-  std::vector<uint8_t> policy_controlled;  // speed-gain and keep-right replaced by a controller
-  std::vector<uint8_t> arrived;            // passed the end of its route this step
-  std::vector<uint8_t> changed_lane;       // changed lane this step (at most one change)
-  // planning results of the current step
-  std::vector<double> v_pass_mps;       // speed if every link ahead may be passed
-  std::vector<double> v_wait_mps;       // speed if the first closed link ahead must be respected
-  std::vector<int> wait_link;           // that link, -1 if none within look-ahead
-  std::vector<int> approach_link;       // the first link ahead that needs a decision (zipper, yield), -1 if none
-  std::vector<double> approach_dist_m;  // distance from the front bumper to it
-  // The approach announced at that zipper link (SUMO's ApproachingVehicleInformation), from which the
-  // junction decision compares vehicles: times relative to the step start, rounded to SUMO's ms.
-  std::vector<double> approach_arrival_s;
-  std::vector<double> approach_leave_s;
-  std::vector<double> approach_arrival_speed_mps;
-  std::vector<double> approach_leave_speed_mps;
-  std::vector<double> approach_v_stop_mps;  // the speed that stops at that link's stop line
-  std::vector<double> approach_cap_mps;     // leaders before the link bound the announced arrival speed
-  std::vector<uint8_t> approach_can_stop;   // it could still stop before that link (SUMO: arrivalSpeedBraking 0)
-  // The distance the announced window is measured to: the link, or for a split left turn the internal
-  // junction inside (its foes yield to it there), used by the foes' impatience.
-  std::vector<double> approach_window_dist_m;
-  std::vector<double> waiting_s;            // consecutive time at <= 0.1 m/s (SUMO's waiting time, impatience)
-  std::vector<double> junction_entry_s;  // when it last entered a junction's internal lanes (who leads inside)
-  // When it entered the junction's conflict area: with the junction for most links, at its internal
-  // junction for a split left turn (SUMO's myJunctionConflictEntryTime; kNotYet_s before).
-  std::vector<double> conflict_entry_s;
-  // Stopped inside the junction by a junction leader that has waited over 5 s: it withdraws its request
-  // (plan_speeds), and from the junction decisions on its entry times no longer count against others
-  // (SUMO's JUNCTION_BLOCKAGE_TIME and myJunctionEntryTime = SUMOTime_MAX), until its next entry.
-  std::vector<uint8_t> blocked_inside;
-  std::vector<uint8_t> entry_yielded;
-  std::vector<int> back_lane;  // the lane it entered its lane from, where its back may still hang (-1: none)
-  std::vector<int8_t> route_signal;         // the next turn of the route within signalling distance
-  std::vector<double> v_next_mps;
-  std::vector<double> lane_leader_follow_mps;  // the car-following speed behind the lane leader (batched)
-  // requests between vehicles, consumed by the next plan
-  std::vector<double> coop_speed_mps;         // speed advice from lane-change negotiation, for the next step
-  std::vector<int8_t> blocking_follower_dir;  // blocks an urgent changer going this way (this pass only)
-  // commands (TraCI-like)
-  std::vector<double> speed_cap_mps;
-  std::vector<int8_t> lc_request_dir;
-  std::vector<double> lc_request_until_s;
+  // Calls f(column, the value a slot starts from) for every vehicle column of every group.
+  template <class F>
+  void each_vehicle_column(F&& f) {
+    VehicleColumns::each_column(f);
+    LaneChangeColumns::each_column(f);
+    PlanColumns::each_column(f);
+    JunctionColumns::each_column(f);
+    CommandColumns::each_column(f);
+  }
   std::vector<int> free_slots;
 
   // --- per lane: slots ordered by position, back of the lane first ---
   std::vector<std::vector<int>> lane_vehicles;
   std::vector<std::vector<int>> lane_vehicles_next;  // the move phase rebuilds the order here, then swaps
-  std::vector<int> rank;  // slot -> index in lane_vehicles[lane]
 
   // --- signals (sim/junctions/signals.hpp): per link what its light shows; per light its program position ---
   std::vector<SignalState> link_signal;

@@ -4,9 +4,9 @@
 #include <cstdio>
 #include <filesystem>
 
-#include "sim/episode.hpp"
-#include "sim/episodes.hpp"
-#include "sim/metrics.hpp"
+#include "sim/traffic/episode.hpp"
+#include "sim/traffic/episodes.hpp"
+#include "sim/metrics/metrics.hpp"
 #include "tests/test_helpers.hpp"
 #include "validation/figures.hpp"
 #include "validation/simulators.hpp"
