@@ -19,6 +19,7 @@
 #include "sim/io/rou_writer.hpp"
 #include "sim/net/route_table.hpp"
 #include "sim/net/scenario.hpp"
+#include "sim/common/rng_streams.hpp"
 
 using namespace fastsim;
 
@@ -184,7 +185,7 @@ int main(int argc, char** argv) {
     const Scenario& sc = map.scenario;
     for (int e = 0; e < o.episodes; ++e) {
       if (o.split == "constant") {
-        Rng rng(o.seed, static_cast<uint64_t>(e));
+        Rng rng(o.seed, rng_streams::kConstantArrivalsBase + static_cast<uint64_t>(e));
         trips[e] = constant_demand(sc, {o.demand_vph, o.duration_s, o.av_share, o.conservative_avs}, rng);
       } else if (o.split == "eval") {
         generate_episode(sc, set, eval_episode(set, o.demand_vph, e), trips[e]);

@@ -22,6 +22,7 @@
 #include "sim/step/phases.hpp"
 #include "sim/net/route_table.hpp"
 #include "sim/net/scenario.hpp"
+#include "sim/common/rng_streams.hpp"
 
 using namespace fastsim;
 
@@ -121,7 +122,7 @@ int main(int argc, char** argv) {
           k = next_episode++;
         }
         // Episode k's draws depend only on (seed, k): a violation is reproducible from its message.
-        Rng rng(seed, 0x50A4 + static_cast<uint64_t>(k));
+        Rng rng(seed, rng_streams::kSoakBase + static_cast<uint64_t>(k));
         const int m = static_cast<int>(rng.uniform() * maps.size());
         const Map& map = *maps[m];
         const auto& levels = map.scenario.demand_levels_vph;

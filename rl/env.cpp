@@ -5,6 +5,7 @@
 
 #include "sim/common/error.hpp"
 #include "sim/step/step.hpp"
+#include "sim/common/rng_streams.hpp"
 
 namespace fastsim::rl {
 
@@ -37,7 +38,7 @@ Env::Env(const Map& map, const RouteTable& routes, const EnvConfig& cfg, int env
 
 void Env::reset_to(const EpisodeId& id) {
   generate_episode(map_.scenario, cfg_.episodes, id, trips_);
-  start_episode(id, Rng(cfg_.episodes.seed, episode_stream(id) ^ 0xD1CE).next_u64());
+  start_episode(id, Rng(cfg_.episodes.seed, episode_stream(id) ^ rng_streams::kEnvEpisodeXor).next_u64());
 }
 
 void Env::reset_with(const EpisodeId& id, const std::vector<TripSpec>& trips, uint64_t world_seed) {

@@ -11,10 +11,10 @@ int lane_action_target(const Network& net, const RouteTable& routes, int lane, i
   if (l.internal) return -1;
   const int target = dir > 0 ? l.left : l.right;
   if (target < 0) return -1;
-  const bool keeps = routes.continuation(route, target) >= routes.continuation(route, lane) - kSameContinuation_m;
+  const bool keeps = routes.keeps_route(route, lane, target);
   const int best = routes.best_lane(route, lane);
-  const bool towards_best = best >= 0 && (net.lanes[best].index - l.index) * dir > 0 &&
-                            routes.continuation(route, best) > routes.continuation(route, lane) + kSameContinuation_m;
+  const bool towards_best =
+      best >= 0 && (net.lanes[best].index - l.index) * dir > 0 && routes.serves_further(route, best, lane);
   return keeps || towards_best ? target : -1;
 }
 

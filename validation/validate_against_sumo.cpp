@@ -25,6 +25,7 @@
 #include "validation/gain_table.hpp"
 #include "validation/report.hpp"
 #include "validation/simulators.hpp"
+#include "sim/common/rng_streams.hpp"
 
 #ifndef FASTSIM_SOURCE_DIR
 #define FASTSIM_SOURCE_DIR "."
@@ -63,7 +64,7 @@ struct Options {
 
 std::vector<TripSpec> case_trips(const Scenario& sc, const CaseSpec& c) {
   if (c.arrivals == "uniform") {
-    Rng rng(c.seed, 0xCA9AC17ULL + static_cast<uint64_t>(c.episode));
+    Rng rng(c.seed, rng_streams::kUniformArrivalsBase + static_cast<uint64_t>(c.episode));
     ConstantDemand d;
     d.demand_vph = c.demand_vph;
     d.duration_s = c.duration_s;

@@ -6,6 +6,7 @@
 
 #include "sim/common/error.hpp"
 #include "sim/common/rng.hpp"
+#include "sim/common/rng_streams.hpp"
 
 namespace fastsim::nn {
 std::string model_config_problem(const ModelConfig& m) {
@@ -89,7 +90,7 @@ BlockIdx ActorCritic<T>::add_block(const std::string& name, bool cross, int w, i
 
 template <class T>
 void ActorCritic<T>::init(T* params, uint64_t seed) const {
-  Rng rng(seed, 0x1417);
+  Rng rng(seed, rng_streams::kNetworkInit);
   for (const TensorSpec& t : layout_.tensors()) {
     T* p = params + t.offset;
     const bool is_gain = t.name.size() > 2 && t.name.compare(t.name.size() - 2, 2, ".g") == 0;

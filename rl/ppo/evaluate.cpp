@@ -10,6 +10,7 @@
 #include "rl/ppo/policy.hpp"
 #include "rl/vec_env.hpp"
 #include "sim/common/error.hpp"
+#include "sim/common/rng_streams.hpp"
 
 namespace fastsim::rl {
 
@@ -104,7 +105,7 @@ Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& b
       std::vector<int32_t> actions(env.N(), -1);
       nn::SampleCache<float> cache;
       // The episode's own policy stream: the same episode samples the same way at any thread count.
-      Rng rng(cfg.episodes.seed, episode_stream(env.episode()) ^ 0xE7A1);
+      Rng rng(cfg.episodes.seed, episode_stream(env.episode()) ^ rng_streams::kEvalSamplingXor);
       counts[e].fill(0);
       std::unique_ptr<AvRule> rule = rule_spec ? make_av_rule(map, *rule_spec) : nullptr;
       bool done = false;

@@ -33,6 +33,8 @@ constexpr int kRunFormat = 2;
 // iterations (explained variance 0.86-0.87 for all three; a 16 / 32 critic reached only 0.70).
 inline nn::ModelConfig trainer_model_defaults() {
   nn::ModelConfig m;
+  m.features = kFeatures;  // the network reads the env's tensors (rl/env_config.hpp)
+  m.actions = kActions;
   m.critic_d = 32;
   m.critic_ff = 64;
   m.critic_heads = 1;

@@ -19,6 +19,7 @@
 #include "rl/ppo/schedule.hpp"
 #include "sim/common/atomic_file.hpp"
 #include "sim/common/error.hpp"
+#include "sim/common/rng_streams.hpp"
 
 namespace fastsim::rl {
 namespace {
@@ -92,7 +93,7 @@ Trainer::Trainer(const Map& map, const RouteTable& routes, TrainConfig cfg, std:
   model_.init(params_.data(), cfg_.seed);
   init_policy_prior();
   adam_.resize(model_.num_params());
-  for (int b = 0; b < cfg_.envs; ++b) policy_rngs_.emplace_back(cfg_.seed, 0xAC7000 + static_cast<uint64_t>(b));
+  for (int b = 0; b < cfg_.envs; ++b) policy_rngs_.emplace_back(cfg_.seed, rng_streams::kPolicySamplingBase + static_cast<uint64_t>(b));
   const size_t n = static_cast<size_t>(cfg_.envs) * cfg_.steps, C = venv_.C(), N = venv_.N();
   s_state_mask_.resize(n * C);
   s_features_.resize(n * C * kFeatures);

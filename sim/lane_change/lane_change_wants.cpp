@@ -56,7 +56,7 @@ GainThresholds gain_thresholds(const VehicleType& t) {
 
 // Whether lane l serves the route as far as the best lane does (SUMO: bestLaneOffset 0).
 bool is_best_lane(const World& w, int route, int best, int l) {
-  return l == best || w.routes.continuation(route, best) <= w.routes.continuation(route, l) + kSameContinuation_m;
+  return l == best || !w.routes.serves_further(route, best, l);
 }
 
 }  // namespace

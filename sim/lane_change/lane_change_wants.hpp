@@ -45,7 +45,7 @@ inline Neighbour own_lane_leader(const World& w, int i) {
 }
 // Whether `target` keeps the route at least as well as `from` (no lane that ends or leads elsewhere).
 inline bool keeps_route(const World& w, int i, int from, int target) {
-  return w.routes.continuation(w.route[i], target) >= w.routes.continuation(w.route[i], from) - kSameContinuation_m;
+  return w.routes.keeps_route(w.route[i], from, target);
 }
 // The strategic wish towards the route's best lane (urgent or not; dir 0 if on a best lane).
 Want strategic_want(const World& w, int i);

@@ -36,6 +36,15 @@ struct RouteTable {
   // On a normal edge: the lane of `edge` with the longest continuation nearest to `from_lane`.
   int best_lane(const Network& net, int route, int edge, int from_lane) const;
   int best_lane(int route, int lane) const { return best_lane_of[route * num_lanes + lane]; }
+  // The route rules of lane changes, shared by the simulator's LC2013 and the env's lane actions: a
+  // change from `from` to `target` keeps the route (the target serves it at least as far, within
+  // kSameContinuation_m), and lane `better` serves the route clearly further than lane `l`.
+  bool keeps_route(int route, int from, int target) const {
+    return continuation(route, target) >= continuation(route, from) - kSameContinuation_m;
+  }
+  bool serves_further(int route, int better, int l) const {
+    return continuation(route, better) > continuation(route, l) + kSameContinuation_m;
+  }
 };
 
 RouteTable build_route_table(const Network& net, const Scenario& sc);

@@ -7,6 +7,7 @@
 
 #include "sim/common/error.hpp"
 #include "sim/junctions/signals.hpp"
+#include "sim/common/rng_streams.hpp"
 
 namespace fastsim {
 
@@ -72,7 +73,7 @@ World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig
 }
 
 void World::reset(const std::vector<TripSpec>& new_trips, uint64_t rng_seed) {
-  rng = Rng(rng_seed, 0xDA3D1E);
+  rng = Rng(rng_seed, rng_streams::kDawdling);
   time_s = 0.0;
   step_index = 0;
   stats = StepStats{};

@@ -250,7 +250,7 @@ struct World : VehicleColumns, LaneChangeColumns, PlanColumns, JunctionColumns, 
   std::vector<std::vector<int>> entry_trips;
   std::vector<int> entry_cursor;
 
-  // trips that left the map in the last step (for rewards), capacity reserved
+  // trips that left the map in the last step (what a caller counts per step), capacity reserved
   std::vector<int> released_last_step;
 
   // scratch for the phases (no allocation per step)

@@ -7,11 +7,12 @@
 #include "sim/common/error.hpp"
 #include "sim/io/fcd_writer.hpp"
 #include "sim/step/step.hpp"
+#include "sim/common/rng_streams.hpp"
 
 namespace fastsim {
 
 void start_episode(World& w, const EpisodeSpec& spec) {
-  Rng rng(spec.seed, static_cast<uint64_t>(spec.episode));
+  Rng rng(spec.seed, rng_streams::kConstantArrivalsBase + static_cast<uint64_t>(spec.episode));
   const std::vector<TripSpec> trips = constant_demand(w.sc, spec.demand, rng);
   w.reset(trips, rng.next_u64());
 }
@@ -33,13 +34,13 @@ void run_trips(World& w, const std::vector<TripSpec>& trips, double duration_s, 
 }
 
 void run_episode(World& w, const EpisodeSpec& spec, const std::string& fcd_path) {
-  Rng rng(spec.seed, static_cast<uint64_t>(spec.episode));
+  Rng rng(spec.seed, rng_streams::kConstantArrivalsBase + static_cast<uint64_t>(spec.episode));
   const std::vector<TripSpec> trips = constant_demand(w.sc, spec.demand, rng);
   run_trips(w, trips, spec.demand.duration_s, fcd_path, rng.next_u64());
 }
 
 uint64_t episode_rng_seed(uint64_t seed, int episode) {
-  return Rng(seed, 0xD1CE0000ull + static_cast<uint64_t>(episode)).next_u64();
+  return Rng(seed, rng_streams::kEpisodeDawdlingBase + static_cast<uint64_t>(episode)).next_u64();
 }
 
 void check_conservation(const World& w) {
