@@ -49,7 +49,7 @@ struct BenchRow {
 
 // Env steps (1 s of traffic each, with masks, features and reward) of `envs` environments on the
 // evaluation episodes of `demand`, with 20 % AVs that the "policy" holds at alternating speed actions.
-BenchRow bench_env(const Map& map, const RouteTable& routes, int threads, int envs, double duration_s, uint64_t seed,
+BenchRow bench_env(const rl::RlMap& map, const RouteTable& routes, int threads, int envs, double duration_s, uint64_t seed,
                    double demand) {
   BenchRow row;
   row.kind = "env";
@@ -246,7 +246,7 @@ int main(int argc, char** argv) {
     std::vector<PhaseRow> phase_rows;
     for (const std::string& name : maps) {
       if (!wanted("sim") && !wanted("env") && !wanted("phases")) break;
-      const Map map = load_map(name, root);
+      const rl::RlMap map = rl::load_rl_map(name, root);
       const RouteTable routes = build_route_table(map.net, map.scenario);
       std::vector<int> thread_counts = {1};
       if (all > 1) thread_counts.push_back(all);
@@ -298,7 +298,7 @@ int main(int argc, char** argv) {
     }
     std::vector<bench::TrainRow> train_rows;
     if (wanted("train")) {
-      const Map map = load_map("lane_drop", root);
+      const rl::RlMap map = rl::load_rl_map("lane_drop", root);
       const RouteTable routes = build_route_table(map.net, map.scenario);
       std::vector<int> thread_counts = {1};
       if (all > 1) thread_counts.push_back(all);

@@ -10,7 +10,7 @@
 
 namespace fastsim::bench {
 
-TrainRow bench_training(const Map& map, const RouteTable& routes, int threads, int iterations,
+TrainRow bench_training(const rl::RlMap& map, const RouteTable& routes, int threads, int iterations,
                         const CriticShape& critic) {
   omp_set_num_threads(threads);
   rl::TrainConfig cfg;  // the defaults of fastsim-train

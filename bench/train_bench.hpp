@@ -6,7 +6,7 @@
 
 #include "bench/nn_bench.hpp"
 #include "sim/net/route_table.hpp"
-#include "sim/net/scenario.hpp"
+#include "rl/rl_scenario.hpp"
 
 namespace fastsim::bench {
 
@@ -29,7 +29,7 @@ struct TrainRow {
 // Trains `iterations` PPO iterations from scratch in a temporary run directory (removed afterwards)
 // with `threads` OpenMP threads. Four iterations of 300 steps are one whole 1200 s episode per
 // environment, so the rate averages over an empty and a congested road.
-TrainRow bench_training(const Map& map, const RouteTable& routes, int threads, int iterations,
+TrainRow bench_training(const rl::RlMap& map, const RouteTable& routes, int threads, int iterations,
                         const CriticShape& critic);
 
 }  // namespace fastsim::bench

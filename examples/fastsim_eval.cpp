@@ -129,7 +129,7 @@ int main(int argc, char** argv) {
     if (!speed_actions.empty())
       env.speed_reference = speed_actions == "driver" ? SpeedReference::Driver : SpeedReference::Limit;
     if (!(env.av_share >= 0 && env.av_share <= 1)) throw InputError("--av-share must be within [0, 1]");
-    const Map map = load_map(map_name, maps_dir(dir));
+    const rl::RlMap map = rl::load_rl_map(map_name, maps_dir(dir));
     const RouteTable routes = build_route_table(map.net, map.scenario);
     std::vector<double> demands;
     if (demand_list.empty()) {

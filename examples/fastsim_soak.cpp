@@ -99,10 +99,10 @@ int main(int argc, char** argv) {
   return run_cli(app, argc, argv, [&]() {
     if (threads > 0) omp_set_num_threads(threads);
     const std::string root = maps_dir(dir);
-    std::vector<std::unique_ptr<Map>> maps;
+    std::vector<std::unique_ptr<rl::RlMap>> maps;
     std::vector<std::unique_ptr<RouteTable>> routes;
     for (const std::string& name : available_maps(root)) {
-      maps.push_back(std::make_unique<Map>(load_map(name, root)));
+      maps.push_back(std::make_unique<rl::RlMap>(rl::load_rl_map(name, root)));
       routes.push_back(std::make_unique<RouteTable>(build_route_table(maps.back()->net, maps.back()->scenario)));
     }
     if (maps.empty()) throw InputError("no maps found in " + root);
@@ -124,7 +124,7 @@ int main(int argc, char** argv) {
         // Episode k's draws depend only on (seed, k): a violation is reproducible from its message.
         Rng rng(seed, rng_streams::kSoakBase + static_cast<uint64_t>(k));
         const int m = static_cast<int>(rng.uniform() * maps.size());
-        const Map& map = *maps[m];
+        const rl::RlMap& map = *maps[m];
         const auto& levels = map.scenario.demand_levels_vph;
         const double lo = 0.5 * *std::min_element(levels.begin(), levels.end());
         const double hi = 1.2 * *std::max_element(levels.begin(), levels.end());

@@ -205,7 +205,7 @@ int main(int argc, char** argv) {
           throw InputError(out + ": holds a run already (" + std::string(f + 1) + "); continue it with --resume " +
                            out + ", choose another --out, or replace it with --overwrite");
     }
-    const Map map = load_map(c.map, maps_dir(dir));
+    const rl::RlMap map = rl::load_rl_map(c.map, maps_dir(dir));
     const RouteTable routes = build_route_table(map.net, map.scenario);
     if (!c.teacher.rule.name.empty()) make_av_rule(map, c.teacher.rule);  // an unknown edge errors before any write
     if (overwrite && !resuming) {

@@ -7,6 +7,7 @@ add_library(fastsim_rl
   av_rules.cpp
   env.cpp
   observation.cpp
+  rl_scenario.cpp
   vec_env.cpp
 )
 target_link_libraries(fastsim_rl PUBLIC fastsim_sim)

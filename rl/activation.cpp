@@ -5,7 +5,7 @@
 
 namespace fastsim::rl {
 
-ActivationMap build_activation_map(const Network& net, const Scenario& sc) {
+ActivationMap build_activation_map(const Network& net, const RlScenario& sc) {
   ActivationMap m;
   m.from_m.assign(net.lanes.size(), 1.0);
   m.to_m.assign(net.lanes.size(), 0.0);

@@ -5,7 +5,7 @@
 #include <vector>
 
 #include "sim/net/network.hpp"
-#include "sim/net/scenario.hpp"
+#include "rl/rl_scenario.hpp"
 
 namespace fastsim::rl {
 
@@ -14,6 +14,6 @@ struct ActivationMap {
   bool active(int lane, double pos_m) const { return pos_m >= from_m[lane] && pos_m <= to_m[lane]; }
 };
 
-ActivationMap build_activation_map(const Network& net, const Scenario& sc);
+ActivationMap build_activation_map(const Network& net, const RlScenario& sc);
 
 }  // namespace fastsim::rl

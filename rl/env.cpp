@@ -9,15 +9,15 @@
 
 namespace fastsim::rl {
 
-Env::Env(const Map& map, const RouteTable& routes, const EnvConfig& cfg, int env_index, int num_envs)
+Env::Env(const RlMap& map, const RouteTable& routes, const EnvConfig& cfg, int env_index, int num_envs)
     : map_(map),
       routes_(routes),
       cfg_(cfg),
-      zones_(build_activation_map(map.net, map.scenario)),
+      zones_(build_activation_map(map.net, map.rl)),
       world_(map.net, map.scenario, routes, cfg.sim),
       env_index_(env_index),
       num_envs_(num_envs),
-      slots_(map.scenario.max_avs_N) {
+      slots_(map.rl.max_avs_N) {
   const double steps = cfg_.decision_interval_s / cfg_.sim.step_length_s;
   if (std::fabs(steps - std::round(steps)) > 1e-9 || steps < 1)
     throw InputError("the decision interval must be a whole number of simulation steps");

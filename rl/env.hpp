@@ -12,7 +12,7 @@
 #include "rl/env_config.hpp"
 #include "rl/observation.hpp"
 #include "sim/net/route_table.hpp"
-#include "sim/net/scenario.hpp"
+#include "rl/rl_scenario.hpp"
 #include "sim/step/world.hpp"
 
 namespace fastsim::rl {
@@ -36,10 +36,10 @@ struct StepResult {
 class Env {
  public:
   // env_index / num_envs: this env works through training episodes env_index, env_index + num_envs, ...
-  Env(const Map& map, const RouteTable& routes, const EnvConfig& cfg, int env_index = 0, int num_envs = 1);
+  Env(const RlMap& map, const RouteTable& routes, const EnvConfig& cfg, int env_index = 0, int num_envs = 1);
 
-  int C() const { return map_.scenario.max_vehicles_C; }
-  int N() const { return map_.scenario.max_avs_N; }
+  int C() const { return map_.rl.max_vehicles_C; }
+  int N() const { return map_.rl.max_avs_N; }
 
   // Starts the next episode of this env's share of the split.
   void reset_next();
@@ -73,7 +73,7 @@ class Env {
   void update_activation();
   bool action_allowed(int vehicle, int action) const;
 
-  const Map& map_;
+  const RlMap& map_;
   const RouteTable& routes_;
   EnvConfig cfg_;
   ActivationMap zones_;

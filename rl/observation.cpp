@@ -24,9 +24,9 @@ bool action_allowed(const Network& net, const RouteTable& routes, int lane, int 
   return action >= kFirstSpeedAction && action < kActions;
 }
 
-void build_observation(const Map& map, const RouteTable& routes, const VehicleView* vehicles, int n,
+void build_observation(const RlMap& map, const RouteTable& routes, const VehicleView* vehicles, int n,
                        double obs_range_m, const ObsView& out, Point* xy) {
-  const Scenario& sc = map.scenario;
+  const RlScenario& sc = map.rl;
   const int c_max = sc.max_vehicles_C, n_max = sc.max_avs_N;
   std::fill(out.state_mask, out.state_mask + c_max, 0.0f);
   std::fill(out.features, out.features + c_max * kFeatures, 0.0f);

@@ -8,7 +8,7 @@
 #include "rl/env_config.hpp"
 #include "sim/net/network.hpp"
 #include "sim/net/route_table.hpp"
-#include "sim/net/scenario.hpp"
+#include "rl/rl_scenario.hpp"
 
 namespace fastsim::rl {
 
@@ -44,7 +44,7 @@ bool action_allowed(const Network& net, const RouteTable& routes, int lane, int 
 
 // Writes every tensor of `out` for the first C of `n` vehicles (the rest are not observed). xy:
 // scratch of C points.
-void build_observation(const Map& map, const RouteTable& routes, const VehicleView* vehicles, int n,
+void build_observation(const RlMap& map, const RouteTable& routes, const VehicleView* vehicles, int n,
                        double obs_range_m, const ObsView& out, Point* xy);
 
 }  // namespace fastsim::rl

@@ -35,7 +35,7 @@ BatchView BatchBuffers::view() {
       {state_mask.data(), features.data(), av_mask.data(), av_row.data(), obs_mask.data(), action_mask.data()}, C, N};
 }
 
-VecEnv::VecEnv(const Map& map, const RouteTable& routes, const EnvConfig& cfg, int num_envs) {
+VecEnv::VecEnv(const RlMap& map, const RouteTable& routes, const EnvConfig& cfg, int num_envs) {
   if (num_envs < 1) throw InputError("the number of environments must be positive");
   envs_.reserve(num_envs);
   for (int b = 0; b < num_envs; ++b) envs_.emplace_back(map, routes, cfg, b, num_envs);

@@ -28,7 +28,7 @@ struct BatchBuffers {
 
 class VecEnv {
  public:
-  VecEnv(const Map& map, const RouteTable& routes, const EnvConfig& cfg, int num_envs);
+  VecEnv(const RlMap& map, const RouteTable& routes, const EnvConfig& cfg, int num_envs);
   int size() const { return static_cast<int>(envs_.size()); }
   int C() const { return envs_.front().C(); }
   int N() const { return envs_.front().N(); }

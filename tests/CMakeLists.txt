@@ -23,6 +23,7 @@ add_executable(fastsim_tests
   rl/test_activation_slots.cpp
   rl/test_env.cpp
   rl/test_no_alloc.cpp
+  rl/test_rl_scenario.cpp
   nn/nn_test_helpers.cpp
   nn/test_layers.cpp
   nn/test_actor_critic.cpp

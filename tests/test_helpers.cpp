@@ -15,7 +15,7 @@ const LoadedMap& loaded_map(const std::string& name) {
   auto& slot = cache[name];
   if (!slot) {
     slot = std::make_unique<LoadedMap>();
-    slot->map = load_map(name, FASTSIM_TEST_MAPS_DIR);
+    slot->map = rl::load_rl_map(name, FASTSIM_TEST_MAPS_DIR);
     slot->routes = build_route_table(slot->map.net, slot->map.scenario);
   }
   return *slot;

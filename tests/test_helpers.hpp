@@ -5,6 +5,7 @@
 #include <string>
 
 #include "sim/net/route_table.hpp"
+#include "rl/rl_scenario.hpp"
 #include "sim/net/scenario.hpp"
 #include "sim/step/world.hpp"
 
@@ -21,7 +22,7 @@ constexpr bool kSanitizedBuild = false;
 constexpr int property_seeds(int plain) { return kSanitizedBuild ? std::max(3, plain / 4) : plain; }
 
 struct LoadedMap {
-  Map map;
+  rl::RlMap map;
   RouteTable routes;
 };
 

@@ -37,7 +37,7 @@ void fill_result(CaseResult& r, const World& w, BottleneckObserver& bn, double w
 }
 
 // The policy drives the activated AVs through the env, as fastsim-eval does, on the case's very trips.
-CaseResult run_policy_case(const CaseSpec& c, const Map& map, const RouteTable& routes,
+CaseResult run_policy_case(const CaseSpec& c, const rl::RlMap& map, const RouteTable& routes,
                            const std::vector<TripSpec>& trips) {
   const rl::LoadedPolicy policy = rl::load_policy(c.checkpoint);
   const rl::EnvConfig cfg = policy_env_config(policy, c);
@@ -68,7 +68,7 @@ CaseResult run_policy_case(const CaseSpec& c, const Map& map, const RouteTable& 
 
 }  // namespace
 
-CaseResult run_fastsim_case(const CaseSpec& c, const Map& map, const RouteTable& routes,
+CaseResult run_fastsim_case(const CaseSpec& c, const rl::RlMap& map, const RouteTable& routes,
                             const std::vector<TripSpec>& trips) {
   if (c.controller == "policy") return run_policy_case(c, map, routes, trips);
   SimConfig cfg;

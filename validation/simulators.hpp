@@ -6,18 +6,19 @@
 #include <vector>
 
 #include "sim/net/route_table.hpp"
+#include "rl/rl_scenario.hpp"
 #include "sim/net/scenario.hpp"
 #include "validation/case.hpp"
 
 namespace fastsim::validation {
 
-CaseResult run_fastsim_case(const CaseSpec& c, const Map& map, const RouteTable& routes,
+CaseResult run_fastsim_case(const CaseSpec& c, const rl::RlMap& map, const RouteTable& routes,
                             const std::vector<TripSpec>& trips);
 
 // False when this build has no libsumo (the SUMO package was not installed at configure time).
 bool sumo_available();
 // SUMO's version string, or why it is unavailable.
 std::string sumo_version();
-CaseResult run_sumo_case(const CaseSpec& c, const Map& map, const std::vector<TripSpec>& trips);
+CaseResult run_sumo_case(const CaseSpec& c, const rl::RlMap& map, const std::vector<TripSpec>& trips);
 
 }  // namespace fastsim::validation

@@ -11,6 +11,6 @@ std::string sumo_version() {
          "bash scripts/install_deps.sh, then re-run cmake)";
 }
 
-CaseResult run_sumo_case(const CaseSpec&, const Map&, const std::vector<TripSpec>&) { throw InputError("SUMO is " + sumo_version()); }
+CaseResult run_sumo_case(const CaseSpec&, const rl::RlMap&, const std::vector<TripSpec>&) { throw InputError("SUMO is " + sumo_version()); }
 
 }  // namespace fastsim::validation

@@ -75,17 +75,17 @@ constexpr int kSignalBlinkerRight = 1, kSignalBlinkerLeft = 2;  // bits of Vehic
 // and the actions through TraCI with the env's semantics.
 class SumoPolicyDriver {
  public:
-  SumoPolicyDriver(const CaseSpec& c, const Map& map, const std::vector<TripSpec>& trips)
+  SumoPolicyDriver(const CaseSpec& c, const rl::RlMap& map, const std::vector<TripSpec>& trips)
       : map_(map),
         routes_(build_route_table(map.net, map.scenario)),
         trips_(trips),
         policy_(rl::load_policy(c.checkpoint)),
         cfg_(policy_env_config(policy_, c)),
-        zones_(rl::build_activation_map(map.net, map.scenario)),
-        slots_(map.scenario.max_avs_N),
-        obs_(1, map.scenario.max_vehicles_C, map.scenario.max_avs_N),
-        actions_(map.scenario.max_avs_N, -1),
-        xy_(map.scenario.max_vehicles_C),
+        zones_(rl::build_activation_map(map.net, map.rl)),
+        slots_(map.rl.max_avs_N),
+        obs_(1, map.rl.max_vehicles_C, map.rl.max_avs_N),
+        actions_(map.rl.max_avs_N, -1),
+        xy_(map.rl.max_vehicles_C),
         own_max_mps_(trips.size(), 0.0),
         trace_(c.trace_decisions),
         trace_path_(tensor_trace_path(c, "sumo")) {
@@ -187,7 +187,7 @@ class SumoPolicyDriver {
       libsumo::Vehicle::setMaxSpeed(id, fraction * limit);
   }
 
-  const Map& map_;
+  const rl::RlMap& map_;
   const RouteTable routes_;
   const std::vector<TripSpec>& trips_;
   const rl::LoadedPolicy policy_;
@@ -212,7 +212,7 @@ class SumoPolicyDriver {
 
 }  // namespace
 
-CaseResult run_sumo_case(const CaseSpec& c, const Map& map, const std::vector<TripSpec>& trips) {
+CaseResult run_sumo_case(const CaseSpec& c, const rl::RlMap& map, const std::vector<TripSpec>& trips) {
   const int num_trips = static_cast<int>(trips.size());
   const std::string dt = std::to_string(c.step_length_s);
   // ALINEA: the same law and site as fastsim's meter, reading SUMO's loops and setting SUMO's light.

@@ -83,7 +83,7 @@ std::vector<TripSpec> case_trips(const Scenario& sc, const CaseSpec& c) {
 
 int run_worker(const std::string& case_file) {
   const CaseSpec c = read_case_spec(case_file);
-  const Map map = load_map(c.map, c.maps_dir);
+  const rl::RlMap map = rl::load_rl_map(c.map, c.maps_dir);
   const std::vector<TripSpec> trips = case_trips(map.scenario, c);
   const CaseResult r = run_sumo_case(c, map, trips);
   write_case_result(c.result_file, r);
@@ -213,7 +213,7 @@ struct Job {
 // Every case of every map and controller, its routes exported for SUMO and its case file written; a
 // condition per (map, controller, rate) holding o.episodes consecutive jobs.
 struct Plan {
-  std::vector<Map> maps;
+  std::vector<rl::RlMap> maps;
   std::vector<RouteTable> tables;
   std::vector<Job> work;
   std::vector<Condition> conditions;
@@ -224,7 +224,7 @@ struct Plan {
 Plan plan_cases(const Options& o, const Controlled& ctl_of, const std::vector<std::string>& names,
                 const std::string& dir, const fs::path& cases) {
   Plan plan;
-  std::vector<Map>& maps = plan.maps;
+  std::vector<rl::RlMap>& maps = plan.maps;
   std::vector<RouteTable>& tables = plan.tables;
   std::vector<Job>& work = plan.work;
   std::vector<Condition>& conditions = plan.conditions;
@@ -235,7 +235,7 @@ Plan plan_cases(const Options& o, const Controlled& ctl_of, const std::vector<st
   const bool conservative_avs = ctl_of.conservative_avs;
   // Every case of every map, the routes exported for SUMO.
   for (const std::string& n : names) {
-    maps.push_back(load_map(n, dir));
+    maps.push_back(rl::load_rl_map(n, dir));
     tables.push_back(build_route_table(maps.back().net, maps.back().scenario));
     if (maps.back().scenario.bottlenecks.empty())
       throw InputError(maps.back().scenario.source_file + ": no 'bottlenecks' to measure (validation needs one)");
@@ -301,7 +301,7 @@ Plan plan_cases(const Options& o, const Controlled& ctl_of, const std::vector<st
 // in child processes.
 void run_cases(Plan& plan, int jobs) {
   std::vector<Job>& work = plan.work;
-  const std::vector<Map>& maps = plan.maps;
+  const std::vector<rl::RlMap>& maps = plan.maps;
   const std::vector<RouteTable>& tables = plan.tables;
   std::vector<std::string> errors(work.size());
 #pragma omp parallel for schedule(dynamic) num_threads(jobs)
@@ -329,7 +329,7 @@ void run_cases(Plan& plan, int jobs) {
 
 // Capacity mode: capacity.md / capacity.csv and the table on stdout.
 int report_capacity(const Options& o, const Plan& plan, const fs::path& out, const std::string& command) {
-  const std::vector<Map>& maps = plan.maps;
+  const std::vector<rl::RlMap>& maps = plan.maps;
   const std::vector<Job>& work = plan.work;
   std::vector<Scenario> scenarios;
   for (const Map& m : maps) scenarios.push_back(m.scenario);
@@ -350,7 +350,7 @@ int report_capacity(const Options& o, const Plan& plan, const fs::path& out, con
 // The agreement report (report.md, CSVs, plots), the controller's gain table, and the headline on stdout.
 // Returns 3 when a figure fails.
 int report_agreement(const Options& o, Plan& plan, const fs::path& out, const std::string& command, int jobs) {
-  const std::vector<Map>& maps = plan.maps;
+  const std::vector<rl::RlMap>& maps = plan.maps;
   const std::vector<RouteTable>& tables = plan.tables;
   std::vector<Job>& work = plan.work;
   std::vector<Condition>& conditions = plan.conditions;
@@ -362,7 +362,7 @@ int report_agreement(const Options& o, Plan& plan, const fs::path& out, const st
   size_t k = 0;
   for (size_t c = 0; c < conditions.size(); ++c) {
     Condition& cond = conditions[c];
-    const Map& map = maps[condition_map[c]];
+    const rl::RlMap& map = maps[condition_map[c]];
     ConditionReport rep{cond.map, cond.demand_vph, {}, {}, {}};
     for (int e = 0; e < o.episodes; ++e, ++k) {
       cond.trips.push_back(work[k].trips);

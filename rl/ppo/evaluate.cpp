@@ -55,7 +55,7 @@ void count_actions(const Env& env, const std::vector<int32_t>& actions, std::arr
 
 long long Evaluation::decisions() const { return std::accumulate(action_counts.begin(), action_counts.end(), 0LL); }
 
-Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& base, double demand_vph, int episodes,
+Evaluation evaluate(const RlMap& map, const RouteTable& routes, const EnvConfig& base, double demand_vph, int episodes,
                     const PolicyRef& policy, const MeterRef& meter, const AvRuleSpec* rule_spec, EpisodeSplit split,
                     const FcdRequest& fcd) {
   EnvConfig cfg = base;
@@ -150,7 +150,7 @@ void check_policy_fits_env(const nn::ModelConfig& m, const std::string& path) {
                      " and " + std::to_string(kActions));
 }
 
-EpisodeSummary run_uncontrolled(const Map& map, const RouteTable& routes, const EnvConfig& base, const EpisodeId& id) {
+EpisodeSummary run_uncontrolled(const RlMap& map, const RouteTable& routes, const EnvConfig& base, const EpisodeId& id) {
   EnvConfig cfg = base;
   cfg.control_avs = false;
   Env env(map, routes, cfg);

@@ -49,7 +49,7 @@ struct Evaluation {
 // rule: a hand-written AV rule (rl/av_rules.hpp) drives the activated AVs instead of a policy (policy.model null).
 // split Train: the first `episodes` training episodes of this input rate (one of the map's levels)
 // instead of the evaluation episodes, for choosing a controller's parameters without touching those.
-Evaluation evaluate(const Map& map, const RouteTable& routes, const EnvConfig& cfg, double demand_vph, int episodes,
+Evaluation evaluate(const RlMap& map, const RouteTable& routes, const EnvConfig& cfg, double demand_vph, int episodes,
                     const PolicyRef& policy, const MeterRef& meter = {}, const AvRuleSpec* rule = nullptr,
                     EpisodeSplit split = EpisodeSplit::Eval, const FcdRequest& fcd = {});
 
@@ -59,6 +59,6 @@ void check_policy_fits_env(const nn::ModelConfig& model, const std::string& path
 
 // One episode without control (no AV activated): what doing nothing achieves on it, the reference of
 // the trainer's collapse guard.
-EpisodeSummary run_uncontrolled(const Map& map, const RouteTable& routes, const EnvConfig& cfg, const EpisodeId& id);
+EpisodeSummary run_uncontrolled(const RlMap& map, const RouteTable& routes, const EnvConfig& cfg, const EpisodeId& id);
 
 }  // namespace fastsim::rl

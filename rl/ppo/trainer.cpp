@@ -68,7 +68,7 @@ void ReturnStats::add(const std::vector<double>& x) {
   count = total;
 }
 
-Trainer::Trainer(const Map& map, const RouteTable& routes, TrainConfig cfg, std::string out_dir, bool resume)
+Trainer::Trainer(const RlMap& map, const RouteTable& routes, TrainConfig cfg, std::string out_dir, bool resume)
     : map_(map),
       routes_(routes),
       cfg_(validated(std::move(cfg))),

@@ -34,7 +34,7 @@ enum class RunOutcome { Done, Stopped, Collapsed };
 class Trainer {
  public:
   // A new run in out_dir (created), or with resume = true the run found there (run.json, checkpoint.bin).
-  Trainer(const Map& map, const RouteTable& routes, TrainConfig cfg, std::string out_dir, bool resume);
+  Trainer(const RlMap& map, const RouteTable& routes, TrainConfig cfg, std::string out_dir, bool resume);
 
   // Trains up to cfg.iterations; progress is called after every iteration. A set stop flag ends the
   // run after the current iteration (Stopped). Collapsed: the collapse guard stopped the run;
@@ -81,7 +81,7 @@ class Trainer {
   // After the collapse guard fired: which policy (if any) policy.bin gets, said in collapse_message_.
   void finish_collapsed();
 
-  const Map& map_;
+  const RlMap& map_;
   const RouteTable& routes_;
   TrainConfig cfg_;
   std::string out_dir_;

@@ -11,6 +11,7 @@
 
 #include "sim/common/error.hpp"
 #include "sim/net/net_reader.hpp"
+#include "sim/net/scenario_fields.hpp"
 
 #ifndef FASTSIM_DEFAULT_MAPS_DIR
 #define FASTSIM_DEFAULT_MAPS_DIR "maps"
@@ -20,31 +21,6 @@ namespace fastsim {
 namespace {
 
 using nlohmann::json;
-
-struct Fields {
-  std::string path;
-  [[noreturn]] void fail(const std::string& what) const { throw InputError(path + ": " + what); }
-
-  const json& need(const json& obj, const char* key, const std::string& ctx) const {
-    if (!obj.is_object() || !obj.contains(key)) fail(ctx + ": missing field '" + key + "'");
-    return obj.at(key);
-  }
-  double num(const json& obj, const char* key, const std::string& ctx) const {
-    const json& v = need(obj, key, ctx);
-    if (!v.is_number() || !std::isfinite(v.get<double>())) fail(ctx + ": field '" + key + "' must be a number");
-    return v.get<double>();
-  }
-  std::string str(const json& obj, const char* key, const std::string& ctx) const {
-    const json& v = need(obj, key, ctx);
-    if (!v.is_string()) fail(ctx + ": field '" + key + "' must be a string");
-    return v.get<std::string>();
-  }
-  int edge(const Network& net, const std::string& id, const std::string& ctx) const {
-    const int e = net.edge_index(id);
-    if (e < 0 || net.edges[e].internal) fail(ctx + ": unknown edge '" + id + "'");
-    return e;
-  }
-};
 
 bool edges_connected(const Network& net, int from, int to) {
   for (int lane : net.edges[from].lanes)
@@ -62,25 +38,31 @@ int Scenario::entry_of_route(int route) const {
 // The checks of read_scenario on parsed JSON.
 Scenario scenario_from_json(const json& j, const std::string& path, const Network& net);
 
-Scenario read_scenario(const std::string& path, const Network& net) {
-  std::ifstream in(path);
-  if (!in) throw InputError(path + ": cannot open scenario file");
-  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  return parse_scenario(text, path, net);
-}
-
-Scenario parse_scenario(const std::string& text, const std::string& source, const Network& net) {
-  json j;
+json parse_scenario_json(const std::string& text, const std::string& source) {
   try {
-    j = json::parse(text);
+    return json::parse(text);
   } catch (const json::exception& e) {  // parse_error, or out_of_range for a number beyond double
     throw InputError(source + ": malformed JSON: " + e.what());
   }
-  return scenario_from_json(j, source, net);
+}
+
+json read_scenario_json(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot open scenario file");
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  return parse_scenario_json(text, path);
+}
+
+Scenario read_scenario(const std::string& path, const Network& net) {
+  return scenario_from_json(read_scenario_json(path), path, net);
+}
+
+Scenario parse_scenario(const std::string& text, const std::string& source, const Network& net) {
+  return scenario_from_json(parse_scenario_json(text, source), source, net);
 }
 
 Scenario scenario_from_json(const json& j, const std::string& path, const Network& net) {
-  Fields f{path};
+  ScenarioFields f{path};
   Scenario sc;
   sc.source_file = path;
   sc.name = f.str(j, "map", "scenario");
@@ -120,28 +102,6 @@ Scenario scenario_from_json(const json& j, const std::string& path, const Networ
     if (!d.is_number() || d.get<double>() <= 0) f.fail("'demand_vph' entries must be positive numbers");
     sc.demand_levels_vph.push_back(d.get<double>());
   }
-  const json& box = f.need(j, "normalisation_box", "scenario");
-  sc.box_min_x = f.num(box, "x_min", "normalisation_box");
-  sc.box_min_y = f.num(box, "y_min", "normalisation_box");
-  sc.box_max_x = f.num(box, "x_max", "normalisation_box");
-  sc.box_max_y = f.num(box, "y_max", "normalisation_box");
-  if (sc.box_max_x <= sc.box_min_x || sc.box_max_y <= sc.box_min_y) f.fail("normalisation_box is empty");
-  const json& zones = f.need(j, "activation_zones", "scenario");
-  if (!zones.is_array()) f.fail("'activation_zones' must be an array");
-  for (size_t i = 0; i < zones.size(); ++i) {
-    const std::string ctx = "activation zone " + std::to_string(i);
-    ActivationZone z;
-    z.edge = f.edge(net, f.str(zones[i], "edge", ctx), ctx);
-    const double len = net.lanes[net.edges[z.edge].lanes.front()].length_m;
-    z.from_m = zones[i].contains("from_m") ? f.num(zones[i], "from_m", ctx) : 0.0;
-    z.to_m = zones[i].contains("to_m") ? f.num(zones[i], "to_m", ctx) : len;
-    if (z.from_m < 0 || z.to_m <= z.from_m) f.fail(ctx + ": need 0 <= from_m < to_m");
-    sc.activation_zones.push_back(z);
-  }
-  const double c = f.num(j, "max_vehicles_C", "scenario"), n = f.num(j, "max_avs_N", "scenario");
-  if (c < 1 || n < 1 || c != std::floor(c) || n != std::floor(n)) f.fail("C and N must be positive integers");
-  sc.max_vehicles_C = static_cast<int>(c);
-  sc.max_avs_N = static_cast<int>(n);
   if (j.contains("bottlenecks")) {
     const json& bns = j.at("bottlenecks");
     if (!bns.is_array()) f.fail("'bottlenecks' must be an array");
@@ -204,19 +164,13 @@ Map load_map(const std::string& name, const std::string& dir) {
     throw InputError("unknown map '" + name + "' (no " + scenario_file.string() +
                      "); available: " + (known.empty() ? "none in " + dir : known));
   }
-  std::ifstream in(scenario_file);
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {  // parse_error, or out_of_range (1e999)
-    throw InputError(scenario_file.string() + ": malformed JSON: " + e.what());
-  }
+  const json j = read_scenario_json(scenario_file.string());
   if (!j.is_object() || !j.contains("net_file") || !j["net_file"].is_string())
     throw InputError(scenario_file.string() + ": missing string field 'net_file'");
   Map m;
   m.net_file = (folder / j["net_file"].get<std::string>()).string();
   m.net = read_net_xml(m.net_file);
-  m.scenario = read_scenario(scenario_file.string(), m.net);
+  m.scenario = scenario_from_json(j, scenario_file.string(), m.net);
   return m;
 }
 

@@ -1,5 +1,6 @@
-// A map's scenario file (maps/<name>/scenario.json): routes with their demand shares, the input rates
-// of the experiments, the normalisation box, activation zones and the RL sizes C and N.
+// A map's scenario file (maps/<name>/scenario.json), the simulator's part of it: routes with their demand
+// shares, the input rates of the experiments, the bottlenecks measured and the meter's site. The same
+// file's RL part (activation zones, the sizes C and N, the normalisation box) is read by rl/rl_scenario.hpp.
 #pragma once
 #include <string>
 #include <vector>
@@ -13,11 +14,6 @@ struct Route {
   std::string group;       // metric group, e.g. "freeway" or "ramp"
   std::vector<int> edges;  // normal edges, first = entry, last = exit
   double share = 0.0;      // fraction of the total input flow
-};
-
-struct ActivationZone {
-  int edge = -1;
-  double from_m = 0.0, to_m = 0.0;  // along the edge's lanes
 };
 
 // A bottleneck whose discharge is measured (validation/): a counter across every lane of `detector_edge`
@@ -45,10 +41,6 @@ struct Scenario {
   std::vector<Route> routes;
   std::vector<int> entry_edges;           // distinct first edges of the routes
   std::vector<double> demand_levels_vph;  // the input rates of §3
-  double box_min_x = 0, box_min_y = 0, box_max_x = 1, box_max_y = 1;
-  std::vector<ActivationZone> activation_zones;
-  int max_vehicles_C = 0;
-  int max_avs_N = 0;
   std::vector<Bottleneck> bottlenecks;  // optional; validation needs at least one
   MeterSpec meter;                      // optional ("meter" in scenario.json)
   // false: drivers make no lane changes of their own (SUMO laneChangeMode 0, as Flow's bottleneck

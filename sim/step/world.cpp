@@ -38,7 +38,8 @@ World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig
   for (int k = 0; k < kNumVehicleKinds; ++k) cf[k] = car_follow_params(types[k], cfg.step_length_s);
   sg_decay = std::pow(0.5, cfg.step_length_s);
   sg_decay_equal = std::pow(0.8, cfg.step_length_s);
-  // Vehicles never overlap, so no lane holds more than length / (shortest vehicle) of them.
+  // Vehicles never overlap, so no lane holds more than length / (shortest vehicle) of them: the slots of
+  // the map's fullest state (a reused slot keeps its index, so the capacity changes no result).
   double min_length = types[0].length_m;
   for (const VehicleType& t : types) min_length = std::min(min_length, t.length_m);
   lane_vehicles.resize(net.lanes.size());
@@ -50,7 +51,7 @@ World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig
     lane_vehicles_next[l].reserve(cap_lane);
     total += cap_lane;
   }
-  capacity = std::max(sc.max_vehicles_C, static_cast<int>(total)) + 16;
+  capacity = static_cast<int>(total) + 16;
   each_vehicle_column([&](auto& col, auto start) { col.assign(capacity, start); });
   free_slots.reserve(capacity);
   scratch.reserve(capacity);

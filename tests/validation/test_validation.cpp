@@ -113,7 +113,7 @@ TEST_CASE("case specs round-trip, and SUMO's seed travels apart from the episode
 
 TEST_CASE("the fastsim side runs the episode exactly as fastsim-run does", "[scenario][validation]") {
   const auto& lm = test::loaded_map("lane_drop");
-  const Map& map = lm.map;
+  const rl::RlMap& map = lm.map;
   const RouteTable& routes = lm.routes;
   CaseSpec c;
   c.map = "lane_drop";
@@ -140,7 +140,7 @@ TEST_CASE("the fastsim side runs the episode exactly as fastsim-run does", "[sce
 TEST_CASE("figures: the same results agree with themselves, a throughput gap beyond 5 points fails",
           "[unit][validation]") {
   const auto& lm = test::loaded_map("lane_drop");
-  const Map& map = lm.map;
+  const rl::RlMap& map = lm.map;
   const RouteTable& routes = lm.routes;
   Condition cond{"lane_drop", 3000, 600, 1.0, {}, {}, {}};
   EpisodeSetConfig set;
