@@ -1,35 +1,36 @@
 # Catch2 unit / property / scenario tests (tags: [unit] [property] [scenario] [cli]) and CLI tests on
-# the built binaries. Benchmarks are not tests.
+# the built binaries. Benchmarks are not tests. The folders mirror the source tree (sim/<room>/, rl/nn/,
+# rl/ppo/, control/, validation/).
 find_package(Catch2 2 REQUIRED)
 include(Catch)
 
 add_executable(fastsim_tests
   main.cpp
   test_helpers.cpp
-  sim/test_idm.cpp
-  sim/test_net_reader.cpp
-  sim/test_lane_change.cpp
-  sim/test_lane_change_prepass.cpp
-  sim/test_zipper.cpp
-  sim/test_signals.cpp
+  sim/models/test_idm.cpp
+  sim/models/test_krauss.cpp
+  sim/net/test_net_reader.cpp
+  sim/step/test_insertion.cpp
+  sim/step/test_world.cpp
+  sim/step/test_invariants.cpp
+  sim/junctions/test_zipper.cpp
+  sim/junctions/test_signals.cpp
+  sim/junctions/test_priority.cpp
+  sim/junctions/test_junction_cases.cpp
+  sim/lane_change/test_lane_change.cpp
+  sim/lane_change/test_lane_change_prepass.cpp
+  sim/traffic/test_episodes.cpp
   control/test_alinea.cpp
-  sim/test_insertion.cpp
-  sim/test_world.cpp
-  sim/test_invariants.cpp
-  sim/test_episodes.cpp
-  sim/test_krauss.cpp
-  sim/test_priority.cpp
-  sim/test_junction_cases.cpp
   rl/test_activation_slots.cpp
   rl/test_env.cpp
   rl/test_no_alloc.cpp
   rl/test_rl_scenario.cpp
-  nn/nn_test_helpers.cpp
-  nn/test_layers.cpp
-  nn/test_actor_critic.cpp
-  nn/test_checkpoint.cpp
-  ppo/test_trainer.cpp
-  ppo/test_advantages.cpp
+  rl/nn/nn_test_helpers.cpp
+  rl/nn/test_layers.cpp
+  rl/nn/test_actor_critic.cpp
+  rl/nn/test_checkpoint.cpp
+  rl/ppo/test_trainer.cpp
+  rl/ppo/test_advantages.cpp
   validation/test_validation.cpp
 )
 target_link_libraries(fastsim_tests PRIVATE fastsim_ppo fastsim_validation Catch2::Catch2)

@@ -1,5 +1,5 @@
 // Random samples for the network tests.
-#include "tests/nn/nn_test_helpers.hpp"
+#include "tests/rl/nn/nn_test_helpers.hpp"
 
 namespace fastsim::nn::test {
 

@@ -3,7 +3,7 @@
 
 #include "rl/nn/layers.hpp"
 #include "sim/common/rng.hpp"
-#include "tests/nn/nn_test_helpers.hpp"
+#include "tests/rl/nn/nn_test_helpers.hpp"
 
 using namespace fastsim;
 using namespace fastsim::nn;

@@ -8,7 +8,7 @@
 #include "rl/nn/adam.hpp"
 #include "rl/nn/batch_grad.hpp"
 #include "rl/nn/ppo_loss.hpp"
-#include "tests/nn/nn_test_helpers.hpp"
+#include "tests/rl/nn/nn_test_helpers.hpp"
 
 using namespace fastsim;
 using namespace fastsim::nn;
