@@ -20,6 +20,8 @@ add_library(fastsim_ppo
   ppo/train_log.cpp
   ppo/advantages.cpp
   ppo/trainer.cpp
+  ppo/trainer_files.cpp
+  ppo/trainer_rollout.cpp
   ppo/trainer_selection.cpp
   ppo/evaluate.cpp
   ppo/loaded_policy.cpp

@@ -45,4 +45,22 @@ void normalize_advantages(std::vector<double>& adv, const std::vector<int>& num_
     if (num_avs[i] > 0) adv[i] = (adv[i] - mean) / sd;
 }
 
+double explained_variance(const std::vector<double>& ret, const std::vector<double>& value) {
+  const size_t n = ret.size();
+  if (n == 0) return 0.0;
+  double mr = 0.0, md = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    mr += ret[i];
+    md += ret[i] - value[i];
+  }
+  mr /= n;
+  md /= n;
+  double vr = 0.0, vd = 0.0;
+  for (size_t i = 0; i < n; ++i) {
+    vr += (ret[i] - mr) * (ret[i] - mr);
+    vd += (ret[i] - value[i] - md) * (ret[i] - value[i] - md);
+  }
+  return vr > 0 ? 1.0 - vd / vr : 0.0;
+}
+
 }  // namespace fastsim::rl

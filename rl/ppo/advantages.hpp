@@ -26,4 +26,8 @@ void compute_gae(const RolloutColumns& r, double gamma, double lambda, std::vect
 // to std 1 over those decisions only; the others are left as they are (they carry no policy loss).
 void normalize_advantages(std::vector<double>& advantage, const std::vector<int>& num_avs);
 
+// How much of the returns' variance the values explained: 1 - Var(return - value) / Var(return) (1: all,
+// 0: no better than the mean); 0 when the returns do not vary.
+double explained_variance(const std::vector<double>& returns, const std::vector<double>& values);
+
 }  // namespace fastsim::rl

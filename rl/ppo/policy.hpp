@@ -6,6 +6,7 @@
 #include "rl/env_config.hpp"
 #include "rl/nn/actor_critic.hpp"
 #include "rl/nn/categorical.hpp"
+#include "rl/observation.hpp"
 #include "sim/common/rng.hpp"
 
 namespace fastsim::rl {

@@ -1,4 +1,5 @@
-// PPO training loop.
+// PPO training loop: the run, its iterations and the update (the rollout in trainer_rollout.cpp, the
+// checkpoints and logs in trainer_files.cpp, the student selection in trainer_selection.cpp).
 #include "rl/ppo/trainer.hpp"
 
 #include <algorithm>
@@ -20,12 +21,12 @@
 #include "sim/common/atomic_file.hpp"
 #include "sim/common/error.hpp"
 #include "sim/common/rng_streams.hpp"
+#include "sim/common/wall_clock.hpp"
 
 namespace fastsim::rl {
 namespace {
 
-using Clock = std::chrono::steady_clock;
-double seconds_since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+using Clock = WallClock;
 
 // The head's weights start at this fraction of their Xavier scale (so that the prior sets the first
 // policy); the value head too, so that the first values are near 0 in normalised units instead of
@@ -34,23 +35,6 @@ constexpr double kOutputInitScale = 0.01;
 // A minibatch whose per-AV KL from the rollout policy exceeds this multiple of the target stops the
 // iteration's updates (as Stable-Baselines3 does).
 constexpr double kKlStopFactor = 1.5;
-
-template <class V>
-void copy_into(V& dst, size_t at, const typename V::value_type* src, size_t n) {
-  std::copy(src, src + n, dst.begin() + static_cast<long>(at * n));
-}
-
-nlohmann::json rng_json(const Rng& r) {
-  uint64_t s[4];
-  r.get_state(s);
-  return nlohmann::json::array({s[0], s[1], s[2], s[3]});
-}
-
-void rng_from_json(Rng& r, const nlohmann::json& j) {
-  uint64_t s[4];
-  for (int i = 0; i < 4; ++i) s[i] = json_integer<uint64_t>(j.at(i), "random generator state");
-  r.set_state(s);
-}
 
 }  // namespace
 
@@ -146,132 +130,6 @@ nn::SampleView Trainer::stored(int i) const {
           s_action_mask_.data() + i * N * kActions,
           static_cast<int>(C),
           static_cast<int>(N)};
-}
-
-void Trainer::rollout(IterationLog& log) {
-  const int B = cfg_.envs, T = cfg_.steps, C = venv_.C(), N = venv_.N();
-  std::vector<float> rewards(B);
-  std::vector<uint8_t> trunc(B);
-  std::vector<int32_t> actions(static_cast<size_t>(B) * N);
-  std::vector<nn::SampleCache<float>> caches(B);
-  std::vector<double> step_flops(B, 0.0);
-  std::vector<EpisodeId> running(B), finished;
-  // The critic predicts normalised returns; GAE works in the returns' own units.
-  const double v_shift = cfg_.value_norm ? returns_.mean : 0.0, v_scale = cfg_.value_norm ? returns_.std() : 1.0;
-  double reward_sum = 0.0, throughput_sum = 0.0;
-  const bool teaching = this->teaching(), teacher_drives = this->teacher_drives();
-  log.teacher = teaching;
-  int with_avs = 0;
-  long long av_decisions = 0, tokens = 0;
-  std::array<long long, kActions> counts{};
-  const auto rollout_t0 = Clock::now();
-  for (int t = 0; t < T; ++t) {
-    auto t0 = Clock::now();
-#pragma omp parallel for schedule(static)
-    for (int b = 0; b < B; ++b) {
-      const int i = t * B + b;
-      const ObsView o = obs_.view().at(b);
-      copy_into(s_state_mask_, i, o.state_mask, C);
-      copy_into(s_features_, i, o.features, static_cast<size_t>(C) * kFeatures);
-      copy_into(s_av_mask_, i, o.av_mask, N);
-      copy_into(s_av_row_, i, o.av_row, N);
-      copy_into(s_obs_mask_, i, o.obs_mask, static_cast<size_t>(N) * C);
-      copy_into(s_action_mask_, i, o.action_mask, static_cast<size_t>(N) * kActions);
-      Decision d = act(model_, params_.data(), stored(i), caches[b], &policy_rngs_[b], &actions[b * N],
-                       &s_logp_av_[static_cast<size_t>(i) * N]);
-      int32_t* label = &s_actions_[static_cast<size_t>(i) * N];
-      std::copy(&actions[b * N], &actions[b * N] + N, label);
-      if (teaching) {  // the rule labels (and drives, or the student does); the policy's probabilities of the labels
-        teachers_[b]->act(venv_.env(b), label);
-        if (teacher_drives) std::copy(label, label + N, &actions[b * N]);
-        d.logp = log_prob(caches[b], stored(i), label, &s_logp_av_[static_cast<size_t>(i) * N]);
-      }
-      s_logp_[i] = d.logp;
-      s_value_[i] = v_shift + v_scale * d.value;
-      s_num_avs_[i] = d.num_avs;
-      s_num_tokens_[i] = static_cast<int>(caches[b].token_row.size());
-      step_flops[b] = model_.forward_flops(caches[b]);
-    }
-    log.timing.act_s += seconds_since(t0);
-    t0 = Clock::now();
-    for (int b = 0; b < B; ++b) running[b] = venv_.env(b).episode();
-    const BatchView fin = final_obs_.view();
-    venv_.step(actions.data(), rewards.data(), trunc.data(), obs_.view(), &fin);
-    log.timing.sim_s += seconds_since(t0);
-    t0 = Clock::now();
-#pragma omp parallel for schedule(static)
-    for (int b = 0; b < B; ++b) {
-      const int i = t * B + b;
-      s_reward_[i] = rewards[b];
-      s_trunc_[i] = trunc[b];
-      s_final_value_[i] = 0.0;
-      if (trunc[b] && teaching) teachers_[b]->reset();
-      if (trunc[b]) {
-        model_.forward(params_.data(), sample_view(fin.at(b), C, N), caches[b]);
-        s_final_value_[i] = v_shift + v_scale * caches[b].value;
-      }
-    }
-    log.timing.act_s += seconds_since(t0);
-    for (int b = 0; b < B; ++b) {
-      const int i = t * B + b;
-      reward_sum += rewards[b];
-      with_avs += s_num_avs_[i] > 0;
-      av_decisions += s_num_avs_[i];
-      tokens += s_num_tokens_[i];
-      log.timing.forward_flops += step_flops[b];
-      for (int k = 0; k < N; ++k)  // the actions that drove
-        if (actions[b * N + k] >= 0) ++counts[actions[b * N + k]];
-      if (trunc[b] && venv_.env(b).last_episode().valid) {
-        throughput_sum += venv_.env(b).last_episode().throughput_pct;
-        ++log.episodes_finished;
-        finished.push_back(running[b]);
-      }
-    }
-  }
-  // Bootstrap from the state after the last step; GAE per environment, cut at truncations (which
-  // bootstrap from the final state of their episode instead).
-  std::vector<double> boot(B);
-  const auto boot_t0 = Clock::now();
-#pragma omp parallel for schedule(static)
-  for (int b = 0; b < B; ++b) {
-    model_.forward(params_.data(), sample_view(obs_.view().at(b), C, N), caches[b]);
-    boot[b] = v_shift + v_scale * caches[b].value;
-  }
-  log.timing.act_s += seconds_since(boot_t0);
-  compute_gae({B, T, &s_reward_, &s_value_, &s_trunc_, &s_final_value_, &boot}, cfg_.gamma, cfg_.lambda, s_adv_,
-              s_ret_);
-  // How much of the returns' variance the rollout's values explained (1: all, 0: no better than the mean).
-  {
-    double mr = 0.0, md = 0.0;
-    for (int i = 0; i < B * T; ++i) {
-      mr += s_ret_[i];
-      md += s_ret_[i] - s_value_[i];
-    }
-    mr /= B * T;
-    md /= B * T;
-    double vr = 0.0, vd = 0.0;
-    for (int i = 0; i < B * T; ++i) {
-      vr += (s_ret_[i] - mr) * (s_ret_[i] - mr);
-      vd += (s_ret_[i] - s_value_[i] - md) * (s_ret_[i] - s_value_[i] - md);
-    }
-    log.explained_variance = vr > 0 ? 1.0 - vd / vr : 0.0;
-  }
-  if (cfg_.value_norm) returns_.add(s_ret_);
-  normalize_advantages(s_adv_, s_num_avs_);
-  log.mean_reward = reward_sum / (B * T);
-  log.episode_throughput_pct = log.episodes_finished > 0 ? throughput_sum / log.episodes_finished : -1.0;
-  log.decisions_with_avs = static_cast<double>(with_avs) / (B * T);
-  log.avs_per_decision = static_cast<double>(av_decisions) / (B * T);
-  log.vehicles_per_decision = static_cast<double>(tokens) / (B * T);
-  for (int a = 0; a < kActions; ++a)
-    log.action_share[a] = av_decisions > 0 ? static_cast<double>(counts[a]) / av_decisions : 0.0;
-  env_steps_ += static_cast<long long>(B) * T;
-  episodes_total_ += log.episodes_finished;
-  log.episodes_total = episodes_total_;
-  log.timing.rollout_s = seconds_since(rollout_t0);
-  const auto nc_t0 = Clock::now();
-  if (cfg_.collapse.on) uncontrolled_reference(finished, log);
-  log.timing.nc_reference_s = seconds_since(nc_t0);
 }
 
 void Trainer::uncontrolled_reference(const std::vector<EpisodeId>& finished, IterationLog& log) const {
@@ -445,99 +303,5 @@ RunOutcome Trainer::run(const std::function<void(const IterationLog&)>& progress
   save_policy(params_.data(), params_.size(), iteration_);
   return RunOutcome::Done;
 }
-
-void Trainer::write_csv() const {
-  AtomicFile f(out_dir_ + "/train.csv");
-  f.stream() << kTrainCsvHeader << "\n";
-  for (const std::string& r : csv_rows_) f.stream() << r << "\n";
-  f.commit();
-}
-
-void Trainer::save_checkpoint(const std::string& path) const {
-  for (int b = 0; b < cfg_.envs; ++b)
-    if (venv_.env(b).world().time_s != 0.0)
-      throw InvariantError("checkpoint taken while an episode is running (steps x checkpoint_every misaligned)");
-  nn::Checkpoint c;
-  c.model = cfg_.model;
-  c.tensors = model_.layout().tensors();
-  c.params.assign(params_.begin(), params_.end());
-  c.adam = adam_;
-  nlohmann::json state;
-  state["run"] = to_json(cfg_);
-  state["iteration"] = iteration_;
-  state["env_steps"] = env_steps_;
-  state["wall_s"] = wall_before_s_;
-  state["csv_rows"] = csv_rows_;
-  state["shuffle_rng"] = rng_json(shuffle_rng_);
-  state["return_stats"] = {returns_.mean, returns_.var, returns_.count};
-  state["episodes_total"] = episodes_total_;
-  state["collapse"] = {{"bad_rounds", bad_rounds_}, {"good_iteration", good_iteration_}};
-  state["student_selection"] = {
-      {"best_iteration", best_student_iteration_}, {"best_gain_pts", best_student_gain_pts_}, {"rows", selection_rows_}};
-  nlohmann::json envs = nlohmann::json::array();
-  for (int b = 0; b < cfg_.envs; ++b)
-    envs.push_back({{"cursor", venv_.env(b).episode_cursor()}, {"rng", rng_json(policy_rngs_[b])}});
-  state["envs"] = envs;
-  const std::string text = state.dump();
-  c.extra.assign(text.begin(), text.end());
-  nn::save_checkpoint(path, c);
-}
-
-void Trainer::load_checkpoint() {
-  const std::string path = checkpoint_path();
-  const nn::Checkpoint c = nn::load_checkpoint(path);
-  nn::check_matches(c, path, cfg_.model, model_.layout());
-  nlohmann::json state;
-  try {
-    state = nlohmann::json::parse(std::string(c.extra.begin(), c.extra.end()));
-    const TrainConfig saved = train_config_from_json(state.at("run"), path);
-    if (saved.envs != cfg_.envs || saved.steps != cfg_.steps || saved.seed != cfg_.seed || saved.map != cfg_.map)
-      throw InputError(path + ": the checkpoint belongs to a run with other envs / steps / seed / map");
-    params_.assign(c.params.begin(), c.params.end());
-    adam_ = c.adam;
-    iteration_ = json_integer<int>(state.at("iteration"), path + ": iteration");
-    env_steps_ = json_integer<long long>(state.at("env_steps"), path + ": env_steps");
-    wall_before_s_ = state.at("wall_s").get<double>();
-    csv_rows_ = state.at("csv_rows").get<std::vector<std::string>>();
-    rng_from_json(shuffle_rng_, state.at("shuffle_rng"));
-    const auto& rs = state.at("return_stats");
-    returns_ = {rs.at(0).get<double>(), rs.at(1).get<double>(), rs.at(2).get<double>()};
-    episodes_total_ = json_integer<long long>(state.at("episodes_total"), path + ": episodes_total");
-    bad_rounds_ = json_integer<int>(state.at("collapse").at("bad_rounds"), path + ": bad_rounds");
-    good_iteration_ = json_integer<int>(state.at("collapse").at("good_iteration"), path + ": good_iteration");
-    if (state.contains("student_selection")) {  // checkpoints from before the selection have none
-      const auto& sel = state.at("student_selection");
-      best_student_iteration_ = json_integer<int>(sel.at("best_iteration"), path + ": best_iteration");
-      best_student_gain_pts_ = sel.at("best_gain_pts").get<double>();
-      selection_rows_ = sel.at("rows").get<std::vector<std::string>>();
-    }
-    const auto& envs = state.at("envs");
-    if (static_cast<int>(envs.size()) != cfg_.envs) throw InputError(path + ": environment count mismatch");
-    for (int b = 0; b < cfg_.envs; ++b) {
-      // The checkpoint was taken right after every env started its next episode: start it again.
-      venv_.env(b).set_episode_cursor(json_integer<int>(envs[b].at("cursor"), path + ": cursor") - 1);
-      venv_.env(b).reset_next();
-      rng_from_json(policy_rngs_[b], envs[b].at("rng"));
-    }
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError(path + ": malformed trainer state: " + e.what());
-  }
-  if (adam_.m.size() != params_.size()) throw InputError(path + ": checkpoint has no optimiser state");
-}
-
-void Trainer::save_params(const std::string& path, const float* params, size_t n, int iteration) const {
-  nn::Checkpoint c;
-  c.model = cfg_.model;
-  c.tensors = model_.layout().tensors();
-  c.params.assign(params, params + n);
-  nlohmann::json info;
-  info["run"] = to_json(cfg_);
-  info["iteration"] = iteration;
-  info["return_stats"] = {returns_.mean, returns_.var, returns_.count};
-  const std::string text = info.dump();
-  c.extra.assign(text.begin(), text.end());
-  nn::save_checkpoint(path, c);
-}
-
 
 }  // namespace fastsim::rl

@@ -3,6 +3,7 @@
 // thread count. Outputs in the run directory: run.json, train.csv, checkpoint.bin (taken where every
 // episode has just ended, so that a resumed run continues exactly), policy.bin.
 #pragma once
+#include <array>
 #include <atomic>
 #include <cmath>
 #include <functional>
@@ -62,7 +63,27 @@ class Trainer {
   bool teaching() const { return !teachers_.empty() && iteration_ < cfg_.teacher.total(); }
   bool teacher_drives() const { return !teachers_.empty() && iteration_ < cfg_.teacher.iterations; }
   IterationLog iterate();
+  // One rollout's buffers and counts (trainer_rollout.cpp).
+  struct RolloutState {
+    RolloutState(int B, int N, double v_shift, double v_scale, bool teaching, bool teacher_drives);
+    std::vector<float> rewards;
+    std::vector<uint8_t> trunc;
+    std::vector<int32_t> actions;  // [B x N] the actions that drive this step
+    std::vector<nn::SampleCache<float>> caches;
+    std::vector<double> step_flops;
+    std::vector<EpisodeId> running, finished;
+    double v_shift, v_scale;  // the critic's normalised values to returns' units
+    bool teaching, teacher_drives;
+    double reward_sum = 0.0, throughput_sum = 0.0;
+    int with_avs = 0;
+    long long av_decisions = 0, tokens = 0;
+    std::array<long long, kActions> counts{};
+  };
   void rollout(IterationLog& log);
+  void act_step(int t, RolloutState& r, IterationLog& log);
+  void simulate_step(int t, RolloutState& r, IterationLog& log);
+  void tally_step(int t, RolloutState& r, IterationLog& log);
+  void finish_rollout(RolloutState& r, IterationLog& log);
   void update(IterationLog& log);
   void init_policy_prior();
   void uncontrolled_reference(const std::vector<EpisodeId>& finished, IterationLog& log) const;

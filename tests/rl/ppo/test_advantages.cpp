@@ -62,3 +62,14 @@ TEST_CASE("advantage normalisation: mean 0, std 1 over activated-AV decisions on
   normalize_advantages(none, {0, 0});
   CHECK(none == std::vector<double>{5, 6});
 }
+
+TEST_CASE("explained variance on hand values", "[unit][ppo]") {
+  const std::vector<double> ret{1, 2, 3};
+  CHECK(explained_variance(ret, {1, 2, 3}) == Approx(1.0));  // every return predicted
+  CHECK(explained_variance(ret, {2, 2, 2}) == Approx(0.0));  // the mean: nothing explained
+  // Errors {0, 0, 1}: their variance 2/9 * 3 = 2/3 against the returns' 2.
+  CHECK(explained_variance(ret, {1, 2, 2}) == Approx(2.0 / 3.0));
+  CHECK(explained_variance(ret, {3, 2, 1}) == Approx(1.0 - 8.0 / 2.0));  // worse than the mean: negative
+  CHECK(explained_variance({5, 5}, {1, 9}) == 0.0);                      // returns that do not vary
+  CHECK(explained_variance({}, {}) == 0.0);
+}

@@ -1,0 +1,157 @@
+// The rollout of a PPO iteration: B environments x T decisions, each sample's observation, actions,
+// log-probabilities and value stored; then GAE and the advantages' normalisation.
+#include <algorithm>
+
+#include "rl/ppo/advantages.hpp"
+#include "rl/ppo/policy.hpp"
+#include "rl/ppo/trainer.hpp"
+#include "sim/common/wall_clock.hpp"
+
+namespace fastsim::rl {
+namespace {
+
+template <class V>
+void copy_into(V& dst, size_t at, const typename V::value_type* src, size_t n) {
+  std::copy(src, src + n, dst.begin() + static_cast<long>(at * n));
+}
+
+}  // namespace
+
+Trainer::RolloutState::RolloutState(int B, int N, double shift, double scale, bool teach, bool teacher_drive)
+    : rewards(B),
+      trunc(B),
+      actions(static_cast<size_t>(B) * N),
+      caches(B),
+      step_flops(B, 0.0),
+      running(B),
+      v_shift(shift),
+      v_scale(scale),
+      teaching(teach),
+      teacher_drives(teacher_drive) {}
+
+void Trainer::rollout(IterationLog& log) {
+  // The critic predicts normalised returns; GAE works in the returns' own units.
+  RolloutState r(cfg_.envs, venv_.N(), cfg_.value_norm ? returns_.mean : 0.0, cfg_.value_norm ? returns_.std() : 1.0,
+                 teaching(), teacher_drives());
+  log.teacher = r.teaching;
+  const auto rollout_t0 = WallClock::now();
+  for (int t = 0; t < cfg_.steps; ++t) {
+    act_step(t, r, log);
+    simulate_step(t, r, log);
+    tally_step(t, r, log);
+  }
+  finish_rollout(r, log);
+  log.timing.rollout_s = seconds_since(rollout_t0);
+  const auto nc_t0 = WallClock::now();
+  if (cfg_.collapse.on) uncontrolled_reference(r.finished, log);
+  log.timing.nc_reference_s = seconds_since(nc_t0);
+}
+
+// Stores every environment's observation as sample t * B + b and acts on it (the policy samples; while
+// imitating, the teacher labels and maybe drives).
+void Trainer::act_step(int t, RolloutState& r, IterationLog& log) {
+  const int B = cfg_.envs, C = venv_.C(), N = venv_.N();
+  const auto t0 = WallClock::now();
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < B; ++b) {
+    const int i = t * B + b;
+    const ObsView o = obs_.view().at(b);
+    copy_into(s_state_mask_, i, o.state_mask, C);
+    copy_into(s_features_, i, o.features, static_cast<size_t>(C) * kFeatures);
+    copy_into(s_av_mask_, i, o.av_mask, N);
+    copy_into(s_av_row_, i, o.av_row, N);
+    copy_into(s_obs_mask_, i, o.obs_mask, static_cast<size_t>(N) * C);
+    copy_into(s_action_mask_, i, o.action_mask, static_cast<size_t>(N) * kActions);
+    int32_t* actions = &r.actions[static_cast<size_t>(b) * N];
+    Decision d = act(model_, params_.data(), stored(i), r.caches[b], &policy_rngs_[b], actions,
+                     &s_logp_av_[static_cast<size_t>(i) * N]);
+    int32_t* label = &s_actions_[static_cast<size_t>(i) * N];
+    std::copy(actions, actions + N, label);
+    if (r.teaching) {  // the rule labels (and drives, or the student does); the policy's probabilities of the labels
+      teachers_[b]->act(venv_.env(b), label);
+      if (r.teacher_drives) std::copy(label, label + N, actions);
+      d.logp = log_prob(r.caches[b], stored(i), label, &s_logp_av_[static_cast<size_t>(i) * N]);
+    }
+    s_logp_[i] = d.logp;
+    s_value_[i] = r.v_shift + r.v_scale * d.value;
+    s_num_avs_[i] = d.num_avs;
+    s_num_tokens_[i] = static_cast<int>(r.caches[b].token_row.size());
+    r.step_flops[b] = model_.forward_flops(r.caches[b]);
+  }
+  log.timing.act_s += seconds_since(t0);
+}
+
+// One decision interval of every environment; a truncated episode's final state is valued for GAE.
+void Trainer::simulate_step(int t, RolloutState& r, IterationLog& log) {
+  const int B = cfg_.envs, C = venv_.C(), N = venv_.N();
+  auto t0 = WallClock::now();
+  for (int b = 0; b < B; ++b) r.running[b] = venv_.env(b).episode();
+  const BatchView fin = final_obs_.view();
+  venv_.step(r.actions.data(), r.rewards.data(), r.trunc.data(), obs_.view(), &fin);
+  log.timing.sim_s += seconds_since(t0);
+  t0 = WallClock::now();
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < B; ++b) {
+    const int i = t * B + b;
+    s_reward_[i] = r.rewards[b];
+    s_trunc_[i] = r.trunc[b];
+    s_final_value_[i] = 0.0;
+    if (r.trunc[b] && r.teaching) teachers_[b]->reset();
+    if (r.trunc[b]) {
+      model_.forward(params_.data(), sample_view(fin.at(b), C, N), r.caches[b]);
+      s_final_value_[i] = r.v_shift + r.v_scale * r.caches[b].value;
+    }
+  }
+  log.timing.act_s += seconds_since(t0);
+}
+
+// The step's counts for the log, in environment order (the same sums at any thread count).
+void Trainer::tally_step(int t, RolloutState& r, IterationLog& log) {
+  const int B = cfg_.envs, N = venv_.N();
+  for (int b = 0; b < B; ++b) {
+    const int i = t * B + b;
+    r.reward_sum += r.rewards[b];
+    r.with_avs += s_num_avs_[i] > 0;
+    r.av_decisions += s_num_avs_[i];
+    r.tokens += s_num_tokens_[i];
+    log.timing.forward_flops += r.step_flops[b];
+    for (int k = 0; k < N; ++k)  // the actions that drove
+      if (r.actions[b * N + k] >= 0) ++r.counts[r.actions[b * N + k]];
+    if (r.trunc[b] && venv_.env(b).last_episode().valid) {
+      r.throughput_sum += venv_.env(b).last_episode().throughput_pct;
+      ++log.episodes_finished;
+      r.finished.push_back(r.running[b]);
+    }
+  }
+}
+
+// Bootstraps from the state after the last step; GAE per environment, cut at truncations (which
+// bootstrap from the final state of their episode instead); the rollout's figures in the log.
+void Trainer::finish_rollout(RolloutState& r, IterationLog& log) {
+  const int B = cfg_.envs, T = cfg_.steps, C = venv_.C(), N = venv_.N();
+  std::vector<double> boot(B);
+  const auto boot_t0 = WallClock::now();
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < B; ++b) {
+    model_.forward(params_.data(), sample_view(obs_.view().at(b), C, N), r.caches[b]);
+    boot[b] = r.v_shift + r.v_scale * r.caches[b].value;
+  }
+  log.timing.act_s += seconds_since(boot_t0);
+  compute_gae({B, T, &s_reward_, &s_value_, &s_trunc_, &s_final_value_, &boot}, cfg_.gamma, cfg_.lambda, s_adv_,
+              s_ret_);
+  log.explained_variance = explained_variance(s_ret_, s_value_);
+  if (cfg_.value_norm) returns_.add(s_ret_);
+  normalize_advantages(s_adv_, s_num_avs_);
+  log.mean_reward = r.reward_sum / (B * T);
+  log.episode_throughput_pct = log.episodes_finished > 0 ? r.throughput_sum / log.episodes_finished : -1.0;
+  log.decisions_with_avs = static_cast<double>(r.with_avs) / (B * T);
+  log.avs_per_decision = static_cast<double>(r.av_decisions) / (B * T);
+  log.vehicles_per_decision = static_cast<double>(r.tokens) / (B * T);
+  for (int a = 0; a < kActions; ++a)
+    log.action_share[a] = r.av_decisions > 0 ? static_cast<double>(r.counts[a]) / r.av_decisions : 0.0;
+  env_steps_ += static_cast<long long>(B) * T;
+  episodes_total_ += log.episodes_finished;
+  log.episodes_total = episodes_total_;
+}
+
+}  // namespace fastsim::rl
