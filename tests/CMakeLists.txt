@@ -16,6 +16,7 @@ add_executable(fastsim_tests
   sim/junctions/test_zipper.cpp
   sim/junctions/test_signals.cpp
   sim/junctions/test_priority.cpp
+  sim/junctions/test_priority_scenes.cpp
   sim/junctions/test_junction_cases.cpp
   sim/lane_change/test_lane_change.cpp
   sim/lane_change/test_lane_change_prepass.cpp
@@ -28,8 +29,10 @@ add_executable(fastsim_tests
   rl/nn/nn_test_helpers.cpp
   rl/nn/test_layers.cpp
   rl/nn/test_actor_critic.cpp
+  rl/nn/test_actor_critic_masks.cpp
   rl/nn/test_checkpoint.cpp
   rl/ppo/test_trainer.cpp
+  rl/ppo/test_trainer_teacher.cpp
   rl/ppo/test_advantages.cpp
   validation/test_validation.cpp
 )

@@ -6,7 +6,7 @@ add_library(fastsim_validation case.cpp capacity.cpp fastsim_side.cpp figures.cp
             child_processes.cpp gain_table.cpp)
 target_link_libraries(fastsim_validation PUBLIC fastsim_sim fastsim_control fastsim_ppo)
 
-add_executable(validate-against-sumo validate_against_sumo.cpp)
+add_executable(validate-against-sumo validate_against_sumo.cpp validate_options.cpp)
 target_compile_definitions(validate-against-sumo PRIVATE FASTSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(validate-against-sumo PRIVATE fastsim_validation CLI11::CLI11)
 if(SUMO_FOUND)

@@ -25,6 +25,7 @@
 #include "validation/gain_table.hpp"
 #include "validation/report.hpp"
 #include "validation/simulators.hpp"
+#include "validation/validate_options.hpp"
 #include "sim/common/rng_streams.hpp"
 
 #ifndef FASTSIM_SOURCE_DIR
@@ -36,31 +37,6 @@ using namespace fastsim::validation;
 namespace fs = std::filesystem;
 
 namespace {
-
-constexpr double kCapacityDurationS = 900.0;  // issue 16: "passes for 900 s without a queue"
-
-struct Options {
-  std::string map = "all";
-  std::vector<double> demands;
-  int episodes = 10;
-  double duration_s = 1200.0;
-  double step_length_s = 1.0;
-  std::string car_follow = "krauss";
-  uint64_t seed = 1;
-  int64_t sumo_seed = -1;  // -1: the same as seed
-  std::string out = "validation-report";
-  int jobs = 0;
-  std::string maps_dir;
-  bool no_plots = false;
-  bool capacity = false;
-  std::string controller = "nc";
-  AlineaOptions alinea;
-  std::string checkpoint;  // controller "policy"
-  int trace_decisions = 0;
-  double sigma = -1.0;
-  bool trajectories = false;
-  std::string worker_case;  // hidden: run one SUMO case (in a child process)
-};
 
 std::vector<TripSpec> case_trips(const Scenario& sc, const CaseSpec& c) {
   if (c.arrivals == "uniform") {
@@ -104,102 +80,6 @@ std::string draw_plots(const std::string& dir) {
   const std::string cmd = python + " '" + script + "' '" + dir + "' > '" + log + "' 2>&1";
   if (std::system(cmd.c_str()) != 0) return "not drawn (" + cmd + " failed; see plots.log)";
   return "";
-}
-
-// The command line, parsed into o.
-void add_options(CLI::App& app, Options& o) {
-  app.add_option("--map", o.map, "A map name, or all (every map of the maps directory)")->capture_default_str();
-  app.add_option("--demand", o.demands, "Input rates, veh/h, comma separated (default: the map's four levels)")
-      ->delimiter(',')
-      ->check(positive_number());
-  app.add_option("--episodes", o.episodes, "Evaluation episodes per input rate (1..20)")
-      ->check(CLI::Range(1, 20))
-      ->capture_default_str();
-  app.add_option("--duration", o.duration_s, "Seconds per episode")->check(positive_number())->capture_default_str();
-  app.add_option("--step-length", o.step_length_s, "Step length in both simulators: 1, 0.5, 0.25 or 0.1")
-      ->capture_default_str();
-  app.add_option("--cf", o.car_follow, "Car-following model in both: krauss (SUMO's default) or idm")
-      ->check(CLI::IsMember({"idm", "krauss"}))
-      ->capture_default_str();
-  app.add_option("--seed", o.seed, "Seed of the evaluation episode set (and of SUMO)")
-      ->check(non_negative_number())
-      ->capture_default_str();
-  app.add_option("--sumo-seed", o.sumo_seed,
-                 "SUMO's own random seed (its drivers' dawdling), default --seed: a second run with another one "
-                 "measures how much SUMO disagrees with itself on the same episodes (scripts/sumo_noise_floor.py)")
-      ->check(non_negative_number());
-  app.add_option("--out", o.out, "Report directory (created; its cases/ keeps every .rou.xml and log)")
-      ->capture_default_str();
-  app.add_option("--jobs", o.jobs, "Parallel SUMO processes and fastsim threads (0 = all cores)")
-      ->check(non_negative_number());
-  app.add_option("--maps-dir", o.maps_dir,
-                 "Directory holding the maps (default: $FASTSIM_MAPS_DIR or the source tree)");
-  app.add_flag("--no-plots", o.no_plots, "Skip the plots (python3-matplotlib)");
-  app.add_flag("--capacity", o.capacity,
-               "Capacity mode: uniform arrivals at each --demand rate (default: the map's levels), --episodes "
-               "random streams each, --duration (default 900 s here); writes capacity.md / capacity.csv: "
-               "breakdowns per rate, free-flow capacity, congested discharge and capacity drop per bottleneck");
-  app.add_option("--controller", o.controller,
-                 "nc, or alinea: every case runs without control and with ALINEA metering the map's meter light\n"
-                 "(the same controller code in both simulators, each reading its own detectors); alinea.md gives the\n"
-                 "gain in each simulator; policy: see --checkpoint")
-      ->check(CLI::IsMember({"nc", "alinea", "policy"}))
-      ->capture_default_str();
-  app.add_option("--checkpoint", o.checkpoint,
-                 "A policy of fastsim-train (policy.bin or checkpoint.bin): every case runs without control and with\n"
-                 "the policy driving the activated AVs (greedy) in both simulators, each building the state tensors\n"
-                 "from its own vehicles; the episodes get the policy's AV share, --map defaults to its map, and\n"
-                 "policy.md gives the gain in each simulator with the AVs' action shares");
-  add_alinea_options(app, o.alinea);
-  app.add_option("--trace-tensors", o.trace_decisions,
-                 "With --checkpoint: each side writes the state tensors of its first K decisions per case\n"
-                 "(cases/*.fastsim.tensors.json and *.sumo.tensors.json), to compare what the policy saw in each")
-      ->check(CLI::NonNegativeNumber);
-  app.add_option("--sigma", o.sigma,
-                 "Krauss dawdling of every vehicle type in both simulators (default: the types' own, 0.5); 0 makes\n"
-                 "the drivers deterministic, for scenes compared step by step")
-      ->check(CLI::Range(0.0, 1.0));
-  app.add_flag("--trajectories", o.trajectories,
-               "Keep the trajectories from both simulators (cases/*.fastsim.fcd.xml and *.sumo.fcd.xml, SUMO's FCD\n"
-               "format; fastsim's of the no-control and ALINEA cases) and SUMO's link approaches (*.sumo.links.xml: "
-               "each vehicle's announced arrival\n"
-               "and leave times and speeds per junction link and step), to find where the two first differ");
-  app.add_option("--sumo-case", o.worker_case, "(internal) run one SUMO case file in this process")->group("");
-}
-
-// What the options say beyond their own checks: the controller, and the policy's AV share (a bad policy
-// file is a one-line error before any case runs).
-struct Controlled {
-  std::vector<std::string> controllers;  // "nc" first, then the controller compared with it
-  double av_share = 0.0;
-  bool conservative_avs = false;
-};
-
-Controlled check_options(const CLI::App& app, Options& o) {
-  check_step_length(o.step_length_s);
-  if (o.capacity && app.count("--duration") == 0) o.duration_s = kCapacityDurationS;
-  if (!o.checkpoint.empty()) {
-    if (o.controller == "alinea") throw InputError("--checkpoint runs a policy; leave out --controller alinea");
-    o.controller = "policy";
-  }
-  if (o.controller == "policy" && o.checkpoint.empty()) throw InputError("--controller policy needs --checkpoint FILE");
-  if (o.trace_decisions > 0 && o.checkpoint.empty())
-    throw InputError("--trace-tensors traces a policy; give --checkpoint");
-  if (o.capacity && o.controller != "nc")
-    throw InputError("--capacity measures the uncontrolled bottlenecks; leave out --controller");
-  Controlled c;
-  if (o.controller == "policy") {  // read now: a bad file is a one-line error before any case runs
-    o.checkpoint = fs::absolute(o.checkpoint).string();
-    const rl::LoadedPolicy p = rl::load_policy(o.checkpoint);
-    if (app.count("--map") == 0) o.map = p.run.map;
-    if (o.map != p.run.map)
-      throw InputError(o.checkpoint + ": a policy of map " + p.run.map + "; --map " + o.map + " cannot run it");
-    c.av_share = p.run.env.av_share;
-    c.conservative_avs = p.run.env.conservative_avs;
-  }
-  c.controllers = o.controller == "nc" ? std::vector<std::string>{"nc"} : std::vector<std::string>{"nc", o.controller};
-  parse_car_follow(o.car_follow);
-  return c;
 }
 
 struct Job {

@@ -36,4 +36,15 @@ inline bool grad_close(double analytic, double numeric) {
   return std::fabs(analytic - numeric) <= kGradRelTol * std::max({1.0, std::fabs(analytic), std::fabs(numeric)});
 }
 
+// A small model for the tests: width 8, two heads, feed-forward 12, two layers.
+inline ModelConfig small(ActorVariant v) {
+  ModelConfig m;
+  m.d = 8;
+  m.heads = 2;
+  m.ff = 12;
+  m.layers = 2;
+  m.variant = v;
+  return m;
+}
+
 }  // namespace fastsim::nn::test
