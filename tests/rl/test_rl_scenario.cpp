@@ -65,20 +65,19 @@ TEST_CASE("the RL part of a scenario file: zones, C, N and the box", "[rl][scena
 }
 
 TEST_CASE("errors in the RL part name the file and the field", "[rl][scenario]") {
+  // The error of the RL part with one piece of its text replaced.
+  const auto error_with = [](const std::string& from, const std::string& to) {
+    std::string t = kRlPart;
+    REQUIRE(t.find(from) != std::string::npos);
+    return rl_error(with_rl(t.replace(t.find(from), from.size(), to)));
+  };
   CHECK(rl_error(std::string(kSimPart) + "}") == "t/scenario.json: scenario: missing field 'normalisation_box'");
-  std::string t = kRlPart;
-  CHECK(rl_error(with_rl(t.replace(t.find("\"x_max\": 985"), 12, "\"x_max\": -1"))) ==
-        "t/scenario.json: normalisation_box is empty");
-  t = kRlPart;
-  CHECK(rl_error(with_rl(t.replace(t.find("{\"edge\": \"3\"}"), 13, "{\"edge\": \"9\"}"))) ==
+  CHECK(error_with("\"x_max\": 985", "\"x_max\": -1") == "t/scenario.json: normalisation_box is empty");
+  CHECK(error_with("{\"edge\": \"3\"}", "{\"edge\": \"9\"}") ==
         "t/scenario.json: activation zone 0: unknown edge '9'");
-  t = kRlPart;
-  CHECK(rl_error(with_rl(t.replace(t.find("\"from_m\": 10"), 12, "\"from_m\": 200"))) ==
+  CHECK(error_with("\"from_m\": 10", "\"from_m\": 200") ==
         "t/scenario.json: activation zone 1: need 0 <= from_m < to_m");
-  t = kRlPart;
-  CHECK(rl_error(with_rl(t.replace(t.find("\"max_avs_N\": 6"), 14, "\"max_avs_N\": 2.5"))) ==
-        "t/scenario.json: C and N must be positive integers");
-  t = kRlPart;
-  CHECK(rl_error(with_rl(t.replace(t.find("\"max_vehicles_C\": 40"), 20, "\"max_vehicles_C\": \"40\""))) ==
+  CHECK(error_with("\"max_avs_N\": 6", "\"max_avs_N\": 2.5") == "t/scenario.json: C and N must be positive integers");
+  CHECK(error_with("\"max_vehicles_C\": 40", "\"max_vehicles_C\": \"40\"") ==
         "t/scenario.json: scenario: field 'max_vehicles_C' must be a number");
 }
