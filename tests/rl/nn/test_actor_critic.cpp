@@ -1,11 +1,8 @@
 // The actor-critic's gradients: the whole model and the PPO and imitation losses against finite
 // differences (double), and the per-AV and joint clipping (test_actor_critic_masks.cpp: the rest).
-#include <omp.h>
-
 #include <catch2/catch.hpp>
 #include <cstring>
 
-#include "rl/nn/adam.hpp"
 #include "rl/nn/batch_grad.hpp"
 #include "rl/nn/ppo_loss.hpp"
 #include "tests/rl/nn/nn_test_helpers.hpp"

@@ -3,7 +3,6 @@
 #include <omp.h>
 
 #include <catch2/catch.hpp>
-#include <cstring>
 
 #include "rl/nn/adam.hpp"
 #include "rl/nn/batch_grad.hpp"
@@ -12,9 +11,6 @@
 
 using namespace fastsim;
 using namespace fastsim::nn;
-using test::finite_difference;
-using test::grad_close;
-using test::kFdEps;
 using test::RandomSample;
 using test::small;
 
