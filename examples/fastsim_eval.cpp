@@ -55,8 +55,9 @@ int main(int argc, char** argv) {
                  "policy (needs --checkpoint), nc (no control), alinea (ALINEA meters the map's meter light) or "
                  "a hand-written AV rule, no learning: av-hold (the activated AVs on --hold-edge stop while "
                  "--hold-density-edge is dense) or av-yield (activated AVs on a priority approach stop for the "
-                 "vehicles they see waiting to cross or join their stream)")
-      ->check(CLI::IsMember({"policy", "nc", "alinea", "av-hold", "av-yield"}));
+                 "vehicles they see waiting to cross or join their stream); cvtsc: a policy of fastsim-train "
+                 "--controller cvtsc (virtual signals per movement that only AVs obey; --checkpoint)")
+      ->check(CLI::IsMember({"policy", "nc", "alinea", "av-hold", "av-yield", "cvtsc"}));
   AvRuleSpec rule;
   add_av_rule_options(app, rule);
   const AvHoldParams& hold = rule.hold;
@@ -110,6 +111,12 @@ int main(int argc, char** argv) {
     if (!checkpoint.empty()) {
       loaded = load_policy(checkpoint);
       if (map_name.empty()) map_name = loaded.run.map;
+    }
+    if (controller == "cvtsc") {  // a policy, of virtual signals
+      if (checkpoint.empty()) throw InputError("--controller cvtsc needs --checkpoint FILE (fastsim-train --controller cvtsc)");
+      if (!loaded.run.env.virtual_signals)
+        throw InputError(checkpoint + ": a policy of AVs, not of virtual signals (use --controller policy)");
+      controller = "policy";
     }
     const TrainConfig& run = loaded.run;
     if (map_name.empty()) throw InputError("give --map (or --checkpoint of a policy trained on one)");
@@ -228,7 +235,9 @@ int main(int argc, char** argv) {
                          {"waiting_s", yield.waiting_s}, {"action_share", shares}};
       if (controller == "policy") {
         j["checkpoint"] = checkpoint;
-        j["variant"] = loaded.model_config.variant == nn::ActorVariant::DVC ? "dvc" : "cvc";
+        j["variant"] = run.env.virtual_signals                              ? "cvtsc"
+                       : loaded.model_config.variant == nn::ActorVariant::DVC ? "dvc"
+                                                                               : "cvc";
         j["seed"] = run.seed;
         j["actions"] = sample ? "sampled" : "greedy";
         j["av_decisions"] = ev.decisions();

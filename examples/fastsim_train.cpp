@@ -45,7 +45,7 @@ int main(int argc, char** argv) {
   TrainConfig c;
   std::string speed_actions = "driver";
   std::string variant = "dvc", reward_form = "per_vehicle", out, resume, dir, car_follow = "krauss", ratio = "per_av";
-  std::string guard = "on";
+  std::string guard = "on", controller = "avs";
   int threads = 0;
   app.add_option("--map", c.map, "Map to train on")->capture_default_str();
   app.add_option("--av-share", c.env.av_share, "Fraction of vehicles that are AVs, in (0, 1]")->capture_default_str();
@@ -54,6 +54,12 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--variant", variant, "Actor: dvc (decentralised) or cvc (centralised)")
       ->check(CLI::IsMember({"dvc", "cvc"}))
+      ->capture_default_str();
+  app.add_option("--controller", controller,
+                 "avs: the policy drives the activated AVs (SPEC 5); cvtsc: courteous virtual traffic signals "
+                 "(SPEC 8's ITSC at the intersections): the policy, centralised (cvc) with full observability, "
+                 "sets a go / stop signal per movement of the junction that only AVs obey (default --av-share 0.8)")
+      ->check(CLI::IsMember({"avs", "cvtsc"}))
       ->capture_default_str();
   app.add_option("--seed", c.seed, "Random seed (paper: 8715736, 21320071, 27631279, 38961730, 88104531)")
       ->check(non_negative_number())
@@ -189,6 +195,13 @@ int main(int argc, char** argv) {
       if (!std::filesystem::exists(out + "/checkpoint.bin"))
         throw InputError(out + "/checkpoint.bin: no checkpoint to resume from");
     } else {
+      if (controller == "cvtsc") {
+        if (app.count("--variant") > 0 && variant != "cvc")
+          throw InputError("--controller cvtsc is centralised: its actor is --variant cvc");
+        variant = "cvc";
+        c.env.virtual_signals = true;
+        if (app.count("--av-share") == 0) c.env.av_share = 0.8;  // the paper's ITSC penetration
+      }
       c.model.variant = variant == "cvc" ? nn::ActorVariant::CVC : nn::ActorVariant::DVC;
       c.env.reward_form = reward_form == "paper" ? RewardForm::Paper : RewardForm::PerVehicle;
       c.env.speed_reference = speed_actions == "driver" ? SpeedReference::Driver : SpeedReference::Limit;
@@ -196,8 +209,10 @@ int main(int argc, char** argv) {
       c.ppo.ratio = ratio == "joint" ? nn::RatioForm::Joint : nn::RatioForm::PerAv;
       c.collapse.on = guard == "on";
       c.teacher.rule.name = teacher == "none" ? "" : teacher;
+      if (c.env.virtual_signals && !c.teacher.rule.name.empty())
+        throw InputError("--teacher " + teacher + " is a rule for activated AVs; --controller cvtsc has none");
       if (out.empty())
-        out = "runs/" + c.map + "-" + variant + "-" + std::to_string(static_cast<int>(c.env.av_share * 100 + 0.5)) +
+        out = "runs/" + c.map + "-" + (c.env.virtual_signals ? "cvtsc" : variant) + "-" + std::to_string(static_cast<int>(c.env.av_share * 100 + 0.5)) +
               "-" + std::to_string(static_cast<int>(c.env.obs_range_m)) + "-s" + std::to_string(c.seed);
       // A new run never overwrites another one's description or checkpoints, unless told to.
       for (const char* f : {"/run.json", "/checkpoint.bin", "/policy.bin"})
@@ -220,7 +235,10 @@ int main(int argc, char** argv) {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     std::fprintf(stderr, "fastsim-train: %s %s, %d %% AVs, %.0f m range, seed %llu -> %s (%s %d/%d)\n", c.map.c_str(),
-                 c.model.variant == nn::ActorVariant::DVC ? "DVC" : "CVC", static_cast<int>(c.env.av_share * 100 + 0.5),
+                 c.env.virtual_signals                   ? "CVTSC"
+                 : c.model.variant == nn::ActorVariant::DVC ? "DVC"
+                                                           : "CVC",
+                 static_cast<int>(c.env.av_share * 100 + 0.5),
                  c.env.obs_range_m, static_cast<unsigned long long>(c.seed), out.c_str(),
                  resuming ? "resuming at iteration" : "iterations", trainer.iteration(), c.iterations);
     const RunOutcome outcome = trainer.run(

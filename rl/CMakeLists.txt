@@ -6,6 +6,7 @@ add_library(fastsim_rl
   av_yield_rule.cpp
   av_rules.cpp
   env.cpp
+  movements.cpp
   observation.cpp
   rl_scenario.cpp
   vec_env.cpp

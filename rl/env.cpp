@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "sim/common/error.hpp"
+#include "sim/junctions/signals.hpp"
 #include "sim/step/step.hpp"
 #include "sim/common/rng_streams.hpp"
 
@@ -21,6 +22,18 @@ Env::Env(const RlMap& map, const RouteTable& routes, const EnvConfig& cfg, int e
   const double steps = cfg_.decision_interval_s / cfg_.sim.step_length_s;
   if (std::fabs(steps - std::round(steps)) > 1e-9 || steps < 1)
     throw InputError("the decision interval must be a whole number of simulation steps");
+  if (cfg_.virtual_signals) {
+    movements_ = junction_movements(map.net);
+    if (movements_.empty())
+      throw InputError("map " + map.scenario.name + " has no intersection: virtual signals (cvtsc) need a junction "
+                       "that two roads enter");
+    if (static_cast<int>(movements_.size()) > N() || static_cast<int>(movements_.size()) >= C())
+      throw InputError("map " + map.scenario.name + ": its " + std::to_string(movements_.size()) +
+                       " movements do not fit the state (max_avs_N " + std::to_string(N()) + ", max_vehicles_C " +
+                       std::to_string(C()) + ")");
+    movement_stop_.assign(movements_.size(), 0);
+    movement_since_s_.assign(movements_.size(), 0.0);
+  }
   cfg_.episodes.av_share = cfg_.av_share;
   cfg_.episodes.conservative_avs = cfg_.conservative_avs;
   slot_vehicle_.assign(N(), -1);
@@ -53,6 +66,8 @@ void Env::start_episode(const EpisodeId& id, uint64_t world_seed) {
   std::fill(slot_vehicle_.begin(), slot_vehicle_.end(), -1);
   std::fill(slot_trip_.begin(), slot_trip_.end(), -1);
   std::fill(vehicle_slot_.begin(), vehicle_slot_.end(), -1);
+  std::fill(movement_stop_.begin(), movement_stop_.end(), 0);  // the world's virtual signals start at go
+  std::fill(movement_since_s_.begin(), movement_since_s_.end(), 0.0);
   if (hooks_) hooks_->reset();
 }
 
@@ -87,6 +102,7 @@ bool Env::action_allowed(int i, int action) const {
 }
 
 StepResult Env::step(const int32_t* actions) {
+  if (cfg_.virtual_signals) set_virtual_signals(actions);
   for (int s = 0; s < N(); ++s) {
     const int i = slot_vehicle_[s];
     const int a = actions[s];
@@ -128,7 +144,7 @@ StepResult Env::step(const int32_t* actions) {
 
 void Env::update_activation() {
   World& w = world_;
-  if (!cfg_.control_avs) return;  // no AV is ever activated
+  if (!cfg_.control_avs || cfg_.virtual_signals) return;  // no AV is ever activated
   candidates_.clear();
   candidate_vehicle_.clear();
   for (const std::vector<int>& on_lane : w.lane_vehicles)
@@ -180,6 +196,53 @@ void Env::observe(const ObsView& out) const {
   vehicle_table(rows_);
   build_observation(map_, routes_, rows_.data(), static_cast<int>(rows_.size()), cfg_.obs_range_m, out,
                     row_xy_.data());
+  if (cfg_.virtual_signals) observe_movements(out);
+}
+
+void Env::set_virtual_signals(const int32_t* actions) {
+  for (size_t m = 0; m < movements_.size(); ++m) {
+    const int a = actions[m];
+    if (a < 0) continue;  // keep what it shows
+    if (a != kFirstSpeedAction && a != kFullSpeedAction)
+      throw InvariantError("Env::step: action " + std::to_string(a) + " is masked for movement " + std::to_string(m));
+    const uint8_t stop = a == kFirstSpeedAction;
+    if (stop == movement_stop_[m]) continue;
+    movement_stop_[m] = stop;
+    movement_since_s_[m] = world_.time_s;
+    for (int link : movements_[m].links) set_av_stop(world_, link, stop);
+  }
+}
+
+// The movements' tokens in the last rows of the state (over the vehicles beyond C - M): position and
+// heading of the stop line, v = 1 while it shows go, l = its turn, c = +1 (the policy's), t = time since
+// it last switched. Each sees every row; it may stop or go.
+void Env::observe_movements(const ObsView& out) const {
+  const RlScenario& sc = map_.rl;
+  const int c_max = C(), m_count = static_cast<int>(movements_.size());
+  const double sx = 1.0 / (sc.box_max_x - sc.box_min_x), sy = 1.0 / (sc.box_max_y - sc.box_min_y);
+  for (int m = 0; m < m_count; ++m) {
+    const Movement& mv = movements_[m];
+    const int row = c_max - m_count + m;
+    out.state_mask[row] = 1.0f;
+    float* f = out.features + row * kFeatures;
+    f[0] = static_cast<float>((mv.stop_line.x - sc.box_min_x) * sx);
+    f[1] = static_cast<float>((mv.stop_line.y - sc.box_min_y) * sy);
+    f[2] = static_cast<float>(std::sin(mv.heading_rad));
+    f[3] = static_cast<float>(std::cos(mv.heading_rad));
+    f[4] = movement_stop_[m] ? 0.0f : 1.0f;
+    f[5] = static_cast<float>(mv.turn);
+    f[6] = 1.0f;
+    f[7] = static_cast<float>((world_.time_s - movement_since_s_[m]) / kTravelTimeScale_s);
+  }
+  for (int m = 0; m < m_count; ++m) {
+    out.av_mask[m] = 1.0f;
+    out.av_row[m] = c_max - m_count + m;
+    std::copy(out.state_mask, out.state_mask + c_max, out.obs_mask + m * c_max);
+    float* am = out.action_mask + m * kActions;
+    std::fill(am, am + kActions, 0.0f);
+    am[kFirstSpeedAction] = 1.0f;
+    am[kFullSpeedAction] = 1.0f;
+  }
 }
 
 }  // namespace fastsim::rl

@@ -10,6 +10,7 @@
 #include "rl/activation.hpp"
 #include "rl/activation_slots.hpp"
 #include "rl/env_config.hpp"
+#include "rl/movements.hpp"
 #include "rl/observation.hpp"
 #include "sim/net/route_table.hpp"
 #include "rl/rl_scenario.hpp"
@@ -65,12 +66,18 @@ class Env {
   void set_episode_cursor(int cursor) { cursor_ = cursor; }
   const EpisodeSummary& last_episode() const { return last_episode_; }
   int slot_vehicle(int slot) const { return slot_vehicle_[slot]; }  // world slot of an AV slot, -1 if empty
+  // CVTSC (EnvConfig::virtual_signals): the movements in slot order and whether each one's virtual
+  // signal shows stop.
+  const std::vector<Movement>& movements() const { return movements_; }
+  bool movement_stopped(int m) const { return movement_stop_[m] != 0; }
   // Vehicles present beyond the C rows of the state (they drive on but are not observed).
   int vehicles_beyond_C() const { return std::max(0, world_.num_present() - C()); }
 
  private:
   void start_episode(const EpisodeId& id, uint64_t world_seed);  // of the trips in trips_
   void update_activation();
+  void set_virtual_signals(const int32_t* actions);
+  void observe_movements(const ObsView& out) const;
   bool action_allowed(int vehicle, int action) const;
 
   const RlMap& map_;
@@ -92,6 +99,9 @@ class Env {
   std::vector<int> vehicle_slot_;  // [capacity] AV slot of a world slot, -1 none
   EpisodeSummary last_episode_;
   StepHooks* hooks_ = nullptr;
+  std::vector<Movement> movements_;      // CVTSC: slot m is movement m
+  std::vector<uint8_t> movement_stop_;   // ... its virtual signal shows stop
+  std::vector<double> movement_since_s_; // ... since when it shows what it shows
   mutable std::vector<Point> row_xy_;        // [C] scratch of observe(): positions of the state's rows
   mutable std::vector<VehicleView> rows_;    // scratch of observe(): the vehicle table
 };

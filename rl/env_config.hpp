@@ -37,6 +37,10 @@ struct EnvConfig {
   // false: no AV is ever activated, so every vehicle follows the driver model (no control, NC); AVs
   // with policy_controlled set would lose their speed-gain and keep-right changes even without actions.
   bool control_avs = true;
+  // CVTSC (SPEC 8): the policy's slots are the map's movements (rl/movements.hpp) instead of activated
+  // AVs; each decision sets every movement's virtual signal (speed action 0: stop, full speed: go), which
+  // only AVs obey. The movements are the last rows of the state, seeing every vehicle. No AV is activated.
+  bool virtual_signals = false;
   EpisodeSplit split = EpisodeSplit::Train;
   double eval_condition_vph = 0.0;  // the input rate of the evaluation episodes (split eval)
   EpisodeSetConfig episodes;        // seed, duration, variation (av_share / conservative copied in)

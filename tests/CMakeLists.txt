@@ -26,6 +26,7 @@ add_executable(fastsim_tests
   rl/test_env.cpp
   rl/test_no_alloc.cpp
   rl/test_rl_scenario.cpp
+  rl/test_virtual_signals.cpp
   rl/nn/nn_test_helpers.cpp
   rl/nn/test_layers.cpp
   rl/nn/test_actor_critic.cpp
@@ -86,6 +87,11 @@ add_test(NAME cli.eval_train_split_rate COMMAND ${EXPECT_ERROR} "training episod
 add_test(NAME cli.eval_bad_demand COMMAND ${EXPECT_ERROR} "not a positive rate" ${EVAL} --map lane_drop --demand 2000,-5)
 add_test(NAME cli.eval_yield_with_checkpoint COMMAND ${EXPECT_ERROR} "--controller av-yield runs without a policy" ${EVAL} --map three_way --controller av-yield --checkpoint /nonexistent/p.bin)
 add_test(NAME cli.train_yield_bad_hold COMMAND ${EXPECT_ERROR} "--yield-max-hold" ${TRAIN} --map three_way --teacher av-yield --teacher-iterations 2 --yield-max-hold 0 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
+# CVTSC (issue 20): virtual signals need an intersection, a centralised actor and a policy of them.
+add_test(NAME cli.train_cvtsc_no_intersection COMMAND ${EXPECT_ERROR} "map lane_drop has no intersection" ${TRAIN} --map lane_drop --controller cvtsc --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
+add_test(NAME cli.train_cvtsc_dvc COMMAND ${EXPECT_ERROR} "--controller cvtsc is centralised" ${TRAIN} --map three_way --controller cvtsc --variant dvc --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
+add_test(NAME cli.train_cvtsc_teacher COMMAND ${EXPECT_ERROR} "--controller cvtsc has none" ${TRAIN} --map three_way --controller cvtsc --teacher av-yield --teacher-iterations 2 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
+add_test(NAME cli.eval_cvtsc_no_checkpoint COMMAND ${EXPECT_ERROR} "--controller cvtsc needs --checkpoint" ${EVAL} --map three_way --controller cvtsc)
 # ALINEA (issue 17): where it cannot run, and bad parameters.
 add_test(NAME cli.alinea_no_meter COMMAND ${EXPECT_ERROR} "has no meter" ${EVAL} --map on_ramp --controller alinea)
 add_test(NAME cli.alinea_with_checkpoint COMMAND ${EXPECT_ERROR} "runs without a policy" ${EVAL} --controller alinea --checkpoint /nonexistent/p.bin)

@@ -39,10 +39,19 @@ class FcdHooks : public StepHooks {
   double step_start_s_ = 0.0;
 };
 
-// Counts the decisions of the activated AVs, in total and per edge of the AV's lane.
+// Counts the decisions of the activated AVs, in total and per edge of the AV's lane (CVTSC: of the
+// movements' virtual signals, per incoming edge).
 void count_actions(const Env& env, const std::vector<int32_t>& actions, std::array<long long, kActions>& total,
                    std::map<int, std::array<long long, kActions>>& by_edge) {
   const World& w = env.world();
+  if (env.config().virtual_signals) {
+    for (size_t m = 0; m < env.movements().size(); ++m)
+      if (actions[m] >= 0) {
+        ++total[actions[m]];
+        ++by_edge[env.movements()[m].from_edge][actions[m]];
+      }
+    return;
+  }
   for (int s = 0; s < env.N(); ++s) {
     const int a = actions[s], i = env.slot_vehicle(s);
     if (a < 0 || i < 0) continue;

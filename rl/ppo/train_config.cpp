@@ -42,6 +42,8 @@ nlohmann::json to_json(const TrainConfig& c) {
               {"train_episodes", c.env.episodes.train_size},
               {"step_length_s", c.env.sim.step_length_s},
               {"car_follow_model", car_follow_name(c.env.sim.car_follow)}};
+  // Written only for CVTSC runs: the runs of AV policies read as they did before the option.
+  if (c.env.virtual_signals) j["env"]["virtual_signals"] = true;
   j["model"] = {{"d", c.model.d},
                 {"critic_d", c.model.critic_d},
                 {"critic_ff", c.model.critic_ff},
@@ -115,6 +117,7 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
     };
     c.env.reward_form = one_of(e, "reward_form", {"per_vehicle", "paper"}) == "paper" ? RewardForm::Paper
                                                                                       : RewardForm::PerVehicle;
+    c.env.virtual_signals = e.contains("virtual_signals") && e.at("virtual_signals").get<bool>();
     c.env.decision_interval_s = e.at("decision_interval_s").get<double>();
     c.env.lane_change_request_s = e.at("lane_change_request_s").get<double>();
     // Runs from before the choice: fractions of the lane's limit.

@@ -42,6 +42,7 @@ void check_signal_state(const TrafficLight& tl, const std::string& state, const 
 
 void reset_signals(World& w) {
   std::fill(w.link_signal.begin(), w.link_signal.end(), SignalState::Off);
+  std::fill(w.link_av_stop.begin(), w.link_av_stop.end(), 0);
   for (size_t tl = 0; tl < w.net.traffic_lights.size(); ++tl) {
     const TrafficLight& light = w.net.traffic_lights[tl];
     w.signal_phase[tl] = 0;
@@ -77,10 +78,17 @@ void set_signal_state(World& w, int tl, const std::string& state) {
   show(w, tl, state);
 }
 
+void set_av_stop(World& w, int link, bool stop) {
+  if (link < 0 || link >= static_cast<int>(w.net.links.size()))
+    throw InputError("set_av_stop: unknown link index " + std::to_string(link));
+  w.link_av_stop[link] = stop ? 1 : 0;
+}
+
 bool signal_stops(const World& w, int i, int link, double dist_m) {
   const SignalState s = w.link_signal[link];
   if (s == SignalState::Red) return true;
-  if (s != SignalState::Yellow) return false;
+  const bool av_stop = w.link_av_stop[link] && w.kind[i] != static_cast<uint8_t>(VehicleKind::Human);
+  if (s != SignalState::Yellow && !av_stop) return false;
   // SUMO's yellow rule: stop when the stop line is beyond the braking distance at decel (or when
   // slower than one step's braking).
   const double v = w.speed_mps[i], b = w.type_of(i).decel_mps2, dt = w.cfg.step_length_s;

@@ -28,7 +28,14 @@ void reset_signals(World& w);
 // on, and its static program stops. Throws InputError on a bad index or state string.
 void set_signal_state(World& w, int tl, const std::string& state);
 
-// Whether a vehicle at speed v, `dist_m` before a link, must stop for its signal this step.
+// Command (a virtual traffic signal, SPEC 8's CVTSC): link `link` shows stop (or go) to automated
+// vehicles only, from the next step on; human drivers keep the link's own right of way. An AV stops for
+// it as for yellow (if it still can at its deceleration; else it passes). World::reset clears them all.
+// Throws InputError on a bad link index.
+void set_av_stop(World& w, int link, bool stop);
+
+// Whether a vehicle at speed v, `dist_m` before a link, must stop for its signal this step (a real
+// light's, or an AV's virtual one).
 bool signal_stops(const World& w, int vehicle, int link, double dist_m);
 
 }  // namespace fastsim

@@ -67,6 +67,7 @@ World::World(const Network& n, const Scenario& s, const RouteTable& r, SimConfig
   signal_phase.assign(net.traffic_lights.size(), 0);
   signal_phase_end_s.assign(net.traffic_lights.size(), 0.0);
   signal_external.assign(net.traffic_lights.size(), 0);
+  link_av_stop.assign(net.links.size(), 0);
   signal_state.assign(net.traffic_lights.size(), std::string());
   entry_trips.resize(sc.entry_edges.size());
   entry_cursor.assign(sc.entry_edges.size(), 0);

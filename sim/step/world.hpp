@@ -245,6 +245,8 @@ struct World : VehicleColumns, LaneChangeColumns, PlanColumns, JunctionColumns, 
   std::vector<double> signal_phase_end_s; // when that phase ends
   std::vector<uint8_t> signal_external;   // a controller set the state: the program no longer runs
   std::vector<std::string> signal_state;  // the state string each light shows
+  // per link: a virtual signal that only automated vehicles obey (set_av_stop), 1 = stop
+  std::vector<uint8_t> link_av_stop;
 
   // --- per entry: trips in scheduled order and the next one to insert ---
   std::vector<std::vector<int>> entry_trips;

@@ -128,3 +128,47 @@ TEST_CASE("signals: a bad state command is an input error", "[sim][signals]") {
   CHECK_THROWS_AS(set_signal_state(*w, light(*w), "GGgG"), InputError);
   CHECK_THROWS_AS(set_signal_state(*w, 7, "GGGG"), InputError);
 }
+
+TEST_CASE("virtual signals: automated vehicles stop for them, human drivers do not", "[sim][signals]") {
+  auto w = test::empty_world("lane_drop");
+  const int route = test::route_index(*w, "through");
+  const TrafficLight& t = w->net.traffic_lights[light(*w)];
+  const int av = w->spawn_vehicle(route, VehicleKind::Av, lane_index(*w, "2_0"), 200.0, 20.0);
+  const int behind = w->spawn_vehicle(route, VehicleKind::Human, lane_index(*w, "2_0"), 150.0, 20.0);
+  const int human = w->spawn_vehicle(route, VehicleKind::Human, lane_index(*w, "2_1"), 200.0, 20.0);
+  const int av_trip = w->trip[av], behind_trip = w->trip[behind], human_trip = w->trip[human];
+  set_av_stop(*w, t.links[0], true);
+  set_av_stop(*w, t.links[1], true);  // a human on a stopped link drives on
+  for (int s = 0; s < 60; ++s) {
+    step(*w);
+    REQUIRE(w->stats.collisions == 0);
+  }
+  CHECK(w->alive[av]);
+  CHECK(w->trip[av] == av_trip);
+  CHECK(w->lane[av] == lane_index(*w, "2_0"));
+  CHECK(w->pos_m[av] == Approx(kEdge2Length_m).margin(kStopTolerance_m));
+  CHECK(w->speed_mps[av] == Approx(0.0).margin(0.1));
+  CHECK(w->lane[behind] == lane_index(*w, "2_0"));  // the human behind the AV queues
+  CHECK(w->trip[behind] == behind_trip);
+  CHECK(w->pos_m[behind] < w->pos_m[av] - w->length_m[av]);
+  CHECK((w->trips.exit_s[human_trip] >= 0.0 || w->lane[human] != lane_index(*w, "2_1")));  // passed the line
+  set_av_stop(*w, t.links[0], false);
+  for (int s = 0; s < 10; ++s) step(*w);
+  CHECK((!w->alive[av] || w->trip[av] != av_trip || w->lane[av] != lane_index(*w, "2_0")));
+  CHECK_THROWS_WITH(set_av_stop(*w, static_cast<int>(w->net.links.size()), true), Catch::Contains("unknown link index"));
+}
+
+TEST_CASE("virtual signals: an AV too close to brake passes, and a reset clears them", "[sim][signals]") {
+  auto w = test::empty_world("lane_drop");
+  const int route = test::route_index(*w, "through");
+  const int link = w->net.traffic_lights[light(*w)].links[0];
+  // 3 m before the stop line at 20 m/s: far inside the braking distance (v^2 / 2b = 44 m at 4.5 m/s^2).
+  const int av = w->spawn_vehicle(route, VehicleKind::Av, lane_index(*w, "2_0"), kEdge2Length_m - 3.0, 20.0);
+  const int trip = w->trip[av];
+  set_av_stop(*w, link, true);
+  step(*w);
+  CHECK(w->stats.collisions == 0);
+  CHECK((w->trip[av] != trip || w->lane[av] != lane_index(*w, "2_0")));
+  w->reset({}, 1);
+  CHECK(w->link_av_stop[link] == 0);
+}
