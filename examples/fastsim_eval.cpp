@@ -56,8 +56,10 @@ int main(int argc, char** argv) {
                  "a hand-written AV rule, no learning: av-hold (the activated AVs on --hold-edge stop while "
                  "--hold-density-edge is dense) or av-yield (activated AVs on a priority approach stop for the "
                  "vehicles they see waiting to cross or join their stream); cvtsc: a policy of fastsim-train "
-                 "--controller cvtsc (virtual signals per movement that only AVs obey; --checkpoint)")
-      ->check(CLI::IsMember({"policy", "nc", "alinea", "av-hold", "av-yield", "cvtsc"}));
+                 "--controller cvtsc (virtual signals per movement that only AVs obey; --checkpoint); "
+                 "signal-yield: the yield rule as virtual signals (a movement stops its AVs while someone waits "
+                 "to cross or join it, --yield-max-hold, --yield-waiting; 80 % AVs unless --av-share)")
+      ->check(CLI::IsMember({"policy", "nc", "alinea", "av-hold", "av-yield", "cvtsc", "signal-yield"}));
   AvRuleSpec rule;
   add_av_rule_options(app, rule);
   const AvHoldParams& hold = rule.hold;
@@ -105,7 +107,9 @@ int main(int argc, char** argv) {
     if (threads > 0) omp_set_num_threads(threads);
     if (controller.empty()) controller = checkpoint.empty() ? "nc" : "policy";
     if (controller == "policy" && checkpoint.empty()) throw InputError("--controller policy needs --checkpoint FILE");
-    if ((controller == "alinea" || controller == "av-hold" || controller == "av-yield") && !checkpoint.empty())
+    if ((controller == "alinea" || controller == "av-hold" || controller == "av-yield" ||
+         controller == "signal-yield") &&
+        !checkpoint.empty())
       throw InputError("--controller " + controller + " runs without a policy; leave out --checkpoint");
     LoadedPolicy loaded;
     if (!checkpoint.empty()) {
@@ -122,7 +126,8 @@ int main(int argc, char** argv) {
     if (map_name.empty()) throw InputError("give --map (or --checkpoint of a policy trained on one)");
     EnvConfig env = run.env;
     env.episodes.duration_s = duration_s;
-    if (checkpoint.empty()) env.av_share = 0.2;
+    if (checkpoint.empty()) env.av_share = controller == "signal-yield" ? 0.8 : 0.2;  // SPEC 8: ITSC at 80 %
+    if (controller == "signal-yield") env.virtual_signals = true;
     if (app.count("--av-share")) {
       if (!(av_share >= 0 && av_share <= 1)) throw InputError("--av-share must be within [0, 1]");
       env.av_share = av_share;
@@ -158,7 +163,7 @@ int main(int argc, char** argv) {
       meter = {&alinea.params, alinea.detector_edge, alinea.detector_pos_m};
       control::AlineaMeter check(map, alinea.params, env.sim.step_length_s, alinea.detector_edge, alinea.detector_pos_m);  // errors now
     }
-    const bool rule_drives = controller == "av-hold" || controller == "av-yield";
+    const bool rule_drives = controller == "av-hold" || controller == "av-yield" || controller == "signal-yield";
     if (rule_drives) {
       rule.name = controller;
       make_av_rule(map, rule);  // errors now
@@ -178,6 +183,7 @@ int main(int argc, char** argv) {
                   : controller == "av-hold" ? ("AV hold rule (edge " + hold.hold_edge + " holds while edge " +
                                  hold.density_edge + " is dense)").c_str()
                   : controller == "av-yield" ? "AV yield rule"
+                  : controller == "signal-yield" ? "virtual-signal yield rule"
                                             : checkpoint.c_str(),
                   controller != "policy" ? "" : (sample ? " (sampled actions)" : " (greedy actions)"), map_name.c_str(),
                   env.av_share * 100, car_follow_name(env.sim.car_follow), episodes, split == "eval" ? "evaluation" : "training", duration_s, "veh/h", "through %", "T_wait s",
@@ -230,7 +236,7 @@ int main(int argc, char** argv) {
       if (controller == "av-hold")
         j["av_hold"] = {{"hold_edge", hold.hold_edge}, {"density_edge", hold.density_edge}, {"on", hold.on},
                         {"off", hold.off}, {"seen", hold.seen}, {"follow", hold.follow}, {"action_share", shares}};
-      if (controller == "av-yield")
+      if (controller == "av-yield" || controller == "signal-yield")
         j["av_yield"] = {{"within_m", yield.within_m}, {"max_hold_s", yield.max_hold_s},
                          {"waiting_s", yield.waiting_s}, {"action_share", shares}};
       if (controller == "policy") {

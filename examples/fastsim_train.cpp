@@ -98,10 +98,10 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   std::string teacher = "none";
   app.add_option("--teacher", teacher,
-                 "none, av-hold or av-yield: for the first --teacher-iterations the AVs drive by that hand-written "
+                 "none, av-hold, av-yield or (with --controller cvtsc) signal-yield: for the first --teacher-iterations the AVs drive by that hand-written "
                  "rule (the --hold-* or --yield-* options) and the actor learns to imitate it, the critic its "
                  "returns; PPO then starts from there")
-      ->check(CLI::IsMember({"none", "av-hold", "av-yield"}))
+      ->check(CLI::IsMember({"none", "av-hold", "av-yield", "signal-yield"}))
       ->capture_default_str();
   app.add_option("--teacher-iterations", c.teacher.iterations,
                  "Iterations of imitating the teacher while it drives, before PPO")
@@ -209,8 +209,10 @@ int main(int argc, char** argv) {
       c.ppo.ratio = ratio == "joint" ? nn::RatioForm::Joint : nn::RatioForm::PerAv;
       c.collapse.on = guard == "on";
       c.teacher.rule.name = teacher == "none" ? "" : teacher;
-      if (c.env.virtual_signals && !c.teacher.rule.name.empty())
-        throw InputError("--teacher " + teacher + " is a rule for activated AVs; --controller cvtsc has none");
+      if (c.env.virtual_signals && !c.teacher.rule.name.empty() && teacher != "signal-yield")
+        throw InputError("--teacher " + teacher + " is a rule for activated AVs; --controller cvtsc learns from signal-yield");
+      if (!c.env.virtual_signals && teacher == "signal-yield")
+        throw InputError("--teacher signal-yield sets virtual signals: it teaches --controller cvtsc");
       if (out.empty())
         out = "runs/" + c.map + "-" + (c.env.virtual_signals ? "cvtsc" : variant) + "-" + std::to_string(static_cast<int>(c.env.av_share * 100 + 0.5)) +
               "-" + std::to_string(static_cast<int>(c.env.obs_range_m)) + "-s" + std::to_string(c.seed);

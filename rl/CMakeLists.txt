@@ -8,6 +8,7 @@ add_library(fastsim_rl
   env.cpp
   movements.cpp
   observation.cpp
+  signal_yield_rule.cpp
   rl_scenario.cpp
   vec_env.cpp
 )

@@ -30,12 +30,13 @@ void AvYieldRule::reset() {
   done_.clear();
 }
 
-bool AvYieldRule::waits_for(const World& w, int j, int lane) const {
-  if (w.waiting_s[j] < p_.waiting_s || w.speed_mps[j] > kStandingMps) return false;
+bool waits_to_cross(const World& w, int j, int lane, double waiting_s) {
+  if (w.waiting_s[j] < waiting_s || w.speed_mps[j] > kStandingMps) return false;
   const int lk = next_link(w, j);
   if (lk < 0) return false;
   const Network& net = w.net;
-  if (!net.lanes[w.lane[j]].internal && net.lanes[w.lane[j]].length_m - w.pos_m[j] > kStopLineReach_m) return false;
+  if (!net.lanes[w.lane[j]].internal && net.lanes[w.lane[j]].length_m - w.pos_m[j] > AvYieldRule::kStopLineReach_m)
+    return false;
   const Link& link = net.links[lk];
   return std::any_of(link.must_yield.begin(), link.must_yield.end(),
                      [&](int f) { return net.links[f].from_lane == lane; });
@@ -72,7 +73,7 @@ void AvYieldRule::act(const Env& env, int32_t* actions) {
     const Point me = net.position_at(lane, w.pos_m[i]);
     bool yield = false;
     for (int j = 0; j < w.capacity && !yield; ++j) {
-      if (!w.alive[j] || j == i || !waits_for(w, j, lane)) continue;
+      if (!w.alive[j] || j == i || !waits_to_cross(w, j, lane, p_.waiting_s)) continue;
       const Point other = net.position_at(w.lane[j], w.pos_m[j]);
       yield = std::hypot(other.x - me.x, other.y - me.y) <= range;
     }

@@ -13,6 +13,10 @@
 
 namespace fastsim::rl {
 
+// Whether vehicle j has stood at least `waiting_s` (and still stands) at the stop line of a link that
+// must yield to the links out of `lane`, or inside the junction before such a link.
+bool waits_to_cross(const World& w, int j, int lane, double waiting_s);
+
 struct AvYieldParams {
   double within_m = 60.0;   // only AVs at most this far from their stop line yield
   double max_hold_s = 10.0; // an AV yields at most this long, then drives on without yielding again
@@ -30,8 +34,6 @@ class AvYieldRule : public AvRule {
   static constexpr double kStopMargin_m = 2.0;      // an AV yields only if it can stop this short of its line
 
  private:
-  // Whether vehicle j waits for a link that must yield to the links out of `lane`.
-  bool waits_for(const World& w, int j, int lane) const;
   const Map& map_;
   AvYieldParams p_;
   // Per world slot: the trip the state belongs to (slots are recycled), seconds yielded, done yielding.

@@ -90,7 +90,7 @@ add_test(NAME cli.train_yield_bad_hold COMMAND ${EXPECT_ERROR} "--yield-max-hold
 # CVTSC (issue 20): virtual signals need an intersection, a centralised actor and a policy of them.
 add_test(NAME cli.train_cvtsc_no_intersection COMMAND ${EXPECT_ERROR} "map lane_drop has no intersection" ${TRAIN} --map lane_drop --controller cvtsc --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 add_test(NAME cli.train_cvtsc_dvc COMMAND ${EXPECT_ERROR} "--controller cvtsc is centralised" ${TRAIN} --map three_way --controller cvtsc --variant dvc --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
-add_test(NAME cli.train_cvtsc_teacher COMMAND ${EXPECT_ERROR} "--controller cvtsc has none" ${TRAIN} --map three_way --controller cvtsc --teacher av-yield --teacher-iterations 2 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
+add_test(NAME cli.train_cvtsc_teacher COMMAND ${EXPECT_ERROR} "--controller cvtsc learns from signal-yield" ${TRAIN} --map three_way --controller cvtsc --teacher av-yield --teacher-iterations 2 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 add_test(NAME cli.eval_cvtsc_no_checkpoint COMMAND ${EXPECT_ERROR} "--controller cvtsc needs --checkpoint" ${EVAL} --map three_way --controller cvtsc)
 # ALINEA (issue 17): where it cannot run, and bad parameters.
 add_test(NAME cli.alinea_no_meter COMMAND ${EXPECT_ERROR} "has no meter" ${EVAL} --map on_ramp --controller alinea)

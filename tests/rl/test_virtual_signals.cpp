@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "rl/movements.hpp"
+#include "rl/signal_yield_rule.hpp"
 #include "rl/ppo/train_config.hpp"
 #include "rl/vec_env.hpp"
 #include "sim/common/error.hpp"
@@ -118,4 +119,54 @@ TEST_CASE("virtual signals need an intersection; run.json keeps the choice", "[u
   nlohmann::json old = to_json(TrainConfig{});
   CHECK(!old.at("env").contains("virtual_signals"));  // AV runs read and write as before
   CHECK(!train_config_from_json(old, "run.json").env.virtual_signals);
+}
+
+TEST_CASE("the signal-yield rule stops the streams a waiting vehicle yields to, for at most its hold",
+          "[unit][rl][cvtsc]") {
+  const test::LoadedMap& m = test::loaded_map("three_way");
+  Env env(m.map, m.routes, signal_config());
+  World& w = env.world();
+  const int r = test::route_index(w, "S_W");  // the minor road's left turn yields to both main streams
+  const int entry = w.net.edges[w.sc.routes[r].edges.front()].lanes.front();
+  w.spawn_vehicle(r, VehicleKind::Human, entry, w.net.lanes[entry].length_m - 1.0, 0.0);
+  AvYieldParams p;
+  p.waiting_s = 0.0;  // standing at its stop line now counts as waiting
+  p.max_hold_s = 3.0;
+  SignalYieldRule rule(p);
+  std::vector<int32_t> a(env.N(), -1);
+  const std::vector<Movement>& ms = env.movements();
+  const int minor_edge = w.net.lanes[entry].edge;
+  auto stopped = [&]() {
+    int n = 0;
+    for (size_t k = 0; k < ms.size(); ++k) {
+      CHECK((a[k] == kFirstSpeedAction || a[k] == kFullSpeedAction));
+      if (a[k] == kFirstSpeedAction) {
+        CHECK(ms[k].from_edge != minor_edge);  // never the waiting vehicle's own road
+        ++n;
+      }
+    }
+    for (int s = static_cast<int>(ms.size()); s < env.N(); ++s) CHECK(a[s] == -1);
+    return n;
+  };
+  // The decision interval is 1 s: three decisions of stop, then three of go, then stop again.
+  for (int k = 0; k < 3; ++k) {
+    rule.act(env, a.data());
+    CHECK(stopped() > 0);
+  }
+  for (int k = 0; k < 3; ++k) {
+    rule.act(env, a.data());
+    CHECK(stopped() == 0);
+  }
+  rule.act(env, a.data());
+  CHECK(stopped() > 0);
+  // Nobody waiting: everything goes.
+  Env empty(m.map, m.routes, signal_config());
+  SignalYieldRule fresh(p);
+  fresh.act(empty, a.data());
+  for (size_t k = 0; k < ms.size(); ++k) CHECK(a[k] == kFullSpeedAction);
+  // It needs the virtual signals.
+  EnvConfig avs = signal_config();
+  avs.virtual_signals = false;
+  Env plain(m.map, m.routes, avs);
+  CHECK_THROWS_WITH(fresh.act(plain, a.data()), Catch::Contains("--controller cvtsc"));
 }
