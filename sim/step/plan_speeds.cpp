@@ -226,6 +226,10 @@ class VehiclePlan {
     const double floor_v = std::max(0.0, v_ - type_.emergency_decel_mps2 * dt_);
     w_.v_pass_mps[i_] = std::max(v_pass_, floor_v);
     w_.v_wait_mps[i_] = std::max(std::min(v_pass_, v_stop_at_link_), floor_v);
+    // A vehicle that stops for a signal at the link it would announce does not request that link
+    // (SUMO's DriveProcessItem with setRequest false, which blockedByFoe skips): its foes do not wait for
+    // it. On today's maps only a virtual signal (set_av_stop) at a priority junction does this.
+    if (wait_link_ >= 0 && wait_link_ == approach_link_) approach_link_ = -1;
     w_.wait_link[i_] = wait_link_;
     w_.blocked_inside[i_] = blocked_inside_;
     w_.approach_link[i_] = approach_link_;

@@ -170,3 +170,31 @@ TEST_CASE("the signal-yield rule stops the streams a waiting vehicle yields to, 
   Env plain(m.map, m.routes, avs);
   CHECK_THROWS_WITH(fresh.act(plain, a.data()), Catch::Contains("--controller cvtsc"));
 }
+
+TEST_CASE("an AV stopping for a virtual signal does not request its link: the minor road goes",
+          "[scenario][rl][cvtsc]") {
+  // SUMO: a vehicle that must stop for its signal registers its approach without a request
+  // (setRequest false), and blockedByFoe skips it. Without that the waiting minor vehicle would wait
+  // for the stopped AV as for one about to pass.
+  const test::LoadedMap& m = test::loaded_map("three_way");
+  Env env(m.map, m.routes, signal_config());
+  World& w = env.world();
+  const int main_r = test::route_index(w, "W_E"), minor_r = test::route_index(w, "S_W");
+  const int main_lane = w.net.edges[w.sc.routes[main_r].edges.front()].lanes.front();
+  const int minor_lane = w.net.edges[w.sc.routes[minor_r].edges.front()].lanes.front();
+  const int av = w.spawn_vehicle(main_r, VehicleKind::Av, main_lane, w.net.lanes[main_lane].length_m - 40.0, 8.0);
+  const int minor = w.spawn_vehicle(minor_r, VehicleKind::Human, minor_lane, w.net.lanes[minor_lane].length_m - 1.0, 0.0);
+  const int av_trip = w.trip[av], minor_trip = w.trip[minor];
+  std::vector<int32_t> a(env.N(), -1);
+  for (size_t k = 0; k < env.movements().size(); ++k)
+    a[k] = env.movements()[k].from_edge == w.net.lanes[main_lane].edge ? kFirstSpeedAction : kFullSpeedAction;
+  bool minor_entered = false;
+  for (int t = 0; t < 20 && !minor_entered; ++t) {
+    env.step(a.data());
+    minor_entered = w.trip[minor] != minor_trip || w.lane[minor] != minor_lane;
+  }
+  CHECK(minor_entered);
+  REQUIRE(w.trip[av] == av_trip);
+  CHECK(w.lane[av] == main_lane);  // still held at its stop line
+  CHECK(w.stats.collisions == 0);
+}
