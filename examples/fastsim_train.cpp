@@ -209,10 +209,6 @@ int main(int argc, char** argv) {
       c.ppo.ratio = ratio == "joint" ? nn::RatioForm::Joint : nn::RatioForm::PerAv;
       c.collapse.on = guard == "on";
       c.teacher.rule.name = teacher == "none" ? "" : teacher;
-      if (c.env.virtual_signals && !c.teacher.rule.name.empty() && teacher != "signal-yield")
-        throw InputError("--teacher " + teacher + " is a rule for activated AVs; --controller cvtsc learns from signal-yield");
-      if (!c.env.virtual_signals && teacher == "signal-yield")
-        throw InputError("--teacher signal-yield sets virtual signals: it teaches --controller cvtsc");
       if (out.empty())
         out = "runs/" + c.map + "-" + (c.env.virtual_signals ? "cvtsc" : variant) + "-" + std::to_string(static_cast<int>(c.env.av_share * 100 + 0.5)) +
               "-" + std::to_string(static_cast<int>(c.env.obs_range_m)) + "-s" + std::to_string(c.seed);
