@@ -97,10 +97,12 @@ Grid parse_grid(const std::string& text, const std::string& source) {
       const std::string where = source + ": policies[" + std::to_string(k) + "]";
       const toml::table* pt = (*arr)[k].as_table();
       if (!pt) throw InputError(where + " must be a table");
-      only_keys(*pt, {"variant", "av_percent", "obs_range"}, where);
+      only_keys(*pt, {"variant", "av_percent", "obs_range", "options"}, where);
       PolicyFamily f;
       f.variant = (*pt)["variant"].value_or(std::string());
-      if (f.variant != "dvc" && f.variant != "cvc") throw InputError(where + ": variant must be \"dvc\" or \"cvc\"");
+      if (f.variant != "dvc" && f.variant != "cvc" && f.variant != "cvtsc")
+        throw InputError(where + ": variant must be \"dvc\", \"cvc\" or \"cvtsc\"");
+      f.train_options = strings((*pt)["options"], where + ": options");
       f.av_percent = integers<int>((*pt)["av_percent"], where + ": av_percent", 1, 100);
       f.obs_range_m = integers<int>((*pt)["obs_range"], where + ": obs_range", 1, 100000);
       if (f.av_percent.empty()) throw InputError(where + ": av_percent must list at least one share");
@@ -146,7 +148,7 @@ std::string Job::label() const {
     return kind == JobKind::Baseline ? "NC-cons" + std::to_string(av_percent)
                                      : "DVC-cons" + std::to_string(av_percent) + "-" + std::to_string(obs_range_m);
   if (kind == JobKind::Baseline) return controller == "nc" ? "NC" : "ALINEA";
-  std::string v = variant == "dvc" ? "DVC" : "CVC";
+  std::string v = variant == "dvc" ? "DVC" : variant == "cvc" ? "CVC" : "CVTSC";
   // The paper names CVC by its share only: it sees everything, so the range does not apply.
   return variant == "dvc" ? v + "-" + std::to_string(av_percent) + "-" + std::to_string(obs_range_m)
                           : v + "-" + std::to_string(av_percent);
@@ -181,13 +183,14 @@ std::vector<Job> expand(const Grid& g, const std::string& results_dir, const std
     for (const PolicyFamily& f : g.policies)
       for (int share : f.av_percent)
         for (int range : f.obs_range_m) {
-          if (f.variant == "cvc" && range != f.obs_range_m.front()) continue;  // CVC has no range
+          if (f.variant != "dvc" && range != f.obs_range_m.front()) continue;  // CVC and CVTSC have no range
           for (uint64_t seed : g.seeds) {
             Job j;
             j.kind = JobKind::Policy;
             j.map = m;
             j.controller = "policy";
             j.variant = f.variant;
+            j.train_options = f.train_options;
             j.av_percent = share;
             j.obs_range_m = range;
             j.seed = seed;
@@ -243,7 +246,7 @@ std::vector<std::string> train_command(const Grid& g, const Job& job, const std:
     // A run directory without a checkpoint holds at most a run.json of a job killed before its first
     // checkpoint: it starts again.
     cmd = {train,        "--map",        job.map,
-           "--variant",  job.variant,    "--av-share",
+           job.variant == "cvtsc" ? "--controller" : "--variant",  job.variant,    "--av-share",
            share_text(job.av_percent),   "--obs-range",
            std::to_string(job.obs_range_m), "--seed",
            std::to_string(job.seed),     "--iterations",
@@ -251,6 +254,7 @@ std::vector<std::string> train_command(const Grid& g, const Job& job, const std:
            job.run_dir(),                "--overwrite"};
     if (job.conservative) cmd.push_back("--conservative-avs");
     cmd.insert(cmd.end(), g.train_options.begin(), g.train_options.end());
+    cmd.insert(cmd.end(), job.train_options.begin(), job.train_options.end());
   }
   cmd.insert(cmd.end(), {"--threads", std::to_string(threads)});
   if (!maps_dir.empty()) cmd.insert(cmd.end(), {"--maps-dir", maps_dir});

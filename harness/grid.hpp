@@ -9,10 +9,13 @@
 namespace fastsim::harness {
 
 // Policies of one actor variant over AV shares and observation ranges (crossed with maps and seeds).
+// "cvtsc" is SPEC 8's ITSC at the intersections: a centralised policy of virtual signals
+// (fastsim-train --controller cvtsc), named by its AV share like CVC.
 struct PolicyFamily {
-  std::string variant;           // "dvc" or "cvc"
+  std::string variant;           // "dvc", "cvc" or "cvtsc"
   std::vector<int> av_percent;   // e.g. {5, 10, 20, 40, 80}
   std::vector<int> obs_range_m;  // e.g. {100, 50}
+  std::vector<std::string> train_options;  // after the grid's [train] options (a repeated option: this one)
 };
 
 // SPEC 8's conservative-AV study: AVs of the conservative type at each share, no control against a DVC
@@ -48,7 +51,8 @@ struct Job {
   JobKind kind = JobKind::Baseline;
   std::string map;
   std::string controller;  // "policy", "nc", "alinea"
-  std::string variant;     // policies: "dvc" / "cvc"
+  std::string variant;     // policies: "dvc" / "cvc" / "cvtsc"
+  std::vector<std::string> train_options;  // the family's own fastsim-train options
   int av_percent = 0, obs_range_m = 0;
   uint64_t seed = 0;
   bool conservative = false;  // a job of the conservative-AV study (its AVs conservative, one rate)

@@ -78,6 +78,14 @@ cat "$dir/tiny.toml" > "$dir/demand.toml"
 printf '[conservative]\nmap = "on_ramp"\ndemand = 3500\nav_percent = [0, 40]\n' >> "$dir/demand.toml"
 "$here/expect_error.sh" "--demand conflicts with [conservative] demand" "$exp" run "$dir/demand.toml" --list
 
+# CVTSC (ITSC at the intersections): a centralised family named by its share, trained with
+# --controller cvtsc and its own options after the grid's.
+printf 'name = "cv"\nmaps = ["three_way"]\nseeds = [1]\n[train]\niterations = 2\noptions = ["--epochs", "2"]\n[[policies]]\nvariant = "cvtsc"\nav_percent = [80]\nobs_range = [100, 50]\noptions = ["--epochs", "3"]\n' > "$dir/cv.toml"
+"$exp" run "$dir/cv.toml" --results "$dir/v" --list > "$dir/vlist"
+test "$(wc -l < "$dir/vlist")" -eq 1 || fail "1 CVTSC job expected: $(cat "$dir/vlist")"
+grep -q "^0	todo	three_way/CVTSC-80/s1	.*fastsim-train --map three_way --controller cvtsc --av-share 0.8 .*--epochs 2 --epochs 3 " \
+  "$dir/vlist" || fail "CVTSC-80: $(cat "$dir/vlist")"
+
 # Errors name the file and the problem.
 printf 'name = "x"\nmaps = ["lane_drop"]\nbaselines = ["nc"]\nseed = [1]\n' > "$dir/typo.toml"
 "$here/expect_error.sh" "typo.toml: unknown key 'seed'" "$exp" run "$dir/typo.toml" --list
