@@ -97,12 +97,16 @@ Grid parse_grid(const std::string& text, const std::string& source) {
       const std::string where = source + ": policies[" + std::to_string(k) + "]";
       const toml::table* pt = (*arr)[k].as_table();
       if (!pt) throw InputError(where + " must be a table");
-      only_keys(*pt, {"variant", "av_percent", "obs_range", "options"}, where);
+      only_keys(*pt, {"variant", "av_percent", "obs_range", "options", "maps"}, where);
       PolicyFamily f;
       f.variant = (*pt)["variant"].value_or(std::string());
       if (f.variant != "dvc" && f.variant != "cvc" && f.variant != "cvtsc")
         throw InputError(where + ": variant must be \"dvc\", \"cvc\" or \"cvtsc\"");
       f.train_options = strings((*pt)["options"], where + ": options");
+      f.maps = strings((*pt)["maps"], where + ": maps");
+      for (const std::string& m : f.maps)
+        if (std::find(g.maps.begin(), g.maps.end(), m) == g.maps.end())
+          throw InputError(where + ": map '" + m + "' is not one of the grid's maps");
       f.av_percent = integers<int>((*pt)["av_percent"], where + ": av_percent", 1, 100);
       f.obs_range_m = integers<int>((*pt)["obs_range"], where + ": obs_range", 1, 100000);
       if (f.av_percent.empty()) throw InputError(where + ": av_percent must list at least one share");
@@ -181,7 +185,8 @@ std::vector<Job> expand(const Grid& g, const std::string& results_dir, const std
   }
   for (const std::string& m : g.maps)
     for (const PolicyFamily& f : g.policies)
-      for (int share : f.av_percent)
+      for (int share : f.av_percent) {
+        if (!f.maps.empty() && std::find(f.maps.begin(), f.maps.end(), m) == f.maps.end()) continue;
         for (int range : f.obs_range_m) {
           if (f.variant != "dvc" && range != f.obs_range_m.front()) continue;  // CVC and CVTSC have no range
           for (uint64_t seed : g.seeds) {
@@ -197,6 +202,7 @@ std::vector<Job> expand(const Grid& g, const std::string& results_dir, const std
             add(j);
           }
         }
+      }
   const ConservativeStudy& cs = g.conservative;
   if (!cs.map.empty()) {
     try {

@@ -16,6 +16,7 @@ struct PolicyFamily {
   std::vector<int> av_percent;   // e.g. {5, 10, 20, 40, 80}
   std::vector<int> obs_range_m;  // e.g. {100, 50}
   std::vector<std::string> train_options;  // after the grid's [train] options (a repeated option: this one)
+  std::vector<std::string> maps;           // of the grid's maps, the ones it runs on (empty: all)
 };
 
 // SPEC 8's conservative-AV study: AVs of the conservative type at each share, no control against a DVC

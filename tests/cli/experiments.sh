@@ -85,6 +85,13 @@ printf 'name = "cv"\nmaps = ["three_way"]\nseeds = [1]\n[train]\niterations = 2\
 test "$(wc -l < "$dir/vlist")" -eq 1 || fail "1 CVTSC job expected: $(cat "$dir/vlist")"
 grep -q "^0	todo	three_way/CVTSC-80/s1	.*fastsim-train --map three_way --controller cvtsc --av-share 0.8 .*--epochs 2 --epochs 3 " \
   "$dir/vlist" || fail "CVTSC-80: $(cat "$dir/vlist")"
+# A family on some of the grid's maps only.
+sed -e 's/maps = \["three_way"\]/maps = ["three_way", "lane_drop"]/' -e 's/variant = "cvtsc"/variant = "cvtsc"\nmaps = ["three_way"]/' \
+  "$dir/cv.toml" > "$dir/cv2.toml"
+"$exp" run "$dir/cv2.toml" --results "$dir/v2" --list > "$dir/v2list"
+test "$(wc -l < "$dir/v2list")" -eq 1 || fail "CVTSC on three_way only: $(cat "$dir/v2list")"
+sed -e 's/maps = \["three_way"\]$/maps = ["four_way"]/' "$dir/cv2.toml" > "$dir/cv3.toml"
+"$here/expect_error.sh" "policies[0]: map 'four_way' is not one of the grid's maps" "$exp" run "$dir/cv3.toml" --list
 
 # Errors name the file and the problem.
 printf 'name = "x"\nmaps = ["lane_drop"]\nbaselines = ["nc"]\nseed = [1]\n' > "$dir/typo.toml"
