@@ -87,6 +87,8 @@ Controlled check_options(const CLI::App& app, Options& o) {
   if (o.controller == "policy") {  // read now: a bad file is a one-line error before any case runs
     o.checkpoint = fs::absolute(o.checkpoint).string();
     const rl::LoadedPolicy p = rl::load_policy(o.checkpoint);
+    if (p.run.env.virtual_signals)  // SUMO's side drives AVs by speed caps; it has no virtual signals yet
+      throw InputError(o.checkpoint + ": a CVTSC policy (virtual signals); validate-against-sumo runs AV policies only");
     if (app.count("--map") == 0) o.map = p.run.map;
     if (o.map != p.run.map)
       throw InputError(o.checkpoint + ": a policy of map " + p.run.map + "; --map " + o.map + " cannot run it");
