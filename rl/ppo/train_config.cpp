@@ -244,7 +244,7 @@ TrainConfig validated(TrainConfig c) {
   if (c.teacher.iterations < 0 || c.teacher.relabel_iterations < 0)
     fail("--teacher-iterations and --teacher-relabel-iterations must be >= 0");
   if (rule.empty() && c.teacher.total() > 0)
-    fail("--teacher-iterations and --teacher-relabel-iterations need --teacher av-hold or av-yield");
+    fail("--teacher-iterations and --teacher-relabel-iterations need --teacher av-hold, av-yield or signal-yield");
   constexpr int kMaxSelectEpisodes = 100;
   if (c.teacher.select_episodes < 0 || c.teacher.select_episodes > kMaxSelectEpisodes)
     fail("--teacher-select-episodes must be in [0, " + std::to_string(kMaxSelectEpisodes) + "]");
