@@ -70,8 +70,6 @@ class Env {
   // signal shows stop.
   const std::vector<Movement>& movements() const { return movements_; }
   bool movement_stopped(int m) const { return movement_stop_[m] != 0; }
-  // Vehicles present beyond the C rows of the state (they drive on but are not observed).
-  int vehicles_beyond_C() const { return std::max(0, world_.num_present() - C()); }
 
  private:
   void start_episode(const EpisodeId& id, uint64_t world_seed);  // of the trips in trips_
