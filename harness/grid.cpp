@@ -97,12 +97,17 @@ Grid parse_grid(const std::string& text, const std::string& source) {
       const std::string where = source + ": policies[" + std::to_string(k) + "]";
       const toml::table* pt = (*arr)[k].as_table();
       if (!pt) throw InputError(where + " must be a table");
-      only_keys(*pt, {"variant", "av_percent", "obs_range", "options", "maps"}, where);
+      only_keys(*pt, {"variant", "av_percent", "obs_range", "options", "maps", "iterations"}, where);
       PolicyFamily f;
       f.variant = (*pt)["variant"].value_or(std::string());
       if (f.variant != "dvc" && f.variant != "cvc" && f.variant != "cvtsc")
         throw InputError(where + ": variant must be \"dvc\", \"cvc\" or \"cvtsc\"");
       f.train_options = strings((*pt)["options"], where + ": options");
+      // Its own budget (a teacher's recipe needs more than PPO): --iterations among its options would be
+      // overridden on --resume by the grid's, so the budget is a key of its own.
+      f.iterations = integer((*pt)["iterations"], where + ": iterations", 1, 100000, 0);
+      for (const std::string& o : f.train_options)
+        if (o == "--iterations") throw InputError(where + ": options: set the budget with 'iterations', not --iterations");
       f.maps = strings((*pt)["maps"], where + ": maps");
       for (const std::string& m : f.maps)
         if (std::find(g.maps.begin(), g.maps.end(), m) == g.maps.end())
@@ -196,6 +201,7 @@ std::vector<Job> expand(const Grid& g, const std::string& results_dir, const std
             j.controller = "policy";
             j.variant = f.variant;
             j.train_options = f.train_options;
+            j.iterations = f.iterations;
             j.av_percent = share;
             j.obs_range_m = range;
             j.seed = seed;
@@ -245,9 +251,10 @@ std::vector<std::string> train_command(const Grid& g, const Job& job, const std:
                                        const std::string& maps_dir) {
   if (job.kind != JobKind::Policy) return {};
   const std::string train = bin_dir + "/fastsim-train";
+  const std::string iterations = std::to_string(job.iterations > 0 ? job.iterations : g.train_iterations);
   std::vector<std::string> cmd;
   if (std::ifstream(job.run_dir() + "/checkpoint.bin")) {
-    cmd = {train, "--resume", job.run_dir(), "--iterations", std::to_string(g.train_iterations)};
+    cmd = {train, "--resume", job.run_dir(), "--iterations", iterations};
   } else {
     // A run directory without a checkpoint holds at most a run.json of a job killed before its first
     // checkpoint: it starts again.
@@ -256,7 +263,7 @@ std::vector<std::string> train_command(const Grid& g, const Job& job, const std:
            share_text(job.av_percent),   "--obs-range",
            std::to_string(job.obs_range_m), "--seed",
            std::to_string(job.seed),     "--iterations",
-           std::to_string(g.train_iterations), "--out",
+           iterations,                   "--out",
            job.run_dir(),                "--overwrite"};
     if (job.conservative) cmd.push_back("--conservative-avs");
     cmd.insert(cmd.end(), g.train_options.begin(), g.train_options.end());

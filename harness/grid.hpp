@@ -17,6 +17,7 @@ struct PolicyFamily {
   std::vector<int> obs_range_m;  // e.g. {100, 50}
   std::vector<std::string> train_options;  // after the grid's [train] options (a repeated option: this one)
   std::vector<std::string> maps;           // of the grid's maps, the ones it runs on (empty: all)
+  int iterations = 0;                      // training iterations (0: the grid's [train] iterations)
 };
 
 // SPEC 8's conservative-AV study: AVs of the conservative type at each share, no control against a DVC
@@ -54,6 +55,7 @@ struct Job {
   std::string controller;  // "policy", "nc", "alinea"
   std::string variant;     // policies: "dvc" / "cvc" / "cvtsc"
   std::vector<std::string> train_options;  // the family's own fastsim-train options
+  int iterations = 0;                      // the family's training iterations (0: the grid's)
   int av_percent = 0, obs_range_m = 0;
   uint64_t seed = 0;
   bool conservative = false;  // a job of the conservative-AV study (its AVs conservative, one rate)

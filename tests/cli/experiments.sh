@@ -93,6 +93,16 @@ test "$(wc -l < "$dir/v2list")" -eq 1 || fail "CVTSC on three_way only: $(cat "$
 sed -e 's/maps = \["three_way"\]$/maps = ["four_way"]/' "$dir/cv2.toml" > "$dir/cv3.toml"
 "$here/expect_error.sh" "policies[0]: map 'four_way' is not one of the grid's maps" "$exp" run "$dir/cv3.toml" --list
 
+# A family's own budget: in the new run's command and in the resumed one (the grid's would cut it short).
+sed -e 's/variant = "cvtsc"/variant = "cvtsc"\niterations = 7/' "$dir/cv.toml" > "$dir/it.toml"
+"$exp" run "$dir/it.toml" --results "$dir/it" --list | grep -q "fastsim-train --map three_way .*--iterations 7 " ||
+  fail "the family's iterations: $("$exp" run "$dir/it.toml" --results "$dir/it" --list)"
+mkdir -p "$dir/it/three_way/CVTSC-80/s1/run" && touch "$dir/it/three_way/CVTSC-80/s1/run/checkpoint.bin"
+"$exp" run "$dir/it.toml" --results "$dir/it" --list | grep -q "fastsim-train --resume [^ ]*/run --iterations 7 " ||
+  fail "the family's iterations on resume: $("$exp" run "$dir/it.toml" --results "$dir/it" --list)"
+sed -e 's/options = \["--epochs", "3"\]/options = ["--iterations", "3"]/' "$dir/cv.toml" > "$dir/it2.toml"
+"$here/expect_error.sh" "policies[0]: options: set the budget with 'iterations'" "$exp" run "$dir/it2.toml" --list
+
 # Errors name the file and the problem.
 printf 'name = "x"\nmaps = ["lane_drop"]\nbaselines = ["nc"]\nseed = [1]\n' > "$dir/typo.toml"
 "$here/expect_error.sh" "typo.toml: unknown key 'seed'" "$exp" run "$dir/typo.toml" --list
