@@ -17,7 +17,9 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
-BUILD_DIR=build-native CMAKE_ARGS="-DFASTSIM_NATIVE=ON -DFASTSIM_BUILD_TESTS=OFF" bash scripts/build.sh
+# Only the two programs it runs (the validation, the benchmarks and the other tools are built by scripts/build.sh).
+BUILD_DIR=build-native CMAKE_ARGS="-DFASTSIM_NATIVE=ON -DFASTSIM_BUILD_TESTS=OFF" TARGETS="fastsim-train fastsim-eval" \
+  bash scripts/build.sh
 bin=build-native/examples
 run=runs/main-lane_drop
 status=0
