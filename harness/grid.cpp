@@ -56,6 +56,16 @@ int integer(const toml::node_view<const toml::node>& n, const std::string& where
   return static_cast<int>(*v);
 }
 
+// A family's own fastsim-train options and budget (a teacher's recipe needs more than PPO). The budget
+// is a key of its own: an --iterations among the options would be overridden on --resume by the grid's.
+void read_own_training(const toml::table& t, const std::string& where, std::vector<std::string>& options,
+                       int& iterations) {
+  options = strings(t["options"], where + ": options");
+  iterations = integer(t["iterations"], where + ": iterations", 1, 100000, 0);
+  for (const std::string& o : options)
+    if (o == "--iterations") throw InputError(where + ": options: set the budget with 'iterations', not --iterations");
+}
+
 }  // namespace
 
 Grid parse_grid(const std::string& text, const std::string& source) {
@@ -102,12 +112,7 @@ Grid parse_grid(const std::string& text, const std::string& source) {
       f.variant = (*pt)["variant"].value_or(std::string());
       if (f.variant != "dvc" && f.variant != "cvc" && f.variant != "cvtsc")
         throw InputError(where + ": variant must be \"dvc\", \"cvc\" or \"cvtsc\"");
-      f.train_options = strings((*pt)["options"], where + ": options");
-      // Its own budget (a teacher's recipe needs more than PPO): --iterations among its options would be
-      // overridden on --resume by the grid's, so the budget is a key of its own.
-      f.iterations = integer((*pt)["iterations"], where + ": iterations", 1, 100000, 0);
-      for (const std::string& o : f.train_options)
-        if (o == "--iterations") throw InputError(where + ": options: set the budget with 'iterations', not --iterations");
+      read_own_training(*pt, where, f.train_options, f.iterations);
       f.maps = strings((*pt)["maps"], where + ": maps");
       for (const std::string& m : f.maps)
         if (std::find(g.maps.begin(), g.maps.end(), m) == g.maps.end())
@@ -123,7 +128,7 @@ Grid parse_grid(const std::string& text, const std::string& source) {
     const toml::table* ct = c->as_table();
     const std::string where = source + ": [conservative]";
     if (!ct) throw InputError(where + " must be a table");
-    only_keys(*ct, {"map", "demand", "av_percent", "obs_range"}, where);
+    only_keys(*ct, {"map", "demand", "av_percent", "obs_range", "options", "iterations"}, where);
     ConservativeStudy& cs = g.conservative;
     cs.map = (*ct)["map"].value_or(std::string());
     if (cs.map.empty()) throw InputError(where + ": map must name a map");
@@ -132,6 +137,7 @@ Grid parse_grid(const std::string& text, const std::string& source) {
     cs.av_percent = integers<int>((*ct)["av_percent"], where + ": av_percent", 0, 100);
     if (cs.av_percent.empty()) throw InputError(where + ": av_percent must list at least one share");
     cs.obs_range_m = integer((*ct)["obs_range"], where + ": obs_range", 1, 100000, cs.obs_range_m);
+    read_own_training(*ct, where, cs.train_options, cs.iterations);
     // The study sets the rate itself; a second --demand would make fastsim-eval refuse the command.
     for (const std::string& o : g.eval_options)
       if (o == "--demand") throw InputError(source + ": eval.options: --demand conflicts with [conservative] demand");
@@ -232,6 +238,8 @@ std::vector<Job> expand(const Grid& g, const std::string& results_dir, const std
         p.controller = "policy";
         p.variant = "dvc";
         p.seed = seed;
+        p.train_options = cs.train_options;
+        p.iterations = cs.iterations;
         add(p);
       }
     }

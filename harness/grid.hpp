@@ -27,6 +27,8 @@ struct ConservativeStudy {
   double demand_vph = 0.0;
   std::vector<int> av_percent;    // 0 = no AVs at all (NC only)
   int obs_range_m = 100;
+  std::vector<std::string> train_options;  // its DVC's own fastsim-train options, after [train]'s
+  int iterations = 0;                      // its DVC's training iterations (0: the grid's)
 };
 
 struct Grid {

@@ -73,6 +73,10 @@ grep -q "^3	todo	on_ramp/conservative/NC-cons0	.*--controller nc --demand 3500 -
   "$dir/clist" || fail "NC-cons0: $(cat "$dir/clist")"
 grep -q "^5	todo	on_ramp/conservative/DVC-cons40-100/s1	.*--av-share 0.4 .*--conservative-avs .*--demand 3500" \
   "$dir/clist" || fail "DVC-cons40: $(cat "$dir/clist")"
+# The study's DVC with its own options and budget (a teacher's recipe).
+sed -e 's/^av_percent = \[0, 40\]$/av_percent = [0, 40]\niterations = 9\noptions = ["--epochs", "3"]/' "$dir/cons.toml" > "$dir/cons2.toml"
+"$exp" run "$dir/cons2.toml" --results "$dir/c2" --list | grep -q "DVC-cons40-100/s1	.*--iterations 9 .*--epochs 3 " ||
+  fail "the study's own options: $("$exp" run "$dir/cons2.toml" --results "$dir/c2" --list)"
 # tiny.toml evaluates at --demand 2000: the study's own rate would be given twice.
 cat "$dir/tiny.toml" > "$dir/demand.toml"
 printf '[conservative]\nmap = "on_ramp"\ndemand = 3500\nav_percent = [0, 40]\n' >> "$dir/demand.toml"
