@@ -116,6 +116,11 @@ int main(int argc, char** argv) {
                  "control (student_selection.csv), and end the imitation with the best student so far "
                  "(0: with the last one)")
       ->capture_default_str();
+  app.add_option("--teacher-select-by", c.teacher.select_by,
+                 "What makes a student the best: throughput (mean gain over no control across the rates, points) or "
+                 "t_wait (mean cut of T_wait, the on-ramp's metric, in % of no control's)")
+      ->check(CLI::IsMember({"throughput", "t_wait"}))
+      ->capture_default_str();
   add_av_rule_options(app, c.teacher.rule);
   app.add_option("--collapse-guard", guard,
                  "on: stop when the training episodes' throughput stays below no control on the same episodes "
@@ -261,9 +266,10 @@ int main(int argc, char** argv) {
       return 3;
     }
     if (trainer.best_student_iteration() >= 0 && trainer.iteration() >= c.teacher.total())
-      std::fprintf(stderr, "fastsim-train: the imitation ended with the student of iteration %d (%+.1f points over no "
-                   "control on the selection episodes, student_selection.csv)\n",
-                   trainer.best_student_iteration(), trainer.best_student_gain_pts());
+      std::fprintf(stderr, "fastsim-train: the imitation ended with the student of iteration %d (%+.1f %s on the "
+                   "selection episodes, student_selection.csv)\n",
+                   trainer.best_student_iteration(), trainer.best_student_gain_pts(),
+                   c.teacher.select_by == "t_wait" ? "% of no control's T_wait cut" : "points over no control");
     std::fprintf(stderr, "fastsim-train: %s after %d iterations; policy %s\n",
                  outcome == RunOutcome::Stopped ? "stopped" : "done", trainer.iteration(),
                  trainer.policy_path().c_str());

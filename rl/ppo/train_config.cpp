@@ -65,6 +65,7 @@ nlohmann::json to_json(const TrainConfig& c) {
                   {"iterations", c.teacher.iterations},
                   {"relabel_iterations", c.teacher.relabel_iterations},
                   {"select_episodes", c.teacher.select_episodes},
+                  {"select_by", c.teacher.select_by},
                   {"hold_edge", c.teacher.rule.hold.hold_edge},
                   {"hold_density_edge", c.teacher.rule.hold.density_edge},
                   {"hold_on", c.teacher.rule.hold.on},
@@ -164,6 +165,7 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
       // Runs from before the student selection: none.
       c.teacher.select_episodes =
           t.contains("select_episodes") ? json_integer<int>(t.at("select_episodes"), src + ": teacher select_episodes") : 0;
+      c.teacher.select_by = t.value("select_by", std::string("throughput"));  // runs from before it: throughput
       c.teacher.rule.hold.hold_edge = t.at("hold_edge").get<std::string>();
       c.teacher.rule.hold.density_edge = t.at("hold_density_edge").get<std::string>();
       c.teacher.rule.hold.on = t.at("hold_on").get<double>();
@@ -248,6 +250,8 @@ TrainConfig validated(TrainConfig c) {
   constexpr int kMaxSelectEpisodes = 100;
   if (c.teacher.select_episodes < 0 || c.teacher.select_episodes > kMaxSelectEpisodes)
     fail("--teacher-select-episodes must be in [0, " + std::to_string(kMaxSelectEpisodes) + "]");
+  if (c.teacher.select_by != "throughput" && c.teacher.select_by != "t_wait")
+    fail("--teacher-select-by must be throughput or t_wait");
   if (c.teacher.select_episodes > 0 && c.teacher.relabel_iterations == 0)
     fail("--teacher-select-episodes needs --teacher-relabel-iterations > 0 (it chooses among the relabelled students)");
   if (!rule.empty() && c.teacher.total() == 0)

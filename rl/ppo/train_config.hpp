@@ -57,6 +57,9 @@ struct TeacherConfig {
   // this many training episodes per input rate, next to no control on them, and the imitation ends
   // with the best student so far (DAgger's iterates oscillate: the last one is not the best).
   int select_episodes = 0;
+  // What "best" means: "throughput" (mean gain over the rates in points) or "t_wait" (mean cut of
+  // T_wait, SPEC 8's on-ramp metric, in % of no control's).
+  std::string select_by = "throughput";
   int total() const { return iterations + relabel_iterations; }
 };
 

@@ -18,6 +18,7 @@
 #include "rl/ppo/train_log.hpp"
 #include "rl/vec_env.hpp"
 #include "sim/common/rng.hpp"
+#include "sim/metrics/metrics.hpp"
 
 namespace fastsim::rl {
 
@@ -98,7 +99,8 @@ class Trainer {
   void write_selection_csv() const;
   // Greedy on the selection episodes: each rate's throughput gain over no control (points), appended to
   // `row` when given, and their mean.
-  double greedy_gain_pts(const float* params, std::ostringstream* row);
+  // select_by: TeacherConfig::select_by's measures ("throughput" or "t_wait").
+  double greedy_gain_pts(const float* params, std::ostringstream* row, const std::string& select_by);
   // After the collapse guard fired: which policy (if any) policy.bin gets, said in collapse_message_.
   void finish_collapsed();
 
@@ -122,9 +124,11 @@ class Trainer {
   int bad_rounds_ = 0;        // consecutive rounds of episodes below NC by more than the margin
   int good_iteration_ = -1;   // iteration of checkpoint-good.bin (-1: none yet)
   std::string collapse_message_;
-  std::vector<double> select_nc_pct_;          // per input rate: NC on the selection episodes
+  std::vector<Metrics> select_nc_;             // per input rate: NC on the selection episodes
   int best_student_iteration_ = -1;
-  double best_student_gain_pts_ = 0.0;         // mean over the rates of student - NC, throughput points
+  // Mean over the rates of the student's gain over NC: throughput points, or % of NC's T_wait cut
+  // (TeacherConfig::select_by).
+  double best_student_gain_pts_ = 0.0;
   std::vector<std::string> selection_rows_;
 
   // rollout storage, [T x B] samples

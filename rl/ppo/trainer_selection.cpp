@@ -1,5 +1,6 @@
 // Student selection (TeacherConfig::select_episodes): DAgger's relabelled students are evaluated
 // greedily on training episodes next to no control, and the imitation ends with the best of them.
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 #include <vector>
@@ -19,22 +20,32 @@ bool Trainer::selecting_student() const {
   return iteration_ % cfg_.checkpoint_every == 0 || iteration_ == t.total();
 }
 
-double Trainer::greedy_gain_pts(const float* params, std::ostringstream* row) {
+namespace {
+// A T_wait below this is no backlog at all: cuts are taken relative to at least this much.
+constexpr double kMinTwait_s = 1.0;
+
+// The student's gain over NC at one rate by the selection's measure.
+double gain_over_nc(const Metrics& student, const Metrics& nc, const std::string& select_by) {
+  if (select_by == "t_wait") return 100.0 * (nc.t_wait_s - student.t_wait_s) / std::max(nc.t_wait_s, kMinTwait_s);
+  return student.throughput_pct - nc.throughput_pct;
+}
+}  // namespace
+
+double Trainer::greedy_gain_pts(const float* params, std::ostringstream* row, const std::string& select_by) {
   EnvConfig e = cfg_.env;
   e.episodes.seed = cfg_.seed;
   const std::vector<double>& rates = map_.scenario.demand_levels_vph;
   const int k = cfg_.teacher.select_episodes;
-  if (select_nc_pct_.empty())
+  if (select_nc_.empty())
     for (double r : rates)
-      select_nc_pct_.push_back(evaluate(map_, routes_, e, r, k, PolicyRef{}, {}, nullptr, EpisodeSplit::Train)
-                                   .metrics.throughput_pct);
+      select_nc_.push_back(evaluate(map_, routes_, e, r, k, PolicyRef{}, {}, nullptr, EpisodeSplit::Train).metrics);
   const PolicyRef policy{&model_, params, false};
   double gain = 0.0;
   for (size_t i = 0; i < rates.size(); ++i) {
-    const double tp = evaluate(map_, routes_, e, rates[i], k, policy, {}, nullptr, EpisodeSplit::Train)
-                          .metrics.throughput_pct;
-    if (row) *row << ',' << tp - select_nc_pct_[i];
-    gain += (tp - select_nc_pct_[i]) / static_cast<double>(rates.size());
+    const Metrics m = evaluate(map_, routes_, e, rates[i], k, policy, {}, nullptr, EpisodeSplit::Train).metrics;
+    const double g = gain_over_nc(m, select_nc_[i], select_by);
+    if (row) *row << ',' << g;
+    gain += g / static_cast<double>(rates.size());
   }
   return gain;
 }
@@ -42,7 +53,7 @@ double Trainer::greedy_gain_pts(const float* params, std::ostringstream* row) {
 void Trainer::select_student() {
   std::ostringstream row;
   row << iteration_;
-  const double gain = greedy_gain_pts(params_.data(), &row);
+  const double gain = greedy_gain_pts(params_.data(), &row, cfg_.teacher.select_by);
   const bool best = best_student_iteration_ < 0 || gain > best_student_gain_pts_;
   row << ',' << gain << ',' << (best ? 1 : 0);
   selection_rows_.push_back(row.str());
@@ -78,15 +89,21 @@ void Trainer::finish_collapsed() {
   }
   // A selection ran: judge the good checkpoint greedily on the same episodes as the students (a round of
   // sampled episodes near no control can hide a greedy policy that stops half its AVs) and keep the
-  // better of the two, if it is within the margin.
-  const double good_gain = good.empty() ? -1e300 : greedy_gain_pts(good.data(), nullptr);
-  const bool student = best_student_gain_pts_ >= good_gain;
-  const double gain = student ? best_student_gain_pts_ : good_gain;
+  // better of the two, if it is within the margin. A collapse is a matter of throughput, so both are
+  // judged by it whatever the selection's measure.
+  const double good_gain = good.empty() ? -1e300 : greedy_gain_pts(good.data(), nullptr, "throughput");
+  double student_gain = best_student_gain_pts_;
+  if (cfg_.teacher.select_by != "throughput") {
+    const nn::Checkpoint c = nn::load_checkpoint(best_student_path());
+    student_gain = greedy_gain_pts(c.params.data(), nullptr, "throughput");
+  }
+  const bool student = student_gain >= good_gain;
+  const double gain = student ? student_gain : good_gain;
   if (gain < -cfg_.collapse.margin_pct) {
     std::snprintf(buf, sizeof buf,
                   "; neither the imitation's best student (iteration %d, %+.1f points over no control greedily on "
                   "the selection episodes) nor a good checkpoint is within the margin, so no policy was written",
-                  best_student_iteration_, best_student_gain_pts_);
+                  best_student_iteration_, student_gain);
     collapse_message_ += buf;
     return;
   }
@@ -105,7 +122,7 @@ void Trainer::finish_collapsed() {
     save_policy(good.data(), good.size(), good_iteration_);
     std::snprintf(buf, sizeof buf, "; %s now holds the last good checkpoint (iteration %d, %+.1f points over no control "
                   "greedily on the selection episodes; the best student %+.1f)", policy_path().c_str(), good_iteration_,
-                  gain, best_student_gain_pts_);
+                  gain, student_gain);
     collapse_message_ += buf;
   }
 }
@@ -113,8 +130,10 @@ void Trainer::finish_collapsed() {
 void Trainer::write_selection_csv() const {
   AtomicFile f(out_dir_ + "/student_selection.csv");
   f.stream() << "iteration";
-  for (double r : map_.scenario.demand_levels_vph) f.stream() << ",gain_pts_" << static_cast<long long>(r);
-  f.stream() << ",mean_gain_pts,best\n";
+  // Throughput points, or the T_wait cut in % of no control's (--teacher-select-by t_wait).
+  const std::string gain = cfg_.teacher.select_by == "t_wait" ? "t_wait_cut_pct" : "gain_pts";
+  for (double r : map_.scenario.demand_levels_vph) f.stream() << "," << gain << "_" << static_cast<long long>(r);
+  f.stream() << ",mean_" << gain << ",best\n";
   for (const std::string& r : selection_rows_) f.stream() << r << "\n";
   f.commit();
 }

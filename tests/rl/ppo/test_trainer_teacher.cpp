@@ -4,6 +4,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "rl/nn/checkpoint.hpp"
 #include "rl/ppo/evaluate.hpp"
@@ -139,6 +140,55 @@ TEST_CASE("student selection: the imitation ends with the best relabelled studen
   CHECK(std::memcmp(resumed.params().data(), straight.params().data(), straight.params().size() * sizeof(float)) == 0);
   c.teacher.relabel_iterations = 0;
   CHECK_THROWS_WITH(validated(c), Catch::Contains("--teacher-select-episodes needs --teacher-relabel-iterations"));
+}
+
+TEST_CASE("student selection by T_wait: each row is the cut of no control's T_wait, in %, on the selection episodes",
+          "[scenario][ppo]") {
+  const test::LoadedMap& m = test::loaded_map("lane_drop");
+  TrainConfig c = tiny();
+  c.env.episodes.duration_s = 60.0;
+  c.steps = 30;
+  c.iterations = 4;
+  select_hold_students(c, 2);
+  c.teacher.select_by = "t_wait";
+  const std::string dir = fresh_dir("select_t_wait");
+  Trainer t(m.map, m.routes, c, dir, false);
+  t.run(nullptr);
+  std::ifstream csv(dir + "/student_selection.csv");
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(csv, l);) lines.push_back(l);
+  REQUIRE(lines.size() == 2);  // the relabelling's end, iteration 4
+  CHECK(lines[0] ==
+        "iteration,t_wait_cut_pct_1500,t_wait_cut_pct_2000,t_wait_cut_pct_2500,t_wait_cut_pct_3000,mean_t_wait_cut_pct,best");
+  // The chosen student and no control, evaluated here on the same training episodes.
+  REQUIRE(t.best_student_iteration() == 4);
+  const nn::Checkpoint student = nn::load_checkpoint(dir + "/student-best.bin");
+  EnvConfig env = c.env;
+  env.episodes.seed = c.seed;
+  std::istringstream row(lines[1]);
+  std::string cell;
+  std::getline(row, cell, ',');  // the iteration
+  double mean = 0.0;
+  for (double rate : m.map.scenario.demand_levels_vph) {
+    const double nc = evaluate(m.map, m.routes, env, rate, 1, PolicyRef{}, {}, nullptr, EpisodeSplit::Train).metrics.t_wait_s;
+    const double tw = evaluate(m.map, m.routes, env, rate, 1, PolicyRef{&t.model(), student.params.data()}, {}, nullptr,
+                               EpisodeSplit::Train).metrics.t_wait_s;
+    const double cut = 100.0 * (nc - tw) / std::max(nc, 1.0);
+    REQUIRE(std::getline(row, cell, ','));
+    CHECK(std::stod(cell) == Approx(cut).margin(1e-3));
+    mean += cut / 4.0;
+  }
+  REQUIRE(std::getline(row, cell, ','));
+  CHECK(std::stod(cell) == Approx(mean).margin(1e-3));
+  CHECK(t.best_student_gain_pts() == Approx(mean).margin(1e-3));
+  c.teacher.select_by = "delay";
+  CHECK_THROWS_WITH(validated(c), Catch::Contains("--teacher-select-by must be throughput or t_wait"));
+  // run.json keeps the measure; a run written before it selected by throughput.
+  c.teacher.select_by = "t_wait";
+  nlohmann::json j = to_json(c);
+  CHECK(train_config_from_json(j, "run.json").teacher.select_by == "t_wait");
+  j["teacher"].erase("select_by");
+  CHECK(train_config_from_json(j, "run.json").teacher.select_by == "throughput");
 }
 
 TEST_CASE("teacher options are checked: a rule without iterations, iterations without a rule, an unknown edge",
