@@ -97,9 +97,9 @@ class Trainer {
   bool selecting_student() const;
   void select_student();
   void write_selection_csv() const;
-  // Greedy on the selection episodes: each rate's throughput gain over no control (points), appended to
-  // `row` when given, and their mean.
-  // select_by: TeacherConfig::select_by's measures ("throughput" or "t_wait").
+  // Greedy on the selection episodes: each rate's gain over no control by select_by's measure
+  // (TeacherConfig::select_by: "throughput" points or "t_wait" cut in %), appended to `row` when given,
+  // and their mean.
   double greedy_gain_pts(const float* params, std::ostringstream* row, const std::string& select_by);
   // After the collapse guard fired: which policy (if any) policy.bin gets, said in collapse_message_.
   void finish_collapsed();
