@@ -36,6 +36,7 @@ add_executable(fastsim_tests
   rl/ppo/test_trainer_teacher.cpp
   rl/ppo/test_advantages.cpp
   validation/test_validation.cpp
+  validation/test_sampling.cpp
 )
 target_link_libraries(fastsim_tests PRIVATE fastsim_ppo fastsim_validation Catch2::Catch2)
 target_compile_definitions(fastsim_tests PRIVATE FASTSIM_TEST_MAPS_DIR="${FASTSIM_MAPS_DIR}")
@@ -110,6 +111,8 @@ add_test(NAME cli.soak_short COMMAND $<TARGET_FILE:fastsim-soak> --vehicle-steps
 set_tests_properties(cli.soak_short PROPERTIES PASS_REGULAR_EXPRESSION " 0 invariant violations")
 add_test(NAME cli.train_then_eval COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_then_eval.sh ${TRAIN} ${EVAL})
 add_test(NAME cli.experiments COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/experiments.sh $<TARGET_FILE:fastsim-experiments>)
+add_test(NAME cli.shipped_grids COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/shipped_grids.sh $<TARGET_FILE:fastsim-experiments>
+         ${PROJECT_SOURCE_DIR}/experiments ${FASTSIM_MAPS_DIR})
 add_test(NAME cli.sumo_noise_floor COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sumo_noise_floor.sh ${PROJECT_SOURCE_DIR}/scripts/sumo_noise_floor.py)
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "--demand")
 

@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# usage: shipped_grids.sh FASTSIM_EXPERIMENTS EXPERIMENTS_DIR MAPS_DIR — the grids we ship expand into the
+# job lists their comments and README promise (a typo in a family's options or a lost family fails here,
+# not hours into a grid).
+set -eu
+exp=$1 grids=$2 maps=$3
+dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
+fail() { echo "FAIL: $*"; exit 1; }
+count() { "$exp" run "$grids/$1" --results "$dir/$1" --maps-dir "$maps" --list > "$dir/list" || fail "$1 does not expand"; }
+
+count quick.toml
+test "$(wc -l < "$dir/list")" -eq 26 || fail "quick.toml: 26 jobs expected, $(wc -l < "$dir/list")"
+test "$(grep -c '/CVTSC-80/' "$dir/list")" -eq 2 || fail "quick.toml: CVTSC-80 on both intersections"
+grep -q "^9	todo	on_ramp/DVC-20-100/s8715736	.*--teacher-select-by t_wait" "$dir/list" || fail "quick.toml: the on-ramp recipe"
+
+count paper.toml
+test "$(wc -l < "$dir/list")" -eq 340 || fail "paper.toml: 340 jobs expected (README's Slurm array), $(wc -l < "$dir/list")"
+test "$(grep -c '/CVTSC-80/' "$dir/list")" -eq 10 || fail "paper.toml: CVTSC-80 on both intersections, 5 seeds"
+test "$(grep -c '	lane_drop/ALINEA	' "$dir/list")" -eq 1 || fail "paper.toml: ALINEA at the lane drop"
+echo "shipped grids: ok"
