@@ -18,7 +18,7 @@ import csv
 import re
 import sys
 
-REL = re.compile(r'abs diff <= ([0-9.]+) % of SUMO(?: or ([0-9.]+) (?:s|veh))?$')
+REL = re.compile(r'abs diff <= ([0-9.]+) % of SUMO(?: or ([0-9.e+]+) (?:s|veh|veh/h))?$')
 PTS = re.compile(r'abs diff <= ([0-9.]+) pts$')
 
 

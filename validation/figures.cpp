@@ -9,6 +9,7 @@
 #include <map>
 
 #include "sim/metrics/metrics.hpp"
+#include "validation/sampling.hpp"
 
 namespace fastsim::validation {
 
@@ -47,6 +48,18 @@ Figure relative(const std::string& name, double f, double s, double tol_rel, dou
   return g;
 }
 
+// Relative to SUMO, or within kSamplingZ standard errors of the difference (sampling_se: the paired
+// episode bootstrap's) when the figure rests on so few vehicles that another episode draw moves it more.
+Figure relative_or_sampling(const std::string& name, double f, double s, double tol_rel, double sampling_se,
+                            const char* unit, const std::string& sample) {
+  Figure g = relative(name, f, s, tol_rel, kSamplingZ * sampling_se, unit);
+  g.note = sample;
+  if (sampling_se > 0)
+    g.note = "the floor is " + fmt("%g", kSamplingZ) + " standard errors of the difference (paired bootstrap over " +
+             "episodes); " + sample;
+  return g;
+}
+
 Figure zero_in_both(const std::string& name, double f, double s) {
   return {name, f, s, "must be 0 in both", f == 0 && s == 0 ? Verdict::Pass : Verdict::Fail, ""};
 }
@@ -54,11 +67,11 @@ Figure zero_in_both(const std::string& name, double f, double s) {
 // Everything one simulator's episodes of a condition give.
 struct Side {
   Metrics m;
-  std::map<std::string, std::vector<double>> travel_by_route;
+  std::map<std::string, PerEpisode> travel_by_route;            // released vehicles, per episode
   std::map<std::string, double> outflow_by_exit_vph;           // mean over episodes
   double backlog_veh = 0.0;                                    // waiting at the entries at the end, per episode
   double insertion_delay_s = 0.0;                              // mean over inserted vehicles
-  std::map<std::string, std::vector<double>> saturated_flows;  // per bottleneck, over saturated bins
+  std::map<std::string, PerEpisode> saturated_flows;           // per bottleneck, saturated bins per episode
 };
 
 Side summarise(const Map& map, const RouteTable& routes, const Condition& c, const std::vector<CaseResult>& rs) {
@@ -66,6 +79,8 @@ Side summarise(const Map& map, const RouteTable& routes, const Condition& c, con
   Side side;
   MetricsAccumulator acc;
   const double warmup = outflow_warmup_s(c.duration_s);
+  for (const Route& r : sc.routes) side.travel_by_route[r.id].assign(rs.size(), {});
+  for (const Bottleneck& b : sc.bottlenecks) side.saturated_flows[b.name].assign(rs.size(), {});
   long long inserted = 0;
   double delay_sum = 0.0;
   for (size_t e = 0; e < rs.size(); ++e) {
@@ -84,14 +99,14 @@ Side summarise(const Map& map, const RouteTable& routes, const Condition& c, con
         side.backlog_veh += 1.0;
       }
       if (rec.exit_s[t] >= 0 && rec.exit_s[t] <= c.duration_s + 1e-9) {
-        side.travel_by_route[route.id].push_back(rec.exit_s[t] - s.scheduled_s);
+        side.travel_by_route[route.id][e].push_back(rec.exit_s[t] - s.scheduled_s);
         if (rec.exit_s[t] > warmup) ++exits[map.net.edges[route.edges.back()].id];
       }
     }
     for (const auto& [exit, n] : exits)
       side.outflow_by_exit_vph[exit] += n * 3600.0 / (c.duration_s - warmup) / static_cast<double>(rs.size());
     for (const DetectorBin& b : detector_bins(sc, rs[e], c.step_length_s, c.duration_s))
-      if (b.saturated) side.saturated_flows[b.bottleneck].push_back(b.flow_vph);
+      if (b.saturated) side.saturated_flows[b.bottleneck][e].push_back(b.flow_vph);
   }
   side.m = acc.result();
   side.backlog_veh /= std::max<size_t>(1, rs.size());
@@ -103,6 +118,21 @@ double mean(const std::vector<double>& v) {
   double s = 0;
   for (double x : v) s += x;
   return v.empty() ? 0.0 : s / v.size();
+}
+
+std::vector<double> pooled(const PerEpisode& per_episode) {
+  std::vector<double> all;
+  for (const auto& v : per_episode) all.insert(all.end(), v.begin(), v.end());
+  return all;
+}
+
+const PerEpisode& of(const std::map<std::string, PerEpisode>& m, const std::string& key) {
+  static const PerEpisode none;
+  return m.count(key) ? m.at(key) : none;
+}
+
+std::string sample_sizes(const char* what, size_t f, size_t s) {
+  return std::to_string(f) + " / " + std::to_string(s) + " " + what + " (fastsim / SUMO)";
 }
 
 }  // namespace
@@ -148,11 +178,20 @@ std::vector<Figure> condition_figures(const Map& map, const RouteTable& routes, 
                            f.outflow_by_exit_vph.count(exit) ? f.outflow_by_exit_vph.at(exit) : 0.0, v,
                            kOutflowTolRel));
   for (const Route& r : map.scenario.routes) {
-    const Quartiles qf = quartiles(f.travel_by_route.count(r.id) ? f.travel_by_route.at(r.id) : std::vector<double>{});
-    const Quartiles qs = quartiles(s.travel_by_route.count(r.id) ? s.travel_by_route.at(r.id) : std::vector<double>{});
-    out.push_back(relative("travel_time_median_s[" + r.id + "]", qf.median, qs.median, kMedianTravelTolRel));
-    out.push_back(relative("travel_time_q25_s[" + r.id + "]", qf.q25, qs.q25, kQuartileTravelTolRel));
-    out.push_back(relative("travel_time_q75_s[" + r.id + "]", qf.q75, qs.q75, kQuartileTravelTolRel));
+    const PerEpisode &ef = of(f.travel_by_route, r.id), &es = of(s.travel_by_route, r.id);
+    const Quartiles qf = quartiles(pooled(ef)), qs = quartiles(pooled(es));
+    std::vector<double> se = paired_bootstrap_se(ef, es, [](std::vector<double>& v) {
+      const Quartiles q = quartiles(std::move(v));
+      return std::vector<double>{q.median, q.q25, q.q75};
+    });
+    se.resize(3, 0.0);
+    const std::string n = sample_sizes("released vehicles", qf.count, qs.count);
+    out.push_back(relative_or_sampling("travel_time_median_s[" + r.id + "]", qf.median, qs.median,
+                                       kMedianTravelTolRel, se[0], "s", n));
+    out.push_back(
+        relative_or_sampling("travel_time_q25_s[" + r.id + "]", qf.q25, qs.q25, kQuartileTravelTolRel, se[1], "s", n));
+    out.push_back(
+        relative_or_sampling("travel_time_q75_s[" + r.id + "]", qf.q75, qs.q75, kQuartileTravelTolRel, se[2], "s", n));
   }
   out.push_back(relative("t_wait_s", f.m.t_wait_s, s.m.t_wait_s, kTWaitTolRel, kTWaitTolAbsS, "s"));
   out.push_back(
@@ -164,11 +203,14 @@ std::vector<Figure> condition_figures(const Map& map, const RouteTable& routes, 
   }
   out.push_back(relative("mean_speed_mps", f.m.mean_speed_mps, s.m.mean_speed_mps, kMeanSpeedTolRel));
   for (const Bottleneck& b : map.scenario.bottlenecks) {
-    const auto& ff = f.saturated_flows.count(b.name) ? f.saturated_flows.at(b.name) : std::vector<double>{};
-    const auto& sf = s.saturated_flows.count(b.name) ? s.saturated_flows.at(b.name) : std::vector<double>{};
-    Figure g = relative("discharge_vph[" + b.name + "]", mean(ff), mean(sf), kDischargeTolRel);
-    g.note = "mean detector flow over " + std::to_string(ff.size()) + " / " + std::to_string(sf.size()) +
-             " saturated 60 s intervals (fastsim / SUMO)";
+    const PerEpisode &ef = of(f.saturated_flows, b.name), &es = of(s.saturated_flows, b.name);
+    const std::vector<double> ff = pooled(ef), sf = pooled(es);
+    std::vector<double> se =
+        paired_bootstrap_se(ef, es, [](std::vector<double>& v) { return std::vector<double>{mean(v)}; });
+    se.resize(1, 0.0);
+    Figure g = relative_or_sampling("discharge_vph[" + b.name + "]", mean(ff), mean(sf), kDischargeTolRel, se[0],
+                                    "veh/h", sample_sizes("saturated 60 s intervals", ff.size(), sf.size()));
+    g.note = "mean detector flow; " + g.note;
     if (static_cast<int>(ff.size()) < kMinSaturatedBins || static_cast<int>(sf.size()) < kMinSaturatedBins) {
       g.verdict = Verdict::NotApplicable;
       g.note += "; fewer than " + std::to_string(kMinSaturatedBins) + " in one of them: not saturated";

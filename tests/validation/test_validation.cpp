@@ -169,3 +169,34 @@ TEST_CASE("figures: the same results agree with themselves, a throughput gap bey
     if (f.name == "throughput_pct") throughput_failed = f.verdict == Verdict::Fail;
   CHECK(throughput_failed);
 }
+
+TEST_CASE("figures: the sampling bound does not hide a systematic travel-time gap", "[unit][validation]") {
+  // Three episodes of thousands of vehicles; the "SUMO" side's trips take 40 % less time: far beyond
+  // the 15 % and beyond 2 standard errors, so every route's median fails, with the bound in the note.
+  const auto& lm = test::loaded_map("lane_drop");
+  Condition cond{"lane_drop", 2500, 600, 1.0, {}, {}, {}};
+  EpisodeSetConfig set;
+  set.duration_s = cond.duration_s;
+  for (int e = 0; e < 3; ++e) {
+    std::vector<TripSpec> trips;
+    generate_episode(lm.map.scenario, set, eval_episode(set, 2500, e), trips);
+    CaseSpec c;
+    c.duration_s = cond.duration_s;
+    CaseResult r = run_fastsim_case(c, lm.map, lm.routes, trips);
+    CaseResult faster = r;
+    for (size_t t = 0; t < trips.size(); ++t)
+      if (faster.exit_s[t] >= 0) faster.exit_s[t] = trips[t].scheduled_s + 0.6 * (r.exit_s[t] - trips[t].scheduled_s);
+    cond.trips.push_back(trips);
+    cond.fastsim.push_back(r);
+    cond.sumo.push_back(faster);
+  }
+  int medians = 0;
+  for (const Figure& f : condition_figures(lm.map, lm.routes, cond)) {
+    if (f.name.rfind("travel_time_median_s[", 0) != 0 || f.sumo <= 0) continue;
+    INFO(f.name << ": " << f.fastsim << " vs " << f.sumo << ", " << f.tolerance << "; " << f.note);
+    CHECK(f.verdict == Verdict::Fail);
+    CHECK(f.note.find("standard errors") != std::string::npos);
+    ++medians;
+  }
+  CHECK(medians > 0);
+}
