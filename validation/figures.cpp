@@ -42,7 +42,7 @@ Figure absolute(const std::string& name, double f, double s, double tol, const c
 Figure relative(const std::string& name, double f, double s, double tol_rel, double floor_abs = 0.0,
                 const char* unit = "") {
   std::string tol = "abs diff <= " + fmt("%g", tol_rel * 100) + " % of SUMO";
-  if (floor_abs > 0) tol += " or " + fmt("%g", floor_abs) + " " + unit;
+  if (floor_abs > 0) tol += " or " + fmt("%.4g", floor_abs) + " " + unit;
   Figure g{name, f, s, tol, Verdict::Pass, ""};
   if (std::fabs(f - s) > std::max(tol_rel * std::fabs(s), floor_abs) + 1e-9) g.verdict = Verdict::Fail;
   return g;
