@@ -54,6 +54,13 @@ void add_options(CLI::App& app, Options& o) {
                  "the policy driving the activated AVs (greedy) in both simulators, each building the state tensors\n"
                  "from its own vehicles; the episodes get the policy's AV share, --map defaults to its map, and\n"
                  "policy.md gives the gain in each simulator with the AVs' action shares");
+  app.add_option("--av-share", o.av_share,
+                 "Share of AVs in the episodes without a policy (default 0): they drive by the driver model, as the\n"
+                 "HVs do unless --conservative-avs (a policy brings its own share)")
+      ->check(CLI::Range(0.0, 1.0));
+  app.add_flag("--conservative-avs", o.conservative_avs,
+               "The AVs are SPEC 5's conservative type (lcAssertive 0.1, lcSpeedGain 0, accel 2.0, decel 3.5), in\n"
+               "both simulators: the conservative-AV study's no-control cases");
   add_alinea_options(app, o.alinea);
   app.add_option("--trace-tensors", o.trace_decisions,
                  "With --checkpoint: each side writes the state tensors of its first K decisions per case\n"
@@ -83,7 +90,14 @@ Controlled check_options(const CLI::App& app, Options& o) {
     throw InputError("--trace-tensors traces a policy; give --checkpoint");
   if (o.capacity && o.controller != "nc")
     throw InputError("--capacity measures the uncontrolled bottlenecks; leave out --controller");
+  if (o.controller == "policy" && (app.count("--av-share") > 0 || o.conservative_avs))
+    throw InputError("--checkpoint: the policy brings its own AV share and type; leave out --av-share / --conservative-avs");
+  if (o.conservative_avs && o.av_share <= 0) throw InputError("--conservative-avs needs --av-share above 0");
+  if (o.capacity && o.av_share > 0)
+    throw InputError("--capacity measures the bottlenecks with the map's drivers; leave out --av-share");
   Controlled c;
+  c.av_share = o.av_share;
+  c.conservative_avs = o.conservative_avs;
   if (o.controller == "policy") {  // read now: a bad file is a one-line error before any case runs
     o.checkpoint = fs::absolute(o.checkpoint).string();
     const rl::LoadedPolicy p = rl::load_policy(o.checkpoint);

@@ -28,6 +28,8 @@ struct Options {
   std::string controller = "nc";
   AlineaOptions alinea;
   std::string checkpoint;  // controller "policy"
+  double av_share = 0.0;   // without a policy: AVs that drive by the driver model (SPEC 5's study)
+  bool conservative_avs = false;
   int trace_decisions = 0;
   double sigma = -1.0;
   bool trajectories = false;

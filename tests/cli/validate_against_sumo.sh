@@ -67,6 +67,19 @@ for sim in ("fastsim", "sumo"):
 print("loop occupancy under a fixed meter: fastsim %.2f %%, SUMO %.2f %%" % (mean["fastsim"], mean["sumo"]))
 sys.exit(0 if abs(mean["fastsim"] - mean["sumo"]) <= kOccupancyRelTol * mean["sumo"] else 1)
 PY
+# Conservative AVs (SPEC 5) without control, in both: the exported vehicles carry the conservative type.
+"$bin" --map on_ramp --demand 3500 --episodes 1 --duration 300 --av-share 0.8 --conservative-avs --out "$out/cons" --no-plots >/dev/null
+rc=$?
+if [ $rc -ne 0 ] && [ $rc -ne 3 ]; then echo "FAIL: conservative: exit status $rc"; fail=1; fi
+n=$(grep -c 'type="av_conservative" route' "$out/cons/cases/on_ramp_3500_ep0.rou.xml" || true)
+all=$(grep -c '<vehicle ' "$out/cons/cases/on_ramp_3500_ep0.rou.xml" || true)
+/usr/bin/env python3 -c "import sys; sys.exit(0 if 0.7 <= $n / max(1, $all) <= 0.9 else 1)" ||
+  { echo "FAIL: conservative: $n of $all vehicles are conservative AVs, about 80 % expected"; fail=1; }
+grep -q "^on_ramp,3500,throughput_pct,.*,PASS" "$out/cons/figures.csv" || { echo "FAIL: conservative: throughput disagrees"; fail=1; }
+if "$bin" --map on_ramp --conservative-avs --episodes 1 --out "$out/cons_bad" 2>"$out/cons_bad.err"; then
+  echo "FAIL: --conservative-avs without --av-share accepted"; fail=1
+fi
+grep -q "needs --av-share above 0" "$out/cons_bad.err" || { echo "FAIL: conservative error: $(cat "$out/cons_bad.err")"; fail=1; }
 # Trajectories from both sides and SUMO's link approaches, for comparing a case step by step.
 "$bin" --map three_way --demand 1000 --episodes 1 --duration 120 --sigma 0 --trajectories --out "$out/traj" --no-plots >/dev/null
 rc=$?
