@@ -11,6 +11,8 @@
 namespace fastsim::validation {
 
 // --- tolerances (what "agrees with SUMO" means) ---
+// Travel-time quartiles and discharge also pass within kSamplingZ standard errors of the difference
+// (validation/sampling.hpp): a figure of a few vehicles is held to what its sample can carry.
 constexpr double kThroughputTolPts = 5.0;       // issue 7: throughput within 5 points
 constexpr double kMedianTravelTolRel = 0.15;    // issue 7: median travel time within 15 %
 constexpr double kQuartileTravelTolRel = 0.20;  // the quartiles follow queue length more than the median does
