@@ -6,14 +6,14 @@ set -eu
 exp=$1
 here=$(dirname "$0")
 dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
-# 60 short iterations (~3 s, a minute under ASan): long enough to be killed in the middle of the training.
+# 20 short iterations (~1 s, 30 s under ASan): long enough to be killed in the middle of the training.
 cat > "$dir/tiny.toml" <<'TOML'
 name = "tiny"
 maps = ["lane_drop"]
 seeds = [1]
 baselines = ["nc", "alinea"]
 [train]
-iterations = 60
+iterations = 20
 options = ["--envs", "2", "--steps", "30", "--episode-duration", "60", "--checkpoint-every", "2", "--d", "16", "--heads", "2"]
 [eval]
 episodes = 1
