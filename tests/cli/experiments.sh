@@ -6,7 +6,7 @@ set -eu
 exp=$1
 here=$(dirname "$0")
 dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
-# 20 short iterations (~1 s, 30 s under ASan): long enough to be killed in the middle of the training.
+# 20 short iterations (~1 s, ~20 s under ASan): long enough to be killed in the middle of the training.
 cat > "$dir/tiny.toml" <<'TOML'
 name = "tiny"
 maps = ["lane_drop"]
