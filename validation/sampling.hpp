@@ -1,7 +1,7 @@
 // The sampling error of a figure: how far it would move with another draw of the evaluation
 // episodes. A figure pooled from few vehicles (a minor route's 50 released trips, clustered in a few
 // congested episodes) moves by more than the 15 % a figure of thousands is held to; SUMO run twice
-// with two seeds disagrees with itself there as often as with fastsim (session 11's noise floor).
+// with two seeds disagrees with itself there as often as with fastsim (e7706ac's noise floor).
 #pragma once
 #include <cstdint>
 #include <functional>
