@@ -76,6 +76,11 @@ int main(int argc, char** argv) {
   app.add_option("--clip", c.ppo.clip, "PPO clip range")->capture_default_str();
   app.add_option("--vf-coef", c.ppo.value_coef, "Value-loss coefficient")->capture_default_str();
   app.add_option("--ent-coef", c.ppo.entropy_coef, "Entropy coefficient")->capture_default_str();
+  app.add_option("--persist", c.ppo.persist,
+                 "Persistent exploration: while sampling, an AV keeps its previous action with this probability "
+                 "(a stop then lasts 1 / (1 - p) s on average); PPO's ratios are of that mixture. Greedy evaluation "
+                 "ignores it")
+      ->capture_default_str();
   app.add_option("--lr-final", c.lr_final,
                  "Learning rate at the last of --iterations, linear from --lr (default: constant --lr; a resume with more "
                  "--iterations stretches the schedule)");
@@ -100,7 +105,8 @@ int main(int argc, char** argv) {
   app.add_option("--teacher", teacher,
                  "none, av-hold, av-yield or (with --controller cvtsc) signal-yield: for the first --teacher-iterations the AVs drive by that hand-written "
                  "rule (the --hold-* or --yield-* options) and the actor learns to imitate it, the critic its "
-                 "returns; PPO then starts from there")
+                 "returns; PPO then starts from there. With no teacher iterations the rule only labels the states PPO reaches, "
+                 "for diagnostics.csv (the advantage of stopping where the rule would stop)")
       ->check(CLI::IsMember({"none", "av-hold", "av-yield", "signal-yield"}))
       ->capture_default_str();
   app.add_option("--teacher-iterations", c.teacher.iterations,
@@ -111,10 +117,10 @@ int main(int argc, char** argv) {
                  "(DAgger), before PPO")
       ->capture_default_str();
   app.add_option("--teacher-select-episodes", c.teacher.select_episodes,
-                 "With --teacher-relabel-iterations: at every checkpoint of the relabelling and at its end, "
-                 "evaluate the student greedily on this many training episodes per input rate next to no "
-                 "control (student_selection.csv), and end the imitation with the best student so far "
-                 "(0: with the last one)")
+                 "At every checkpoint of the relabelling and of PPO (with or without a teacher), at the "
+                 "relabelling's end and at the run's, evaluate the policy greedily on this many training episodes "
+                 "per input rate next to no control (student_selection.csv); the imitation ends with the best "
+                 "student so far, and policy.bin is the best policy of the run (0: the last iterate)")
       ->capture_default_str();
   app.add_option("--teacher-select-by", c.teacher.select_by,
                  "What makes a student the best: throughput (mean gain over no control across the rates, points) or "
@@ -266,7 +272,7 @@ int main(int argc, char** argv) {
       return 3;
     }
     if (trainer.best_student_iteration() >= 0 && trainer.iteration() >= c.teacher.total())
-      std::fprintf(stderr, "fastsim-train: the imitation ended with the student of iteration %d (%+.1f %s on the "
+      std::fprintf(stderr, "fastsim-train: policy.bin is the selected policy of iteration %d (%+.1f %s greedily on the "
                    "selection episodes, student_selection.csv)\n",
                    trainer.best_student_iteration(), trainer.best_student_gain_pts(),
                    c.teacher.select_by == "t_wait" ? "% of no control's T_wait cut" : "points over no control");

@@ -107,8 +107,17 @@ Grid parse_grid(const std::string& text, const std::string& source) {
       const std::string where = source + ": policies[" + std::to_string(k) + "]";
       const toml::table* pt = (*arr)[k].as_table();
       if (!pt) throw InputError(where + " must be a table");
-      only_keys(*pt, {"variant", "av_percent", "obs_range", "options", "maps", "iterations"}, where);
+      only_keys(*pt, {"name", "variant", "av_percent", "obs_range", "options", "maps", "iterations"}, where);
       PolicyFamily f;
+      f.name = (*pt)["name"].value_or(std::string());
+      // A directory name and a column label: letters, digits, '.', '_' and '-' only.
+      if (!(*pt)["name"].is_string() && pt->contains("name")) throw InputError(where + ": name must be a string");
+      if (pt->contains("name") &&
+          (f.name.empty() || f.name.size() > 40 || f.name.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789._-") != std::string::npos))
+        throw InputError(where + ": name must be 1-40 letters, digits, '.', '_' or '-', got '" + f.name + "'");
+      for (const PolicyFamily& other : g.policies)
+        if (!f.name.empty() && other.name == f.name)
+          throw InputError(where + ": name '" + f.name + "' is used by another family");
       f.variant = (*pt)["variant"].value_or(std::string());
       if (f.variant != "dvc" && f.variant != "cvc" && f.variant != "cvtsc")
         throw InputError(where + ": variant must be \"dvc\", \"cvc\" or \"cvtsc\"");
@@ -165,8 +174,9 @@ std::string Job::label() const {
   if (kind == JobKind::Baseline) return controller == "nc" ? "NC" : "ALINEA";
   std::string v = variant == "dvc" ? "DVC" : variant == "cvc" ? "CVC" : "CVTSC";
   // The paper names CVC by its share only: it sees everything, so the range does not apply.
-  return variant == "dvc" ? v + "-" + std::to_string(av_percent) + "-" + std::to_string(obs_range_m)
-                          : v + "-" + std::to_string(av_percent);
+  const std::string name = variant == "dvc" ? v + "-" + std::to_string(av_percent) + "-" + std::to_string(obs_range_m)
+                                            : v + "-" + std::to_string(av_percent);
+  return family.empty() ? name : name + "-" + family;
 }
 
 std::vector<Job> expand(const Grid& g, const std::string& results_dir, const std::string& maps_dir) {
@@ -206,6 +216,7 @@ std::vector<Job> expand(const Grid& g, const std::string& results_dir, const std
             j.map = m;
             j.controller = "policy";
             j.variant = f.variant;
+            j.family = f.name;
             j.train_options = f.train_options;
             j.iterations = f.iterations;
             j.av_percent = share;

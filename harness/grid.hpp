@@ -12,6 +12,7 @@ namespace fastsim::harness {
 // "cvtsc" is SPEC 8's ITSC at the intersections: a centralised policy of virtual signals
 // (fastsim-train --controller cvtsc), named by its AV share like CVC.
 struct PolicyFamily {
+  std::string name;              // optional: tells apart families of one variant and share (DVC-20-100-<name>)
   std::string variant;           // "dvc", "cvc" or "cvtsc"
   std::vector<int> av_percent;   // e.g. {5, 10, 20, 40, 80}
   std::vector<int> obs_range_m;  // e.g. {100, 50}
@@ -56,6 +57,7 @@ struct Job {
   std::string map;
   std::string controller;  // "policy", "nc", "alinea"
   std::string variant;     // policies: "dvc" / "cvc" / "cvtsc"
+  std::string family;      // the family's name ("" if it has none)
   std::vector<std::string> train_options;  // the family's own fastsim-train options
   int iterations = 0;                      // the family's training iterations (0: the grid's)
   int av_percent = 0, obs_range_m = 0;

@@ -21,6 +21,7 @@ add_library(fastsim_ppo
   ppo/train_config.cpp
   ppo/train_log.cpp
   ppo/advantages.cpp
+  ppo/decision_diagnostics.cpp
   ppo/trainer.cpp
   ppo/trainer_files.cpp
   ppo/trainer_rollout.cpp

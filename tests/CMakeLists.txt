@@ -32,9 +32,11 @@ add_executable(fastsim_tests
   rl/nn/test_actor_critic.cpp
   rl/nn/test_actor_critic_masks.cpp
   rl/nn/test_checkpoint.cpp
+  rl/nn/test_persistent_policy.cpp
   rl/ppo/test_trainer.cpp
   rl/ppo/test_trainer_teacher.cpp
   rl/ppo/test_advantages.cpp
+  rl/ppo/test_decision_diagnostics.cpp
   validation/test_validation.cpp
   validation/test_sampling.cpp
 )

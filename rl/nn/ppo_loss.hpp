@@ -23,7 +23,26 @@ struct PpoCoefficients {
   double value_coef = 0.5;
   double entropy_coef = 0.001;  // 0.01 (SPEC §7's start) drifts the prior to uniform: A/B in issue 15's note
   RatioForm ratio = RatioForm::PerAv;
+  // Persistent exploration: an AV that decided in the previous step keeps that action with this
+  // probability instead of sampling anew, so a stop lasts 1 / (1 - persist) s on average instead of
+  // one step. The behaviour policy is the mixture persist [a == prev] + (1 - persist) pi(a), and the
+  // surrogate's ratios are of that mixture (persistent_log_prob).
+  double persist = 0.0;
 };
+
+// log(persist [a == prev] + (1 - persist) pi(a)) from lp = log pi(a), and its derivative with respect to
+// lp (the weight of the policy's own gradient). prev < 0 (the AV did not decide in the previous step) or
+// persist 0: the policy's own log pi(a), weight 1.
+inline double persistent_log_prob(double lp, int a, int prev, double persist, double* weight) {
+  if (persist <= 0.0 || prev < 0) {
+    *weight = 1.0;
+    return lp;
+  }
+  const double own = (1.0 - persist) * std::exp(lp);
+  const double p = own + (a == prev ? persist : 0.0);
+  *weight = own / p;
+  return std::log(p);
+}
 
 struct PpoTarget {
   const int32_t* actions = nullptr;  // [N] action taken per AV slot
@@ -31,6 +50,7 @@ struct PpoTarget {
   double advantage = 0.0;
   double value_target = 0.0;            // in the critic's (normalised) units
   const double* old_logp_av = nullptr;  // [N] each slot's log-probability when sampled (PerAv)
+  const int32_t* prev_actions = nullptr;  // [N] each slot's action of the previous step (-1: none); persist
 };
 
 struct PpoTerms {
@@ -113,9 +133,17 @@ double policy_value_loss(const SampleCache<T>& c, const SampleView& s, const Ppo
     *d = surr1 <= surr2 ? -A * ratio : 0.0;
     return std::make_pair(-std::min(surr1, surr2), surr2 < surr1);
   };
+  // The behaviour's log-probability per AV (the persistent mixture's when PPO explores with persist) and
+  // its derivative with respect to the policy's own log pi(a_i).
+  std::vector<double> weight(nq, 1.0);
+  double mix_logp = 0.0;
   for (int i = 0; i < nq; ++i) {
-    const double old_i = tgt.old_logp_av ? tgt.old_logp_av[c.query_slot[i]] : 0.0;
-    const double lr = static_cast<double>(lp(i, tgt.actions[c.query_slot[i]])) - old_i;
+    const int slot = c.query_slot[i], a = tgt.actions[slot];
+    const int prev = !imitation && tgt.prev_actions ? tgt.prev_actions[slot] : -1;
+    const double lm = persistent_log_prob(static_cast<double>(lp(i, a)), a, prev, k.persist, &weight[i]);
+    mix_logp += lm;
+    const double old_i = tgt.old_logp_av ? tgt.old_logp_av[slot] : 0.0;
+    const double lr = lm - old_i;
     t.kl_av += std::expm1(lr) - lr;
     if (imitation || k.ratio != RatioForm::PerAv) continue;
     const auto [term, clipped] = clipped_term(std::exp(lr), &dlogp[i]);
@@ -125,7 +153,8 @@ double policy_value_loss(const SampleCache<T>& c, const SampleView& s, const Ppo
   if (imitation) {
     t.policy = -logp;  // the cross-entropy of the teacher's actions, summed over the AVs
   } else {
-    t.ratio = std::exp(logp - tgt.old_logp);
+    t.logp = mix_logp;
+    t.ratio = std::exp(mix_logp - tgt.old_logp);
     if (k.ratio == RatioForm::Joint) {
       double d = 0.0;
       const auto [term, clipped] = clipped_term(t.ratio, &d);
@@ -135,6 +164,8 @@ double policy_value_loss(const SampleCache<T>& c, const SampleView& s, const Ppo
       std::fill(dlogp.begin(), dlogp.end(), d);
     }
   }
+  // d(policy)/d(log pi(a_i)) = d(policy)/d(mixture log-prob) * d(mixture)/d(log pi(a_i)).
+  for (int i = 0; i < nq; ++i) dlogp[i] *= weight[i];
   const double verr = static_cast<double>(c.value) - tgt.value_target;
   t.value = verr * verr;
   const double loss = policy_scale * (t.policy - k.entropy_coef * entropy) + value_scale * k.value_coef * t.value;

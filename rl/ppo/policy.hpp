@@ -6,6 +6,7 @@
 #include "rl/env_config.hpp"
 #include "rl/nn/actor_critic.hpp"
 #include "rl/nn/categorical.hpp"
+#include "rl/nn/ppo_loss.hpp"
 #include "rl/observation.hpp"
 #include "sim/common/rng.hpp"
 
@@ -19,8 +20,12 @@ struct Decision {
 
 // actions[N] is written: -1 for slots without an activated AV. rng == nullptr acts greedily.
 // logp_av[N], when given, receives each activated slot's log-probability of its action (0 elsewhere).
+// Persistent exploration (nn::PpoCoefficients::persist; sampling only): with prev_actions[N] (-1 where
+// the slot's AV did not decide in the previous step), an AV keeps its previous action with probability
+// persist, and its log-probability is the mixture's (nn::persistent_log_prob).
 inline Decision act(const nn::ActorCritic<float>& model, const float* params, const nn::SampleView& s,
-                    nn::SampleCache<float>& cache, Rng* rng, int32_t* actions, double* logp_av = nullptr) {
+                    nn::SampleCache<float>& cache, Rng* rng, int32_t* actions, double* logp_av = nullptr,
+                    const int32_t* prev_actions = nullptr, double persist = 0.0) {
   model.forward(params, s, cache);
   for (int k = 0; k < s.N; ++k) actions[k] = -1;
   if (logp_av)
@@ -34,15 +39,21 @@ inline Decision act(const nn::ActorCritic<float>& model, const float* params, co
     const float* mask = s.action_mask + slot * kActions;
     nn::masked_log_softmax(lp, cache.logits.row(i).data(), mask, kActions);
     int a = -1;
-    if (rng) {
+    int prev = rng && prev_actions && persist > 0.0 ? prev_actions[slot] : -1;
+    if (prev >= 0 && !(mask[prev] > 0)) prev = -1;  // the previous action is not allowed here: decide anew
+    if (prev >= 0 && rng->uniform() < persist) {
+      a = prev;
+    } else if (rng) {
       a = nn::masked_sample(lp, mask, kActions, *rng);
     } else {
       for (int k = 0; k < kActions; ++k)
         if (mask[k] > 0 && (a < 0 || lp[k] > lp[a])) a = k;
     }
     actions[slot] = a;
-    d.logp += lp[a];
-    if (logp_av) logp_av[slot] = lp[a];
+    double weight = 1.0;
+    const double logp = nn::persistent_log_prob(lp[a], a, prev, persist, &weight);
+    d.logp += logp;
+    if (logp_av) logp_av[slot] = logp;
   }
   return d;
 }

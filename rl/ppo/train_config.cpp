@@ -60,6 +60,7 @@ nlohmann::json to_json(const TrainConfig& c) {
   j["ppo"] = {{"clip", c.ppo.clip},
               {"value_coef", c.ppo.value_coef},
               {"entropy_coef", c.ppo.entropy_coef},
+              {"persist", c.ppo.persist},
               {"ratio", c.ppo.ratio == nn::RatioForm::PerAv ? "per_av" : "joint"}};
   j["teacher"] = {{"rule", c.teacher.rule.name.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.teacher.rule.name)},
                   {"iterations", c.teacher.iterations},
@@ -153,6 +154,7 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
     c.ppo.clip = p.at("clip").get<double>();
     c.ppo.value_coef = p.at("value_coef").get<double>();
     c.ppo.entropy_coef = p.at("entropy_coef").get<double>();
+    c.ppo.persist = p.value("persist", 0.0);  // runs from before persistent exploration: none
     c.ppo.ratio = one_of(p, "ratio", {"per_av", "joint"}) == "joint" ? nn::RatioForm::Joint : nn::RatioForm::PerAv;
     // Runs from before the teacher: none.
     if (j.contains("teacher")) {
@@ -206,6 +208,7 @@ TrainConfig validated(TrainConfig c) {
     fail("--episode-duration must be a finite number of seconds in [one decision (" +
          std::to_string(c.env.decision_interval_s) + " s), 1e7], got " + std::to_string(dur));
   if (!(c.ppo.clip > 0 && c.ppo.clip < 1)) fail("--clip must be in (0, 1)");
+  if (!(c.ppo.persist >= 0 && c.ppo.persist < 1)) fail("--persist must be in [0, 1)");
   if (!(c.adam.max_grad_norm >= 0 && std::isfinite(c.adam.max_grad_norm)))
     fail("--max-grad-norm must be a finite number >= 0 (0: no clipping)");
   if (!(c.ppo.value_coef >= 0 && std::isfinite(c.ppo.value_coef)) ||
@@ -252,10 +255,9 @@ TrainConfig validated(TrainConfig c) {
     fail("--teacher-select-episodes must be in [0, " + std::to_string(kMaxSelectEpisodes) + "]");
   if (c.teacher.select_by != "throughput" && c.teacher.select_by != "t_wait")
     fail("--teacher-select-by must be throughput or t_wait");
-  if (c.teacher.select_episodes > 0 && c.teacher.relabel_iterations == 0)
-    fail("--teacher-select-episodes needs --teacher-relabel-iterations > 0 (it chooses among the relabelled students)");
-  if (!rule.empty() && c.teacher.total() == 0)
-    fail("--teacher " + rule + " needs --teacher-iterations or --teacher-relabel-iterations > 0");
+  if (c.teacher.select_episodes > 0 && c.teacher.relabel_iterations == 0 && c.iterations <= c.teacher.total())
+    fail("--teacher-select-episodes needs policies to choose from: --teacher-relabel-iterations > 0 (the relabelled "
+         "students) or --iterations beyond the imitation (PPO's checkpoints)");
   if (const std::string problem = nn::model_config_problem(c.model); !problem.empty())
     throw InputError("model: " + problem);
   return c;

@@ -87,6 +87,11 @@ Trainer::Trainer(const RlMap& map, const RouteTable& routes, TrainConfig cfg, st
   s_av_row_.resize(n * N);
   s_logp_av_.assign(n * N, 0.0);
   s_actions_.resize(n * N);
+  s_edge_.assign(n * N, -1);
+  s_prev_.assign(n * N, -1);
+  prev_action_.assign(static_cast<size_t>(cfg_.envs) * N, -1);
+  prev_trip_.assign(static_cast<size_t>(cfg_.envs) * N, -1);
+  s_rule_stop_.assign(n * N, -1);
   for (auto* v : {&s_logp_, &s_value_, &s_reward_, &s_final_value_, &s_adv_, &s_ret_}) v->assign(n, 0.0);
   s_trunc_.assign(n, 0);
   s_num_avs_.assign(n, 0);
@@ -198,7 +203,8 @@ void Trainer::update(IterationLog& log) {
           [&](int k, const nn::SampleCache<float>& c, nn::Mat<float>& dl, float& dv) {
             const int i = order[begin + k];
             const nn::PpoTarget tgt{&s_actions_[static_cast<size_t>(i) * N], s_logp_[i], s_adv_[i],
-                                    (s_ret_[i] - v_shift) / v_scale, &s_logp_av_[static_cast<size_t>(i) * N]};
+                                    (s_ret_[i] - v_shift) / v_scale, &s_logp_av_[static_cast<size_t>(i) * N],
+                                    &s_prev_[static_cast<size_t>(i) * N]};
             if (teaching)
               return nn::imitation_loss<float>(c, stored(i), tgt, ppo, kActions, policy_scale, 1.0 / size, &dl, &dv,
                                                &terms[i]);
@@ -296,11 +302,11 @@ RunOutcome Trainer::run(const std::function<void(const IterationLog&)>& progress
       return RunOutcome::Collapsed;
     }
     if (stop && stop->load()) {
-      save_policy(params_.data(), params_.size(), iteration_);
+      save_final_policy();
       return RunOutcome::Stopped;
     }
   }
-  save_policy(params_.data(), params_.size(), iteration_);
+  save_final_policy();
   return RunOutcome::Done;
 }
 

@@ -70,6 +70,7 @@ class Trainer {
     std::vector<float> rewards;
     std::vector<uint8_t> trunc;
     std::vector<int32_t> actions;  // [B x N] the actions that drive this step
+    std::vector<int32_t> rule_labels;  // [B x N] the reference rule's actions (diagnostics), when it only labels
     std::vector<nn::SampleCache<float>> caches;
     std::vector<double> step_flops;
     std::vector<EpisodeId> running, finished;
@@ -82,6 +83,8 @@ class Trainer {
   };
   void rollout(IterationLog& log);
   void act_step(int t, RolloutState& r, IterationLog& log);
+  void previous_actions(int b, const float* action_mask, bool teaching, int32_t* prev);
+  void record_decisions(int i, int b, const int32_t* teacher_labels, RolloutState& r);
   void simulate_step(int t, RolloutState& r, IterationLog& log);
   void tally_step(int t, RolloutState& r, IterationLog& log);
   void finish_rollout(RolloutState& r, IterationLog& log);
@@ -92,9 +95,11 @@ class Trainer {
   void save_checkpoint(const std::string& path) const;
   void load_checkpoint();
   void write_csv() const;
+  void diagnose();  // diagnostics.csv's rows of this iteration (rl/ppo/decision_diagnostics.hpp)
   void save_policy(const float* params, size_t n, int iteration) const { save_params(policy_path(), params, n, iteration); }
   void save_params(const std::string& path, const float* params, size_t n, int iteration) const;
   bool selecting_student() const;
+  void save_final_policy();
   void select_student();
   void write_selection_csv() const;
   // Greedy on the selection episodes: each rate's gain over no control by select_by's measure
@@ -117,8 +122,9 @@ class Trainer {
   Rng shuffle_rng_;
   int iteration_ = 0;
   long long env_steps_ = 0;
-  double wall_before_s_ = 0.0;  // wall time of earlier sessions of this run
+  double wall_before_s_ = 0.0;  // wall time of this run before its last --resume
   std::vector<std::string> csv_rows_;
+  std::vector<std::string> diag_rows_;  // diagnostics.csv
   ReturnStats returns_;
   long long episodes_total_ = 0;
   int bad_rounds_ = 0;        // consecutive rounds of episodes below NC by more than the margin
@@ -135,6 +141,10 @@ class Trainer {
   BatchBuffers obs_, final_obs_;
   std::vector<float> s_state_mask_, s_features_, s_av_mask_, s_obs_mask_, s_action_mask_;
   std::vector<int32_t> s_av_row_, s_actions_;
+  std::vector<int32_t> s_prev_;     // [T x B x N] each AV's action of the previous step (-1: none); persist
+  std::vector<int32_t> prev_action_, prev_trip_;  // [B x N] the last step's action per slot, and whose it was
+  std::vector<int32_t> s_edge_;     // [T x B x N] each activated AV's edge (-1: empty slot)
+  std::vector<int8_t> s_rule_stop_;  // [T x B x N] 1 where the teacher rule would stop the AV (-1: no rule)
   std::vector<double> s_logp_av_;  // [T x B x N] each slot's log-probability when sampled
   std::vector<double> s_logp_, s_value_, s_reward_, s_final_value_, s_adv_, s_ret_;
   std::vector<uint8_t> s_trunc_;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "rl/nn/checkpoint.hpp"
+#include "rl/ppo/decision_diagnostics.hpp"
 #include "rl/ppo/trainer.hpp"
 #include "sim/common/atomic_file.hpp"
 #include "sim/common/error.hpp"
@@ -31,6 +32,10 @@ void Trainer::write_csv() const {
   f.stream() << kTrainCsvHeader << "\n";
   for (const std::string& r : csv_rows_) f.stream() << r << "\n";
   f.commit();
+  AtomicFile d(out_dir_ + "/diagnostics.csv");
+  d.stream() << kDiagnosticsCsvHeader << "\n";
+  for (const std::string& r : diag_rows_) d.stream() << r << "\n";
+  d.commit();
 }
 
 void Trainer::save_checkpoint(const std::string& path) const {
@@ -48,6 +53,7 @@ void Trainer::save_checkpoint(const std::string& path) const {
   state["env_steps"] = env_steps_;
   state["wall_s"] = wall_before_s_;
   state["csv_rows"] = csv_rows_;
+  state["diagnostics_rows"] = diag_rows_;
   state["shuffle_rng"] = rng_json(shuffle_rng_);
   state["return_stats"] = {returns_.mean, returns_.var, returns_.count};
   state["episodes_total"] = episodes_total_;
@@ -79,6 +85,8 @@ void Trainer::load_checkpoint() {
     env_steps_ = json_integer<long long>(state.at("env_steps"), path + ": env_steps");
     wall_before_s_ = state.at("wall_s").get<double>();
     csv_rows_ = state.at("csv_rows").get<std::vector<std::string>>();
+    if (state.contains("diagnostics_rows"))  // checkpoints from before the diagnostics have none
+      diag_rows_ = state.at("diagnostics_rows").get<std::vector<std::string>>();
     rng_from_json(shuffle_rng_, state.at("shuffle_rng"));
     const auto& rs = state.at("return_stats");
     returns_ = {rs.at(0).get<double>(), rs.at(1).get<double>(), rs.at(2).get<double>()};

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "rl/ppo/advantages.hpp"
+#include "rl/ppo/decision_diagnostics.hpp"
 #include "rl/ppo/policy.hpp"
 #include "rl/ppo/trainer.hpp"
 #include "sim/common/wall_clock.hpp"
@@ -21,6 +22,7 @@ Trainer::RolloutState::RolloutState(int B, int N, double shift, double scale, bo
     : rewards(B),
       trunc(B),
       actions(static_cast<size_t>(B) * N),
+      rule_labels(static_cast<size_t>(B) * N, -1),
       caches(B),
       step_flops(B, 0.0),
       running(B),
@@ -63,8 +65,10 @@ void Trainer::act_step(int t, RolloutState& r, IterationLog& log) {
     copy_into(s_obs_mask_, i, o.obs_mask, static_cast<size_t>(N) * C);
     copy_into(s_action_mask_, i, o.action_mask, static_cast<size_t>(N) * kActions);
     int32_t* actions = &r.actions[static_cast<size_t>(b) * N];
+    int32_t* prev = &s_prev_[static_cast<size_t>(i) * N];
+    previous_actions(b, o.action_mask, r.teaching, prev);
     Decision d = act(model_, params_.data(), stored(i), r.caches[b], &policy_rngs_[b], actions,
-                     &s_logp_av_[static_cast<size_t>(i) * N]);
+                     &s_logp_av_[static_cast<size_t>(i) * N], prev, r.teaching ? 0.0 : cfg_.ppo.persist);
     int32_t* label = &s_actions_[static_cast<size_t>(i) * N];
     std::copy(actions, actions + N, label);
     if (r.teaching) {  // the rule labels (and drives, or the student does); the policy's probabilities of the labels
@@ -72,6 +76,8 @@ void Trainer::act_step(int t, RolloutState& r, IterationLog& log) {
       if (r.teacher_drives) std::copy(label, label + N, actions);
       d.logp = log_prob(r.caches[b], stored(i), label, &s_logp_av_[static_cast<size_t>(i) * N]);
     }
+    record_decisions(i, b, r.teaching ? label : nullptr, r);
+    std::copy(actions, actions + N, &prev_action_[static_cast<size_t>(b) * N]);
     s_logp_[i] = d.logp;
     s_value_[i] = r.v_shift + r.v_scale * d.value;
     s_num_avs_[i] = d.num_avs;
@@ -79,6 +85,45 @@ void Trainer::act_step(int t, RolloutState& r, IterationLog& log) {
     r.step_flops[b] = model_.forward_flops(r.caches[b]);
   }
   log.timing.act_s += seconds_since(t0);
+}
+
+// Each slot's action of the previous step where the same AV decided then and may repeat it (persistent
+// exploration), -1 elsewhere; remembers whose slot it is for the next step.
+void Trainer::previous_actions(int b, const float* action_mask, bool teaching, int32_t* prev) {
+  const int N = venv_.N();
+  const Env& env = venv_.env(b);
+  for (int k = 0; k < N; ++k) {
+    const size_t j = static_cast<size_t>(b) * N + k;
+    const int v = env.slot_vehicle(k);
+    const int trip = v >= 0 ? env.world().trip[v] : -1;
+    const int a = prev_action_[j];
+    prev[k] = !teaching && cfg_.ppo.persist > 0 && trip >= 0 && trip == prev_trip_[j] && a >= 0 &&
+                      action_mask[k * kActions + a] > 0
+                  ? a
+                  : -1;
+    prev_trip_[j] = trip;
+  }
+}
+
+// Sample i's AVs' edges and, with a teacher rule, whether it would stop each of them (its labels, or,
+// after the imitation, what it would do: it keeps labelling for the diagnostics only).
+void Trainer::record_decisions(int i, int b, const int32_t* teacher_labels, RolloutState& r) {
+  const int N = venv_.N();
+  const Env& env = venv_.env(b);
+  int32_t* edges = &s_edge_[static_cast<size_t>(i) * N];
+  int8_t* rule_stop = &s_rule_stop_[static_cast<size_t>(i) * N];
+  const int32_t* labels = teacher_labels;
+  if (!labels && !teachers_.empty()) {
+    int32_t* scratch = &r.rule_labels[static_cast<size_t>(b) * N];
+    teachers_[b]->act(env, scratch);
+    labels = scratch;
+  }
+  for (int k = 0; k < N; ++k) {
+    const int v = env.slot_vehicle(k);
+    const bool active = v >= 0 && s_av_mask_[static_cast<size_t>(i) * N + k] > 0;
+    edges[k] = active ? map_.net.lanes[env.world().lane[v]].edge : -1;
+    rule_stop[k] = active && labels ? static_cast<int8_t>(labels[k] == kFirstSpeedAction) : -1;
+  }
 }
 
 // One decision interval of every environment; a truncated episode's final state is valued for GAE.
@@ -96,7 +141,9 @@ void Trainer::simulate_step(int t, RolloutState& r, IterationLog& log) {
     s_reward_[i] = r.rewards[b];
     s_trunc_[i] = r.trunc[b];
     s_final_value_[i] = 0.0;
-    if (r.trunc[b] && r.teaching) teachers_[b]->reset();
+    if (r.trunc[b] && !teachers_.empty()) teachers_[b]->reset();
+    if (r.trunc[b])  // a new episode's trips reuse the old one's numbers: nobody decided before
+      std::fill_n(prev_trip_.begin() + static_cast<long>(b) * N, N, -1);
     if (r.trunc[b]) {
       model_.forward(params_.data(), sample_view(fin.at(b), C, N), r.caches[b]);
       s_final_value_[i] = r.v_shift + r.v_scale * r.caches[b].value;
@@ -142,6 +189,7 @@ void Trainer::finish_rollout(RolloutState& r, IterationLog& log) {
   log.explained_variance = explained_variance(s_ret_, s_value_);
   if (cfg_.value_norm) returns_.add(s_ret_);
   normalize_advantages(s_adv_, s_num_avs_);
+  diagnose();
   log.mean_reward = r.reward_sum / (B * T);
   log.episode_throughput_pct = log.episodes_finished > 0 ? r.throughput_sum / log.episodes_finished : -1.0;
   log.decisions_with_avs = static_cast<double>(r.with_avs) / (B * T);
@@ -152,6 +200,17 @@ void Trainer::finish_rollout(RolloutState& r, IterationLog& log) {
   env_steps_ += static_cast<long long>(B) * T;
   episodes_total_ += log.episodes_finished;
   log.episodes_total = episodes_total_;
+}
+
+}  // namespace fastsim::rl
+
+namespace fastsim::rl {
+
+void Trainer::diagnose() {
+  const RolloutDecisions d{cfg_.envs * cfg_.steps, venv_.N(), s_actions_.data(), s_edge_.data(),
+                           teachers_.empty() ? nullptr : s_rule_stop_.data(), s_adv_.data()};
+  // The iteration and env-step count this rollout will be logged under (iterate() counts after the update).
+  for (std::string& row : diagnostic_rows(iteration_ + 1, env_steps_ + static_cast<long long>(cfg_.envs) * cfg_.steps, map_.net, d)) diag_rows_.push_back(std::move(row));
 }
 
 }  // namespace fastsim::rl

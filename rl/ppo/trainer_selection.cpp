@@ -12,12 +12,24 @@
 
 namespace fastsim::rl {
 
-// After each checkpoint iteration of the relabelling, and after its last iteration.
+// After each checkpoint iteration of the relabelling and of PPO after it (or of PPO alone), after the
+// relabelling's last iteration and after the run's last one: PPO's checkpoints compete with the students,
+// so that fine-tuning can only keep or improve what the imitation found (PPO's iterates oscillate too).
 bool Trainer::selecting_student() const {
   const TeacherConfig& t = cfg_.teacher;
-  if (t.select_episodes <= 0 || teachers_.empty()) return false;
-  if (iteration_ <= t.iterations || iteration_ > t.total()) return false;
-  return iteration_ % cfg_.checkpoint_every == 0 || iteration_ == t.total();
+  if (t.select_episodes <= 0) return false;
+  if (iteration_ <= t.iterations && t.iterations > 0) return false;  // the teacher drove: nothing to judge
+  return iteration_ % cfg_.checkpoint_every == 0 || iteration_ == t.total() || iteration_ == cfg_.iterations;
+}
+
+// The selection's best policy as policy.bin, if a selection ran (else the last iterate's).
+void Trainer::save_final_policy() {
+  if (cfg_.teacher.select_episodes > 0 && best_student_iteration_ >= 0 && best_student_iteration_ != iteration_) {
+    const nn::Checkpoint c = nn::load_checkpoint(best_student_path());
+    save_policy(c.params.data(), c.params.size(), best_student_iteration_);
+    return;
+  }
+  save_policy(params_.data(), params_.size(), iteration_);
 }
 
 namespace {
@@ -64,7 +76,8 @@ void Trainer::select_student() {
   }
   write_selection_csv();
   // The imitation ends with the best student: PPO (if any) starts from it, or it is the policy.
-  if (iteration_ == cfg_.teacher.total() && best_student_iteration_ != iteration_) {
+  if (cfg_.teacher.relabel_iterations > 0 && iteration_ == cfg_.teacher.total() &&
+      best_student_iteration_ != iteration_) {
     const nn::Checkpoint c = nn::load_checkpoint(best_student_path());
     params_.assign(c.params.begin(), c.params.end());
   }

@@ -240,3 +240,39 @@ TEST_CASE("integers read from run.json are range-checked, never cast from out-of
   CHECK_THROWS_AS(json_integer<int>(json(2.5), "x"), InputError);
   CHECK_THROWS_AS(json_integer<int>(json("4"), "x"), InputError);
 }
+
+TEST_CASE("persistent exploration and the diagnostics resume exactly; persistence changes what is sampled",
+          "[scenario][ppo][determinism]") {
+  const test::LoadedMap& m = test::loaded_map("lane_drop");
+  TrainConfig c = tiny();
+  c.ppo.persist = 0.8;
+  c.teacher.rule.name = "av-hold";  // labels only (no teacher iterations): the diagnostics' rule split
+  c.teacher.rule.hold.hold_edge = "3";
+  c.teacher.rule.hold.density_edge = "3";
+  const std::string a = fresh_dir("persist_straight"), b = fresh_dir("persist_resumed"), p = fresh_dir("no_persist");
+  Trainer straight(m.map, m.routes, c, a, false);
+  straight.run(nullptr);
+  {
+    TrainConfig half = c;
+    half.iterations = 2;
+    Trainer first(m.map, m.routes, half, b, false);
+    first.run(nullptr);
+  }
+  Trainer resumed(m.map, m.routes, c, b, true);
+  resumed.run(nullptr);
+  REQUIRE(resumed.params().size() == straight.params().size());
+  CHECK(std::memcmp(resumed.params().data(), straight.params().data(), straight.params().size() * sizeof(float)) == 0);
+  auto text = [](const std::string& path) {
+    std::ifstream in(path);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  const std::string diagnostics = text(a + "/diagnostics.csv");
+  CHECK(diagnostics == text(b + "/diagnostics.csv"));
+  CHECK(diagnostics.find("\n4,") != std::string::npos);  // a row for every iteration, the last one too
+  TrainConfig plain = c;
+  plain.ppo.persist = 0.0;
+  Trainer t(m.map, m.routes, plain, p, false);
+  t.run(nullptr);
+  CHECK(std::memcmp(t.params().data(), straight.params().data(), straight.params().size() * sizeof(float)) != 0);
+  for (const std::string& d : {a, b, p}) std::filesystem::remove_all(d);
+}

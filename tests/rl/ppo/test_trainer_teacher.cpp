@@ -139,7 +139,39 @@ TEST_CASE("student selection: the imitation ends with the best relabelled studen
   CHECK(resumed.best_student_iteration() == best);
   CHECK(std::memcmp(resumed.params().data(), straight.params().data(), straight.params().size() * sizeof(float)) == 0);
   c.teacher.relabel_iterations = 0;
-  CHECK_THROWS_WITH(validated(c), Catch::Contains("--teacher-select-episodes needs --teacher-relabel-iterations"));
+  c.iterations = c.teacher.iterations;  // nothing but the teacher's own iterations: nothing to choose from
+  CHECK_THROWS_WITH(validated(c), Catch::Contains("--teacher-select-episodes needs policies to choose from"));
+}
+
+TEST_CASE("selection through PPO: policy.bin is the best checkpoint judged greedily, with or without a teacher",
+          "[scenario][ppo]") {
+  const test::LoadedMap& m = test::loaded_map("lane_drop");
+  TrainConfig c = tiny();
+  c.env.episodes.duration_s = 60.0;
+  c.steps = 30;
+  c.iterations = 6;
+  c.teacher.select_episodes = 1;  // PPO alone: its checkpoints at iterations 2, 4 and 6 compete
+  const std::string a = fresh_dir("select_ppo");
+  Trainer t(m.map, m.routes, c, a, false);
+  REQUIRE(t.run(nullptr) == RunOutcome::Done);
+  CHECK(count_lines(a + "/student_selection.csv") == 4);
+  const int best = t.best_student_iteration();
+  CHECK((best == 2 || best == 4 || best == 6));
+  const nn::Checkpoint chosen = nn::load_checkpoint(a + "/student-best.bin");
+  const nn::Checkpoint policy = nn::load_checkpoint(a + "/policy.bin");
+  REQUIRE(chosen.params.size() == policy.params.size());
+  CHECK(std::memcmp(chosen.params.data(), policy.params.data(), policy.params.size() * sizeof(float)) == 0);
+  // After an imitation, PPO's checkpoints compete with the students: rows for the relabelling (4) and
+  // for PPO (6, 8).
+  TrainConfig d = c;
+  d.iterations = 8;
+  select_hold_students(d, 2);
+  const std::string b = fresh_dir("select_after_dagger");
+  Trainer u(m.map, m.routes, d, b, false);
+  REQUIRE(u.run(nullptr) == RunOutcome::Done);
+  CHECK(count_lines(b + "/student_selection.csv") == 4);
+  std::filesystem::remove_all(a);
+  std::filesystem::remove_all(b);
 }
 
 TEST_CASE("student selection by T_wait: each row is the cut of no control's T_wait, in %, on the selection episodes",
@@ -207,8 +239,8 @@ TEST_CASE("teacher options are checked: a rule without iterations, iterations wi
   CHECK_THROWS_WITH(validated(c), Catch::Contains("--controller cvtsc learns from signal-yield"));
   c.env.virtual_signals = false;
   c.teacher.rule.name = "av-hold";
-  c.teacher.iterations = 0;
-  CHECK_THROWS_WITH(validated(c), Catch::Contains("needs --teacher-iterations"));
+  c.teacher.iterations = 0;  // the rule only labels, for diagnostics.csv
+  CHECK_NOTHROW(validated(c));
   c.teacher.iterations = 1;
   c.teacher.rule.hold.hold_edge = "nowhere";
   CHECK_THROWS_WITH(Trainer(m.map, m.routes, c, fresh_dir("teacher_bad_edge"), false), Catch::Contains("--hold-edge"));
