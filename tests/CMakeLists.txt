@@ -128,3 +128,6 @@ if(FASTSIM_SANITIZE)
   # libsumo (not instrumented) keeps process-wide singletons until exit: not leaks of ours.
   set_tests_properties(sumo.validate_short sumo.policy PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
+
+# Tests are hermetic: their files live in a fresh directory of their own that they remove.
+add_test(NAME cli.tests_hermetic COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/hermetic.sh $<TARGET_FILE:fastsim_tests>)

@@ -1,12 +1,42 @@
 // Test fixtures.
 #include "tests/test_helpers.hpp"
 
+#include <unistd.h>
+
 #include <cstring>
+#include <filesystem>
 #include <limits>
 #include <map>
 #include <mutex>
 
 namespace fastsim::test {
+
+namespace {
+// Owns the scratch directory; its destructor runs at exit.
+class ScratchDir {
+ public:
+  ScratchDir() {
+    std::string pattern = (std::filesystem::temp_directory_path() / "fastsim_tests.XXXXXX").string();
+    if (!mkdtemp(pattern.data())) throw std::runtime_error("cannot create a scratch directory under " + pattern);
+    dir_ = pattern;
+  }
+  ~ScratchDir() {
+    std::error_code ec;
+    std::filesystem::remove_all(dir_, ec);
+  }
+  ScratchDir(const ScratchDir&) = delete;
+  ScratchDir& operator=(const ScratchDir&) = delete;
+  const std::string& dir() const { return dir_; }
+
+ private:
+  std::string dir_;
+};
+}  // namespace
+
+std::string scratch_path(const std::string& name) {
+  static ScratchDir scratch;
+  return scratch.dir() + "/" + name;
+}
 
 const LoadedMap& loaded_map(const std::string& name) {
   static std::map<std::string, std::unique_ptr<LoadedMap>> cache;

@@ -45,4 +45,9 @@ double min_lane_gap(const World& w);
 // Hash of the full dynamic state, for bit-identical comparisons.
 uint64_t state_hash(const World& w);
 
+// `name` inside this test process's own scratch directory: a fresh mkdtemp directory under
+// $TMPDIR (or /tmp), created on first use and removed with everything in it when the process
+// exits, so that two test runs never share or leave behind a file.
+std::string scratch_path(const std::string& name);
+
 }  // namespace fastsim::test

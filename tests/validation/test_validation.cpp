@@ -76,7 +76,7 @@ TEST_CASE("case result files round-trip, a damaged one names the file", "[unit][
   r.stats.speed_sum_mps = 1234.5;
   r.step_wall_s = 0.25;
   r.bottlenecks = {{{39.0}, {25.0}, {0, 1, 1}}};
-  const std::string path = (std::filesystem::temp_directory_path() / "fastsim_case_result.json").string();
+  const std::string path = test::scratch_path("case_result.json");
   write_case_result(path, r);
   const CaseResult back = read_case_result(path);
   CHECK(back.inserted_s == r.inserted_s);
@@ -100,7 +100,7 @@ TEST_CASE("case specs round-trip, and SUMO's seed travels apart from the episode
   c.episode = 4;
   c.seed = 8715736;
   c.sumo_seed = 2;
-  const std::string path = (std::filesystem::temp_directory_path() / "fastsim_case_spec.json").string();
+  const std::string path = test::scratch_path("case_spec.json");
   write_case_spec(path, c);
   const CaseSpec back = read_case_spec(path);
   CHECK(back.map == "three_way");

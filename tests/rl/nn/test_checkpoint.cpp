@@ -7,6 +7,7 @@
 
 #include "rl/nn/checkpoint.hpp"
 #include "sim/common/error.hpp"
+#include "tests/test_helpers.hpp"
 
 using namespace fastsim;
 using namespace fastsim::nn;
@@ -43,7 +44,7 @@ void write_all(const std::string& path, const std::vector<char>& bytes) {
 TEST_CASE("checkpoint round trip is exact", "[unit][checkpoint]") {
   ActorCritic<float> model(ModelConfig{});
   const Checkpoint c = make_checkpoint(model);
-  const std::string path = "/tmp/fastsim_test.ckpt";
+  const std::string path = fastsim::test::scratch_path("roundtrip.ckpt");
   save_checkpoint(path, c);
   const Checkpoint r = load_checkpoint(path);
   CHECK(r.params == c.params);
@@ -57,7 +58,7 @@ TEST_CASE("checkpoint round trip is exact", "[unit][checkpoint]") {
 
 TEST_CASE("damaged or mismatched checkpoints are rejected", "[unit][checkpoint]") {
   ActorCritic<float> model(ModelConfig{});
-  const std::string path = "/tmp/fastsim_test_damaged.ckpt";
+  const std::string path = fastsim::test::scratch_path("damaged.ckpt");
   save_checkpoint(path, make_checkpoint(model));
   const std::vector<char> good = read_all(path);
 
@@ -99,7 +100,7 @@ TEST_CASE("the critic's heads are part of the checkpoint; a version 2 file has t
   m.critic_ff = 64;
   m.critic_heads = 2;
   ActorCritic<float> model(m);
-  const std::string path = "/tmp/fastsim_test_heads.ckpt";
+  const std::string path = fastsim::test::scratch_path("heads.ckpt");
   save_checkpoint(path, make_checkpoint(model));
   const Checkpoint r = load_checkpoint(path);
   CHECK(r.model.critic_heads == 2);
@@ -131,7 +132,7 @@ TEST_CASE("a length field near 2^64 behind a valid checksum is 'truncated', not 
   ActorCritic<float> model(ModelConfig{});
   Checkpoint c = make_checkpoint(model);
   c.extra.clear();
-  const std::string path = "/tmp/fastsim_test_wrap.ckpt";
+  const std::string path = fastsim::test::scratch_path("wrap.ckpt");
   save_checkpoint(path, c);
   const std::vector<char> file = read_all(path);
   std::vector<uint8_t> bytes(file.begin(), file.end());

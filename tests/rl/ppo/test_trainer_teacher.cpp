@@ -212,7 +212,7 @@ TEST_CASE("teacher options are checked: a rule without iterations, iterations wi
   c.teacher.iterations = 1;
   c.teacher.rule.hold.hold_edge = "nowhere";
   CHECK_THROWS_WITH(Trainer(m.map, m.routes, c, fresh_dir("teacher_bad_edge"), false), Catch::Contains("--hold-edge"));
-  CHECK_FALSE(std::filesystem::exists("/tmp/fastsim_test_teacher_bad_edge/run.json"));
+  CHECK_FALSE(std::filesystem::exists(test::scratch_path("teacher_bad_edge") + "/run.json"));
   c.teacher.rule.name = "av-yield";
   c.teacher.rule.yield.max_hold_s = 0.0;
   CHECK_THROWS_WITH(Trainer(m.map, m.routes, c, fresh_dir("teacher_bad_yield"), false),

@@ -6,6 +6,7 @@
 #include <string>
 
 #include "rl/ppo/train_config.hpp"
+#include "tests/test_helpers.hpp"
 
 namespace fastsim::test {
 
@@ -28,7 +29,7 @@ inline rl::TrainConfig tiny() {
 }
 
 inline std::string fresh_dir(const std::string& name) {
-  const std::string d = "/tmp/fastsim_test_" + name;
+  const std::string d = scratch_path(name);
   std::filesystem::remove_all(d);
   return d;
 }

@@ -12,7 +12,7 @@ using namespace fastsim;
 
 namespace {
 std::string write_temp(const std::string& name, const std::string& text) {
-  const std::string path = "/tmp/fastsim_test_" + name;
+  const std::string path = test::scratch_path(name);
   std::ofstream(path) << text;
   return path;
 }

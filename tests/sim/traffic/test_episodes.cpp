@@ -89,7 +89,7 @@ TEST_CASE("an exported .rou.xml lists the same vehicles", "[unit][episodes]") {
   cfg.av_share = 0.4;
   std::vector<TripSpec> trips;
   generate_episode(m.map.scenario, cfg, eval_episode(cfg, 3000, 0), trips);
-  const std::string path = "/tmp/fastsim_test_episode.rou.xml";
+  const std::string path = test::scratch_path("episode.rou.xml");
   write_rou_xml(path, m.map.scenario, m.map.net, vehicle_types(), trips);
   pugi::xml_document doc;
   REQUIRE(doc.load_file(path.c_str()));
