@@ -201,11 +201,12 @@ int main(int argc, char** argv) {
   std::string dir;
   app.add_option("--maps", maps, "Maps to measure (default: every map in the maps directory)");
   app.add_option("--envs", envs, "Environments per measurement")->check(positive_number())->capture_default_str();
+  // A day of traffic per environment at most: a benchmark, not a soak (1e308 s never ended).
   app.add_option("--duration", duration_s, "Simulated seconds per environment")
-      ->check(positive_number())
+      ->check(number_within(1, 86400))
       ->capture_default_str();
   app.add_option("--seed", seed, "Random seed of the episodes")
-      ->check(non_negative_number())->capture_default_str();
+      ->check(seed_number())->capture_default_str();
   app.add_flag("--json", json, "Print one JSON array of rows (keys: map, threads, vehicle_steps_per_s, ...)");
   app.add_option("--maps-dir", dir, "Directory holding the maps");
   std::vector<std::string> only;

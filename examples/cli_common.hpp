@@ -5,10 +5,16 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
+#include <iostream>
 #include <exception>
+#include <filesystem>
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
+#include "sim/common/atomic_file.hpp"
 #include "sim/common/error.hpp"
 
 #if defined(__GLIBC__)
@@ -67,6 +73,81 @@ inline CLI::Validator number_within(double lower, double upper) {
 }
 // Durations of an episode: at most ~116 days, so that the step count stays far below 2^31 at 0.1 s.
 constexpr double kMaxDurationS = 1e7;
+// OpenMP threads: far more than any machine's cores, far below the thread count whose stacks and
+// per-thread buffers exhaust memory (100000 crashed every program).
+constexpr int kMaxThreads = 256;
+// Input rates: above about 3600 veh/h per entry lane vehicles only queue at the entry, and the
+// episode generator's fixed headways cannot represent much more; every map's rates are below 5000.
+constexpr double kMaxDemandVph = 20000;
+
+// A whole number in [lower, upper] written as digits (no sign for >= 0, no exponent, no fraction):
+// "must be an integer in [0, 9], got '-1'". Empty text is refused, never read as 0.
+inline bool parse_integer(const std::string& text, long double lower, long double upper, long double* out) {
+  if (text.empty() || text.size() > 40) return false;
+  size_t i = text[0] == '-' ? 1 : 0;
+  if (i == text.size()) return false;
+  long double x = 0;
+  for (; i < text.size(); ++i) {
+    if (text[i] < '0' || text[i] > '9') return false;
+    x = x * 10 + (text[i] - '0');
+  }
+  if (text[0] == '-') x = -x;
+  *out = x;
+  return x >= lower && x <= upper;
+}
+inline CLI::Validator integer_within(long long lower, unsigned long long upper) {
+  const std::string range = "[" + std::to_string(lower) + ", " + std::to_string(upper) + "]";
+  return CLI::Validator(
+      [lower, upper, range](std::string& text) -> std::string {
+        long double x = 0;
+        if (!parse_integer(text, static_cast<long double>(lower), static_cast<long double>(upper), &x))
+          return "must be an integer in " + range + ", got '" + text + "'";
+        return {};
+      },
+      "INTEGER in " + range);
+}
+// Seeds: any 64-bit value, exactly (a larger one must not saturate to 2^64-1).
+inline CLI::Validator seed_number() { return integer_within(0, UINT64_MAX); }
+inline CLI::Validator thread_count() { return integer_within(0, kMaxThreads); }
+// Text options whose empty value would silently mean a default.
+inline CLI::Validator non_empty() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string { return text.empty() ? "must not be empty" : std::string(); }, "TEXT");
+}
+
+// Two outputs on one path would overwrite each other: refused, naming both options. /dev/null may
+// take any number of them.
+inline void refuse_shared_outputs(const std::vector<std::pair<std::string, std::string>>& outputs) {
+  namespace fs = std::filesystem;
+  auto resolved = [](const std::string& p) {
+    if (p == "-") return std::string("/dev/stdout");
+    std::error_code ec;
+    const fs::path r = fs::weakly_canonical(fs::absolute(p, ec), ec);
+    return ec ? p : r.string();
+  };
+  for (size_t a = 0; a < outputs.size(); ++a)
+    for (size_t b = a + 1; b < outputs.size(); ++b) {
+      if (outputs[a].second.empty() || outputs[b].second.empty()) continue;
+      const std::string pa = resolved(outputs[a].second);
+      if (pa == resolved(outputs[b].second) && pa != "/dev/null")
+        throw InputError(outputs[a].first + " and " + outputs[b].first + " name the same file '" +
+                         outputs[a].second + "'; give each its own path");
+    }
+}
+
+// An output written once per episode (or rate) gets a file of its own for each, named after the
+// path; a device, FIFO or standard output cannot be split that way (its name plus a suffix would be
+// a new regular file beside it, e.g. /dev/full_ep0).
+inline void check_one_file_each(const std::string& option, const std::string& path, int count,
+                                const std::string& count_option) {
+  if (path.empty() || count <= 1) return;
+  std::error_code ec;
+  const auto st = std::filesystem::status(path, ec);
+  if (path == "-" || (std::filesystem::exists(st) && !std::filesystem::is_regular_file(st)))
+    throw InputError(option + " " + path + ": " + std::to_string(count) + " " + count_option +
+                     " need a file each, named after a regular file path; '" + path +
+                     "' is not a regular file");
+}
 
 // Parses and runs `body`, turning every error into one line on stderr and exit status 1
 // (2 for bad command-line usage). --help prints the help and exits 0.
@@ -85,8 +166,19 @@ inline int run_cli(CLI::App& app, int argc, char** argv, const std::function<int
     std::fprintf(stderr, "%s: error: %s (see --help)\n", name.c_str(), e.what());
     return 2;
   }
+  remove_temp_files_on_signals();
   try {
-    return body();
+    const int status = body();
+    // Output that never reached its destination (a full disk, a closed pipe) is an error, not a result.
+    std::cout.flush();
+    errno = 0;
+    if (std::fflush(stdout) != 0 || std::ferror(stdout) || !std::cout) {
+      const int err = errno;
+      std::fprintf(stderr, "%s: error: standard output: write error%s%s\n", name.c_str(), err ? ": " : "",
+                   err ? std::strerror(err) : "");
+      return 1;
+    }
+    return status;
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
   } catch (const std::exception& e) {

@@ -101,7 +101,7 @@ int main(int argc, char** argv) {
                  "Write the trajectories of one evaluation episode per rate as SUMO FCD XML (AVs as vType av), "
                  "with the controller driving; several rates: FILE-<rate>.xml");
   app.add_option("--fcd-episode", fcd.episode, "Which episode --fcd-out writes (0 = the first)")->capture_default_str();
-  app.add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(non_negative_number());
+  app.add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(thread_count());
   app.add_option("--maps-dir", dir, "Directory holding the maps");
   return run_cli(app, argc, argv, [&]() {
     if (threads > 0) omp_set_num_threads(threads);
@@ -141,18 +141,27 @@ int main(int argc, char** argv) {
     if (!speed_actions.empty())
       env.speed_reference = speed_actions == "driver" ? SpeedReference::Driver : SpeedReference::Limit;
     if (!(env.av_share >= 0 && env.av_share <= 1)) throw InputError("--av-share must be within [0, 1]");
+    if (controller != "nc" && controller != "alinea" && !(env.av_share > 0))
+      throw InputError("--av-share 0: --controller " + controller +
+                       " drives the AVs, and there would be none (no control is --controller nc)");
     const rl::RlMap map = rl::load_rl_map(map_name, maps_dir(dir));
     const RouteTable routes = build_route_table(map.net, map.scenario);
     std::vector<double> demands;
-    if (demand_list.empty()) {
+    if (app.count("--demand") == 0) {
       demands = map.scenario.demand_levels_vph;
     } else {
-      std::stringstream ss(demand_list);
-      for (std::string tok; std::getline(ss, tok, ',');) {
-        char* end = nullptr;
-        const double d = std::strtod(tok.c_str(), &end);
-        if (tok.empty() || *end != '\0' || !(d > 0)) throw InputError("--demand: '" + tok + "' is not a positive rate");
+      // The rates fastsim-run accepts, from 1 veh/h (a smaller one is no traffic at all).
+      for (size_t start = 0;;) {  // every field, the empty ones too ('' is no rate, not the defaults)
+        const size_t comma = demand_list.find(',', start);
+        const std::string tok = demand_list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+        double d = 0.0;
+        if (!parse_finite(tok, &d) || !(d > 0)) throw InputError("--demand: '" + tok + "' is not a positive rate");
+        if (!(d >= 1 && d <= kMaxDemandVph))
+          throw InputError("--demand: " + tok + " veh/h is outside [1, " +
+                           std::to_string(static_cast<int>(kMaxDemandVph)) + "]");
         demands.push_back(d);
+        if (comma == std::string::npos) break;
+        start = comma + 1;
       }
     }
     PolicyRef policy;
@@ -169,6 +178,8 @@ int main(int argc, char** argv) {
       make_av_rule(map, rule);  // errors now
     }
     const bool shows_actions = controller == "policy" || rule_drives;
+    refuse_shared_outputs({{"--json-out", json_out}, {"--fcd-out", fcd.path}});
+    check_one_file_each("--fcd-out", fcd.path, static_cast<int>(demands.size()), "--demand rates");
     if (!fcd.path.empty() && (fcd.episode < 0 || fcd.episode >= episodes))
       throw InputError("--fcd-episode must be within [0, " + std::to_string(episodes - 1) + "] (--episodes " +
                        std::to_string(episodes) + ")");

@@ -127,9 +127,9 @@ int main(int argc, char** argv) {
   app.add_option("--map", o.map, "Map name: a folder of the maps directory (lane_drop, on_ramp, ...)")->required();
   app.add_option("--demand", o.demand_vph, "Total input flow over all entries, veh/h (>= 0)")
       ->required()
-      ->check(non_negative_number());
+      ->check(number_within(0, kMaxDemandVph));
   app.add_option("--seed", o.seed, "Random seed; episode k uses the stream (seed, k)")
-      ->check(non_negative_number())
+      ->check(seed_number())
       ->capture_default_str();
   app.add_option("--episodes", o.episodes, "Number of episodes, run in parallel (each holds a world in memory)")
       ->check(number_within(1, 10000))
@@ -165,10 +165,13 @@ int main(int argc, char** argv) {
   app.add_option("--maps-dir", o.maps_dir,
                  "Directory holding the maps (default: $FASTSIM_MAPS_DIR or the source tree)");
   app.add_option("--threads", o.threads, "OpenMP threads for the episodes (0 = all cores)")
-      ->check(non_negative_number());
+      ->check(thread_count());
 
   return run_cli(app, argc, argv, [&]() {
     check_step_length(o.step_length_s);
+    refuse_shared_outputs({{"--fcd-out", o.fcd_out}, {"--export-rou", o.rou_out}});
+    check_one_file_each("--fcd-out", o.fcd_out, o.episodes, "--episodes");
+    check_one_file_each("--export-rou", o.rou_out, o.episodes, "--episodes");
     const Map map = load_map(o.map, maps_dir(o.maps_dir));
     const RouteTable routes = build_route_table(map.net, map.scenario);
     SimConfig cfg;

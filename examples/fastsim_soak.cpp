@@ -92,8 +92,8 @@ int main(int argc, char** argv) {
   app.add_option("--vehicle-steps", target, "Vehicle-steps to run (stops after the episode that reaches it)")
       ->check(number_within(1, 1e13))
       ->capture_default_str();
-  app.add_option("--seed", seed, "Random seed of the episode draws")->check(non_negative_number())->capture_default_str();
-  app.add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(non_negative_number());
+  app.add_option("--seed", seed, "Random seed of the episode draws")->check(seed_number())->capture_default_str();
+  app.add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(thread_count());
   app.add_flag("--json", json, "Print one JSON object");
   app.add_option("--maps-dir", dir, "Directory holding the maps");
   return run_cli(app, argc, argv, [&]() {

@@ -10,6 +10,7 @@
 
 #include "examples/av_rule_options.hpp"
 #include "examples/cli_common.hpp"
+#include "rl/nn/checkpoint.hpp"
 #include "rl/ppo/trainer.hpp"
 #include "sim/net/scenario.hpp"
 
@@ -62,7 +63,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"avs", "cvtsc"}))
       ->capture_default_str();
   app.add_option("--seed", c.seed, "Random seed (paper: 8715736, 21320071, 27631279, 38961730, 88104531)")
-      ->check(non_negative_number())
+      ->check(seed_number())
       ->capture_default_str();
   app.add_option("--iterations", c.iterations, "PPO iterations (each: rollout of envs x steps, then updates)")
       ->capture_default_str();
@@ -165,13 +166,15 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--critic-ff", c.model.critic_ff, "Critic feed-forward size (0: the actor's)")->capture_default_str();
   app.add_option("--critic-heads", c.model.critic_heads, "Critic attention heads (0: --heads)")->capture_default_str();
-  app.add_option("--out", out, "Run directory (default: runs/<map>-<variant>-<AV %>-<range>-s<seed>)");
-  app.add_option("--resume", resume, "Continue the run in this directory from its last checkpoint");
+  app.add_option("--out", out, "Run directory (default: runs/<map>-<variant>-<AV %>-<range>-s<seed>)")
+      ->check(non_empty());
+  app.add_option("--resume", resume, "Continue the run in this directory from its last checkpoint")
+      ->check(non_empty());
   bool overwrite = false;
   app.add_flag("--overwrite", overwrite,
                "Start a new run in --out even if it holds one: its run.json, train.csv, checkpoints and policy "
                "are deleted first (without it a new run refuses such a directory)");
-  app.add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(non_negative_number());
+  app.add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(thread_count());
   app.add_option("--maps-dir", dir, "Directory holding the maps");
   return run_cli(app, argc, argv, [&]() {
     if (threads > 0) omp_set_num_threads(threads);
@@ -199,6 +202,20 @@ int main(int argc, char** argv) {
       out = resume;
       if (!std::filesystem::exists(out + "/checkpoint.bin"))
         throw InputError(out + "/checkpoint.bin: no checkpoint to resume from");
+      // Every learning setting of the checkpoint's own run, not only the sizes the trainer needs to
+      // restore it: an edited run.json must not silently change the run it continues.
+      const std::string ckpt_path = out + "/checkpoint.bin";
+      const nn::Checkpoint ckpt = nn::load_checkpoint(ckpt_path);
+      TrainConfig saved;
+      try {
+        saved = train_config_from_json(nlohmann::json::parse(std::string(ckpt.extra.begin(), ckpt.extra.end())).at("run"),
+                                       ckpt_path);
+      } catch (const nlohmann::json::exception& e) {
+        throw InputError(ckpt_path + ": malformed trainer state: " + e.what());
+      }
+      if (const std::string diff = run_difference(saved, c); !diff.empty())
+        throw InputError(run_json + " does not describe the run of " + ckpt_path + ": " + diff +
+                         " (checkpoint vs run.json); restore run.json or start a new run");
     } else {
       if (controller == "cvtsc") {
         if (app.count("--variant") > 0 && variant != "cvc")
@@ -217,24 +234,30 @@ int main(int argc, char** argv) {
       if (out.empty())
         out = "runs/" + c.map + "-" + (c.env.virtual_signals ? "cvtsc" : variant) + "-" + std::to_string(static_cast<int>(c.env.av_share * 100 + 0.5)) +
               "-" + std::to_string(static_cast<int>(c.env.obs_range_m)) + "-s" + std::to_string(c.seed);
-      // A new run never overwrites another one's description or checkpoints, unless told to.
-      for (const char* f : {"/run.json", "/checkpoint.bin", "/policy.bin"})
-        if (!overwrite && std::filesystem::exists(out + f))
-          throw InputError(out + ": holds a run already (" + std::string(f + 1) + "); continue it with --resume " +
-                           out + ", choose another --out, or replace it with --overwrite");
     }
+    validated(c);  // a run that would be refused neither locks, nor deletes, nor writes anything
     const rl::RlMap map = rl::load_rl_map(c.map, maps_dir(dir));
     const RouteTable routes = build_route_table(map.net, map.scenario);
     if (!c.teacher.rule.name.empty()) make_av_rule(map, c.teacher.rule);  // an unknown edge errors before any write
+    // Every file a run writes: a new run never overwrites any of them unless told to.
+    static const char* const kRunFiles[] = {"/run.json",   "/train.csv", "/checkpoint.bin", "/checkpoint-good.bin",
+                                            "/policy.bin", "/student_selection.csv", "/student-best.bin"};
+    if (!resuming && !overwrite)
+      for (const char* f : kRunFiles)
+        if (std::filesystem::exists(out + f))
+          throw InputError(out + ": holds a run already (" + std::string(f + 1) + "); continue it with --resume " +
+                           out + ", choose another --out, or replace it with --overwrite");
     if (overwrite && !resuming) {
-      validated(c);  // a run that would be refused does not delete the old one
-      for (const char* f : {"/run.json", "/train.csv", "/checkpoint.bin", "/checkpoint-good.bin", "/policy.bin"}) {
+      for (const char* f : kRunFiles) {
         std::error_code ec;
         std::filesystem::remove(out + f, ec);
         if (ec) throw InputError(out + f + ": cannot delete for --overwrite: " + ec.message());
       }
     }
     Trainer trainer(map, routes, c, out, resuming);
+    if (resuming && trainer.iteration() > c.iterations)
+      throw InputError("--iterations " + std::to_string(c.iterations) + ": " + out + " has done " +
+                       std::to_string(trainer.iteration()) + " iterations already; give at least that many");
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     std::fprintf(stderr, "fastsim-train: %s %s, %d %% AVs, %.0f m range, seed %llu -> %s (%s %d/%d)\n", c.map.c_str(),

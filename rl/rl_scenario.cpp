@@ -19,7 +19,8 @@ RlScenario rl_scenario_from_json(const json& j, const std::string& source, const
   rs.box_max_y = f.num(box, "y_max", "normalisation_box");
   if (rs.box_max_x <= rs.box_min_x || rs.box_max_y <= rs.box_min_y) f.fail("normalisation_box is empty");
   const json& zones = f.need(j, "activation_zones", "scenario");
-  if (!zones.is_array()) f.fail("'activation_zones' must be an array");
+  // Without a zone no AV is ever activated: a policy would train and be evaluated on nothing.
+  if (!zones.is_array() || zones.empty()) f.fail("'activation_zones' must be a non-empty array");
   for (size_t i = 0; i < zones.size(); ++i) {
     const std::string ctx = "activation zone " + std::to_string(i);
     ActivationZone z;
@@ -32,6 +33,11 @@ RlScenario rl_scenario_from_json(const json& j, const std::string& source, const
   }
   const double c = f.num(j, "max_vehicles_C", "scenario"), n = f.num(j, "max_avs_N", "scenario");
   if (c < 1 || n < 1 || c != std::floor(c) || n != std::floor(n)) f.fail("C and N must be positive integers");
+  // The tensors hold C x N masks per sample: beyond these no training or evaluation fits in memory.
+  constexpr double kMaxC = 4096, kMaxN = 1024;
+  if (c > kMaxC) f.fail("max_vehicles_C must be at most " + std::to_string(static_cast<int>(kMaxC)) + ", got " + std::to_string(c));
+  if (n > kMaxN || n > c)
+    f.fail("max_avs_N must be at most " + std::to_string(static_cast<int>(kMaxN)) + " and at most max_vehicles_C");
   rs.max_vehicles_C = static_cast<int>(c);
   rs.max_avs_N = static_cast<int>(n);
   return rs;

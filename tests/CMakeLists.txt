@@ -56,7 +56,7 @@ add_test(NAME cli.bench_impossible_critic COMMAND ${EXPECT_ERROR} "--critic 32/6
 add_test(NAME cli.bench_phases COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_phases.sh $<TARGET_FILE:fastsim-bench>)
 add_test(NAME cli.bad_step_length COMMAND ${EXPECT_ERROR} "step length" ${RUN} --map lane_drop --demand 100 --step-length 0.3)
 add_test(NAME cli.av_share_range COMMAND ${EXPECT_ERROR} "--av-share" ${RUN} --map lane_drop --demand 100 --av-share 1.5)
-add_test(NAME cli.malformed_net COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_maps.sh ${RUN} ${FASTSIM_MAPS_DIR})
+add_test(NAME cli.malformed_net COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_maps.sh ${RUN} ${FASTSIM_MAPS_DIR} $<TARGET_FILE:fastsim-eval>)
 add_test(NAME cli.help COMMAND ${RUN} --help)
 add_test(NAME cli.bad_car_follow COMMAND ${EXPECT_ERROR} "--cf" ${RUN} --map lane_drop --demand 100 --cf gipps)
 set(TRAIN $<TARGET_FILE:fastsim-train>)
@@ -131,3 +131,32 @@ endif()
 
 # Tests are hermetic: their files live in a fresh directory of their own that they remove.
 add_test(NAME cli.tests_hermetic COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/hermetic.sh $<TARGET_FILE:fastsim_tests>)
+
+# Runs that could not be used or continued, numbers without bounds, unchecked outputs, no-ops.
+add_test(NAME cli.run_checks COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_checks.sh ${TRAIN} ${EVAL})
+add_test(NAME cli.outputs_checked COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/outputs_checked.sh ${RUN} ${EVAL}
+         $<TARGET_FILE:fastsim-bench> $<TARGET_FILE:fastsim-experiments>)
+add_test(NAME cli.run_threads_bound COMMAND ${EXPECT_ERROR} "--threads: must be an integer in [0, 256], got '100000'"
+         ${RUN} --map lane_drop --demand 100 --threads 100000)
+foreach(prog IN ITEMS fastsim-train fastsim-eval fastsim-soak)
+  add_test(NAME cli.threads_bound_${prog} COMMAND ${EXPECT_ERROR} "--threads: must be an integer in [0, 256], got '100000'"
+           $<TARGET_FILE:${prog}> --threads 100000)
+endforeach()
+add_test(NAME cli.eval_demand_inf COMMAND ${EXPECT_ERROR} "--demand: 'inf' is not a positive rate" ${EVAL} --map lane_drop --demand inf)
+add_test(NAME cli.eval_demand_huge COMMAND ${EXPECT_ERROR} "--demand: 1e308 veh/h is outside [1, 20000]" ${EVAL} --map lane_drop --demand 1e308)
+add_test(NAME cli.eval_demand_too_many COMMAND ${EXPECT_ERROR} "--demand: 1e7 veh/h is outside [1, 20000]" ${EVAL} --map lane_drop --demand 1e7)
+add_test(NAME cli.eval_demand_tiny COMMAND ${EXPECT_ERROR} "--demand: 1e-300 veh/h is outside [1, 20000]" ${EVAL} --map lane_drop --demand 1e-300)
+add_test(NAME cli.eval_demand_empty COMMAND ${EXPECT_ERROR} "--demand: '' is not a positive rate" ${EVAL} --map lane_drop --demand "")
+add_test(NAME cli.run_demand_huge COMMAND ${EXPECT_ERROR} "--demand: must be a finite number in [0, 20000], got '1e7'" ${RUN} --map lane_drop --demand 1e7)
+add_test(NAME cli.train_seed_beyond_64_bits COMMAND ${EXPECT_ERROR} "--seed: must be an integer in [0, 18446744073709551615], got '18446744073709551616'"
+         ${TRAIN} --seed 18446744073709551616)
+add_test(NAME cli.run_seed_beyond_64_bits COMMAND ${EXPECT_ERROR} "--seed: must be an integer in [0, 18446744073709551615]"
+         ${RUN} --map lane_drop --demand 100 --seed 1e30)
+add_test(NAME cli.bench_duration_huge COMMAND ${EXPECT_ERROR} "--duration: must be a finite number in [1, 86400], got '1e308'"
+         $<TARGET_FILE:fastsim-bench> --duration 1e308)
+add_test(NAME cli.train_samples_bound COMMAND ${EXPECT_ERROR} "samples per iteration) must be at most 32768"
+         ${TRAIN} --envs 1024 --steps 1000000 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
+add_test(NAME cli.train_width_bound COMMAND ${EXPECT_ERROR} "--d must be at most 256, got 4096"
+         ${TRAIN} --d 4096 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
+add_test(NAME cli.eval_rule_without_avs COMMAND ${EXPECT_ERROR} "--av-share 0: --controller av-hold drives the AVs"
+         ${EVAL} --map lane_drop --controller av-hold --av-share 0)

@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <string>
+#include <tuple>
 
 #include "rl/nn/actor_critic.hpp"
 #include "sim/common/error.hpp"
@@ -82,6 +83,13 @@ nlohmann::json to_json(const TrainConfig& c) {
 
 TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& src) {
   TrainConfig c;
+  // A number field: null (what an infinite value serialises to) or text is named, not a type_error.
+  auto num = [&](const nlohmann::json& obj, const char* key) {
+    const nlohmann::json& v = obj.at(key);
+    if (!v.is_number() || !std::isfinite(v.get<double>()))
+      throw InputError(src + ": " + key + " must be a finite number, got " + v.dump());
+    return v.get<double>();
+  };
   try {
     if (!j.contains("format") || j.at("format") != kRunFormat)
       throw InputError(src + ": written by another version of fastsim-train (run format " +
@@ -94,22 +102,22 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
     c.steps = json_integer<int>(j.at("steps"), src + ": steps");
     c.epochs = json_integer<int>(j.at("epochs"), src + ": epochs");
     c.minibatches = json_integer<int>(j.at("minibatches"), src + ": minibatches");
-    c.gamma = j.at("gamma").get<double>();
-    c.lambda = j.at("lambda").get<double>();
+    c.gamma = num(j, "gamma");
+    c.lambda = num(j, "lambda");
     c.checkpoint_every = json_integer<int>(j.at("checkpoint_every"), src + ": checkpoint_every");
     c.value_norm = j.at("value_norm").get<bool>();
-    c.target_kl = j.at("target_kl").get<double>();
-    c.init_full_speed_prob = j.at("init_full_speed_prob").get<double>();
+    c.target_kl = num(j, "target_kl");
+    c.init_full_speed_prob = num(j, "init_full_speed_prob");
     const auto& g = j.at("collapse_guard");
     c.collapse.on = g.at("on").get<bool>();
-    c.collapse.margin_pct = g.at("margin_pct").get<double>();
+    c.collapse.margin_pct = num(g, "margin_pct");
     c.collapse.patience = json_integer<int>(g.at("patience"), src + ": patience");
     const auto& e = j.at("env");
-    c.env.av_share = e.at("av_share").get<double>();
+    c.env.av_share = num(e, "av_share");
     c.env.conservative_avs = e.at("conservative_avs").get<bool>();
-    c.env.obs_range_m = e.at("obs_range_m").get<double>();
-    c.env.eta_b = e.at("eta_b").get<double>();
-    c.env.eta_a = e.at("eta_a").get<double>();
+    c.env.obs_range_m = num(e, "obs_range_m");
+    c.env.eta_b = num(e, "eta_b");
+    c.env.eta_a = num(e, "eta_a");
     auto one_of = [&](const nlohmann::json& obj, const char* key, std::initializer_list<const char*> allowed) {
       const std::string v = obj.at(key).get<std::string>();
       for (const char* a : allowed)
@@ -119,17 +127,17 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
     c.env.reward_form = one_of(e, "reward_form", {"per_vehicle", "paper"}) == "paper" ? RewardForm::Paper
                                                                                       : RewardForm::PerVehicle;
     c.env.virtual_signals = e.contains("virtual_signals") && e.at("virtual_signals").get<bool>();
-    c.env.decision_interval_s = e.at("decision_interval_s").get<double>();
-    c.env.lane_change_request_s = e.at("lane_change_request_s").get<double>();
+    c.env.decision_interval_s = num(e, "decision_interval_s");
+    c.env.lane_change_request_s = num(e, "lane_change_request_s");
     // Runs from before the choice: fractions of the lane's limit.
     c.env.speed_reference = e.contains("speed_actions") && one_of(e, "speed_actions", {"limit", "driver"}) == "driver"
                                 ? SpeedReference::Driver
                                 : SpeedReference::Limit;
-    c.env.episodes.duration_s = e.at("episode_duration_s").get<double>();
-    c.env.episodes.flow_variation = e.at("flow_variation").get<double>();
-    c.env.episodes.split_variation = e.at("split_variation").get<double>();
+    c.env.episodes.duration_s = num(e, "episode_duration_s");
+    c.env.episodes.flow_variation = num(e, "flow_variation");
+    c.env.episodes.split_variation = num(e, "split_variation");
     c.env.episodes.train_size = json_integer<int>(e.at("train_episodes"), src + ": train_episodes");
-    c.env.sim.step_length_s = e.at("step_length_s").get<double>();
+    c.env.sim.step_length_s = num(e, "step_length_s");
     c.env.sim.car_follow = parse_car_follow(e.at("car_follow_model").get<std::string>());
     const auto& m = j.at("model");
     c.model.d = json_integer<int>(m.at("d"), src + ": d");
@@ -144,15 +152,15 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
     c.model.layers = json_integer<int>(m.at("layers"), src + ": layers");
     c.model.variant = one_of(m, "variant", {"dvc", "cvc"}) == "cvc" ? nn::ActorVariant::CVC : nn::ActorVariant::DVC;
     const auto& a = j.at("adam");
-    c.adam.lr = a.at("lr").get<double>();
-    c.adam.beta1 = a.at("beta1").get<double>();
-    c.adam.beta2 = a.at("beta2").get<double>();
-    c.adam.eps = a.at("eps").get<double>();
-    c.adam.max_grad_norm = a.at("max_grad_norm").get<double>();
+    c.adam.lr = num(a, "lr");
+    c.adam.beta1 = num(a, "beta1");
+    c.adam.beta2 = num(a, "beta2");
+    c.adam.eps = num(a, "eps");
+    c.adam.max_grad_norm = num(a, "max_grad_norm");
     const auto& p = j.at("ppo");
-    c.ppo.clip = p.at("clip").get<double>();
-    c.ppo.value_coef = p.at("value_coef").get<double>();
-    c.ppo.entropy_coef = p.at("entropy_coef").get<double>();
+    c.ppo.clip = num(p, "clip");
+    c.ppo.value_coef = num(p, "value_coef");
+    c.ppo.entropy_coef = num(p, "entropy_coef");
     c.ppo.ratio = one_of(p, "ratio", {"per_av", "joint"}) == "joint" ? nn::RatioForm::Joint : nn::RatioForm::PerAv;
     // Runs from before the teacher: none.
     if (j.contains("teacher")) {
@@ -168,8 +176,8 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
       c.teacher.select_by = t.value("select_by", std::string("throughput"));  // runs from before it: throughput
       c.teacher.rule.hold.hold_edge = t.at("hold_edge").get<std::string>();
       c.teacher.rule.hold.density_edge = t.at("hold_density_edge").get<std::string>();
-      c.teacher.rule.hold.on = t.at("hold_on").get<double>();
-      c.teacher.rule.hold.off = t.at("hold_off").get<double>();
+      c.teacher.rule.hold.on = num(t, "hold_on");
+      c.teacher.rule.hold.off = num(t, "hold_off");
       c.teacher.rule.hold.seen = t.value("hold_seen", false);
       // Runs from before the yield rule: its defaults (unused by their av-hold teachers).
       c.teacher.rule.hold.follow = t.value("hold_follow", false);
@@ -182,7 +190,7 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
       auto final_of = [&](const char* key) -> std::optional<double> {
         const auto& v = j.at("schedules").at(key);
         if (v.is_null()) return std::nullopt;
-        return v.get<double>();
+        return num(j.at("schedules"), key);
       };
       c.lr_final = final_of("lr_final");
       c.entropy_coef_final = final_of("entropy_coef_final");
@@ -190,7 +198,33 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
   } catch (const nlohmann::json::exception& e) {
     throw InputError(src + ": malformed run description: " + e.what());
   }
-  return c;
+  // What a file says is checked as the options are: an edited or damaged value is named, not run.
+  try {
+    return validated(c);
+  } catch (const InputError& e) {
+    throw InputError(src + ": " + e.what());
+  }
+}
+
+std::string run_difference(const TrainConfig& a, const TrainConfig& b) {
+  nlohmann::json ja = to_json(a), jb = to_json(b);
+  // The budget may grow on resume (its linear schedules stretch with it); everything else is the run.
+  ja.erase("iterations");
+  jb.erase("iterations");
+  for (auto it = ja.begin(); it != ja.end(); ++it) {
+    const auto other = jb.find(it.key());
+    if (other == jb.end()) return it.key();
+    if (it->is_object()) {
+      for (auto f = it->begin(); f != it->end(); ++f)
+        if (!other->contains(f.key()) || other->at(f.key()) != *f)
+          return it.key() + "." + f.key() + " " + f->dump() + " vs " +
+                 (other->contains(f.key()) ? other->at(f.key()).dump() : "none");
+      if (other->size() != it->size()) return it.key();
+    } else if (*it != *other) {
+      return it.key() + " " + it->dump() + " vs " + other->dump();
+    }
+  }
+  return ja.size() == jb.size() ? std::string() : std::string("the set of settings");
 }
 
 // Checked before anything is built (the environments and buffers are sized from it) or written.
@@ -223,7 +257,28 @@ TrainConfig validated(TrainConfig c) {
   if (c.entropy_coef_final && !(*c.entropy_coef_final >= 0 && std::isfinite(*c.entropy_coef_final)))
     fail("--ent-coef-final must be a finite number >= 0");
   if (!(c.env.av_share > 0 && c.env.av_share <= 1)) fail("--av-share must be in (0, 1]: the policy needs AVs");
-  if (!(c.env.obs_range_m > 0)) fail("--obs-range must be positive");
+  constexpr double kMaxObsRangeM = 100000;  // far beyond every map; inf would be written as null
+  if (!(c.env.obs_range_m > 0 && c.env.obs_range_m <= kMaxObsRangeM))
+    fail("--obs-range must be a finite number in (0, " + std::to_string(static_cast<int>(kMaxObsRangeM)) + "] m");
+  // The rollout buffers hold ~40 kB per sample on lane_drop (C x N masks, C x 8 features): ~1.3 GB.
+  constexpr int kMaxSamples = 32768;
+  if (static_cast<long long>(c.envs) * c.steps > kMaxSamples)
+    fail("--envs x --steps (" + std::to_string(static_cast<long long>(c.envs) * c.steps) +
+         " samples per iteration) must be at most " + std::to_string(kMaxSamples));
+  // The network's activations of a minibatch grow with C x width per sample: 4 x the paper's width
+  // still fits in a few GB, 64 x (--d 4096) did not.
+  constexpr int kMaxWidth = 256, kMaxHeads = 64, kMaxLayers = 16;
+  for (const auto& [name, v, hi] : {std::tuple<const char*, int, int>{"--d", c.model.d, kMaxWidth},
+                                    {"ff", c.model.ff, 4 * kMaxWidth},
+                                    {"--critic-d", c.model.critic_d, kMaxWidth},
+                                    {"--critic-ff", c.model.critic_ff, 4 * kMaxWidth},
+                                    {"--heads", c.model.heads, kMaxHeads},
+                                    {"--critic-heads", c.model.critic_heads, kMaxHeads},
+                                    {"layers", c.model.layers, kMaxLayers}})
+    if (v > hi) fail(std::string(name) + " must be at most " + std::to_string(hi) + ", got " + std::to_string(v));
+  if (c.checkpoint_every > c.iterations)
+    fail("--checkpoint-every (" + std::to_string(c.checkpoint_every) + ") must be at most --iterations (" +
+         std::to_string(c.iterations) + "): the run would end without a checkpoint");
   if (!(c.init_full_speed_prob > 0 && c.init_full_speed_prob < 1)) fail("--init-full-speed-prob must be in (0, 1)");
   if (!(std::isfinite(c.target_kl) && c.target_kl >= 0)) fail("--target-kl must be a finite number >= 0 (0: never)");
   if (!(c.collapse.margin_pct >= 0 && c.collapse.margin_pct <= 100) || c.collapse.patience < 1)

@@ -116,4 +116,8 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
 // (every number, the model's sizes); the Trainer checks it before it builds or writes anything.
 TrainConfig validated(TrainConfig c);
 
+// The first setting (other than the iteration budget) in which two runs differ, as "key a vs b";
+// "" if they are the same run.
+std::string run_difference(const TrainConfig& a, const TrainConfig& b);
+
 }  // namespace fastsim::rl

@@ -3,6 +3,10 @@
 
 #include <unistd.h>
 
+#include <array>
+#include <atomic>
+#include <csignal>
+
 #include <cstdio>
 #include <filesystem>
 #include <iostream>
@@ -15,6 +19,31 @@ namespace fs = std::filesystem;
 namespace {
 
 constexpr int kMaxSymlinkDepth = 40;  // as the kernel's ELOOP limit
+
+// The temporary files being written, readable from a signal handler (no locks, no allocation there).
+constexpr int kMaxTempFiles = 256;
+std::array<std::atomic<const char*>, kMaxTempFiles> g_temp_files{};
+
+void register_temp(const char* path) {
+  for (auto& slot : g_temp_files) {
+    const char* none = nullptr;
+    if (slot.compare_exchange_strong(none, path)) return;
+  }  // all taken: this file is still removed by its destructor, only not on a signal
+}
+
+void unregister_temp(const char* path) {
+  for (auto& slot : g_temp_files) {
+    const char* mine = path;
+    if (slot.compare_exchange_strong(mine, nullptr)) return;
+  }
+}
+
+extern "C" void remove_temps_and_die(int sig) {
+  for (auto& slot : g_temp_files)
+    if (const char* p = slot.load()) unlink(p);
+  std::signal(sig, SIG_DFL);
+  raise(sig);
+}
 
 // The path a chain of symlinks ends at (which need not exist yet); the path itself if it is no link.
 fs::path follow_symlinks(fs::path p, const std::string& given) {
@@ -29,6 +58,11 @@ fs::path follow_symlinks(fs::path p, const std::string& given) {
 }
 
 }  // namespace
+
+void remove_temp_files_on_signals() {
+  std::signal(SIGINT, remove_temps_and_die);
+  std::signal(SIGTERM, remove_temps_and_die);
+}
 
 AtomicFile::AtomicFile(const std::string& path) : path_(path) {
   if (path == "-" || path == "/dev/stdout") {
@@ -47,9 +81,13 @@ AtomicFile::AtomicFile(const std::string& path) : path_(path) {
     file_.open(target_, std::ios::out | std::ios::binary);
   } else {
     tmp_ = target_ + ".tmp" + std::to_string(::getpid());
+    register_temp(tmp_.c_str());
     file_.open(tmp_, std::ios::out | std::ios::trunc | std::ios::binary);
   }
-  if (!file_) throw InputError(path + ": cannot create output file");
+  if (!file_) {
+    if (mode_ == Mode::Replace) unregister_temp(tmp_.c_str());
+    throw InputError(path + ": cannot create output file");
+  }
   out_.rdbuf(file_.rdbuf());
 }
 
@@ -57,6 +95,7 @@ AtomicFile::~AtomicFile() {
   if (!committed_ && mode_ == Mode::Replace) {
     file_.close();
     std::remove(tmp_.c_str());
+    unregister_temp(tmp_.c_str());
   }
 }
 
@@ -71,6 +110,7 @@ void AtomicFile::commit() {
     std::remove(tmp_.c_str());
     ok = false;
   }
+  if (mode_ == Mode::Replace) unregister_temp(tmp_.c_str());
   if (!ok) throw InputError(path_ + ": could not write output file");
   committed_ = true;
 }

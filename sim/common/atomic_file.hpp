@@ -9,6 +9,11 @@
 
 namespace fastsim {
 
+// Installs SIGINT / SIGTERM handlers that remove every AtomicFile's temporary file, then end the
+// process as the signal would have (a program that handles these signals itself replaces them and
+// lets its AtomicFiles' destructors do it).
+void remove_temp_files_on_signals();
+
 class AtomicFile {
  public:
   // Throws InputError if the output cannot be created (or the path is a directory).

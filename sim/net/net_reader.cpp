@@ -5,6 +5,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <pugixml.hpp>
 #include <sstream>
 
@@ -350,6 +351,9 @@ Network network_from_document(const pugi::xml_document& doc, const std::string& 
 }  // namespace
 
 Network read_net_xml(const std::string& path) {
+  // pugixml reads a directory as a file of its apparent size and reports "Could not allocate memory".
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) throw InputError(path + ": is a directory, not a network file");
   pugi::xml_document doc;
   const pugi::xml_parse_result res = doc.load_file(path.c_str());
   if (!res) {

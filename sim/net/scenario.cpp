@@ -8,6 +8,7 @@
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <set>
 
 #include "sim/common/error.hpp"
 #include "sim/net/net_reader.hpp"
@@ -21,6 +22,18 @@ namespace fastsim {
 namespace {
 
 using nlohmann::json;
+
+// Every key a scenario file may hold, the RL part's (rl/rl_scenario.cpp) included: a misspelt key
+// must not silently leave a default in place.
+const std::set<std::string> kScenarioKeys = {"map",          "net_file",     "description",       "routes",
+                                             "demand_vph",   "own_lane_changes", "normalisation_box", "activation_zones",
+                                             "max_vehicles_C", "max_avs_N",  "meter",             "bottlenecks"};
+
+void only_keys(const ScenarioFields& f, const json& obj, const std::set<std::string>& known, const std::string& ctx) {
+  if (!obj.is_object()) f.fail(ctx + " must be an object");
+  for (auto it = obj.begin(); it != obj.end(); ++it)
+    if (!known.count(it.key())) f.fail(ctx + ": unknown key '" + it.key() + "'");
+}
 
 bool edges_connected(const Network& net, int from, int to) {
   for (int lane : net.edges[from].lanes)
@@ -65,6 +78,7 @@ Scenario scenario_from_json(const json& j, const std::string& path, const Networ
   ScenarioFields f{path};
   Scenario sc;
   sc.source_file = path;
+  only_keys(f, j, kScenarioKeys, "scenario");
   sc.name = f.str(j, "map", "scenario");
   const json& routes = f.need(j, "routes", "scenario");
   if (!routes.is_array() || routes.empty()) f.fail("'routes' must be a non-empty array");
@@ -72,6 +86,7 @@ Scenario scenario_from_json(const json& j, const std::string& path, const Networ
   for (size_t i = 0; i < routes.size(); ++i) {
     const std::string ctx = "route " + std::to_string(i);
     Route r;
+    only_keys(f, routes[i], {"id", "group", "share", "edges"}, ctx);
     r.id = f.str(routes[i], "id", ctx);
     for (const Route& other : sc.routes)
       if (other.id == r.id) f.fail(ctx + ": duplicate route id '" + r.id + "'");
@@ -84,6 +99,11 @@ Scenario scenario_from_json(const json& j, const std::string& path, const Networ
       if (!e.is_string()) f.fail(ctx + " ('" + r.id + "'): edge ids must be strings");
       r.edges.push_back(f.edge(net, e.get<std::string>(), ctx));
     }
+    // A simple path: an edge twice means a loop, which a vehicle would drive round forever.
+    for (size_t k = 0; k < r.edges.size(); ++k)
+      for (size_t l = 0; l < k; ++l)
+        if (r.edges[k] == r.edges[l])
+          f.fail("route '" + r.id + "': edge '" + net.edges[r.edges[k]].id + "' appears twice; a route must be a simple path");
     for (size_t k = 0; k + 1 < r.edges.size(); ++k)
       if (!edges_connected(net, r.edges[k], r.edges[k + 1]))
         f.fail("route '" + r.id + "': edge '" + net.edges[r.edges[k]].id + "' does not lead to '" +
@@ -108,6 +128,7 @@ Scenario scenario_from_json(const json& j, const std::string& path, const Networ
     for (size_t i = 0; i < bns.size(); ++i) {
       const std::string ctx = "bottleneck " + std::to_string(i);
       Bottleneck b;
+      only_keys(f, bns[i], {"name", "detector_edge", "detector_pos_m", "queue_edges"}, ctx);
       b.name = f.str(bns[i], "name", ctx);
       b.detector_edge = f.edge(net, f.str(bns[i], "detector_edge", ctx), ctx);
       b.detector_pos_m = f.num(bns[i], "detector_pos_m", ctx);
@@ -130,6 +151,7 @@ Scenario scenario_from_json(const json& j, const std::string& path, const Networ
   }
   if (j.contains("meter")) {
     const json& m = j.at("meter");
+    only_keys(f, m, {"traffic_light", "detector_edge", "detector_pos_m"}, "meter");
     const std::string tl = f.str(m, "traffic_light", "meter");
     sc.meter.traffic_light = net.traffic_light_index(tl);
     if (sc.meter.traffic_light < 0) f.fail("meter: the network has no traffic light '" + tl + "'");

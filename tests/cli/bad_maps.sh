@@ -65,4 +65,35 @@ expect unknown_edge "unknown edge '9'"
 make_map missing_net
 rm "$tmp/missing_net/lane_drop.net.xml"
 expect missing_net "cannot open network file"
+make_map net_is_directory
+rm "$tmp/net_is_directory/lane_drop.net.xml" && mkdir "$tmp/net_is_directory/lane_drop.net.xml"
+expect net_is_directory "lane_drop.net.xml: is a directory, not a network file"
+
+# A route is a simple path: over a loop a vehicle would drive forever.
+make_map route_loop
+sed -i 's/"edges": \["1", "2", "3", "4", "5"\]/"edges": ["1", "2", "3", "2", "3", "4", "5"]/' "$tmp/route_loop/scenario.json"
+expect route_loop "route 'through': edge '2' appears twice; a route must be a simple path"
+
+# A misspelt key is an error, not a default left in place.
+make_map unknown_key
+sed -i 's/"own_lane_changes": false/"own_lane_change": false/' "$tmp/unknown_key/scenario.json"
+expect unknown_key "scenario.json: scenario: unknown key 'own_lane_change'"
+make_map unknown_route_key
+sed -i 's/"share": 1.0}/"share": 1.0, "weight": 2}/' "$tmp/unknown_route_key/scenario.json"
+expect unknown_route_key "route 0: unknown key 'weight'"
+
+# The RL part, read by the programs that drive AVs.
+if [ -n "${3:-}" ]; then
+  eval_bin=$3
+  expect_rl() { "$here/expect_error.sh" "$2" "$eval_bin" --maps-dir "$tmp" --map "$1" --controller nc --episodes 1 || fail=1; }
+  make_map no_zones
+  python3 - "$tmp/no_zones/scenario.json" <<'PY'
+import json, sys
+j = json.load(open(sys.argv[1])); j["activation_zones"] = []; json.dump(j, open(sys.argv[1], "w"))
+PY
+  expect_rl no_zones "'activation_zones' must be a non-empty array"
+  make_map huge_c
+  sed -i 's/"max_vehicles_C": 400/"max_vehicles_C": 1e8/' "$tmp/huge_c/scenario.json"
+  expect_rl huge_c "max_vehicles_C must be at most 4096"
+fi
 exit $fail

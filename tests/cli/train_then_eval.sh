@@ -15,7 +15,7 @@ here=$(dirname "$0")
 "$here/expect_error.sh" "--lr: --resume continues the run" "$train" --resume "$dir/run" --lr 0.5
 # --overwrite replaces a run on purpose (a copy, so that the checks below read the original).
 cp -r "$dir/run" "$dir/replaced"
-"$train" --map lane_drop --iterations 1 --envs 2 --steps 10 --checkpoint-every 2 --episode-duration 20 \
+"$train" --map lane_drop --iterations 1 --envs 2 --steps 10 --checkpoint-every 1 --episode-duration 10 \
          --d 16 --heads 2 --out "$dir/replaced" --overwrite 2>/dev/null
 test "$(wc -l < "$dir/replaced/train.csv")" -eq 2 || { echo "FAIL: --overwrite kept the old train.csv"; exit 1; }
 "$here/expect_error.sh" "--lr-final must be a finite number > 0" "$train" --lr-final 0 --out "$dir/bad"
