@@ -11,6 +11,7 @@
 
 #include "examples/cli_common.hpp"
 #include "harness/grid.hpp"
+#include "harness/job_state.hpp"
 #include "harness/report.hpp"
 #include "harness/runner.hpp"
 #include "sim/net/scenario.hpp"
@@ -33,7 +34,8 @@ std::string own_dir() {
 
 std::string status_of(const Job& j) {
   std::error_code ec;
-  if (std::filesystem::exists(j.eval_json(), ec)) return "done";
+  if (job_done(j)) return "done";
+  if (!job_options_match(j) && std::filesystem::exists(j.dir, ec)) return "changed";
   if (std::filesystem::exists(j.train_done(), ec)) return "trained";
   if (std::filesystem::exists(j.run_dir() + "/checkpoint.bin", ec)) return "started";
   return "todo";
@@ -52,7 +54,8 @@ int main(int argc, char** argv) {
       "fastsim-experiments"};
   app.require_subcommand(1);
   std::string grid_file, results, maps_dir_opt;
-  int jobs = 1, threads = 0, job_index = -1;
+  int jobs = 1, threads = 0;
+  std::string job_text;
   bool list = false, no_plots = false;
   CLI::App* run = app.add_subcommand("run", "Run the grid's jobs that are not done (or list them, or run one)");
   CLI::App* report = app.add_subcommand("report", "Tables and figures from the grid's results");
@@ -63,8 +66,9 @@ int main(int argc, char** argv) {
   }
   run->add_option("--jobs", jobs, "Jobs at a time")->check(CLI::Range(1, 64))->capture_default_str();
   run->add_option("--threads", threads, "OpenMP threads per job (default: the cores divided by --jobs)")
-      ->check(CLI::Range(0, 1024));
-  run->add_option("--job", job_index, "Run only the job of this index (of --list), in the foreground");
+      ->check(thread_count());
+  run->add_option("--job", job_text, "Run only the job of this index (of --list), in the foreground")
+      ->check(integer_within(0, 1000000000));
   run->add_flag("--list", list, "Print the job list (index, status, id, commands) and exit");
   report->add_flag("--no-plots", no_plots, "Tables only (no learning-curve figures, which need python3-matplotlib)");
   return run_cli(app, argc, argv, [&]() {
@@ -103,7 +107,8 @@ int main(int argc, char** argv) {
       }
       return 0;
     }
-    if (job_index >= 0) {
+    if (run->count("--job") > 0) {
+      const int job_index = std::stoi(job_text);
       if (job_index >= static_cast<int>(all.size()))
         throw InputError("--job " + std::to_string(job_index) + ": the grid has jobs 0 to " +
                          std::to_string(all.size() - 1) + " (see --list)");
@@ -111,8 +116,6 @@ int main(int argc, char** argv) {
       switch (run_job(g, j, o)) {
         case JobOutcome::Done: std::printf("job %d %s done\n", job_index, j.id.c_str()); return 0;
         case JobOutcome::AlreadyDone: std::printf("job %d %s was done already\n", job_index, j.id.c_str()); return 0;
-        case JobOutcome::Busy:
-          throw InputError("job " + std::to_string(job_index) + " " + j.id + " is being run by another runner");
         case JobOutcome::Interrupted:
           std::printf("job %d %s interrupted; run it again to continue\n", job_index, j.id.c_str());
           return 1;

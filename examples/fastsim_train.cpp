@@ -12,6 +12,7 @@
 #include "examples/cli_common.hpp"
 #include "rl/nn/checkpoint.hpp"
 #include "rl/ppo/trainer.hpp"
+#include "sim/common/dir_lock.hpp"
 #include "sim/net/scenario.hpp"
 
 using namespace fastsim;
@@ -239,6 +240,9 @@ int main(int argc, char** argv) {
     const rl::RlMap map = rl::load_rl_map(c.map, maps_dir(dir));
     const RouteTable routes = build_route_table(map.net, map.scenario);
     if (!c.teacher.rule.name.empty()) make_av_rule(map, c.teacher.rule);  // an unknown edge errors before any write
+    // Held until the process ends (the OS releases it if the process dies): a second trainer on the
+    // same directory would mix its run.json, checkpoints and train.csv with this one's.
+    const DirLock lock(out, "fastsim-train");
     // Every file a run writes: a new run never overwrites any of them unless told to.
     static const char* const kRunFiles[] = {"/run.json",   "/train.csv", "/checkpoint.bin", "/checkpoint-good.bin",
                                             "/policy.bin", "/student_selection.csv", "/student-best.bin"};

@@ -63,7 +63,8 @@ void read_own_training(const toml::table& t, const std::string& where, std::vect
   options = strings(t["options"], where + ": options");
   iterations = integer(t["iterations"], where + ": iterations", 1, 100000, 0);
   for (const std::string& o : options)
-    if (o == "--iterations") throw InputError(where + ": options: set the budget with 'iterations', not --iterations");
+    if (o == "--iterations" || o.rfind("--iterations=", 0) == 0)
+      throw InputError(where + ": options: set the budget with 'iterations', not --iterations");
 }
 
 }  // namespace
@@ -94,6 +95,10 @@ Grid parse_grid(const std::string& text, const std::string& source) {
     only_keys(*tr, {"iterations", "options"}, source + ": [train]");
     g.train_iterations = integer((*tr)["iterations"], source + ": train.iterations", 1, 100000, g.train_iterations);
     g.train_options = strings((*tr)["options"], source + ": train.options");
+    // The budget comes from 'iterations' in every command (new run and resume alike).
+    for (const std::string& o : g.train_options)
+      if (o == "--iterations" || o.rfind("--iterations=", 0) == 0)
+        throw InputError(source + ": train.options: set the budget with 'iterations', not --iterations");
   }
   if (const toml::table* ev = t["eval"].as_table()) {
     only_keys(*ev, {"episodes", "options"}, source + ": [eval]");
@@ -169,6 +174,11 @@ std::string Job::label() const {
                           : v + "-" + std::to_string(av_percent);
 }
 
+namespace {
+std::vector<std::string> new_train_args(const Grid& g, const Job& job);
+std::vector<std::string> eval_args(const Grid& g, const Job& job);
+}  // namespace
+
 std::vector<Job> expand(const Grid& g, const std::string& results_dir, const std::string& maps_dir) {
   std::vector<Job> jobs;
   std::set<std::string> ids;
@@ -177,6 +187,8 @@ std::vector<Job> expand(const Grid& g, const std::string& results_dir, const std
            (j.kind == JobKind::Policy ? "/s" + std::to_string(j.seed) : "");
     if (!ids.insert(j.id).second) return;  // the same policy listed twice in the file
     j.dir = results_dir + "/" + j.id;
+    j.train_identity = j.kind == JobKind::Policy ? shell_line(new_train_args(g, j)) : std::string();
+    j.eval_identity = shell_line(eval_args(g, j));
     jobs.push_back(j);
   };
   for (const std::string& m : g.maps) {
@@ -255,36 +267,30 @@ std::string share_text(int percent) {
 }
 }  // namespace
 
-std::vector<std::string> train_command(const Grid& g, const Job& job, const std::string& bin_dir, int threads,
-                                       const std::string& maps_dir) {
-  if (job.kind != JobKind::Policy) return {};
-  const std::string train = bin_dir + "/fastsim-train";
+namespace {
+
+// fastsim-train's options of a new run of the job (after the program's path; without --threads and
+// --maps-dir, which do not change its results).
+std::vector<std::string> new_train_args(const Grid& g, const Job& job) {
   const std::string iterations = std::to_string(job.iterations > 0 ? job.iterations : g.train_iterations);
-  std::vector<std::string> cmd;
-  if (std::ifstream(job.run_dir() + "/checkpoint.bin")) {
-    cmd = {train, "--resume", job.run_dir(), "--iterations", iterations};
-  } else {
-    // A run directory without a checkpoint holds at most a run.json of a job killed before its first
-    // checkpoint: it starts again.
-    cmd = {train,        "--map",        job.map,
-           job.variant == "cvtsc" ? "--controller" : "--variant",  job.variant,    "--av-share",
-           share_text(job.av_percent),   "--obs-range",
-           std::to_string(job.obs_range_m), "--seed",
-           std::to_string(job.seed),     "--iterations",
-           iterations,                   "--out",
-           job.run_dir(),                "--overwrite"};
-    if (job.conservative) cmd.push_back("--conservative-avs");
-    cmd.insert(cmd.end(), g.train_options.begin(), g.train_options.end());
-    cmd.insert(cmd.end(), job.train_options.begin(), job.train_options.end());
-  }
-  cmd.insert(cmd.end(), {"--threads", std::to_string(threads)});
-  if (!maps_dir.empty()) cmd.insert(cmd.end(), {"--maps-dir", maps_dir});
+  std::vector<std::string> cmd = {"--map",        job.map,
+                                  job.variant == "cvtsc" ? "--controller" : "--variant",
+                                  job.variant,    "--av-share",
+                                  share_text(job.av_percent),
+                                  "--obs-range",  std::to_string(job.obs_range_m),
+                                  "--seed",       std::to_string(job.seed),
+                                  "--iterations", iterations,
+                                  "--out",        job.run_dir(),
+                                  "--overwrite"};
+  if (job.conservative) cmd.push_back("--conservative-avs");
+  cmd.insert(cmd.end(), g.train_options.begin(), g.train_options.end());
+  cmd.insert(cmd.end(), job.train_options.begin(), job.train_options.end());
   return cmd;
 }
 
-std::vector<std::string> eval_command(const Grid& g, const Job& job, const std::string& bin_dir, int threads,
-                                      const std::string& maps_dir) {
-  std::vector<std::string> cmd = {bin_dir + "/fastsim-eval"};
+// fastsim-eval's options of the job, without --threads, --json-out and --maps-dir.
+std::vector<std::string> eval_args(const Grid& g, const Job& job) {
+  std::vector<std::string> cmd;
   if (job.kind == JobKind::Policy)
     cmd.insert(cmd.end(), {"--checkpoint", job.run_dir() + "/policy.bin"});
   else
@@ -299,6 +305,36 @@ std::vector<std::string> eval_command(const Grid& g, const Job& job, const std::
   }
   cmd.insert(cmd.end(), {"--episodes", std::to_string(g.eval_episodes)});
   cmd.insert(cmd.end(), g.eval_options.begin(), g.eval_options.end());
+  return cmd;
+}
+
+}  // namespace
+
+std::vector<std::string> train_command(const Grid& g, const Job& job, const std::string& bin_dir, int threads,
+                                       const std::string& maps_dir) {
+  if (job.kind != JobKind::Policy) return {};
+  const std::string train = bin_dir + "/fastsim-train";
+  std::vector<std::string> cmd;
+  if (std::ifstream(job.run_dir() + "/checkpoint.bin")) {
+    cmd = {train, "--resume", job.run_dir(), "--iterations",
+           std::to_string(job.iterations > 0 ? job.iterations : g.train_iterations)};
+  } else {
+    // A run directory without a checkpoint holds at most a run.json of a job killed before its first
+    // checkpoint: it starts again.
+    cmd = {train};
+    const std::vector<std::string> args = new_train_args(g, job);
+    cmd.insert(cmd.end(), args.begin(), args.end());
+  }
+  cmd.insert(cmd.end(), {"--threads", std::to_string(threads)});
+  if (!maps_dir.empty()) cmd.insert(cmd.end(), {"--maps-dir", maps_dir});
+  return cmd;
+}
+
+std::vector<std::string> eval_command(const Grid& g, const Job& job, const std::string& bin_dir, int threads,
+                                      const std::string& maps_dir) {
+  std::vector<std::string> cmd = {bin_dir + "/fastsim-eval"};
+  const std::vector<std::string> args = eval_args(g, job);
+  cmd.insert(cmd.end(), args.begin(), args.end());
   cmd.insert(cmd.end(), {"--threads", std::to_string(threads), "--json-out", job.eval_json()});
   if (!maps_dir.empty()) cmd.insert(cmd.end(), {"--maps-dir", maps_dir});
   return cmd;

@@ -64,6 +64,11 @@ struct Job {
   double demand_vph = 0.0;    // the study's rate (0: every rate of the map)
   std::string id;   // "lane_drop/DVC-20-100/s8715736", "lane_drop/NC"; also its directory under the results
   std::string dir;  // results directory / id
+  // Every option of its commands that shapes its results (not threads or the maps directory), its
+  // identity beyond the id: results of other options are not this job's. The training's (a policy's
+  // new-run command; "" for a baseline) and the evaluation's, so that a changed evaluation does not
+  // throw away a training it can still use.
+  std::string train_identity, eval_identity;
   // The policy's name as the paper writes it (DVC-20-100, CVC-20), or NC / ALINEA; in the
   // conservative study NC-cons20 and DVC-cons20-100.
   std::string label() const;

@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "harness/job_state.hpp"
 #include "sim/common/atomic_file.hpp"
 #include "sim/common/error.hpp"
 
@@ -74,8 +75,10 @@ std::vector<Cell> collect_cells(const std::vector<Job>& jobs, std::vector<std::s
   std::vector<std::tuple<std::string, std::string, double>> order;
   std::map<std::tuple<std::string, std::string, double>, Samples> by_key;
   for (const Job& job : jobs) {
+    // Results of other options than the grid's current ones, or a damaged eval.json, are not this
+    // job's: its cells are missing until it is run again.
     std::ifstream in(job.eval_json());
-    if (!in) {
+    if (!in || !job_done(job)) {
       if (missing) missing->push_back(job.id);
       continue;
     }

@@ -17,9 +17,12 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
+#include <optional>
 #include <thread>
 
+#include "harness/job_state.hpp"
 #include "sim/common/atomic_file.hpp"
+#include "sim/common/dir_lock.hpp"
 #include "sim/common/error.hpp"
 
 namespace fastsim::harness {
@@ -43,7 +46,7 @@ bool exists(const std::string& path) {
 
 // Runs argv with stdout and stderr appended to log; returns its exit status (128 + n if killed by
 // signal n, 127 if it could not be started).
-int run_command(const std::vector<std::string>& argv, const std::string& log) {
+int run_command(const std::vector<std::string>& argv, const std::string& log, int lock_fd) {
   {
     std::ofstream out(log, std::ios::app);
     out << "$ " << shell_line(argv) << "\n";
@@ -56,6 +59,9 @@ int run_command(const std::vector<std::string>& argv, const std::string& log) {
   if (pid == 0) {
     // The child: ends with its runner (a killed runner must not leave a trainer writing on its own).
     prctl(PR_SET_PDEATHSIG, SIGTERM);
+    // The child holds the job's lock too (a duplicate without close-on-exec): if the runner dies
+    // while the child still works, no other runner takes the job until the child has ended.
+    if (lock_fd >= 0 && dup(lock_fd) < 0) _exit(127);
     const int fd = open(log.c_str(), O_WRONLY | O_APPEND | O_CREAT, 0644);
     if (fd >= 0) {
       dup2(fd, STDOUT_FILENO);
@@ -81,30 +87,6 @@ int run_command(const std::vector<std::string>& argv, const std::string& log) {
   return 1;
 }
 
-// The lock of a job's directory, held while the job runs (released when the fd closes or the runner
-// dies, so a killed runner never leaves a stale lock).
-class JobLock {
- public:
-  explicit JobLock(const std::string& dir) {
-    std::error_code ec;
-    std::filesystem::create_directories(dir, ec);
-    if (ec) throw InputError(dir + ": cannot create the job directory: " + ec.message());
-    fd_ = open((dir + "/lock").c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-    if (fd_ < 0) throw InputError(dir + "/lock: cannot open: " + std::strerror(errno));
-    held_ = flock(fd_, LOCK_EX | LOCK_NB) == 0;
-  }
-  ~JobLock() {
-    if (fd_ >= 0) close(fd_);
-  }
-  JobLock(const JobLock&) = delete;
-  JobLock& operator=(const JobLock&) = delete;
-  bool held() const { return held_; }
-
- private:
-  int fd_ = -1;
-  bool held_ = false;
-};
-
 std::string minutes(double s) {
   char buf[32];
   const long t = static_cast<long>(s + 0.5);
@@ -118,12 +100,27 @@ std::string minutes(double s) {
 }  // namespace
 
 JobOutcome run_job(const Grid& g, const Job& job, const RunOptions& o) {
-  if (exists(job.eval_json())) return JobOutcome::AlreadyDone;
-  JobLock lock(job.dir);
-  if (!lock.held()) return JobOutcome::Busy;
-  if (exists(job.eval_json())) return JobOutcome::AlreadyDone;  // finished by the runner that held it
+  if (job_done(job)) return JobOutcome::AlreadyDone;
+  std::optional<DirLock> lock;
+  lock.emplace(job.dir, "job " + job.id, DirLock::Mode::Try);
+  if (!lock->held()) {
+    if (!o.wait_for_busy)
+      throw InputError("job " + job.id + " is being run by " + lock->holder() + " (" + job.dir + "/lock)");
+    // Polled rather than blocking, so that a stop signal (delivered to any one thread) ends the wait.
+    std::printf("fastsim-experiments: job %s is run by %s; waiting for it\n", job.id.c_str(), lock->holder().c_str());
+    std::fflush(stdout);
+    while (!lock->held()) {
+      if (g_stop.load()) return JobOutcome::Interrupted;
+      std::this_thread::sleep_for(std::chrono::milliseconds(200));
+      lock.reset();
+      lock.emplace(job.dir, "job " + job.id, DirLock::Mode::Try);
+    }
+  }
+  if (job_done(job)) return JobOutcome::AlreadyDone;  // finished by the runner that held it
+  prepare_job_dir(job);
   if (job.kind == JobKind::Policy && !exists(job.train_done())) {
-    const int status = run_command(train_command(g, job, o.bin_dir, o.threads, o.maps_dir), job.log_file());
+    const int status =
+        run_command(train_command(g, job, o.bin_dir, o.threads, o.maps_dir), job.log_file(), lock->fd());
     if (g_stop.load()) return JobOutcome::Interrupted;
     // 3: the collapse guard stopped the run and kept its last good policy, which is what the
     // evaluation then measures (it is a result, not a failure).
@@ -132,12 +129,16 @@ JobOutcome run_job(const Grid& g, const Job& job, const RunOptions& o) {
     done.stream() << (status == 3 ? "collapse guard: the last good policy\n" : "finished\n");
     done.commit();
   }
-  const int status = run_command(eval_command(g, job, o.bin_dir, o.threads, o.maps_dir), job.log_file());
+  const int status = run_command(eval_command(g, job, o.bin_dir, o.threads, o.maps_dir), job.log_file(), lock->fd());
   if (g_stop.load() && status != 0) return JobOutcome::Interrupted;
-  return status == 0 && exists(job.eval_json()) ? JobOutcome::Done : JobOutcome::Failed;
+  return status == 0 && job_done(job) ? JobOutcome::Done : JobOutcome::Failed;
 }
 
-int run_grid(const Grid& g, const std::vector<Job>& jobs, const RunOptions& o) {
+int run_grid(const Grid& g, const std::vector<Job>& jobs, const RunOptions& options) {
+  // Another runner's job is waited for, not counted as not done: two runners of one grid both end
+  // with the whole grid done.
+  RunOptions o = options;
+  o.wait_for_busy = true;
   using Clock = std::chrono::steady_clock;
   g_stop.store(false);
   struct sigaction sa {};
@@ -147,7 +148,7 @@ int run_grid(const Grid& g, const std::vector<Job>& jobs, const RunOptions& o) {
   sigaction(SIGTERM, &sa, nullptr);
   const int total = static_cast<int>(jobs.size());
   int done = 0;
-  for (const Job& j : jobs) done += exists(j.eval_json()) ? 1 : 0;
+  for (const Job& j : jobs) done += job_done(j) ? 1 : 0;
   std::printf("fastsim-experiments: %s: %d jobs, %d done, %d to run, %d at a time with %d thread%s each\n",
               g.name.c_str(), total, done, total - done, o.jobs, o.threads, o.threads == 1 ? "" : "s");
   std::fflush(stdout);
@@ -160,7 +161,7 @@ int run_grid(const Grid& g, const std::vector<Job>& jobs, const RunOptions& o) {
   auto worker = [&]() {
     for (int i; !g_stop.load() && (i = next.fetch_add(1)) < total;) {
       const Job& job = jobs[i];
-      if (exists(job.eval_json())) continue;
+      if (job_done(job)) continue;
       {
         std::lock_guard<std::mutex> l(mu);
         ++running;
@@ -182,8 +183,6 @@ int run_grid(const Grid& g, const std::vector<Job>& jobs, const RunOptions& o) {
         ++done;
         ++finished_here[kind];
         finished_s[kind] += s;
-      } else if (out == JobOutcome::Busy) {
-        what = "skipped (another runner holds it)";
       } else if (out == JobOutcome::Interrupted) {
         what = "interrupted (rerun to continue)";
       } else {
@@ -195,7 +194,7 @@ int run_grid(const Grid& g, const std::vector<Job>& jobs, const RunOptions& o) {
       // ("-" until a job of every kind still left has finished).
       int left_of[2] = {0, 0};
       for (const Job& j : jobs)
-        if (!exists(j.eval_json())) ++left_of[j.kind == JobKind::Policy ? 1 : 0];
+        if (!job_done(j)) ++left_of[j.kind == JobKind::Policy ? 1 : 0];
       std::string eta = "-";
       if ((left_of[0] == 0 || finished_here[0] > 0) && (left_of[1] == 0 || finished_here[1] > 0)) {
         double rest = 0.0;

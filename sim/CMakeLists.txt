@@ -5,6 +5,7 @@
 # traffic/ (demand, episode sets, the episode runner), io/ (FCD and .rou.xml), metrics/ (figures, detectors).
 add_library(fastsim_common
   common/atomic_file.cpp
+  common/dir_lock.cpp
 )
 target_include_directories(fastsim_common PUBLIC ${PROJECT_SOURCE_DIR})
 

@@ -160,3 +160,12 @@ add_test(NAME cli.train_width_bound COMMAND ${EXPECT_ERROR} "--d must be at most
          ${TRAIN} --d 4096 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 add_test(NAME cli.eval_rule_without_avs COMMAND ${EXPECT_ERROR} "--av-share 0: --controller av-hold drives the AVs"
          ${EVAL} --map lane_drop --controller av-hold --av-share 0)
+
+# One trainer per run directory, one runner per job; a job is done only with its own whole results.
+add_test(NAME cli.locks COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/locks.sh ${TRAIN} $<TARGET_FILE:fastsim-experiments>)
+set_tests_properties(cli.locks PROPERTIES TIMEOUT 600)
+add_test(NAME cli.grid_jobs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/grid_jobs.sh $<TARGET_FILE:fastsim-experiments>)
+add_test(NAME cli.experiments_job_negative COMMAND ${EXPECT_ERROR} "--job: must be an integer in [0, 1000000000], got '-1'"
+         $<TARGET_FILE:fastsim-experiments> run ${PROJECT_SOURCE_DIR}/experiments/quick.toml --job -1)
+add_test(NAME cli.experiments_job_empty COMMAND ${EXPECT_ERROR} "--job: must be an integer in [0, 1000000000], got ''"
+         $<TARGET_FILE:fastsim-experiments> run ${PROJECT_SOURCE_DIR}/experiments/quick.toml --job "")
