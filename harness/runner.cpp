@@ -61,7 +61,17 @@ int run_command(const std::vector<std::string>& argv, const std::string& log, in
     prctl(PR_SET_PDEATHSIG, SIGTERM);
     // The child holds the job's lock too (a duplicate without close-on-exec): if the runner dies
     // while the child still works, no other runner takes the job until the child has ended.
-    if (lock_fd >= 0 && dup(lock_fd) < 0) _exit(127);
+    if (lock_fd >= 0) {
+      if (dup(lock_fd) < 0) _exit(127);
+      // The lock's note names this process now (digits by hand: no allocation after fork).
+      char digits[24];
+      int n = 0;
+      for (long p = getpid(); p > 0 && n < 22; p /= 10) digits[n++] = static_cast<char>('0' + p % 10);
+      char note[24];
+      for (int k = 0; k < n; ++k) note[k] = digits[n - 1 - k];
+      note[n] = '\n';
+      if (ftruncate(lock_fd, 0) == 0) (void)!pwrite(lock_fd, note, n + 1, 0);
+    }
     const int fd = open(log.c_str(), O_WRONLY | O_APPEND | O_CREAT, 0644);
     if (fd >= 0) {
       dup2(fd, STDOUT_FILENO);

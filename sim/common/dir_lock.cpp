@@ -19,10 +19,7 @@ DirLock::DirLock(const std::string& dir, const std::string& what, Mode mode) : p
   if (ec) throw InputError(dir + ": cannot create the directory: " + ec.message());
   fd_ = open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) throw InputError(path_ + ": cannot open the lock file: " + std::strerror(errno));
-  int rc;
-  while ((rc = flock(fd_, mode == Mode::Wait ? LOCK_EX : LOCK_EX | LOCK_NB)) != 0 && errno == EINTR) {
-  }  // a signal during a wait: wait on (a program that stops on signals polls with Mode::Try instead)
-  held_ = rc == 0;
+  held_ = flock(fd_, LOCK_EX | LOCK_NB) == 0;
   if (!held_) {
     const int err = errno;
     if (mode == Mode::Try && err == EWOULDBLOCK) return;
@@ -33,10 +30,10 @@ DirLock::DirLock(const std::string& dir, const std::string& what, Mode mode) : p
       throw InputError(dir + ": in use by " + who + " (" + what + " there); wait for it to end or choose another directory");
     throw InputError(path_ + ": cannot lock: " + std::strerror(err));
   }
+  // The note is best effort: without it the lock still holds, only another process's refusal
+  // message cannot name the holder.
   const std::string pid = std::to_string(::getpid()) + "\n";
-  if (ftruncate(fd_, 0) != 0 || pwrite(fd_, pid.data(), pid.size(), 0) != static_cast<ssize_t>(pid.size())) {
-    // The lock holds without its note; only the refusal message of another process is the poorer.
-  }
+  if (ftruncate(fd_, 0) == 0) (void)!pwrite(fd_, pid.data(), pid.size(), 0);
 }
 
 DirLock::~DirLock() {

@@ -8,9 +8,10 @@ namespace fastsim {
 
 class DirLock {
  public:
-  enum class Mode { Fail, Try, Wait };
+  enum class Mode { Fail, Try };
   // Creates `dir` if needed and locks it. Fail: throws InputError naming the directory, `what` is
-  // done there and the holder's pid; Try: held() says whether it was taken; Wait: blocks until it is.
+  // done there and the holder's pid; Try: held() says whether it was taken (a caller that waits
+  // polls, so that its own stop signals still end the wait).
   DirLock(const std::string& dir, const std::string& what, Mode mode = Mode::Fail);
   ~DirLock();
   DirLock(const DirLock&) = delete;

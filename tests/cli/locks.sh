@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # usage: locks.sh FASTSIM_TRAIN FASTSIM_EXPERIMENTS — a run directory belongs to one trainer at a
-# time (the second is refused, naming the first's pid; the lock dies with its holder), and two
-# runners of one grid share its jobs: both end with every job done.
+# time (the second is refused, naming the first's pid; the lock dies with its holder), two runners
+# of one grid share its jobs (both end with every job done), and a job's command keeps its job
+# locked when its runner is killed.
 set -eu
 train=$1; exp=$2
 here=$(dirname "$0")
@@ -56,4 +57,23 @@ flock -x 9
 rm "$dir/r/lane_drop/NC/eval.json"
 "$here/expect_error.sh" "job lane_drop/NC is being run by" "$exp" run "$dir/g.toml" --results "$dir/r" --job 0
 exec 9>&-
+# A runner killed while its trainer runs: the trainer keeps the job's lock (a rerun cannot take the job
+# and train a second time beside it) until it ends; the lock names the trainer.
+sed -e 's/^iterations = 6$/iterations = 2000/' -e 's/name = "two"/name = "killed"/' "$dir/g.toml" > "$dir/k.toml"
+"$exp" run "$dir/k.toml" --results "$dir/k" --threads 1 > /dev/null & runner=$!
+pids="$runner"
+kjob="$dir/k/lane_drop/DVC-20-100/s1"
+for _ in $(seq 600); do [ -f "$kjob/run/checkpoint.bin" ] && break; sleep 0.05; done
+[ -f "$kjob/run/checkpoint.bin" ] || fail "the killed grid's training did not start"
+trainer=$(head -1 "$kjob/lock")
+kill -STOP "$trainer"  # so that it cannot end on its runner's death before the checks
+pids="$trainer $runner"
+kill -KILL "$runner"; wait "$runner" 2>/dev/null || true
+pids="$trainer"
+if flock -n "$kjob/lock" true; then kill -CONT "$trainer"; fail "the job's lock died with its runner"; fi
+"$here/expect_error.sh" "job lane_drop/DVC-20-100/s1 is being run by pid $trainer" "$exp" run "$dir/k.toml" --results "$dir/k" --job 1
+kill -CONT "$trainer"  # its pending SIGTERM (from the runner's death) stops it at its next iteration
+for _ in $(seq 600); do kill -0 "$trainer" 2>/dev/null || break; sleep 0.05; done
+kill -0 "$trainer" 2>/dev/null && fail "the orphaned trainer did not stop on its runner's death"
+pids=""
 echo "locks: ok"
