@@ -15,27 +15,29 @@ void add_options(CLI::App& app, Options& o) {
   app.add_option("--map", o.map, "A map name, or all (every map of the maps directory)")->capture_default_str();
   app.add_option("--demand", o.demands, "Input rates, veh/h, comma separated (default: the map's four levels)")
       ->delimiter(',')
-      ->check(positive_number());
+      ->check(number_within(1, kMaxDemandVph));
   app.add_option("--episodes", o.episodes, "Evaluation episodes per input rate (1..20)")
       ->check(CLI::Range(1, 20))
       ->capture_default_str();
-  app.add_option("--duration", o.duration_s, "Seconds per episode")->check(positive_number())->capture_default_str();
+  app.add_option("--duration", o.duration_s, "Seconds per episode")
+      ->check(number_within(1, kMaxDurationS))
+      ->capture_default_str();
   app.add_option("--step-length", o.step_length_s, "Step length in both simulators: 1, 0.5, 0.25 or 0.1")
       ->capture_default_str();
   app.add_option("--cf", o.car_follow, "Car-following model in both: krauss (SUMO's default) or idm")
       ->check(CLI::IsMember({"idm", "krauss"}))
       ->capture_default_str();
   app.add_option("--seed", o.seed, "Seed of the evaluation episode set (and of SUMO)")
-      ->check(non_negative_number())
+      ->check(seed_number())
       ->capture_default_str();
   app.add_option("--sumo-seed", o.sumo_seed,
                  "SUMO's own random seed (its drivers' dawdling), default --seed: a second run with another one "
                  "measures how much SUMO disagrees with itself on the same episodes (scripts/sumo_noise_floor.py)")
-      ->check(non_negative_number());
+      ->check(integer_within(0, INT64_MAX));
   app.add_option("--out", o.out, "Report directory (created; its cases/ keeps every .rou.xml and log)")
       ->capture_default_str();
   app.add_option("--jobs", o.jobs, "Parallel SUMO processes and fastsim threads (0 = all cores)")
-      ->check(non_negative_number());
+      ->check(thread_count());
   app.add_option("--maps-dir", o.maps_dir,
                  "Directory holding the maps (default: $FASTSIM_MAPS_DIR or the source tree)");
   app.add_flag("--no-plots", o.no_plots, "Skip the plots (python3-matplotlib)");
