@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "examples/av_rule_options.hpp"
 #include "examples/cli_common.hpp"
@@ -242,6 +243,7 @@ int main(int argc, char** argv) {
     if (!c.teacher.rule.name.empty()) make_av_rule(map, c.teacher.rule);  // an unknown edge errors before any write
     // Held until the process ends (the OS releases it if the process dies): a second trainer on the
     // same directory would mix its run.json, checkpoints and train.csv with this one's.
+    const bool new_dir = !std::filesystem::exists(out);
     const DirLock lock(out, "fastsim-train");
     // Every file a run writes: a new run never overwrites any of them unless told to.
     static const char* const kRunFiles[] = {"/run.json",   "/train.csv", "/checkpoint.bin", "/checkpoint-good.bin",
@@ -258,7 +260,20 @@ int main(int argc, char** argv) {
         if (ec) throw InputError(out + f + ": cannot delete for --overwrite: " + ec.message());
       }
     }
-    Trainer trainer(map, routes, c, out, resuming);
+    std::optional<Trainer> built;
+    try {
+      built.emplace(map, routes, c, out, resuming);
+    } catch (const std::exception&) {
+      // Refused by the environment (e.g. virtual signals on a map without an intersection): a
+      // directory made only for the lock goes again, as if the run had never been asked for.
+      if (new_dir) {
+        std::error_code ec;
+        std::filesystem::remove(out + "/lock", ec);
+        std::filesystem::remove(out, ec);  // only if empty
+      }
+      throw;
+    }
+    Trainer& trainer = *built;
     if (resuming && trainer.iteration() > c.iterations)
       throw InputError("--iterations " + std::to_string(c.iterations) + ": " + out + " has done " +
                        std::to_string(trainer.iteration()) + " iterations already; give at least that many");

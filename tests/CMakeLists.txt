@@ -90,6 +90,8 @@ add_test(NAME cli.eval_yield_with_checkpoint COMMAND ${EXPECT_ERROR} "--controll
 add_test(NAME cli.train_yield_bad_hold COMMAND ${EXPECT_ERROR} "--yield-max-hold" ${TRAIN} --map three_way --teacher av-yield --teacher-iterations 2 --yield-max-hold 0 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 # CVTSC (issue 20): virtual signals need an intersection, a centralised actor and a policy of them.
 add_test(NAME cli.train_cvtsc_no_intersection COMMAND ${EXPECT_ERROR} "map lane_drop has no intersection" ${TRAIN} --map lane_drop --controller cvtsc --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
+# A refused run leaves no directory behind (not even the one made for its lock).
+add_test(NAME cli.refused_run_leaves_nothing COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/refused_run.sh ${TRAIN})
 add_test(NAME cli.train_cvtsc_dvc COMMAND ${EXPECT_ERROR} "--controller cvtsc is centralised" ${TRAIN} --map three_way --controller cvtsc --variant dvc --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 add_test(NAME cli.train_cvtsc_teacher COMMAND ${EXPECT_ERROR} "--controller cvtsc learns from signal-yield" ${TRAIN} --map three_way --controller cvtsc --teacher av-yield --teacher-iterations 2 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 add_test(NAME cli.eval_cvtsc_no_checkpoint COMMAND ${EXPECT_ERROR} "--controller cvtsc needs --checkpoint" ${EVAL} --map three_way --controller cvtsc)
