@@ -16,6 +16,7 @@
 
 #include "sim/common/atomic_file.hpp"
 #include "sim/common/error.hpp"
+#include "sim/common/limits.hpp"
 
 #if defined(__GLIBC__)
 #include <malloc.h>
@@ -71,14 +72,6 @@ inline CLI::Validator number_within(double lower, double upper) {
       },
       "NUMBER in " + range);
 }
-// Durations of an episode: at most ~116 days, so that the step count stays far below 2^31 at 0.1 s.
-constexpr double kMaxDurationS = 1e7;
-// OpenMP threads: far more than any machine's cores, far below the thread count whose stacks and
-// per-thread buffers exhaust memory (100000 crashed every program).
-constexpr int kMaxThreads = 256;
-// Input rates: above about 3600 veh/h per entry lane vehicles only queue at the entry, and the
-// episode generator's fixed headways cannot represent much more; every map's rates are below 5000.
-constexpr double kMaxDemandVph = 20000;
 
 // A whole number in [lower, upper] written as digits (no sign for >= 0, no exponent, no fraction):
 // "must be an integer in [0, 9], got '-1'". Empty text is refused, never read as 0.

@@ -8,6 +8,7 @@
 #include <toml++/toml.h>
 
 #include "sim/common/error.hpp"
+#include "sim/common/limits.hpp"
 #include "sim/net/scenario.hpp"
 
 namespace fastsim::harness {
@@ -138,7 +139,9 @@ Grid parse_grid(const std::string& text, const std::string& source) {
     cs.map = (*ct)["map"].value_or(std::string());
     if (cs.map.empty()) throw InputError(where + ": map must name a map");
     cs.demand_vph = (*ct)["demand"].value_or(0.0);
-    if (!(cs.demand_vph > 0 && cs.demand_vph < 1e6)) throw InputError(where + ": demand must be a rate in veh/h > 0");
+    if (!(cs.demand_vph >= 1 && cs.demand_vph <= kMaxDemandVph))
+      throw InputError(where + ": demand must be a rate in veh/h in [1, " + std::to_string(static_cast<int>(kMaxDemandVph)) +
+                       "]");
     cs.av_percent = integers<int>((*ct)["av_percent"], where + ": av_percent", 0, 100);
     if (cs.av_percent.empty()) throw InputError(where + ": av_percent must list at least one share");
     cs.obs_range_m = integer((*ct)["obs_range"], where + ": obs_range", 1, 100000, cs.obs_range_m);

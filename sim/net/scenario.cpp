@@ -11,6 +11,7 @@
 #include <set>
 
 #include "sim/common/error.hpp"
+#include "sim/common/limits.hpp"
 #include "sim/net/net_reader.hpp"
 #include "sim/net/scenario_fields.hpp"
 
@@ -119,7 +120,9 @@ Scenario scenario_from_json(const json& j, const std::string& path, const Networ
   const json& levels = f.need(j, "demand_vph", "scenario");
   if (!levels.is_array() || levels.empty()) f.fail("'demand_vph' must be a non-empty array of input rates");
   for (const json& d : levels) {
-    if (!d.is_number() || d.get<double>() <= 0) f.fail("'demand_vph' entries must be positive numbers");
+    if (!d.is_number() || !(d.get<double>() >= 1 && d.get<double>() <= kMaxDemandVph))
+      f.fail("'demand_vph' entries must be input rates in [1, " + std::to_string(static_cast<int>(kMaxDemandVph)) +
+             "] veh/h, got " + d.dump());
     sc.demand_levels_vph.push_back(d.get<double>());
   }
   if (j.contains("bottlenecks")) {
