@@ -5,7 +5,6 @@
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cstdio>
-#include <fstream>
 #include <memory>
 
 #include "examples/cli_common.hpp"
@@ -63,8 +62,8 @@ int main(int argc, char** argv) {
     std::printf("\nfastsim discharge over exits %zu..%zu: %.0f veh/h\n", first, last,
                 3600.0 * (last - first) / (exits[last] - exits[first]));
     if (!rou_out.empty()) {
-      std::ofstream out(rou_out);
-      if (!out) throw InputError(rou_out + ": cannot create output file");
+      AtomicFile file(rou_out);  // checked at commit, and never half-written
+      std::ostream& out = file.stream();
       out << "<routes>\n  <vType id=\"car\" vClass=\"passenger\" carFollowModel=\"IDM\" speedDev=\"0\"/>\n"
           << "  <route id=\"r\" edges=\"" << (scene == "single" ? "5" : "4 5") << "\"/>\n";
       std::sort(placed.begin(), placed.end(), [](const Placed& a, const Placed& b) { return a.pos < b.pos; });
@@ -72,6 +71,7 @@ int main(int argc, char** argv) {
         out << "  <vehicle id=\"v" << k << "\" type=\"car\" route=\"r\" depart=\"0\" departPos=\"" << placed[k].pos
             << "\" departSpeed=\"0\" departLane=\"" << placed[k].lane.back() << "\"/>\n";
       out << "</routes>\n";
+      file.commit();
     }
     return 0;
   });

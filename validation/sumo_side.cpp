@@ -53,6 +53,7 @@ std::vector<std::string> write_meter_detectors(const control::MeterSite& site, c
         << "\" period=\"3600\" file=\"NUL\"/>\n";
   }
   out << "</additional>\n";
+  out.close();  // a write error shows at the flush
   if (!out) throw InputError(path + ": cannot write the ALINEA detector file");
   return ids;
 }
