@@ -142,6 +142,21 @@ inline void check_one_file_each(const std::string& option, const std::string& pa
                      "' is not a regular file");
 }
 
+// Standard output that never reached its destination (a full disk, a closed pipe) is an error, not a
+// result: flushed and checked before the exit status is given; one line and status 1 if it failed.
+inline int checked_stdout(const std::string& name, int status) {
+  std::cout.flush();
+  errno = 0;
+  const bool flush_failed = std::fflush(stdout) != 0;
+  const int err = errno;
+  if (flush_failed || std::ferror(stdout) || !std::cout) {
+    std::fprintf(stderr, "%s: error: standard output: write error%s%s\n", name.c_str(), err ? ": " : "",
+                 err ? std::strerror(err) : "");
+    return 1;
+  }
+  return status;
+}
+
 // Parses and runs `body`, turning every error into one line on stderr and exit status 1
 // (2 for bad command-line usage). --help prints the help and exits 0.
 inline int run_cli(CLI::App& app, int argc, char** argv, const std::function<int()>& body) {
@@ -151,27 +166,17 @@ inline int run_cli(CLI::App& app, int argc, char** argv, const std::function<int
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp&) {
     std::fputs(app.help().c_str(), stdout);
-    return 0;
+    return checked_stdout(name, 0);
   } catch (const CLI::CallForAllHelp&) {
     std::fputs(app.help("", CLI::AppFormatMode::All).c_str(), stdout);
-    return 0;
+    return checked_stdout(name, 0);
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "%s: error: %s (see --help)\n", name.c_str(), e.what());
     return 2;
   }
   remove_temp_files_on_signals();
   try {
-    const int status = body();
-    // Output that never reached its destination (a full disk, a closed pipe) is an error, not a result.
-    std::cout.flush();
-    errno = 0;
-    if (std::fflush(stdout) != 0 || std::ferror(stdout) || !std::cout) {
-      const int err = errno;
-      std::fprintf(stderr, "%s: error: standard output: write error%s%s\n", name.c_str(), err ? ": " : "",
-                   err ? std::strerror(err) : "");
-      return 1;
-    }
-    return status;
+    return checked_stdout(name, body());
   } catch (const InputError& e) {
     std::fprintf(stderr, "%s: error: %s\n", name.c_str(), e.what());
   } catch (const std::exception& e) {

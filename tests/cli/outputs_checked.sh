@@ -18,6 +18,7 @@ full_stdout() {  # PATTERN COMMAND...: stdout on /dev/full
 }
 if [ -w /dev/full ]; then
   full_stdout "fastsim-run: error: standard output: write error" "$run" "${short[@]}" --json
+  full_stdout "fastsim-run: error: standard output: write error" "$run" --help
   full_stdout "fastsim-eval: error: standard output: write error" "$eval" --map lane_drop --episodes 1 \
     --episode-duration 30 --demand 1500 --json
   full_stdout "fastsim-bench: error: standard output: write error" "$bench" --only sim --maps lane_drop --envs 1 --duration 10
