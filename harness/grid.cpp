@@ -189,9 +189,12 @@ std::vector<Job> expand(const Grid& g, const std::string& results_dir, const std
     j.id = j.map + (j.conservative ? "/conservative/" : "/") + j.label() +
            (j.kind == JobKind::Policy ? "/s" + std::to_string(j.seed) : "");
     if (!ids.insert(j.id).second) return;  // the same policy listed twice in the file
-    j.dir = results_dir + "/" + j.id;
+    // The identity names the job's own directory as JOB: the same results under another spelling of
+    // --results (./r, an absolute path) are still this job's.
+    j.dir = "JOB";
     j.train_identity = j.kind == JobKind::Policy ? shell_line(new_train_args(g, j)) : std::string();
     j.eval_identity = shell_line(eval_args(g, j));
+    j.dir = results_dir + "/" + j.id;
     jobs.push_back(j);
   };
   for (const std::string& m : g.maps) {

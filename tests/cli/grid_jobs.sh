@@ -18,6 +18,8 @@ TOML
 job="$dir/r/lane_drop/NC"
 "$exp" run "$dir/g.toml" --results "$dir/r" --threads 1 | grep -q "all 1 jobs done" || fail "first run"
 grep -q '"demand_vph": 2000' "$job/eval.json" || fail "no evaluation"
+# Another spelling of the results directory is the same grid.
+(cd "$dir" && "$exp" run g.toml --results ./r/ --list) | grep -q "^0	done	" || fail "./r/ is not r"
 # An empty evaluation is not done, and its row is not silently dropped: the job runs again.
 echo '{}' > "$job/eval.json"
 "$exp" run "$dir/g.toml" --results "$dir/r" --list | grep -q "^0	todo	" || fail "{} counted as done"
