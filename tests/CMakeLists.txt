@@ -51,14 +51,14 @@ catch_discover_tests(fastsim_tests)
 set(EXPECT_ERROR ${CMAKE_CURRENT_SOURCE_DIR}/cli/expect_error.sh)
 set(RUN $<TARGET_FILE:fastsim-run>)
 add_test(NAME cli.unknown_map COMMAND ${EXPECT_ERROR} "unknown map 'nowhere'" ${RUN} --map nowhere --demand 2000)
-add_test(NAME cli.negative_demand COMMAND ${EXPECT_ERROR} "--demand: must be a finite number >= 0, got '-5'" ${RUN} --map lane_drop --demand -5)
+add_test(NAME cli.negative_demand COMMAND ${EXPECT_ERROR} "--demand: must be a finite number in [0, 20000], got '-5'" ${RUN} --map lane_drop --demand -5)
 add_test(NAME cli.bench_zero_envs COMMAND ${EXPECT_ERROR} "--envs: must be a finite number > 0, got '0'" $<TARGET_FILE:fastsim-bench> --envs 0)
 add_test(NAME cli.bench_bad_critic COMMAND ${EXPECT_ERROR} "--critic: expected D/FF/HEADS" $<TARGET_FILE:fastsim-bench> --only nn --critic 32/64)
 add_test(NAME cli.bench_impossible_critic COMMAND ${EXPECT_ERROR} "--critic 32/64/3: the critic's heads (3" $<TARGET_FILE:fastsim-bench> --only nn --critic 32/64/3)
 add_test(NAME cli.bench_phases COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bench_phases.sh $<TARGET_FILE:fastsim-bench>)
 add_test(NAME cli.bad_step_length COMMAND ${EXPECT_ERROR} "step length" ${RUN} --map lane_drop --demand 100 --step-length 0.3)
 add_test(NAME cli.av_share_range COMMAND ${EXPECT_ERROR} "--av-share" ${RUN} --map lane_drop --demand 100 --av-share 1.5)
-add_test(NAME cli.malformed_net COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_maps.sh ${RUN} ${FASTSIM_MAPS_DIR})
+add_test(NAME cli.malformed_net COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/bad_maps.sh ${RUN} ${FASTSIM_MAPS_DIR} $<TARGET_FILE:fastsim-eval>)
 add_test(NAME cli.help COMMAND ${RUN} --help)
 add_test(NAME cli.bad_car_follow COMMAND ${EXPECT_ERROR} "--cf" ${RUN} --map lane_drop --demand 100 --cf gipps)
 set(TRAIN $<TARGET_FILE:fastsim-train>)
@@ -79,7 +79,7 @@ add_test(NAME cli.train_teacher_iterations_alone COMMAND ${EXPECT_ERROR} "need -
 add_test(NAME cli.train_teacher_bad_edge COMMAND ${EXPECT_ERROR} "--hold-edge: map lane_drop has no edge 'nowhere'" ${TRAIN} --teacher av-hold --teacher-iterations 2 --hold-edge nowhere --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 add_test(NAME cli.train_clip_nan COMMAND ${EXPECT_ERROR} "--clip must be in (0, 1)" ${TRAIN} --clip nan --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 add_test(NAME cli.train_grad_norm_negative COMMAND ${EXPECT_ERROR} "--max-grad-norm must be" ${TRAIN} --max-grad-norm -1 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
-add_test(NAME cli.train_seed_negative COMMAND ${EXPECT_ERROR} "--seed: must be a finite number >= 0" ${TRAIN} --seed -1)
+add_test(NAME cli.train_seed_negative COMMAND ${EXPECT_ERROR} "--seed: must be an integer in [0, 18446744073709551615], got '-1'" ${TRAIN} --seed -1)
 add_test(NAME cli.eval_av_share_negative COMMAND ${EXPECT_ERROR} "--av-share must be within" ${EVAL} --map lane_drop --av-share -0.5)
 add_test(NAME cli.eval_obs_range_negative COMMAND ${EXPECT_ERROR} "--obs-range must be" ${EVAL} --map lane_drop --obs-range -1)
 add_test(NAME cli.eval_json_out_unwritable COMMAND ${EXPECT_ERROR} "/nonexistent/x.json: cannot create output file" ${EVAL} --map lane_drop --episodes 1 --json-out /nonexistent/x.json)
@@ -92,6 +92,8 @@ add_test(NAME cli.eval_yield_with_checkpoint COMMAND ${EXPECT_ERROR} "--controll
 add_test(NAME cli.train_yield_bad_hold COMMAND ${EXPECT_ERROR} "--yield-max-hold" ${TRAIN} --map three_way --teacher av-yield --teacher-iterations 2 --yield-max-hold 0 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 # CVTSC (issue 20): virtual signals need an intersection, a centralised actor and a policy of them.
 add_test(NAME cli.train_cvtsc_no_intersection COMMAND ${EXPECT_ERROR} "map lane_drop has no intersection" ${TRAIN} --map lane_drop --controller cvtsc --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
+# A refused run leaves no directory behind (not even the one made for its lock).
+add_test(NAME cli.refused_run_leaves_nothing COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/refused_run.sh ${TRAIN})
 add_test(NAME cli.train_cvtsc_dvc COMMAND ${EXPECT_ERROR} "--controller cvtsc is centralised" ${TRAIN} --map three_way --controller cvtsc --variant dvc --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 add_test(NAME cli.train_cvtsc_teacher COMMAND ${EXPECT_ERROR} "--controller cvtsc learns from signal-yield" ${TRAIN} --map three_way --controller cvtsc --teacher av-yield --teacher-iterations 2 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 add_test(NAME cli.eval_cvtsc_no_checkpoint COMMAND ${EXPECT_ERROR} "--controller cvtsc needs --checkpoint" ${EVAL} --map three_way --controller cvtsc)
@@ -130,3 +132,44 @@ if(FASTSIM_SANITIZE)
   # libsumo (not instrumented) keeps process-wide singletons until exit: not leaks of ours.
   set_tests_properties(sumo.validate_short sumo.policy PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
+
+# Tests are hermetic: their files live in a fresh directory of their own that they remove.
+add_test(NAME cli.tests_hermetic COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/hermetic.sh $<TARGET_FILE:fastsim_tests>)
+
+# Runs that could not be used or continued, numbers without bounds, unchecked outputs, no-ops.
+add_test(NAME cli.run_checks COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/run_checks.sh ${TRAIN} ${EVAL})
+add_test(NAME cli.outputs_checked COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/outputs_checked.sh ${RUN} ${EVAL}
+         $<TARGET_FILE:fastsim-bench> $<TARGET_FILE:fastsim-experiments>)
+add_test(NAME cli.run_threads_bound COMMAND ${EXPECT_ERROR} "--threads: must be an integer in [0, 256], got '100000'"
+         ${RUN} --map lane_drop --demand 100 --threads 100000)
+foreach(prog IN ITEMS fastsim-train fastsim-eval fastsim-soak)
+  add_test(NAME cli.threads_bound_${prog} COMMAND ${EXPECT_ERROR} "--threads: must be an integer in [0, 256], got '100000'"
+           $<TARGET_FILE:${prog}> --threads 100000)
+endforeach()
+add_test(NAME cli.eval_demand_inf COMMAND ${EXPECT_ERROR} "--demand: 'inf' is not a positive rate" ${EVAL} --map lane_drop --demand inf)
+add_test(NAME cli.eval_demand_huge COMMAND ${EXPECT_ERROR} "--demand: 1e308 veh/h is outside [1, 20000]" ${EVAL} --map lane_drop --demand 1e308)
+add_test(NAME cli.eval_demand_too_many COMMAND ${EXPECT_ERROR} "--demand: 1e7 veh/h is outside [1, 20000]" ${EVAL} --map lane_drop --demand 1e7)
+add_test(NAME cli.eval_demand_tiny COMMAND ${EXPECT_ERROR} "--demand: 1e-300 veh/h is outside [1, 20000]" ${EVAL} --map lane_drop --demand 1e-300)
+add_test(NAME cli.eval_demand_empty COMMAND ${EXPECT_ERROR} "--demand: '' is not a positive rate" ${EVAL} --map lane_drop --demand "")
+add_test(NAME cli.run_demand_huge COMMAND ${EXPECT_ERROR} "--demand: must be a finite number in [0, 20000], got '1e7'" ${RUN} --map lane_drop --demand 1e7)
+add_test(NAME cli.train_seed_beyond_64_bits COMMAND ${EXPECT_ERROR} "--seed: must be an integer in [0, 18446744073709551615], got '18446744073709551616'"
+         ${TRAIN} --seed 18446744073709551616)
+add_test(NAME cli.run_seed_beyond_64_bits COMMAND ${EXPECT_ERROR} "--seed: must be an integer in [0, 18446744073709551615]"
+         ${RUN} --map lane_drop --demand 100 --seed 1e30)
+add_test(NAME cli.bench_duration_huge COMMAND ${EXPECT_ERROR} "--duration: must be a finite number in [1, 86400], got '1e308'"
+         $<TARGET_FILE:fastsim-bench> --duration 1e308)
+add_test(NAME cli.train_samples_bound COMMAND ${EXPECT_ERROR} "samples per iteration) must be at most 32768"
+         ${TRAIN} --envs 1024 --steps 1000000 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
+add_test(NAME cli.train_width_bound COMMAND ${EXPECT_ERROR} "--d must be at most 256, got 4096"
+         ${TRAIN} --d 4096 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
+add_test(NAME cli.eval_rule_without_avs COMMAND ${EXPECT_ERROR} "--av-share 0: --controller av-hold drives the AVs"
+         ${EVAL} --map lane_drop --controller av-hold --av-share 0)
+
+# One trainer per run directory, one runner per job; a job is done only with its own whole results.
+add_test(NAME cli.locks COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/locks.sh ${TRAIN} $<TARGET_FILE:fastsim-experiments>)
+set_tests_properties(cli.locks PROPERTIES TIMEOUT 600)
+add_test(NAME cli.grid_jobs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/grid_jobs.sh $<TARGET_FILE:fastsim-experiments>)
+add_test(NAME cli.experiments_job_negative COMMAND ${EXPECT_ERROR} "--job: must be an integer in [0, 1000000000], got '-1'"
+         $<TARGET_FILE:fastsim-experiments> run ${PROJECT_SOURCE_DIR}/experiments/quick.toml --job -1)
+add_test(NAME cli.experiments_job_empty COMMAND ${EXPECT_ERROR} "--job: must be an integer in [0, 1000000000], got ''"
+         $<TARGET_FILE:fastsim-experiments> run ${PROJECT_SOURCE_DIR}/experiments/quick.toml --job "")
