@@ -245,6 +245,8 @@ TEST_CASE("persistent exploration and the diagnostics resume exactly; persistenc
           "[scenario][ppo][determinism]") {
   const test::LoadedMap& m = test::loaded_map("lane_drop");
   TrainConfig c = tiny();
+  c.env.episodes.duration_s = 60.0;  // long enough for AVs to reach the activation zones
+  c.steps = 30;
   c.ppo.persist = 0.8;
   c.teacher.rule.name = "av-hold";  // labels only (no teacher iterations): the diagnostics' rule split
   c.teacher.rule.hold.hold_edge = "3";
