@@ -21,6 +21,9 @@ add_compile_options(-ffp-contract=off)
 # errno is never read: sqrt() then compiles to one instruction (and may vectorize), same results.
 add_compile_options(-fno-math-errno)
 add_compile_definitions(EIGEN_DONT_PARALLELIZE)
+# The libraries link into the Python module (a shared object) too. Debian's compiler makes every
+# executable position-independent already (-fPIE), so -fPIC costs the apps nothing measurable.
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(FASTSIM_NATIVE)
   add_compile_options(-march=native)
 endif()
@@ -48,6 +51,10 @@ set(FASTSIM_MAPS_DIR "${CMAKE_SOURCE_DIR}/maps")
 add_subdirectory(sim)
 add_subdirectory(control)
 add_subdirectory(rl)
+# The Python module (pybind11), when pybind11 is installed; never in the sanitizer or fuzz builds.
+if(NOT FASTSIM_SANITIZE)
+  add_subdirectory(python)
+endif()
 add_subdirectory(harness)
 add_subdirectory(examples)
 add_subdirectory(bench)

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Installs the Debian packages fastsim builds with (run as root on a fresh Debian machine).
 # WITH_SUMO=1 also installs SUMO 1.15 (validation only; netconvert rebuilds the committed nets).
+# WITH_PYTHON=1 also installs pybind11, PyTorch and pytest (the fastsim Python module and its tests).
 # WITH_FUZZ=1 also installs clang with libFuzzer and LLVM's OpenMP (scripts/fuzz.sh).
 set -euo pipefail
 pkgs=(build-essential cmake libeigen3-dev libcli11-dev catch2 libpugixml-dev nlohmann-json3-dev libtomlplusplus-dev
@@ -8,6 +9,7 @@ pkgs=(build-essential cmake libeigen3-dev libcli11-dev catch2 libpugixml-dev nlo
 # sumo-tools holds /usr/share/sumo (SUMO_HOME: the CMake config that finds libsumo, data, tools); sumo only
 # recommends it, and without it the build finds no SUMO and the sumo tests are skipped.
 [ "${WITH_SUMO:-0}" = 1 ] && pkgs+=(sumo sumo-tools)
+[ "${WITH_PYTHON:-0}" = 1 ] && pkgs+=(pybind11-dev python3-dev python3-torch python3-pytest)
 [ "${WITH_FUZZ:-0}" = 1 ] && pkgs+=(clang libclang-rt-14-dev libomp-14-dev)
 missing=()
 for p in "${pkgs[@]}"; do dpkg -s "$p" >/dev/null 2>&1 || missing+=("$p"); done

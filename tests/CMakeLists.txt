@@ -128,3 +128,10 @@ if(FASTSIM_SANITIZE)
   # libsumo (not instrumented) keeps process-wide singletons until exit: not leaks of ours.
   set_tests_properties(sumo.validate_short sumo.policy PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
+
+# Python (label "python"): pytest of the fastsim module (python/) and the PyTorch example; skipped (77)
+# with the reason where pybind11, numpy, pytest or torch are missing.
+add_test(NAME python.pytest COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run_pytest.sh ${CMAKE_BINARY_DIR}/python
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(python.pytest PROPERTIES LABELS python SKIP_RETURN_CODE 77 TIMEOUT 300
+                     ENVIRONMENT "FASTSIM_TRAIN=$<TARGET_FILE:fastsim-train>;FASTSIM_RUN=$<TARGET_FILE:fastsim-run>;OMP_NUM_THREADS=1")

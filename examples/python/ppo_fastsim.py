@@ -1,0 +1,155 @@
+"""PPO on fastsim.VecEnv in one file, as CleanRL writes it (ppo.py): the SPEC 6 actor-critic of
+fastsim_torch.py, masked multi-categorical actions over the activated AVs, the surrogate clipped per AV
+(the C++ trainer's default, rl/nn/ppo_loss.hpp), GAE, bootstrapping from V at truncation.
+
+    PYTHONPATH=build/python python3 examples/python/ppo_fastsim.py --total-timesteps 48000
+"""
+
+import argparse
+import os
+import sys
+import time
+
+import numpy as np
+import torch
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import fastsim  # noqa: E402
+import fastsim_torch  # noqa: E402
+
+
+def parse_args(argv=None):
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--map", default="lane_drop")
+    p.add_argument("--seed", type=int, default=8715736)
+    p.add_argument("--num-envs", type=int, default=8)
+    p.add_argument("--num-steps", type=int, default=300, help="env-steps per environment and iteration")
+    p.add_argument("--total-timesteps", type=int, default=8 * 300 * 20)
+    p.add_argument("--episode-duration", type=float, default=1200.0)
+    p.add_argument("--av-share", type=float, default=0.2)
+    p.add_argument("--obs-range", type=float, default=100.0)
+    p.add_argument("--variant", default="dvc", choices=["dvc", "cvc"])
+    p.add_argument("--d", type=int, default=64)
+    p.add_argument("--heads", type=int, default=4)
+    p.add_argument("--learning-rate", type=float, default=3e-4)
+    p.add_argument("--gamma", type=float, default=0.98)
+    p.add_argument("--gae-lambda", type=float, default=0.95)
+    p.add_argument("--num-minibatches", type=int, default=4)
+    p.add_argument("--update-epochs", type=int, default=3)
+    p.add_argument("--clip-coef", type=float, default=0.2)
+    p.add_argument("--ent-coef", type=float, default=0.001)
+    p.add_argument("--vf-coef", type=float, default=0.5)
+    p.add_argument("--max-grad-norm", type=float, default=0.5)
+    p.add_argument("--threads", type=int, default=0, help="OpenMP threads of the environments (0: all)")
+    p.add_argument("--checkpoint", default=None, help="start from this fastsim policy.bin / checkpoint.bin")
+    args = p.parse_args(argv)
+    args.batch_size = args.num_envs * args.num_steps
+    args.minibatch_size = args.batch_size // args.num_minibatches
+    args.num_iterations = max(1, args.total_timesteps // args.batch_size)
+    return args
+
+
+def sample(logits, action_mask, active, generator):
+    """Masked multi-categorical: an action per activated slot (-1 elsewhere) and its log-probability."""
+    lp, allowed = fastsim_torch.masked_log_probs(logits, action_mask, active)
+    probs = torch.where(allowed, lp.exp(), torch.zeros_like(lp))
+    probs = torch.where(active[..., None], probs, torch.full_like(probs, 1.0))  # any row for empty slots
+    a = torch.multinomial(probs.view(-1, probs.shape[-1]), 1, generator=generator).view(active.shape)
+    logp = lp.gather(2, a[..., None])[..., 0] * active
+    return torch.where(active, a, torch.full_like(a, -1)), logp
+
+
+def main(argv=None):
+    args = parse_args(argv)
+    torch.manual_seed(args.seed)
+    gen = torch.Generator().manual_seed(args.seed)
+    envs = fastsim.VecEnv(map=args.map, num_envs=args.num_envs, av_share=args.av_share, obs_range=args.obs_range,
+                          variant=args.variant, seed=args.seed, threads=args.threads,
+                          episode_duration=args.episode_duration)
+    if args.checkpoint:
+        agent = fastsim_torch.ActorCritic.from_checkpoint(args.checkpoint)
+    else:
+        cfg = dict(fastsim_torch.TRAINER_DEFAULTS, variant=args.variant, d=args.d, heads=args.heads, ff=2 * args.d)
+        agent = fastsim_torch.ActorCritic(cfg)
+    optimizer = torch.optim.Adam(agent.parameters(), lr=args.learning_rate, eps=1e-8)
+
+    # Rollout storage: copies of the observation views, per step.
+    T, B = args.num_steps, args.num_envs
+    obs, _ = envs.reset(seed=args.seed)
+    store = {k: np.zeros((T,) + v.shape, v.dtype) for k, v in obs.items()}
+    actions = torch.zeros((T, B, envs.N), dtype=torch.long)
+    logp_av = torch.zeros((T, B, envs.N))
+    rewards = torch.zeros((T, B))
+    dones = torch.zeros((T, B))
+    values = torch.zeros((T, B))
+    global_step, start = 0, time.time()
+
+    for iteration in range(1, args.num_iterations + 1):
+        frac = 1.0 - (iteration - 1.0) / args.num_iterations
+        optimizer.param_groups[0]["lr"] = frac * args.learning_rate
+        for step in range(T):
+            global_step += B
+            for k, v in obs.items():
+                store[k][step] = v
+            with torch.no_grad():
+                logits, value, active = agent(obs)
+                action, lp = sample(logits, obs["action_mask"], active, gen)
+            values[step], actions[step], logp_av[step] = value, action, lp
+            obs, reward, terminated, truncated, info = envs.step(action.numpy().astype(np.int32))
+            r = torch.as_tensor(reward.copy())
+            if truncated.any():
+                # Truncation is not termination: bootstrap from the value of the final state.
+                with torch.no_grad():
+                    _, v_final, _ = agent(info["final_observation"])
+                r += args.gamma * v_final * torch.as_tensor(truncated.copy()).float()
+            rewards[step] = r
+            dones[step] = torch.as_tensor((terminated | truncated).copy()).float()
+
+        # GAE (dones[t]: the episode ended after step t).
+        with torch.no_grad():
+            _, next_value, _ = agent(obs)
+        advantages = torch.zeros_like(rewards)
+        lastgaelam = 0
+        for t in reversed(range(T)):
+            nextnonterminal = 1.0 - dones[t]
+            nextvalues = next_value if t == T - 1 else values[t + 1]
+            delta = rewards[t] + args.gamma * nextvalues * nextnonterminal - values[t]
+            advantages[t] = lastgaelam = delta + args.gamma * args.gae_lambda * nextnonterminal * lastgaelam
+        returns = advantages + values
+
+        b_obs = {k: v.reshape((T * B,) + v.shape[2:]) for k, v in store.items()}
+        b_actions, b_logp_av = actions.reshape(T * B, -1), logp_av.reshape(T * B, -1)
+        b_adv, b_returns = advantages.reshape(-1), returns.reshape(-1)
+        b_inds = np.arange(args.batch_size)
+        for epoch in range(args.update_epochs):
+            np.random.default_rng(args.seed + iteration * 100 + epoch).shuffle(b_inds)
+            for begin in range(0, args.batch_size, args.minibatch_size):
+                mb = b_inds[begin:begin + args.minibatch_size]
+                mb_obs = {k: v[mb] for k, v in b_obs.items()}
+                adv = b_adv[mb]
+                adv = (adv - adv.mean()) / (adv.std() + 1e-8)
+                avs = max(int((mb_obs["av_mask"] > 0).sum()), 1)
+                # Each AV decision weighs the same in the policy term, each sample in the value term.
+                loss, terms = fastsim_torch.ppo_loss(
+                    agent, mb_obs, b_actions[mb], b_logp_av[mb], b_logp_av[mb].sum(1), adv, b_returns[mb],
+                    clip=args.clip_coef, value_coef=args.vf_coef, entropy_coef=args.ent_coef, ratio="per_av",
+                    policy_scale=1.0 / avs, value_scale=1.0 / len(mb))
+                optimizer.zero_grad()
+                loss.backward()
+                torch.nn.utils.clip_grad_norm_(agent.parameters(), args.max_grad_norm)
+                optimizer.step()
+        y_pred, y_true = values.reshape(-1).numpy(), b_returns.numpy()
+        var_y = np.var(y_true)
+        explained_var = np.nan if var_y == 0 else 1 - np.var(y_true - y_pred) / var_y
+        ep = envs.last_episodes()
+        done_tp = [t for t, v in zip(ep["throughput_pct"], ep["valid"]) if v]
+        print(f"iteration {iteration}/{args.num_iterations} steps {global_step} SPS {int(global_step / (time.time() - start))} "
+              f"loss {loss.item():.4f} value_loss {terms['value'].sub(torch.as_tensor(b_returns[mb])).pow(2).mean().item():.4f} "
+              f"entropy {terms['entropy'].mean().item():.3f} explained_var {explained_var:.3f} mean_reward {rewards.mean().item():.3f} "
+              f"throughput {np.mean(done_tp) if done_tp else float('nan'):.1f}", flush=True)
+    envs.close()
+    return agent
+
+
+if __name__ == "__main__":
+    main()
