@@ -56,8 +56,9 @@ def test_torch_reference_loads_the_checkpoint(policy_file, batch):
     with torch.no_grad():
         logits, v, active = model(batch)
     np.testing.assert_allclose(v.numpy(), value, atol=kFloatTol)
-    lp, _ = fastsim_torch.masked_log_probs(logits, batch["action_mask"], active)
-    greedy_lp = lp.max(-1).values.sum(1).numpy()
+    lp, allowed = fastsim_torch.masked_log_probs(logits, batch["action_mask"], active)
+    best = torch.where(allowed, lp, torch.tensor(float("-inf"))).max(-1).values
+    greedy_lp = torch.where(active, best, torch.zeros_like(best)).sum(1).numpy()
     np.testing.assert_allclose(greedy_lp, logp, atol=kFloatTol)
 
 
