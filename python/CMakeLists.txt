@@ -14,7 +14,8 @@ if(NOT pybind11_FOUND OR NOT Python3_FOUND)
 endif()
 
 set(FASTSIM_PYTHON_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "PYTHONPATH of the built fastsim package")
-pybind11_add_module(_core
+# NO_EXTRAS: no link-time optimisation of the bindings (thin glue; it only slowed the link and warned)
+pybind11_add_module(_core NO_EXTRAS
   src/module.cpp
   src/options.cpp
   src/py_common.cpp
@@ -23,6 +24,7 @@ pybind11_add_module(_core
   src/py_network.cpp
   src/py_policy.cpp
   src/py_simulation.cpp
+  src/py_timing.cpp
 )
 target_link_libraries(_core PRIVATE fastsim_ppo)
 set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${FASTSIM_PYTHON_DIR}/fastsim)

@@ -1,13 +1,16 @@
-"""Stepping lane_drop environments from Python against the C++ env row of fastsim-bench, the same work:
-8 environments on the evaluation episodes of 2000 veh/h, 1199 one-second steps each, with (a) the very
-actions of fastsim-bench (the AVs alternate between 0.66 and 1 x the limit: identical trajectories) and
-(b) random masked actions drawn in NumPy every step. Prints env-steps per second of each and the ratios.
+"""Stepping 8 lane_drop environments from Python against the same work in C++: the evaluation episodes
+of 2000 veh/h, 1199 one-second steps each, with (a) fastsim-bench's actions (the AVs alternate between
+0.66 and 1 x the limit) and (b) random masked actions drawn in NumPy every step. Each Python run records
+its actions and a C++ loop (fastsim._core.replay_seconds: fastsim-bench's env loop) replays them: the
+very same trajectories, in the same process. Best of a few interleaved runs (a shared machine); the
+env row of fastsim-bench itself is printed for reference.
 
     PYTHONPATH=build/python python3 examples/python/bench_vec_env.py --bench build/bench/fastsim-bench
 """
 
 import argparse
 import json
+import os
 import subprocess
 import time
 
@@ -23,23 +26,25 @@ def cpp_row(bench, envs, duration, threads):
     return rows[0]["env_steps_per_s"]
 
 
-def python_row(envs, duration, threads, random_actions):
-    env = fastsim.VecEnv(map="lane_drop", num_envs=envs, split="eval", demand=2000, seed=1,
-                         episode_duration=duration, threads=threads)
+def python_run(opts, steps, random_actions):
+    """(wall, process CPU) seconds of the Python loop, and the actions it took [steps, B, N]."""
+    env = fastsim.VecEnv(**opts)
     obs, _ = env.reset()
-    steps = int(duration) - 1
-    flat = np.arange(envs * env.N).reshape(envs, env.N)
+    B, N = env.num_envs, env.N
+    flat = np.arange(B * N).reshape(B, N)
     rng = np.random.default_rng(0)
-    t0 = time.perf_counter()
+    taken = np.empty((steps, B, N), dtype=np.int32)
+    t0, c0 = time.perf_counter(), time.process_time()
     for t in range(steps):
         if random_actions:
             actions = fastsim.sample_masked_actions(obs, rng)
         else:  # fastsim-bench's rule: kFirstSpeedAction + 2 + (t + k) % 2 for activated slots
             actions = np.where(obs["av_mask"] > 0, 4 + (t + flat) % 2, -1).astype(np.int32)
         obs, reward, terminated, truncated, info = env.step(actions)
-    wall = time.perf_counter() - t0
+        taken[t] = actions
+    wall, cpu = time.perf_counter() - t0, time.process_time() - c0
     env.close()
-    return envs * steps / wall
+    return (wall, cpu), taken
 
 
 def main():
@@ -50,17 +55,24 @@ def main():
     p.add_argument("--repeats", type=int, default=3, help="best of this many runs of each (a shared machine)")
     p.add_argument("--threads", type=int, default=1, help="1, or the machine's cores (fastsim-bench's rows)")
     a = p.parse_args()
-    best = {"cpp": 0.0, "same": 0.0, "random": 0.0}
-    for _ in range(a.repeats):  # interleaved, so that load from elsewhere hits all three alike
-        best["cpp"] = max(best["cpp"], cpp_row(a.bench, a.envs, a.duration, a.threads))
-        best["same"] = max(best["same"], python_row(a.envs, a.duration, a.threads, False))
-        best["random"] = max(best["random"], python_row(a.envs, a.duration, a.threads, True))
-    print(f"lane_drop, {a.envs} envs, {int(a.duration) - 1} steps each, {a.threads} thread(s), best of {a.repeats}")
-    print(f"  C++ fastsim-bench env row          {best['cpp']:8.0f} env-steps/s")
-    print(f"  Python VecEnv, the same actions    {best['same']:8.0f} env-steps/s  "
-          f"cost {100 * (best['cpp'] / best['same'] - 1):+.1f} % vs C++")
-    print(f"  Python VecEnv, random masked       {best['random']:8.0f} env-steps/s  "
-          f"cost {100 * (best['cpp'] / best['random'] - 1):+.1f} % vs C++")
+    opts = dict(map="lane_drop", num_envs=a.envs, split="eval", demand=2000, seed=1, episode_duration=a.duration,
+                threads=a.threads)
+    steps = int(a.duration) - 1
+    n = a.envs * steps
+    print(f"lane_drop, {a.envs} envs, {steps} steps each, {a.threads} thread(s), best of {a.repeats}")
+    if os.path.exists(a.bench):
+        print(f"  fastsim-bench env row                       {cpp_row(a.bench, a.envs, a.duration, a.threads):8.0f} env-steps/s")
+    for name, random_actions in (("fastsim-bench's actions", False), ("random masked actions", True)):
+        py_s, cpp_s = [], []
+        for _ in range(a.repeats):  # interleaved, so that load from elsewhere hits both alike
+            times, taken = python_run(opts, steps, random_actions)
+            py_s.append(times)
+            cpp_s.append(fastsim._core.replay_seconds(opts, taken))
+        # Wall time follows the other processes on a shared machine; the CPU time spent is the cost.
+        for k, what in ((1, "CPU"), (0, "wall")):
+            py, cpp = min(t[k] for t in py_s), min(t[k] for t in cpp_s)
+            print(f"  {name:24s} {what:4s}  C++ {n / cpp:8.0f}  Python {n / py:8.0f} env-steps/s  "
+                  f"Python costs {100 * (py / cpp - 1):+.1f} %")
 
 
 if __name__ == "__main__":
