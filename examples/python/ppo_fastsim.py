@@ -41,6 +41,8 @@ def parse_args(argv=None):
     p.add_argument("--vf-coef", type=float, default=0.5)
     p.add_argument("--max-grad-norm", type=float, default=0.5)
     p.add_argument("--threads", type=int, default=0, help="OpenMP threads of the environments (0: all)")
+    p.add_argument("--init-full-speed-prob", type=float, default=0.95,
+                   help="first policy's probability of full speed (fastsim-train's prior: it drives like no control)")
     p.add_argument("--checkpoint", default=None, help="start from this fastsim policy.bin / checkpoint.bin")
     args = p.parse_args(argv)
     args.batch_size = args.num_envs * args.num_steps
@@ -59,6 +61,15 @@ def sample(logits, action_mask, active, generator):
     return torch.where(active, a, torch.full_like(a, -1)), logp
 
 
+def init_policy_prior(agent, full_speed_prob):
+    """fastsim-train's start (Trainer::init_policy_prior): output layers at 1 % of their Xavier scale and
+    the head's bias giving full speed (action 5) this probability, the other five logits 0."""
+    with torch.no_grad():
+        agent.p("actor.head.W").mul_(0.01)
+        agent.p("critic.value.W").mul_(0.01)
+        agent.p("actor.head.b")[5] = np.log(full_speed_prob * 5 / (1 - full_speed_prob))
+
+
 def main(argv=None):
     args = parse_args(argv)
     torch.manual_seed(args.seed)
@@ -71,6 +82,7 @@ def main(argv=None):
     else:
         cfg = dict(fastsim_torch.TRAINER_DEFAULTS, variant=args.variant, d=args.d, heads=args.heads, ff=2 * args.d)
         agent = fastsim_torch.ActorCritic(cfg)
+        init_policy_prior(agent, args.init_full_speed_prob)
     optimizer = torch.optim.Adam(agent.parameters(), lr=args.learning_rate, eps=1e-8)
 
     # Rollout storage: copies of the observation views, per step.

@@ -64,11 +64,21 @@ def ppo_targets(net, params, batch, seed=4):
                 advantages=rng.normal(size=S), value_targets=rng.normal(size=S))
 
 
-def check_grads(net, model, grad_c, grad_t):
+kZeroGrad = 1e-12  # of the largest gradient entry: rounding noise of a gradient that is 0 exactly
+
+
+def check_grads(net, grad_c, grad_t, zero=lambda name: False):
+    """Every tensor's gradient agrees; those that are 0 exactly (zero(name), and the attention key
+    biases: q.b_k is added to every score of a query's row, which the softmax ignores) are rounding
+    noise (~1e-17) on both sides, all others are not 0."""
+    overall = np.max(np.abs(grad_c))
     for name, rows, cols, off in net.layout():
         gc, gt = grad_c[off:off + rows * cols], grad_t[off:off + rows * cols]
-        scale = max(np.max(np.abs(gc)), 1e-12)
-        assert np.max(np.abs(gc - gt)) <= kGradRelTol * scale, name
+        if name.endswith(".attn.k.b") or zero(name):
+            assert np.max(np.abs(gc)) < kZeroGrad * overall and np.max(np.abs(gt)) < kZeroGrad * overall, name
+            continue
+        assert np.max(np.abs(gc)) > kZeroGrad * overall, name  # a tensor with a gradient to compare
+        assert np.max(np.abs(gc - gt)) <= kGradRelTol * np.max(np.abs(gc)), name
 
 
 @pytest.mark.parametrize("name,ratio", [("dvc", "per_av"), ("cvc", "per_av"), ("cvc_full_critic", "joint")])
@@ -83,7 +93,7 @@ def test_ppo_gradient_matches_cpp_backward(batch, name, ratio):
     loss_t.backward()
     assert abs(loss_c - loss_t.item()) < kForwardTol
     grad_t = model.flat.grad.numpy()
-    check_grads(net, model, grad_c, grad_t)
+    check_grads(net, grad_c, grad_t)
     # Both clip branches were exercised (per AV): some ratios left [0.8, 1.2], some did not.
     r = np.exp(terms["logp_av"].detach().numpy() - tg["old_logp_av"])[batch["av_mask"] > 0]
     if ratio == "per_av":
@@ -100,10 +110,7 @@ def test_critic_gradient_matches_cpp_backward(batch):
     loss_t, _ = fastsim_torch.ppo_loss(model, batch, **tg, **k)
     loss_t.backward()
     grad_t = model.flat.grad.numpy()
-    check_grads(net, model, grad_c, grad_t)
+    check_grads(net, grad_c, grad_t, zero=lambda name: name.startswith("actor."))
     for name, rows, cols, off in net.layout():
-        g = grad_c[off:off + rows * cols]
         if name.startswith("actor."):
-            assert not g.any(), name
-        if name.startswith("critic.") or name.startswith("embed."):
-            assert np.abs(g).max() > 0, name
+            assert not grad_c[off:off + rows * cols].any(), name
