@@ -58,7 +58,8 @@ class ParallelEnv:
     """PettingZoo's parallel API over one environment.
 
     Agents are the activated AVs, named "av<trip>" by the vehicle's trip index (stable while the AV
-    stays activated; an AV that leaves its activation zone leaves the agents, terminated). Each agent's
+    stays activated; an AV that leaves its activation zone leaves the agents, terminated, its last
+    observation the one before that step). Each agent's
     observation is a dict of views: the features of every state row ("features" [C, 8], shared), which
     rows it sees ("observed" [C], its row of M_obs), its own row ("row"), and its "action_mask" [6].
     Every agent gets the step's (shared) reward.
@@ -113,6 +114,10 @@ class ParallelEnv:
                 raise ValueError(f"{agent} is not an active agent")
             act[0, self._slot[agent]] = a
         before = dict(self._slot)
+        # What the agents see now, copied: an AV that leaves its zone in this step gets it as its last
+        # observation (the env's buffers hold the next state by then).
+        v = self._views
+        last = {k: v[k].copy() for k in ("features", "state_mask", "obs_mask", "action_mask", "av_row")}
         _, reward, _, truncated, info = self.vec.step(act)
         r = float(reward[0])
         if truncated[0]:
@@ -124,8 +129,9 @@ class ParallelEnv:
             return obs, {a: r for a in before}, {a: False for a in before}, trunc, {a: {} for a in before}
         self._refresh()
         obs = {a: self._observe(s, self._views) for a, s in self._slot.items()}
-        # The AVs that left their zone: terminated; their last observation is not kept by the env.
+        # The AVs that left their zone: terminated, with what they saw before the step.
         gone = [a for a in before if a not in self._slot]
+        obs.update({a: self._observe(before[a], last) for a in gone})
         term = {a: False for a in self._slot}
         term.update({a: True for a in gone})
         rewards = {a: r for a in list(self._slot) + gone}

@@ -36,12 +36,13 @@ def test_parallel_env_agents_come_and_go():
     obs, infos = env.reset(seed=4)
     seen, left = set(), 0
     for _ in range(199):
-        actions = {a: env.action_space(a).sample(mask=o["action_mask"].astype(np.int8)) for a, o in obs.items()}
+        actions = {a: env.action_space(a).sample(mask=obs[a]["action_mask"].astype(np.int8)) for a in env.agents}
         for a, o in obs.items():
             assert o["observed"][o["row"]] > 0  # every AV sees itself
             assert env.observation_space(a)["features"].shape == o["features"].shape
         obs, rewards, terms, truncs, infos = env.step(actions)
-        assert set(obs) == set(env.agents)
+        assert set(obs) == set(rewards) == set(terms) == set(truncs) == set(infos) >= set(env.agents)
+        assert all(obs[a]["observed"][obs[a]["row"]] > 0 for a, t in terms.items() if t)
         left += sum(terms.values())
         seen.update(env.agents)
         assert len(set(rewards.values())) <= 1  # the shared reward
@@ -49,7 +50,7 @@ def test_parallel_env_agents_come_and_go():
     assert set(seen) <= set(env.possible_agents)
     with pytest.raises(ValueError, match="not an active agent"):
         env.step({"av999999": 2})
-    final = env.step({a: int(np.flatnonzero(o["action_mask"])[-1]) for a, o in obs.items()})
+    final = env.step({a: int(np.flatnonzero(obs[a]["action_mask"])[-1]) for a in env.agents})
     assert all(final[3].values()) and env.agents == []
 
 

@@ -11,8 +11,9 @@ KEYS = ("state_mask", "features", "av_mask", "av_row", "obs_mask", "action_mask"
 OPTS = dict(map="lane_drop", num_envs=2, seed=11, episode_duration=120.0, threads=1)
 
 
-def test_arrays_equal_the_cpp_envs_over_300_steps():
-    env = fastsim.VecEnv(**OPTS)
+@pytest.mark.parametrize("threads", [1, 2])
+def test_arrays_equal_the_cpp_envs_over_300_steps(threads):
+    env = fastsim.VecEnv(**{**OPTS, "threads": threads})  # the reference is serial: any thread count agrees
     ref = fastsim.ReferenceRun(dict(OPTS))
     rng = np.random.default_rng(3)
     obs, _ = env.reset()
