@@ -21,9 +21,11 @@ add_compile_options(-ffp-contract=off)
 # errno is never read: sqrt() then compiles to one instruction (and may vectorize), same results.
 add_compile_options(-fno-math-errno)
 add_compile_definitions(EIGEN_DONT_PARALLELIZE)
-# The libraries link into the Python module (a shared object) too. Debian's compiler makes every
-# executable position-independent already (-fPIE), so -fPIC costs the apps nothing measurable.
+# The libraries link into the Python module (a shared object) too, so they are position-independent
+# (Debian's compiler makes every executable so already, -fPIE). Without semantic interposition -fPIC
+# code may still inline and specialise a file's own global functions as -fPIE code does.
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+add_compile_options(-fno-semantic-interposition)
 if(FASTSIM_NATIVE)
   add_compile_options(-march=native)
 endif()
