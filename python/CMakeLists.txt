@@ -25,6 +25,7 @@ pybind11_add_module(_core NO_EXTRAS
   src/py_policy.cpp
   src/py_simulation.cpp
   src/py_timing.cpp
+  src/py_sampler.cpp
 )
 target_link_libraries(_core PRIVATE fastsim_ppo)
 set_target_properties(_core PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${FASTSIM_PYTHON_DIR}/fastsim)

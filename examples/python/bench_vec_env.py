@@ -1,6 +1,7 @@
 """Stepping 8 lane_drop environments from Python against the same work in C++: the evaluation episodes
 of 2000 veh/h, 1199 one-second steps each, with (a) fastsim-bench's actions (the AVs alternate between
-0.66 and 1 x the limit) and (b) random masked actions drawn in NumPy every step. Each Python run records
+0.66 and 1 x the limit) and (b) random masked actions drawn every step by fastsim.sample_masked_actions (NumPy) or by
+fastsim.MaskedSampler (C++). Each Python run records
 its actions and a C++ loop (fastsim._core.replay_seconds: fastsim-bench's env loop) replays them: the
 very same trajectories, in the same process. Best of a few interleaved runs (a shared machine); the
 env row of fastsim-bench itself is printed for reference.
@@ -26,18 +27,21 @@ def cpp_row(bench, envs, duration, threads):
     return rows[0]["env_steps_per_s"]
 
 
-def python_run(opts, steps, random_actions):
+def python_run(opts, steps, actions_kind):
     """(wall, process CPU) seconds of the Python loop, and the actions it took [steps, B, N]."""
     env = fastsim.VecEnv(**opts)
     obs, _ = env.reset()
     B, N = env.num_envs, env.N
     flat = np.arange(B * N).reshape(B, N)
     rng = np.random.default_rng(0)
+    sampler = fastsim.MaskedSampler(0)
     taken = np.empty((steps, B, N), dtype=np.int32)
     t0, c0 = time.perf_counter(), time.process_time()
     for t in range(steps):
-        if random_actions:
+        if actions_kind == "numpy":
             actions = fastsim.sample_masked_actions(obs, rng)
+        elif actions_kind == "c++":
+            actions = sampler(obs)
         else:  # fastsim-bench's rule: kFirstSpeedAction + 2 + (t + k) % 2 for activated slots
             actions = np.where(obs["av_mask"] > 0, 4 + (t + flat) % 2, -1).astype(np.int32)
         obs, reward, terminated, truncated, info = env.step(actions)
@@ -62,10 +66,11 @@ def main():
     print(f"lane_drop, {a.envs} envs, {steps} steps each, {a.threads} thread(s), best of {a.repeats}")
     if os.path.exists(a.bench):
         print(f"  fastsim-bench env row                       {cpp_row(a.bench, a.envs, a.duration, a.threads):8.0f} env-steps/s")
-    for name, random_actions in (("fastsim-bench's actions", False), ("random masked actions", True)):
+    for name, kind in (("fastsim-bench's actions", "bench"), ("random masked, NumPy", "numpy"),
+                       ("random masked, C++", "c++")):
         py_s, cpp_s = [], []
         for _ in range(a.repeats):  # interleaved, so that load from elsewhere hits both alike
-            times, taken = python_run(opts, steps, random_actions)
+            times, taken = python_run(opts, steps, kind)
             py_s.append(times)
             cpp_s.append(fastsim._core.replay_seconds(opts, taken))
         # Wall time follows the other processes on a shared machine; the CPU time spent is the cost.

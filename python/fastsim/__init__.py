@@ -6,6 +6,7 @@
     Simulation    the simulator without RL (vehicle columns, metrics, FCD)
     load_policy   a policy trained by fastsim-train acting on observations
     Network       the C++ actor-critic in double precision (forward, PPO loss gradient) for checks
+    MaskedSampler / sample_masked_actions   random allowed actions (C++ / NumPy)
 
 See docs/python.md.
 """
@@ -13,7 +14,7 @@ See docs/python.md.
 import json as _json
 
 from . import _core
-from ._core import Network, ReferenceRun, Simulation  # noqa: F401
+from ._core import MaskedSampler, Network, ReferenceRun, Simulation  # noqa: F401
 from .envs import Env, ParallelEnv, parallel_env  # noqa: F401
 from .spaces import MultiDiscrete, observation_space
 from .vec_env import VecEnv, sample_masked_actions  # noqa: F401
@@ -51,5 +52,5 @@ def load_policy(path, seed=1):
 
 
 __all__ = ["VecEnv", "Env", "ParallelEnv", "parallel_env", "Simulation", "Policy", "load_policy", "Network",
-           "ReferenceRun", "sample_masked_actions", "observation_space", "MultiDiscrete", "NUM_FEATURES",
-           "NUM_ACTIONS"]
+           "ReferenceRun", "MaskedSampler", "sample_masked_actions", "observation_space", "MultiDiscrete",
+           "NUM_FEATURES", "NUM_ACTIONS"]

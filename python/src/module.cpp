@@ -12,6 +12,7 @@ void bind_network(pyb::module_& m);
 void bind_policy(pyb::module_& m);
 void bind_simulation(pyb::module_& m);
 void bind_timing(pyb::module_& m);
+void bind_sampler(pyb::module_& m);
 }  // namespace fastsim::py
 
 PYBIND11_MODULE(_core, m) {
@@ -32,6 +33,7 @@ PYBIND11_MODULE(_core, m) {
   py::bind_policy(m);
   py::bind_simulation(m);
   py::bind_timing(m);
+  py::bind_sampler(m);
   m.attr("kFeatures") = fastsim::rl::kFeatures;
   m.attr("kActions") = fastsim::rl::kActions;
 }

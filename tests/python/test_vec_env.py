@@ -102,3 +102,22 @@ def test_errors_carry_the_cpp_message():
     np.testing.assert_array_equal(obs["features"], before)  # nothing moved
     with pytest.raises(ValueError, match="in \\[0, 6\\)"):
         env.step(np.full((2, env.N), 6))
+
+
+def test_masked_sampler_draws_allowed_actions_uniformly(batch):
+    sampler = fastsim.MaskedSampler(seed=5)
+    active = batch["av_mask"] > 0
+    counts = np.zeros(batch["action_mask"].shape)
+    for _ in range(400):
+        a = sampler(batch)
+        assert a.dtype == np.int32 and a.shape == active.shape and np.all(a[~active] == -1)
+        s, k = np.nonzero(active)
+        assert np.all(batch["action_mask"][s, k, a[active]] > 0)
+        counts[s, k, a[active]] += 1
+    allowed = (batch["action_mask"] > 0) & active[..., None]
+    n_allowed = np.broadcast_to(allowed.sum(-1, keepdims=True), allowed.shape)
+    # Each allowed action 1 / n of the 400 draws; 0.12 is 5 binomial standard deviations at worst.
+    assert np.all(np.abs(counts[allowed] / 400 - 1 / n_allowed[allowed]) < 0.12)
+    np.testing.assert_array_equal(fastsim.MaskedSampler(seed=5)(batch), fastsim.MaskedSampler(seed=5)(batch))
+    one = {k: v[0] for k, v in batch.items()}
+    assert fastsim.MaskedSampler(1)(one).shape == (batch["av_mask"].shape[1],)
