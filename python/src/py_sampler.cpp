@@ -1,6 +1,6 @@
 // fastsim.MaskedSampler: uniformly random allowed actions for the activated AVs of an observation,
-// drawn in C++ with fastsim's explicit RNG. The NumPy version (fastsim.sample_masked_actions) costs
-// about as much per step as Python's whole share of a VecEnv step; this one a few microseconds.
+// drawn in C++ with fastsim's explicit RNG. The NumPy version (fastsim.sample_masked_actions) is most
+// of Python's share of a VecEnv step; this one took less than half its time (docs/python.md).
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
