@@ -4,7 +4,7 @@
 # scripts/sanitizer_build.sh; property tests run fewer seeds there).
 set -euo pipefail
 cd "$(dirname "$0")/.."
-bash scripts/install_deps.sh
+WITH_PYTHON="${WITH_PYTHON:-1}" bash scripts/install_deps.sh  # the Python module is tested too
 if [ "${SANITIZE:-0}" = 1 ]; then
   bash scripts/sanitizer_build.sh
   cd build-asan

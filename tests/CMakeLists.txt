@@ -173,3 +173,10 @@ add_test(NAME cli.experiments_job_negative COMMAND ${EXPECT_ERROR} "--job: must 
          $<TARGET_FILE:fastsim-experiments> run ${PROJECT_SOURCE_DIR}/experiments/quick.toml --job -1)
 add_test(NAME cli.experiments_job_empty COMMAND ${EXPECT_ERROR} "--job: must be an integer in [0, 1000000000], got ''"
          $<TARGET_FILE:fastsim-experiments> run ${PROJECT_SOURCE_DIR}/experiments/quick.toml --job "")
+
+# Python (label "python"): pytest of the fastsim module (python/) and the PyTorch example; skipped (77)
+# with the reason where pybind11, numpy, pytest or torch are missing.
+add_test(NAME python.pytest COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/python/run_pytest.sh ${CMAKE_BINARY_DIR}/python
+         ${PROJECT_SOURCE_DIR})
+set_tests_properties(python.pytest PROPERTIES LABELS python SKIP_RETURN_CODE 77 TIMEOUT 300
+                     ENVIRONMENT "FASTSIM_TRAIN=$<TARGET_FILE:fastsim-train>;FASTSIM_RUN=$<TARGET_FILE:fastsim-run>;OMP_NUM_THREADS=1")
