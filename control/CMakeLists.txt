@@ -3,5 +3,7 @@
 add_library(fastsim_control
   alinea.cpp
   meter.cpp
+  stagger.cpp
+  stagger_meter.cpp
 )
 target_link_libraries(fastsim_control PUBLIC fastsim_sim)

@@ -9,8 +9,11 @@
 #include <sstream>
 
 #include "control/meter.hpp"
+#include "control/stagger_meter.hpp"
 #include "examples/alinea_options.hpp"
 #include "examples/av_rule_options.hpp"
+#include "examples/breakdown_json.hpp"
+#include "examples/stagger_options.hpp"
 #include "examples/cli_common.hpp"
 #include "examples/metrics_json.hpp"
 #include "rl/ppo/loaded_policy.hpp"
@@ -58,14 +61,19 @@ int main(int argc, char** argv) {
                  "vehicles they see waiting to cross or join their stream); cvtsc: a policy of fastsim-train "
                  "--controller cvtsc (virtual signals per movement that only AVs obey; --checkpoint); "
                  "signal-yield: the yield rule as virtual signals (a movement stops its AVs while someone waits "
-                 "to cross or join it, --yield-max-hold, --yield-waiting; 80 % AVs unless --av-share)")
-      ->check(CLI::IsMember({"policy", "nc", "alinea", "av-hold", "av-yield", "cvtsc", "signal-yield"}));
+                 "to cross or join it, --yield-max-hold, --yield-waiting; 80 % AVs unless --av-share); stagger: "
+                 "ALINEA's cycle with each lane's green at its own offset (--stagger-offsets, docs/lane_drop_room.md)")
+      ->check(CLI::IsMember({"policy", "nc", "alinea", "av-hold", "av-yield", "cvtsc", "signal-yield", "stagger"}));
   AvRuleSpec rule;
   add_av_rule_options(app, rule);
   const AvHoldParams& hold = rule.hold;
   const AvYieldParams& yield = rule.yield;
   AlineaOptions alinea;
   add_alinea_options(app, alinea);
+  std::vector<double> stagger_offsets;
+  add_stagger_options(app, stagger_offsets);
+  BreakdownParams breakdown;
+  add_breakdown_options(app, breakdown);
   app.add_option("--episodes", episodes, "Evaluation episodes per rate (at most 20)")->capture_default_str();
   std::string split = "eval";
   app.add_option("--split", split,
@@ -107,7 +115,7 @@ int main(int argc, char** argv) {
     if (threads > 0) omp_set_num_threads(threads);
     if (controller.empty()) controller = checkpoint.empty() ? "nc" : "policy";
     if (controller == "policy" && checkpoint.empty()) throw InputError("--controller policy needs --checkpoint FILE");
-    if ((controller == "alinea" || controller == "av-hold" || controller == "av-yield" ||
+    if ((controller == "alinea" || controller == "stagger" || controller == "av-hold" || controller == "av-yield" ||
          controller == "signal-yield") &&
         !checkpoint.empty())
       throw InputError("--controller " + controller + " runs without a policy; leave out --checkpoint");
@@ -160,8 +168,13 @@ int main(int argc, char** argv) {
     if (sample && controller != "policy") throw InputError("--sample needs a policy (--checkpoint)");
     MeterRef meter;
     if (controller == "alinea") {
-      meter = {&alinea.params, alinea.detector_edge, alinea.detector_pos_m};
+      meter = {&alinea.params, alinea.detector_edge, alinea.detector_pos_m, false, {}};
       control::AlineaMeter check(map, alinea.params, env.sim.step_length_s, alinea.detector_edge, alinea.detector_pos_m);  // errors now
+    }
+    if (controller == "stagger") {
+      meter = {&alinea.params, alinea.detector_edge, alinea.detector_pos_m, true, stagger_offsets};
+      control::StaggerMeter check(map, {alinea.params, stagger_offsets}, env.sim.step_length_s, alinea.detector_edge,
+                                  alinea.detector_pos_m);  // errors now
     }
     const bool rule_drives = controller == "av-hold" || controller == "av-yield" || controller == "signal-yield";
     if (rule_drives) {
@@ -177,9 +190,10 @@ int main(int argc, char** argv) {
     if (!json_out.empty()) json_file.emplace(json_out);
     nlohmann::json out = nlohmann::json::array();
     if (!json)
-      std::printf("%s%s on %s, %.0f %% AVs, %s, %d %s episodes of %.0f s per rate\n  %8s %10s %9s %9s %9s %9s %9s %6s%s\n",
+      std::printf("%s%s on %s, %.0f %% AVs, %s, %d %s episodes of %.0f s per rate\n  %8s %10s %9s %9s %9s %9s %9s %6s %6s %7s %8s%s\n",
                   controller == "nc"        ? "no control"
                   : controller == "alinea"  ? "ALINEA"
+                  : controller == "stagger" ? "staggered meter"
                   : controller == "av-hold" ? ("AV hold rule (edge " + hold.hold_edge + " holds while edge " +
                                  hold.density_edge + " is dense)").c_str()
                   : controller == "av-yield" ? "AV yield rule"
@@ -187,12 +201,12 @@ int main(int argc, char** argv) {
                                             : checkpoint.c_str(),
                   controller != "policy" ? "" : (sample ? " (sampled actions)" : " (greedy actions)"), map_name.c_str(),
                   env.av_share * 100, car_follow_name(env.sim.car_follow), episodes, split == "eval" ? "evaluation" : "training", duration_s, "veh/h", "through %", "T_wait s",
-                  "tt q25", "tt med", "tt q75", "out veh/h", "coll",
+                  "tt q25", "tt med", "tt q75", "out veh/h", "coll", "brk %", "onset s", "free out",
                   !shows_actions ? "" : "   left right   v=0 v=.33 v=.66   v=1 (% of AV decisions)");
     for (double d : demands) {
       const Evaluation ev = evaluate(map, routes, env, d, episodes, policy, meter, rule_drives ? &rule : nullptr,
                                      split == "eval" ? EpisodeSplit::Eval : EpisodeSplit::Train,
-                                     {fcd_path_for(fcd.path, d, demands.size()), fcd.episode});
+                                     {fcd_path_for(fcd.path, d, demands.size()), fcd.episode}, breakdown);
       const Metrics& m = ev.metrics;
       static const char* const kActionNames[kActions] = {"left", "right", "speed_0", "speed_033", "speed_066",
                                                          "speed_1"};
@@ -219,7 +233,9 @@ int main(int argc, char** argv) {
                           {"mean_speed_mps", m.mean_speed_mps},
                           {"collisions", m.collisions},
                           {"groups", groups_json(m)}};
-      if (controller == "alinea") {
+      if (!map.scenario.bottlenecks.empty()) j["breakdown"] = breakdown_json(ev.breakdowns, map.scenario, breakdown);
+      if (controller == "stagger") j["stagger_offsets"] = stagger_offsets;
+      if (controller == "alinea" || controller == "stagger") {
         const control::AlineaParams& p = alinea.params;
         j["alinea"] = {{"gain_vph", p.gain_vph},
                        {"target_occupancy_pct", p.target_occupancy_pct},
@@ -271,8 +287,10 @@ int main(int argc, char** argv) {
       }
       out.push_back(j);
       if (!json) {
-        std::printf("  %8.0f %10.1f %9.1f %9.1f %9.1f %9.1f %9.0f %6lld", d, m.throughput_pct, m.t_wait_s,
-                    m.travel_time_s.q25, m.travel_time_s.median, m.travel_time_s.q75, m.outflow_vph, m.collisions);
+        const BreakdownSummary b = summarize_breakdowns(ev.breakdowns);
+        std::printf("  %8.0f %10.1f %9.1f %9.1f %9.1f %9.1f %9.0f %6lld %6.0f %7.0f %8.0f", d, m.throughput_pct,
+                    m.t_wait_s, m.travel_time_s.q25, m.travel_time_s.median, m.travel_time_s.q75, m.outflow_vph,
+                    m.collisions, 100.0 * b.fraction, b.mean_onset_s, b.free_outflow_vph);
         if (shows_actions)
           for (int a = 0; a < kActions; ++a)
             std::printf(" %5.1f", ev.decisions() > 0 ? 100.0 * ev.action_counts[a] / ev.decisions() : 0.0);

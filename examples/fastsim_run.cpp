@@ -10,9 +10,11 @@
 #include <vector>
 
 #include "control/meter.hpp"
+#include "control/stagger_meter.hpp"
 #include "examples/alinea_options.hpp"
 #include "examples/cli_common.hpp"
 #include "examples/metrics_json.hpp"
+#include "examples/stagger_options.hpp"
 #include "sim/traffic/episode.hpp"
 #include "sim/traffic/episodes.hpp"
 #include "sim/metrics/metrics.hpp"
@@ -43,6 +45,7 @@ struct RunOptions {
   std::string car_follow = "krauss";
   std::string controller = "nc";
   AlineaOptions alinea;
+  std::vector<double> stagger_offsets;
 };
 
 std::string path_for(const std::string& base, int episode, int episodes) {
@@ -95,7 +98,7 @@ std::string levels_text(const Scenario& sc) {
 
 void print_table(const RunOptions& o, const Metrics& m) {
   std::printf("map %s, %s, demand %.0f veh/h, %d %s episode(s) of %.0f s, seed %llu, AV share %.2f%s, dt %.2f s, %s\n",
-              o.map.c_str(), o.controller == "alinea" ? "ALINEA" : "no control", o.demand_vph, o.episodes, o.split.c_str(), o.duration_s,
+              o.map.c_str(), o.controller == "alinea" ? "ALINEA" : o.controller == "stagger" ? "staggered meter" : "no control", o.demand_vph, o.episodes, o.split.c_str(), o.duration_s,
               static_cast<unsigned long long>(o.seed), o.av_share, o.conservative_avs ? " (conservative)" : "",
               o.step_length_s, o.car_follow == "krauss" ? "Krauss" : "IDM");
   std::printf("  %-28s %10.1f %%  (%lld of %lld scheduled)\n", "throughput", m.throughput_pct, m.released, m.scheduled);
@@ -157,10 +160,13 @@ int main(int argc, char** argv) {
   app.add_option("--cf", o.car_follow, "Car-following model of every vehicle: krauss (SUMO's default) or idm")
       ->check(CLI::IsMember({"idm", "krauss"}))
       ->capture_default_str();
-  app.add_option("--controller", o.controller, "nc (no control) or alinea (ALINEA meters the map's meter light)")
-      ->check(CLI::IsMember({"nc", "alinea"}))
+  app.add_option("--controller", o.controller,
+                 "nc (no control), alinea (ALINEA meters the map's meter light) or stagger (ALINEA's cycle, each "
+                 "lane's green at its own offset)")
+      ->check(CLI::IsMember({"nc", "alinea", "stagger"}))
       ->capture_default_str();
   add_alinea_options(app, o.alinea);
+  add_stagger_options(app, o.stagger_offsets);
   app.add_flag("--json", o.json, "Print one JSON object instead of the table");
   app.add_option("--maps-dir", o.maps_dir,
                  "Directory holding the maps (default: $FASTSIM_MAPS_DIR or the source tree)");
@@ -203,7 +209,11 @@ int main(int argc, char** argv) {
     std::vector<World> worlds;
     worlds.reserve(o.episodes);
     for (int e = 0; e < o.episodes; ++e) worlds.emplace_back(map.net, map.scenario, routes, cfg);
-    std::vector<std::unique_ptr<control::AlineaMeter>> meters(o.episodes);
+    std::vector<std::unique_ptr<StepHooks>> meters(o.episodes);
+    if (o.controller == "stagger")
+      for (auto& m : meters)
+        m = std::make_unique<control::StaggerMeter>(map, control::StaggerParams{o.alinea.params, o.stagger_offsets},
+                                                   cfg.step_length_s, o.alinea.detector_edge, o.alinea.detector_pos_m);
     if (o.controller == "alinea")
       for (auto& m : meters)
         m = std::make_unique<control::AlineaMeter>(map, o.alinea.params, cfg.step_length_s, o.alinea.detector_edge,

@@ -39,6 +39,7 @@ add_library(fastsim_sim
   lane_change/change_lanes.cpp
   metrics/metrics.cpp
   metrics/induction_loop.cpp
+  metrics/breakdown.cpp
 )
 target_include_directories(fastsim_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(fastsim_sim PRIVATE FASTSIM_DEFAULT_MAPS_DIR="${FASTSIM_MAPS_DIR}")

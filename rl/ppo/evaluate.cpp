@@ -6,6 +6,7 @@
 #include <numeric>
 
 #include "control/meter.hpp"
+#include "control/stagger_meter.hpp"
 #include "sim/io/fcd_writer.hpp"
 #include "rl/ppo/policy.hpp"
 #include "rl/vec_env.hpp"
@@ -66,7 +67,7 @@ long long Evaluation::decisions() const { return std::accumulate(action_counts.b
 
 Evaluation evaluate(const RlMap& map, const RouteTable& routes, const EnvConfig& base, double demand_vph, int episodes,
                     const PolicyRef& policy, const MeterRef& meter, const AvRuleSpec* rule_spec, EpisodeSplit split,
-                    const FcdRequest& fcd) {
+                    const FcdRequest& fcd, const BreakdownParams& breakdown) {
   EnvConfig cfg = base;
   cfg.split = EpisodeSplit::Eval;
   cfg.eval_condition_vph = demand_vph;
@@ -86,13 +87,18 @@ Evaluation evaluate(const RlMap& map, const RouteTable& routes, const EnvConfig&
   if (!fcd.path.empty() && (fcd.episode < 0 || fcd.episode >= episodes))
     throw InputError("--fcd-episode must be within [0, " + std::to_string(episodes - 1) + "]");
   std::vector<std::unique_ptr<Env>> envs;
-  std::vector<std::unique_ptr<control::AlineaMeter>> meters;
+  std::vector<std::unique_ptr<StepHooks>> meters;
   std::unique_ptr<FcdHooks> fcd_hooks;
   for (int e = 0; e < episodes; ++e) {
     envs.push_back(std::make_unique<Env>(map, routes, cfg, e, episodes));
     if (split == EpisodeSplit::Train)
       envs.back()->reset_to(train_episode(map.scenario, cfg.episodes, level + e * static_cast<int>(levels.size())));
-    if (meter.params) {
+    if (meter.params && meter.staggered) {
+      meters.push_back(std::make_unique<control::StaggerMeter>(
+          map, control::StaggerParams{*meter.params, meter.stagger_offsets}, cfg.sim.step_length_s,
+          meter.detector_edge, meter.detector_pos_m));
+      envs.back()->attach_step_hooks(meters.back().get());
+    } else if (meter.params) {
       meters.push_back(
           std::make_unique<control::AlineaMeter>(map, *meter.params, cfg.sim.step_length_s, meter.detector_edge,
                                                 meter.detector_pos_m));
@@ -103,6 +109,10 @@ Evaluation evaluate(const RlMap& map, const RouteTable& routes, const EnvConfig&
       envs.back()->attach_step_hooks(fcd_hooks.get());
     }
   }
+  const bool detects = !map.scenario.bottlenecks.empty();
+  std::vector<BreakdownDetector> detectors;
+  if (detects)
+    for (int e = 0; e < episodes; ++e) detectors.emplace_back(map.net, map.scenario, breakdown);
   std::vector<std::string> errors(episodes);
   std::vector<std::array<long long, kActions>> counts(episodes);
   std::vector<std::map<int, std::array<long long, kActions>>> by_edge(episodes);  // edge index -> counts
@@ -130,6 +140,7 @@ Evaluation evaluate(const RlMap& map, const RouteTable& routes, const EnvConfig&
           count_actions(env, actions, counts[e], by_edge[e]);
         }
         done = env.step(actions.data()).truncated;
+        if (detects) detectors[e].observe(env.world(), cfg.decision_interval_s);
       }
     } catch (const std::exception& ex) {
       errors[e] = ex.what();
@@ -142,6 +153,17 @@ Evaluation evaluate(const RlMap& map, const RouteTable& routes, const EnvConfig&
   MetricsAccumulator acc;
   for (const auto& env : envs) acc.add(env->world(), cfg.episodes.duration_s);
   out.metrics = acc.result();
+  for (int e = 0; e < episodes; ++e) {
+    MetricsAccumulator one;
+    one.add(envs[e]->world(), cfg.episodes.duration_s);
+    EpisodeBreakdown b;
+    b.outflow_vph = one.result().outflow_vph;
+    if (detects) {
+      b.onset_s = detectors[e].first_onset_s();
+      b.bottleneck = detectors[e].first_bottleneck();
+    }
+    out.breakdowns.push_back(b);
+  }
   for (int e = 0; e < episodes; ++e) {
     for (int a = 0; a < kActions; ++a) out.action_counts[a] += counts[e][a];
     for (const auto& [edge, c] : by_edge[e]) {

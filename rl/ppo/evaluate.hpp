@@ -9,6 +9,7 @@
 
 #include "control/alinea.hpp"
 #include "rl/av_rules.hpp"
+#include "sim/metrics/breakdown.hpp"
 #include "rl/env.hpp"
 #include "rl/env_config.hpp"
 #include "rl/nn/actor_critic.hpp"
@@ -29,6 +30,17 @@ struct MeterRef {
   const control::AlineaParams* params = nullptr;  // nullptr: no meter
   std::string detector_edge;                      // empty: the map's
   double detector_pos_m = -1.0;                   // < 0: the map's detector position
+  // true: the lanes' greens staggered (control/stagger_meter.hpp) at ALINEA's cycle, offsets per link
+  // (empty: the default order)
+  bool staggered = false;
+  std::vector<double> stagger_offsets;
+};
+
+// Whether and when an episode's bottlenecks broke down (sim/metrics/breakdown.hpp), and its outflow.
+struct EpisodeBreakdown {
+  double onset_s = -1.0;  // the first breakdown of any bottleneck, -1: none
+  int bottleneck = -1;    // which (Scenario::bottlenecks), -1: none
+  double outflow_vph = 0.0;  // exits per hour after the warm-up, this episode
 };
 
 // Trajectories of one episode as SUMO FCD (AVs by their vType), written while it is evaluated.
@@ -44,6 +56,7 @@ struct Evaluation {
   // The same per edge the deciding AV was on (an activation zone is a stretch of one edge; junction
   // lanes are edges of their own, e.g. ":4_0").
   std::map<std::string, std::array<long long, kActions>> action_counts_by_edge;
+  std::vector<EpisodeBreakdown> breakdowns;  // per episode, in order
 };
 
 // rule: a hand-written AV rule (rl/av_rules.hpp) drives the activated AVs instead of a policy (policy.model null).
@@ -51,7 +64,8 @@ struct Evaluation {
 // instead of the evaluation episodes, for choosing a controller's parameters without touching those.
 Evaluation evaluate(const RlMap& map, const RouteTable& routes, const EnvConfig& cfg, double demand_vph, int episodes,
                     const PolicyRef& policy, const MeterRef& meter = {}, const AvRuleSpec* rule = nullptr,
-                    EpisodeSplit split = EpisodeSplit::Eval, const FcdRequest& fcd = {});
+                    EpisodeSplit split = EpisodeSplit::Eval, const FcdRequest& fcd = {},
+                    const BreakdownParams& breakdown = {});
 
 // Throws InputError unless a policy's model reads the env's features and gives its actions (a checkpoint
 // with a valid checksum may still come from another program or have been crafted).
