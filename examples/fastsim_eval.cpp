@@ -70,8 +70,8 @@ int main(int argc, char** argv) {
   const AvYieldParams& yield = rule.yield;
   AlineaOptions alinea;
   add_alinea_options(app, alinea);
-  std::vector<double> stagger_offsets;
-  add_stagger_options(app, stagger_offsets);
+  control::StaggerParams stagger;  // its rate: the ALINEA options'
+  add_stagger_options(app, stagger);
   BreakdownParams breakdown;
   add_breakdown_options(app, breakdown);
   app.add_option("--episodes", episodes, "Evaluation episodes per rate (at most 20)")->capture_default_str();
@@ -168,12 +168,13 @@ int main(int argc, char** argv) {
     if (sample && controller != "policy") throw InputError("--sample needs a policy (--checkpoint)");
     MeterRef meter;
     if (controller == "alinea") {
-      meter = {&alinea.params, alinea.detector_edge, alinea.detector_pos_m, false, {}};
+      meter = {&alinea.params, alinea.detector_edge, alinea.detector_pos_m, nullptr};
       control::AlineaMeter check(map, alinea.params, env.sim.step_length_s, alinea.detector_edge, alinea.detector_pos_m);  // errors now
     }
     if (controller == "stagger") {
-      meter = {&alinea.params, alinea.detector_edge, alinea.detector_pos_m, true, stagger_offsets};
-      control::StaggerMeter check(map, {alinea.params, stagger_offsets}, env.sim.step_length_s, alinea.detector_edge,
+      stagger.rate = alinea.params;
+      meter = {&alinea.params, alinea.detector_edge, alinea.detector_pos_m, &stagger};
+      control::StaggerMeter check(map, stagger, env.sim.step_length_s, alinea.detector_edge,
                                   alinea.detector_pos_m);  // errors now
     }
     const bool rule_drives = controller == "av-hold" || controller == "av-yield" || controller == "signal-yield";
@@ -234,7 +235,13 @@ int main(int argc, char** argv) {
                           {"collisions", m.collisions},
                           {"groups", groups_json(m)}};
       if (!map.scenario.bottlenecks.empty()) j["breakdown"] = breakdown_json(ev.breakdowns, map.scenario, breakdown);
-      if (controller == "stagger") j["stagger_offsets"] = stagger_offsets;
+      if (controller == "stagger")
+        j["stagger"] = {{"offsets", stagger.offsets},
+                        {"pair_choice", stagger.pair_choice},
+                        {"queue_zone_m", stagger.queue_zone_m},
+                        {"guard_speed_mps", stagger.guard_speed_mps},
+                        {"guard_release_mps", stagger.guard_release_mps},
+                        {"guard_cycle_s", stagger.guard_cycle_s}};
       if (controller == "alinea" || controller == "stagger") {
         const control::AlineaParams& p = alinea.params;
         j["alinea"] = {{"gain_vph", p.gain_vph},

@@ -45,7 +45,7 @@ struct RunOptions {
   std::string car_follow = "krauss";
   std::string controller = "nc";
   AlineaOptions alinea;
-  std::vector<double> stagger_offsets;
+  control::StaggerParams stagger;  // its rate: the ALINEA options'
 };
 
 std::string path_for(const std::string& base, int episode, int episodes) {
@@ -166,7 +166,7 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"nc", "alinea", "stagger"}))
       ->capture_default_str();
   add_alinea_options(app, o.alinea);
-  add_stagger_options(app, o.stagger_offsets);
+  add_stagger_options(app, o.stagger);
   app.add_flag("--json", o.json, "Print one JSON object instead of the table");
   app.add_option("--maps-dir", o.maps_dir,
                  "Directory holding the maps (default: $FASTSIM_MAPS_DIR or the source tree)");
@@ -212,8 +212,12 @@ int main(int argc, char** argv) {
     std::vector<std::unique_ptr<StepHooks>> meters(o.episodes);
     if (o.controller == "stagger")
       for (auto& m : meters)
-        m = std::make_unique<control::StaggerMeter>(map, control::StaggerParams{o.alinea.params, o.stagger_offsets},
-                                                   cfg.step_length_s, o.alinea.detector_edge, o.alinea.detector_pos_m);
+      {
+        control::StaggerParams sp = o.stagger;
+        sp.rate = o.alinea.params;
+        m = std::make_unique<control::StaggerMeter>(map, sp, cfg.step_length_s, o.alinea.detector_edge,
+                                                   o.alinea.detector_pos_m);
+      }
     if (o.controller == "alinea")
       for (auto& m : meters)
         m = std::make_unique<control::AlineaMeter>(map, o.alinea.params, cfg.step_length_s, o.alinea.detector_edge,

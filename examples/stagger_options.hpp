@@ -4,12 +4,31 @@
 #include <CLI/CLI.hpp>
 #include <vector>
 
+#include "control/stagger_meter.hpp"
 #include "examples/cli_common.hpp"
 #include "sim/metrics/breakdown.hpp"
 
 namespace fastsim {
 
-inline void add_stagger_options(CLI::App& app, std::vector<double>& offsets) {
+inline void add_stagger_options(CLI::App& app, control::StaggerParams& p) {
+  std::vector<double>& offsets = p.offsets;
+  bool& pair_choice = p.pair_choice;
+  double& queue_zone_m = p.queue_zone_m;
+  app.add_option("--stagger-guard-speed", p.guard_speed_mps,
+                 "--controller stagger: below this mean speed past the detectors, m/s, the guard's cycle (0: no guard)")
+      ->check(number_within(0, 100))
+      ->capture_default_str();
+  app.add_option("--stagger-guard-release", p.guard_release_mps, "... until the mean speed is back above this, m/s")
+      ->check(number_within(0, 100))
+      ->capture_default_str();
+  app.add_option("--stagger-guard-cycle", p.guard_cycle_s, "The guard's cycle, s")
+      ->check(number_within(0.1, 600))
+      ->capture_default_str();
+  app.add_flag("--stagger-pair-choice", pair_choice,
+               "--controller stagger: a due green goes to the zipper partner lane when it has more vehicles queued");
+  app.add_option("--stagger-queue-zone", queue_zone_m, "The queue counted for --stagger-pair-choice: the last metres before the stop line")
+      ->check(number_within(1, 1e4))
+      ->capture_default_str();
   app.add_option("--stagger-offsets", offsets,
                  "--controller stagger: per link of the meter light, the start of its green as a fraction of the "
                  "cycle in [0, 1) (default for 4 links: 0 0.5 0.25 0.75, lanes 0, 2, 1, 3 in turn)")

@@ -93,10 +93,9 @@ Evaluation evaluate(const RlMap& map, const RouteTable& routes, const EnvConfig&
     envs.push_back(std::make_unique<Env>(map, routes, cfg, e, episodes));
     if (split == EpisodeSplit::Train)
       envs.back()->reset_to(train_episode(map.scenario, cfg.episodes, level + e * static_cast<int>(levels.size())));
-    if (meter.params && meter.staggered) {
-      meters.push_back(std::make_unique<control::StaggerMeter>(
-          map, control::StaggerParams{*meter.params, meter.stagger_offsets}, cfg.sim.step_length_s,
-          meter.detector_edge, meter.detector_pos_m));
+    if (meter.stagger) {
+      meters.push_back(std::make_unique<control::StaggerMeter>(map, *meter.stagger, cfg.sim.step_length_s,
+                                                              meter.detector_edge, meter.detector_pos_m));
       envs.back()->attach_step_hooks(meters.back().get());
     } else if (meter.params) {
       meters.push_back(
@@ -105,7 +104,7 @@ Evaluation evaluate(const RlMap& map, const RouteTable& routes, const EnvConfig&
       envs.back()->attach_step_hooks(meters.back().get());
     }
     if (!fcd.path.empty() && e == fcd.episode) {
-      fcd_hooks = std::make_unique<FcdHooks>(fcd.path, meter.params ? meters.back().get() : nullptr);
+      fcd_hooks = std::make_unique<FcdHooks>(fcd.path, meters.empty() ? nullptr : meters.back().get());
       envs.back()->attach_step_hooks(fcd_hooks.get());
     }
   }

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "control/alinea.hpp"
+#include "control/stagger_meter.hpp"
 #include "rl/av_rules.hpp"
 #include "sim/metrics/breakdown.hpp"
 #include "rl/env.hpp"
@@ -30,10 +31,9 @@ struct MeterRef {
   const control::AlineaParams* params = nullptr;  // nullptr: no meter
   std::string detector_edge;                      // empty: the map's
   double detector_pos_m = -1.0;                   // < 0: the map's detector position
-  // true: the lanes' greens staggered (control/stagger_meter.hpp) at ALINEA's cycle, offsets per link
-  // (empty: the default order)
-  bool staggered = false;
-  std::vector<double> stagger_offsets;
+  // Not null: the lanes' greens staggered (control/stagger_meter.hpp) at the cycle of its own rate
+  // parameters (`params` is then ignored).
+  const control::StaggerParams* stagger = nullptr;
 };
 
 // Whether and when an episode's bottlenecks broke down (sim/metrics/breakdown.hpp), and its outflow.

@@ -4,11 +4,14 @@
 // controller that prevents the breakdown from one that only delays it.
 //
 // Definition: a bottleneck's approach zone is the last `zone_m` of every lane of its first queue edge
-// (the lane drop: edge 3's last 100 m before the 4->2 zipper, edge 4's last 100 m before the 2->1
+// (the lane drop: all of edge 3, 140 m, before the 4->2 zipper; edge 4's last 200 m before the 2->1
 // zipper). After each step the mean speed of the vehicles in the zone is read; the bottleneck breaks
 // down at the start of the first run of at least `min_duration_s` in which that mean stays below
 // `speed_mps` (an empty zone ends a run: nobody is queued). Flowing zippers slow their vehicles for a
-// few seconds; a queue holds them below the threshold for minutes.
+// few seconds; a queue holds them below the threshold for minutes. The zone is that long because the
+// 2->1 zipper's queue stands 70-110 m before the merge (vehicles brake for their zipper window there,
+// and those that got it accelerate through the last 70 m): a 100 m zone averaged the queue with them
+// and missed breakdowns that the FCD shows (docs/lane_drop_room.md).
 #pragma once
 #include <string>
 #include <vector>
@@ -19,7 +22,7 @@
 namespace fastsim {
 
 struct BreakdownParams {
-  double zone_m = 100.0;         // approach zone: the last metres of the queue edge's lanes
+  double zone_m = 200.0;         // approach zone: the last metres of the queue edge's lanes
   double speed_mps = 8.0;        // a queue: the zone's mean speed below this ...
   double min_duration_s = 30.0;  // ... for at least this long
 };
