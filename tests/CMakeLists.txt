@@ -22,6 +22,8 @@ add_executable(fastsim_tests
   sim/lane_change/test_lane_change_prepass.cpp
   sim/traffic/test_episodes.cpp
   control/test_alinea.cpp
+  control/test_stagger.cpp
+  sim/metrics/test_breakdown.cpp
   rl/test_activation_slots.cpp
   rl/test_env.cpp
   rl/test_no_alloc.cpp
@@ -101,6 +103,10 @@ add_test(NAME cli.alinea_bad_cycle COMMAND ${EXPECT_ERROR} "cycle bounds" ${RUN}
 add_test(NAME cli.alinea_bad_detector COMMAND ${EXPECT_ERROR} "detector edge '9'" ${RUN} --map lane_drop --demand 100 --controller alinea --alinea-detector-edge 9)
 add_test(NAME cli.alinea_run COMMAND ${RUN} --map lane_drop --demand 2500 --duration 300 --controller alinea --json)
 set_tests_properties(cli.alinea_run PROPERTIES PASS_REGULAR_EXPRESSION "\"controller\": \"alinea\"")
+# The staggered meter and the breakdown figures of fastsim-eval (issue 46, docs/lane_drop_room.md).
+add_test(NAME cli.stagger_bad_offsets COMMAND ${EXPECT_ERROR} "2 offsets for a light of 4 links" ${EVAL} --map lane_drop --controller stagger --stagger-offsets 0,0.5)
+add_test(NAME cli.stagger_eval COMMAND ${EVAL} --map lane_drop --controller stagger --stagger-pair-choice --stagger-guard-speed 14 --stagger-guard-release 17 --demand 2500 --episodes 1 --episode-duration 300 --json)
+set_tests_properties(cli.stagger_eval PROPERTIES PASS_REGULAR_EXPRESSION "\"breakdown_free_outflow_vph\"")
 # The AV hold rule (issue 19's room for AV control without learning).
 add_test(NAME cli.av_hold_bad_edge COMMAND ${EXPECT_ERROR} "--hold-edge: map lane_drop has no edge '9'" ${EVAL} --map lane_drop --controller av-hold --hold-edge 9)
 add_test(NAME cli.av_hold_eval COMMAND ${EVAL} --map lane_drop --controller av-hold --demand 2500 --episodes 1 --episode-duration 300 --json)
