@@ -11,6 +11,9 @@
 namespace fastsim::rl {
 namespace {
 
+// The identity previous_actions() gives a virtual signal's slot (any value no trip index takes).
+constexpr int kMovementSlot = -2;
+
 template <class V>
 void copy_into(V& dst, size_t at, const typename V::value_type* src, size_t n) {
   std::copy(src, src + n, dst.begin() + static_cast<long>(at * n));
@@ -95,9 +98,10 @@ void Trainer::previous_actions(int b, const float* action_mask, bool teaching, i
   for (int k = 0; k < N; ++k) {
     const size_t j = static_cast<size_t>(b) * N + k;
     const int v = env.slot_vehicle(k);
-    const int trip = v >= 0 ? env.world().trip[v] : -1;
+    // A virtual signal's slot is its movement for the whole episode; an AV's is its trip while activated.
+    const int trip = v >= 0 ? env.world().trip[v] : cfg_.env.virtual_signals ? kMovementSlot : -1;
     const int a = prev_action_[j];
-    prev[k] = !teaching && cfg_.ppo.persist > 0 && trip >= 0 && trip == prev_trip_[j] && a >= 0 &&
+    prev[k] = !teaching && cfg_.ppo.persist > 0 && trip != -1 && trip == prev_trip_[j] && a >= 0 &&
                       action_mask[k * kActions + a] > 0
                   ? a
                   : -1;
