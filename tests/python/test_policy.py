@@ -18,7 +18,7 @@ def policy_file(tmp_path_factory):
     if not os.path.exists(train):
         pytest.skip("FASTSIM_TRAIN (the fastsim-train program) not given")
     out = tmp_path_factory.mktemp("run") / "run"
-    subprocess.run([train, "--map", "lane_drop", "--iterations", "1", "--envs", "2", "--steps", "10",
+    subprocess.run([train, "--map", "lane_drop", "--iterations", "2", "--checkpoint-every", "2", "--envs", "2", "--steps", "10",
                     "--episode-duration", "20", "--d", "16", "--heads", "2", "--out", str(out)],
                    check=True, capture_output=True)
     return out / "policy.bin"

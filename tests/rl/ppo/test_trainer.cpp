@@ -278,3 +278,25 @@ TEST_CASE("persistent exploration and the diagnostics resume exactly; persistenc
   CHECK(std::memcmp(t.params().data(), straight.params().data(), straight.params().size() * sizeof(float)) != 0);
   for (const std::string& d : {a, b, p}) std::filesystem::remove_all(d);
 }
+
+TEST_CASE("virtual signals persist too: a movement's slot keeps its previous action", "[scenario][ppo][cvtsc]") {
+  const test::LoadedMap& m = test::loaded_map("three_way");
+  TrainConfig c = tiny();
+  c.map = "three_way";
+  c.env.virtual_signals = true;
+  c.env.av_share = 0.8;
+  c.env.episodes.duration_s = 60.0;
+  c.steps = 30;
+  c.iterations = 2;
+  c.init_full_speed_prob = 0.5;  // stops are sampled often enough for persistence to show in two iterations
+  const std::string a = fresh_dir("cvtsc_persist"), b = fresh_dir("cvtsc_no_persist");
+  TrainConfig p = c;
+  p.ppo.persist = 0.9;
+  Trainer persistent(m.map, m.routes, p, a, false);
+  persistent.run(nullptr);
+  Trainer plain(m.map, m.routes, c, b, false);
+  plain.run(nullptr);
+  // A movement's slot has no vehicle: were its identity lost, persistence would change nothing.
+  CHECK(std::memcmp(persistent.params().data(), plain.params().data(), plain.params().size() * sizeof(float)) != 0);
+  for (const std::string& d : {a, b}) std::filesystem::remove_all(d);
+}
