@@ -4,18 +4,22 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <cstdio>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
+#include <vector>
 
 #include "control/meter.hpp"
 #include "examples/alinea_options.hpp"
 #include "examples/av_rule_options.hpp"
 #include "examples/cli_common.hpp"
 #include "examples/metrics_json.hpp"
+#include "examples/replay_options.hpp"
 #include "rl/ppo/loaded_policy.hpp"
 #include "rl/ppo/evaluate.hpp"
 #include "rl/ppo/train_config.hpp"
+#include "rl/replay_tags.hpp"
 #include "sim/common/atomic_file.hpp"
 #include "sim/net/scenario.hpp"
 
@@ -32,6 +36,14 @@ std::string fcd_path_for(const std::string& path, double rate, size_t rates) {
   const size_t slash = path.rfind('/');
   if (dot == std::string::npos || (slash != std::string::npos && dot < slash)) return path + tag;
   return path.substr(0, dot) + tag + path.substr(dot);
+}
+
+// What a replay calls the controller of a run.
+std::string replay_label(const std::string& controller, const std::string& checkpoint, bool sample) {
+  if (controller == "nc") return "no control";
+  if (controller == "alinea") return "ALINEA";
+  if (controller == "policy") return "policy " + checkpoint + (sample ? " (sampled)" : " (greedy)");
+  return controller + " rule";
 }
 
 }  // namespace
@@ -100,7 +112,11 @@ int main(int argc, char** argv) {
   app.add_option("--fcd-out", fcd.path,
                  "Write the trajectories of one evaluation episode per rate as SUMO FCD XML (AVs as vType av), "
                  "with the controller driving; several rates: FILE-<rate>.xml");
-  app.add_option("--fcd-episode", fcd.episode, "Which episode --fcd-out writes (0 = the first)")->capture_default_str();
+  app.add_option("--fcd-episode", fcd.episode, "Which episode --fcd-out and --replay write (0 = the first)")
+      ->capture_default_str();
+  ReplayOptions replay;
+  add_replay_options(app, replay, "one evaluation episode per rate (--fcd-episode; several rates: FILE-<rate>.html)",
+                     true);
   app.add_option("--threads", threads, "OpenMP threads (0 = all cores)")->check(non_negative_number());
   app.add_option("--maps-dir", dir, "Directory holding the maps");
   return run_cli(app, argc, argv, [&]() {
@@ -169,12 +185,22 @@ int main(int argc, char** argv) {
       make_av_rule(map, rule);  // errors now
     }
     const bool shows_actions = controller == "policy" || rule_drives;
-    if (!fcd.path.empty() && (fcd.episode < 0 || fcd.episode >= episodes))
+    if ((!fcd.path.empty() || !replay.path.empty()) && (fcd.episode < 0 || fcd.episode >= episodes))
       throw InputError("--fcd-episode must be within [0, " + std::to_string(episodes - 1) + "] (--episodes " +
                        std::to_string(episodes) + ")");
+    if (!replay.compare.empty() && replay.path.empty()) throw InputError("--replay-compare needs --replay FILE.html");
+    MeterRef compare_meter;
+    if (replay.compare == "alinea") {
+      compare_meter = {&alinea.params, alinea.detector_edge, alinea.detector_pos_m};
+      control::AlineaMeter check(map, alinea.params, env.sim.step_length_s, alinea.detector_edge, alinea.detector_pos_m);
+    }
     // Created now, so that an unwritable path fails before the evaluation runs.
     std::optional<AtomicFile> json_file;
     if (!json_out.empty()) json_file.emplace(json_out);
+    std::vector<std::unique_ptr<AtomicFile>> replay_files;
+    if (!replay.path.empty())
+      for (double d : demands)
+        replay_files.push_back(std::make_unique<AtomicFile>(fcd_path_for(replay.path, d, demands.size())));
     nlohmann::json out = nlohmann::json::array();
     if (!json)
       std::printf("%s%s on %s, %.0f %% AVs, %s, %d %s episodes of %.0f s per rate\n  %8s %10s %9s %9s %9s %9s %9s %6s%s\n",
@@ -189,10 +215,26 @@ int main(int argc, char** argv) {
                   env.av_share * 100, car_follow_name(env.sim.car_follow), episodes, split == "eval" ? "evaluation" : "training", duration_s, "veh/h", "through %", "T_wait s",
                   "tt q25", "tt med", "tt q75", "out veh/h", "coll",
                   !shows_actions ? "" : "   left right   v=0 v=.33 v=.66   v=1 (% of AV decisions)");
-    for (double d : demands) {
+    for (size_t di = 0; di < demands.size(); ++di) {
+      const double d = demands[di];
+      ReplayRecorder recorder(map.net, replay_label(controller, checkpoint, sample));
+      const EpisodeSplit episode_split = split == "eval" ? EpisodeSplit::Eval : EpisodeSplit::Train;
       const Evaluation ev = evaluate(map, routes, env, d, episodes, policy, meter, rule_drives ? &rule : nullptr,
-                                     split == "eval" ? EpisodeSplit::Eval : EpisodeSplit::Train,
-                                     {fcd_path_for(fcd.path, d, demands.size()), fcd.episode});
+                                     episode_split, {fcd_path_for(fcd.path, d, demands.size()), fcd.episode,
+                                                     replay.path.empty() ? nullptr : &recorder});
+      if (!replay.path.empty()) {
+        // The compared controller drives the same episode: only that one (and those before it) runs.
+        ReplayRecorder other(map.net, replay_label(replay.compare, "", false));
+        if (!replay.compare.empty())
+          evaluate(map, routes, env, d, fcd.episode + 1, {}, compare_meter, nullptr, episode_split,
+                   {"", fcd.episode, &other});
+        ReplayDocument doc{replay_title(map_name, d, (split == "eval" ? "evaluation" : "training") +
+                                                         std::string(" episode ") + std::to_string(fcd.episode),
+                                        env.av_share),
+                           rl::replay_action_legend(), {&recorder.run()}};
+        if (!replay.compare.empty()) doc.runs.push_back(&other.run());
+        write_replay_file(*replay_files[di], map.net, doc);
+      }
       const Metrics& m = ev.metrics;
       static const char* const kActionNames[kActions] = {"left", "right", "speed_0", "speed_033", "speed_066",
                                                          "speed_1"};

@@ -13,6 +13,7 @@
 #include "examples/alinea_options.hpp"
 #include "examples/cli_common.hpp"
 #include "examples/metrics_json.hpp"
+#include "examples/replay_options.hpp"
 #include "sim/traffic/episode.hpp"
 #include "sim/traffic/episodes.hpp"
 #include "sim/metrics/metrics.hpp"
@@ -37,6 +38,7 @@ struct RunOptions {
   std::string split = "eval";
   std::string fcd_out;
   std::string rou_out;
+  ReplayOptions replay;
   bool json = false;
   std::string maps_dir;
   int threads = 0;
@@ -154,6 +156,7 @@ int main(int argc, char** argv) {
                  "Write the episodes as SUMO .rou.xml to this file (with several episodes: FILE_ep<k>.xml)");
   app.add_option("--fcd-out", o.fcd_out,
                  "Write trajectories as SUMO FCD XML to this file (with several episodes: FILE_ep<k>.xml)");
+  add_replay_options(app, o.replay, "each episode (with several episodes: FILE_ep<k>.html)", false);
   app.add_option("--cf", o.car_follow, "Car-following model of every vehicle: krauss (SUMO's default) or idm")
       ->check(CLI::IsMember({"idm", "krauss"}))
       ->capture_default_str();
@@ -212,8 +215,17 @@ int main(int argc, char** argv) {
 #pragma omp parallel for schedule(dynamic)
     for (int e = 0; e < o.episodes; ++e) {
       try {
+        const std::string replay_path = path_for(o.replay.path, e, o.episodes);
+        std::unique_ptr<AtomicFile> replay_file;
+        if (!replay_path.empty()) replay_file = std::make_unique<AtomicFile>(replay_path);
+        ReplayRecorder recorder(map.net, o.controller == "alinea" ? "ALINEA" : "no control");
+        ReplayHooks replay_hooks(recorder, meters[e].get());
         run_trips(worlds[e], trips[e], o.duration_s, path_for(o.fcd_out, e, o.episodes), episode_rng_seed(o.seed, e),
-                  meters[e].get());
+                  replay_file ? static_cast<StepHooks*>(&replay_hooks) : meters[e].get());
+        if (replay_file)
+          write_replay_file(*replay_file, map.net,
+                            {replay_title(o.map, o.demand_vph, o.split + " episode " + std::to_string(e), o.av_share),
+                             replay_kind_legend(), {&recorder.run()}});
       } catch (const std::exception& ex) {
         errors[e] = ex.what();
       }

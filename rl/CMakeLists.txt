@@ -7,6 +7,7 @@ add_library(fastsim_rl
   av_rules.cpp
   env.cpp
   movements.cpp
+  replay_tags.cpp
   observation.cpp
   signal_yield_rule.cpp
   rl_scenario.cpp

@@ -2,7 +2,8 @@
 # common/ (errors, randomness, atomic files: also used by rl/nn, which links only fastsim_common),
 # net/ (the immutable network and map), models/ (car following), lane_change/ (LC2013), junctions/
 # (approaches, right of way, zipper, signals), step/ (the world's state and the step's phases),
-# traffic/ (demand, episode sets, the episode runner), io/ (FCD and .rou.xml), metrics/ (figures, detectors).
+# traffic/ (demand, episode sets, the episode runner), io/ (FCD, .rou.xml and the HTML replay), metrics/ (figures,
+# detectors).
 add_library(fastsim_common
   common/atomic_file.cpp
 )
@@ -20,6 +21,8 @@ add_library(fastsim_sim
   traffic/episode.cpp
   io/rou_writer.cpp
   io/fcd_writer.cpp
+  io/replay_recorder.cpp
+  io/replay_html.cpp
   step/world.cpp
   step/neighbours.cpp
   step/plan_speeds.cpp
@@ -43,3 +46,10 @@ add_library(fastsim_sim
 target_include_directories(fastsim_sim PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(fastsim_sim PRIVATE FASTSIM_DEFAULT_MAPS_DIR="${FASTSIM_MAPS_DIR}")
 target_link_libraries(fastsim_sim PUBLIC fastsim_common pugixml::pugixml nlohmann_json::nlohmann_json OpenMP::OpenMP_CXX)
+
+# The replay's page is a file of its own (io/replay_template.html, HTML + script), embedded as a raw string
+# literal; editing it re-runs CMake, which rewrites the include only when the page changed.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/io/replay_template.html)
+file(READ ${CMAKE_CURRENT_SOURCE_DIR}/io/replay_template.html FASTSIM_REPLAY_PAGE)
+configure_file(io/replay_page.inc.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sim/io/replay_page.inc @ONLY)
+target_include_directories(fastsim_sim PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -8,6 +8,7 @@
 #include "control/meter.hpp"
 #include "sim/io/fcd_writer.hpp"
 #include "rl/ppo/policy.hpp"
+#include "rl/replay_tags.hpp"
 #include "rl/vec_env.hpp"
 #include "sim/common/error.hpp"
 #include "sim/common/rng_streams.hpp"
@@ -83,7 +84,7 @@ Evaluation evaluate(const RlMap& map, const RouteTable& routes, const EnvConfig&
   if (episodes < 1 || episodes > max_episodes)
     throw InputError("the number of " + std::string(split == EpisodeSplit::Eval ? "evaluation" : "training") +
                      " episodes must be within [1, " + std::to_string(max_episodes) + "]");
-  if (!fcd.path.empty() && (fcd.episode < 0 || fcd.episode >= episodes))
+  if ((!fcd.path.empty() || fcd.replay) && (fcd.episode < 0 || fcd.episode >= episodes))
     throw InputError("--fcd-episode must be within [0, " + std::to_string(episodes - 1) + "]");
   std::vector<std::unique_ptr<Env>> envs;
   std::vector<std::unique_ptr<control::AlineaMeter>> meters;
@@ -117,6 +118,8 @@ Evaluation evaluate(const RlMap& map, const RouteTable& routes, const EnvConfig&
       Rng rng(cfg.episodes.seed, episode_stream(env.episode()) ^ rng_streams::kEvalSamplingXor);
       counts[e].fill(0);
       std::unique_ptr<AvRule> rule = rule_spec ? make_av_rule(map, *rule_spec) : nullptr;
+      std::unique_ptr<ReplayTagger> tagger;
+      if (fcd.replay && e == fcd.episode) tagger = std::make_unique<ReplayTagger>();
       bool done = false;
       while (!done) {
         if (rule) {
@@ -129,8 +132,10 @@ Evaluation evaluate(const RlMap& map, const RouteTable& routes, const EnvConfig&
               policy.sample ? &rng : nullptr, actions.data());
           count_actions(env, actions, counts[e], by_edge[e]);
         }
+        if (tagger) tagger->record(env, actions.data(), *fcd.replay);  // the state and the actions taken on it
         done = env.step(actions.data()).truncated;
       }
+      if (tagger) tagger->record(env, nullptr, *fcd.replay);
     } catch (const std::exception& ex) {
       errors[e] = ex.what();
     }

@@ -12,6 +12,7 @@
 #include "rl/env.hpp"
 #include "rl/env_config.hpp"
 #include "rl/nn/actor_critic.hpp"
+#include "sim/io/replay_recorder.hpp"
 #include "sim/metrics/metrics.hpp"
 #include "sim/net/route_table.hpp"
 
@@ -31,10 +32,12 @@ struct MeterRef {
   double detector_pos_m = -1.0;                   // < 0: the map's detector position
 };
 
-// Trajectories of one episode as SUMO FCD (AVs by their vType), written while it is evaluated.
+// Trajectories of one episode as SUMO FCD (AVs by their vType), written while it is evaluated, and/or
+// recorded for a replay (rl/replay_tags.hpp: activated AVs by their actions) at every decision.
 struct FcdRequest {
   std::string path;  // empty: none
   int episode = 0;   // which of the evaluated episodes
+  ReplayRecorder* replay = nullptr;  // not owned; nullptr: none
 };
 
 struct Evaluation {
