@@ -21,6 +21,7 @@ add_executable(fastsim_tests
   sim/lane_change/test_lane_change.cpp
   sim/lane_change/test_lane_change_prepass.cpp
   sim/traffic/test_episodes.cpp
+  sim/io/test_replay.cpp
   control/test_alinea.cpp
   rl/test_activation_slots.cpp
   rl/test_env.cpp
