@@ -19,8 +19,9 @@ struct ReplayOptions {
 inline void add_replay_options(CLI::App& app, ReplayOptions& o, const std::string& which_episode, bool compare) {
   app.add_option("--replay", o.path,
                  "Write " + which_episode +
-                     " as one self-contained HTML file that plays it in a browser (lanes, vehicles by kind and "
-                     "by the AVs' actions, signals, throughput / outflow / vehicles over time; no network needed)");
+                     " as one self-contained HTML file that plays it in a browser (lanes, vehicles by kind and, where "
+                     "a controller drives the AVs, by their actions, signals, throughput / outflow / vehicles over "
+                     "time; no network needed)");
   if (compare)
     app.add_option("--replay-compare", o.compare,
                    "Also run the replayed episode under this controller, nc (no control) or alinea (the map's meter "
