@@ -24,7 +24,9 @@ chrome() {
 "$run" --map lane_drop --demand 3000 --av-share 0.2 --duration 700 --replay "$dir/run.html" \
   --fcd-out "$dir/run.xml" >/dev/null
 # Self-contained: nothing is loaded from anywhere (no src / href to a URL, no fetch).
-if grep -qE '(src|href)=["'"'"']?[a-z]+://|fetch\(' "$dir/run.html"; then echo "FAIL: the replay loads something"; exit 1; fi
+if grep -qE '(src|href)=["'"'"']?[a-z]+://|fetch\(' "$dir/run.html"; then
+  echo "FAIL: the replay loads something"; exit 1
+fi
 view="test=600&zoom=4&cx=420&cy=0"  # 5 px per metre: every vehicle in view covers whole pixels
 chrome --dump-dom "file://$dir/run.html#$view" >"$dir/dom.html" 2>"$dir/console.txt"
 chrome --screenshot="$dir/shot.png" "file://$dir/run.html#$view" >/dev/null 2>>"$dir/console.txt"
@@ -44,6 +46,7 @@ python3 "$here/replay_check.py" --dom "$dir/dom2.html" --console "$dir/console2.
 "$here/expect_error.sh" "--replay-compare needs --replay" "$eval" --map lane_drop --episodes 1 --replay-compare nc
 "$here/expect_error.sh" "has no meter" "$eval" --map three_way --episodes 1 --replay "$dir/never.html" \
   --replay-compare alinea
-"$here/expect_error.sh" "cannot create output file" "$run" --map lane_drop --demand 100 --duration 10 --replay "$dir/no/such/dir/r.html"
+"$here/expect_error.sh" "cannot create output file" "$run" --map lane_drop --demand 100 --duration 10 \
+  --replay "$dir/no/such/dir/r.html"
 test ! -e "$dir/never.html" || { echo "FAIL: a refused run wrote its replay"; exit 1; }
 echo "replay_browser: all cases pass"

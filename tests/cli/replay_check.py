@@ -124,7 +124,8 @@ def main():
             fail("vehicle %d is at (%.2f, %.2f) in the replay, (%.2f, %.2f) in the FCD" % (vid, v["x"], v["y"], x, y))
         cx, cy = t["ox"] + x * t["s"], t["oy"] - y * t["s"]
         if abs(v["cx"] - cx) > POS_TOL_M * t["s"] + PIXEL_TOL or abs(v["cy"] - cy) > POS_TOL_M * t["s"] + PIXEL_TOL:
-            fail("vehicle %d drawn at (%.1f, %.1f), its position maps to (%.1f, %.1f)" % (vid, v["cx"], v["cy"], cx, cy))
+            fail("vehicle %d drawn at (%.1f, %.1f), its position maps to (%.1f, %.1f)"
+                 % (vid, v["cx"], v["cy"], cx, cy))
     print("positions: all %d vehicles of the FCD at %g s drawn where they are" % (len(fcd), a.fcd_time))
     if not a.png:
         return
@@ -135,7 +136,8 @@ def main():
     seen = matched = 0
     for v in drawn.values():
         px, py = int(canvas["left"] + v["mx"]), int(canvas["top"] + v["my"])
-        if not (0 <= v["mx"] < canvas["width"] and 0 <= v["my"] < canvas["height"]) or not (0 <= px < w and 0 <= py < h):
+        in_canvas = 0 <= v["mx"] < canvas["width"] and 0 <= v["my"] < canvas["height"]
+        if not in_canvas or not (0 <= px < w and 0 <= py < h):
             continue
         seen += 1
         pixel = tuple(rows[py][px * ch:px * ch + 3])
