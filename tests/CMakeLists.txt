@@ -110,7 +110,7 @@ add_test(NAME cli.alinea_sweep_reproducible COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/
 add_test(NAME cli.outputs COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/outputs.sh ${RUN} ${EVAL})
 # The HTML replay in headless chromium (skipped, exit 77, where chromium is not installed).
 add_test(NAME cli.replay_browser COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/replay_browser.sh ${RUN} ${EVAL})
-set_tests_properties(cli.replay_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600)
+set_tests_properties(cli.replay_browser PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 1200)
 add_test(NAME cli.soak_short COMMAND $<TARGET_FILE:fastsim-soak> --vehicle-steps 200000 --seed 3)
 set_tests_properties(cli.soak_short PROPERTIES PASS_REGULAR_EXPRESSION " 0 invariant violations")
 add_test(NAME cli.train_then_eval COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/train_then_eval.sh ${TRAIN} ${EVAL})

@@ -7,6 +7,7 @@
 # error; a side-by-side replay must show its two panels. Exits 77 (CTest's skip) after the checks that
 # need no browser where chromium is not installed. CHROMIUM overrides the browser's path.
 set -eu
+exec 3>&1  # the test's own output, while a browser's is redirected into files
 run=$1; eval=$2
 here=$(dirname "$0")
 dir=$(mktemp -d); trap 'rm -rf "$dir"' EXIT
@@ -41,11 +42,14 @@ if [ -z "$browser" ] || ! [ -x "$browser" ]; then
   echo "skipped: no chromium (apt-get install chromium, or set CHROMIUM=/path/to/chromium); the checks without"
   echo "a browser passed"; exit 77
 fi
-# A profile of its own, so that two test runs (or a user's browser) never share one.
+# A profile of its own, so that two test runs (or a user's browser) never share one. A start takes ~5 s
+# on an idle machine and minutes on a loaded one; a browser that hangs is still a failure, with its reason.
 chrome() {
-  timeout 120 "$browser" --headless=new --no-sandbox --disable-gpu --hide-scrollbars --no-first-run \
+  local status=0
+  timeout 300 "$browser" --headless=new --no-sandbox --disable-gpu --hide-scrollbars --no-first-run \
     --user-data-dir="$dir/profile" --force-device-scale-factor=1 --window-size=1400,700 \
-    --virtual-time-budget=5000 --enable-logging=stderr --v=0 "$@"
+    --virtual-time-budget=5000 --enable-logging=stderr --v=0 "$@" || status=$?
+  [ "$status" -eq 0 ] || { echo "FAIL: chromium exited with status $status (124: still running after 300 s)" >&3; exit 1; }
 }
 view="test=600&zoom=4&cx=420&cy=0"  # 5 px per metre: every vehicle in view covers whole pixels
 chrome --dump-dom "file://$dir/run.html#$view" >"$dir/dom.html" 2>"$dir/console.txt"
