@@ -15,6 +15,7 @@
 #include "examples/cli_common.hpp"
 #include "examples/metrics_json.hpp"
 #include "examples/stagger_options.hpp"
+#include "examples/replay_options.hpp"
 #include "sim/traffic/episode.hpp"
 #include "sim/traffic/episodes.hpp"
 #include "sim/metrics/metrics.hpp"
@@ -39,6 +40,7 @@ struct RunOptions {
   std::string split = "eval";
   std::string fcd_out;
   std::string rou_out;
+  ReplayOptions replay;
   bool json = false;
   std::string maps_dir;
   int threads = 0;
@@ -157,6 +159,7 @@ int main(int argc, char** argv) {
                  "Write the episodes as SUMO .rou.xml to this file (with several episodes: FILE_ep<k>.xml)");
   app.add_option("--fcd-out", o.fcd_out,
                  "Write trajectories as SUMO FCD XML to this file (with several episodes: FILE_ep<k>.xml)");
+  add_replay_options(app, o.replay, "each episode (with several episodes: FILE_ep<k>.html)", false);
   app.add_option("--cf", o.car_follow, "Car-following model of every vehicle: krauss (SUMO's default) or idm")
       ->check(CLI::IsMember({"idm", "krauss"}))
       ->capture_default_str();
@@ -175,9 +178,10 @@ int main(int argc, char** argv) {
 
   return run_cli(app, argc, argv, [&]() {
     check_step_length(o.step_length_s);
-    refuse_shared_outputs({{"--fcd-out", o.fcd_out}, {"--export-rou", o.rou_out}});
+    refuse_shared_outputs({{"--fcd-out", o.fcd_out}, {"--export-rou", o.rou_out}, {"--replay", o.replay.path}});
     check_one_file_each("--fcd-out", o.fcd_out, o.episodes, "--episodes");
     check_one_file_each("--export-rou", o.rou_out, o.episodes, "--episodes");
+    check_one_file_each("--replay", o.replay.path, o.episodes, "--episodes");
     const Map map = load_map(o.map, maps_dir(o.maps_dir));
     const RouteTable routes = build_route_table(map.net, map.scenario);
     SimConfig cfg;
@@ -229,8 +233,17 @@ int main(int argc, char** argv) {
 #pragma omp parallel for schedule(dynamic)
     for (int e = 0; e < o.episodes; ++e) {
       try {
+        const std::string replay_path = path_for(o.replay.path, e, o.episodes);
+        std::unique_ptr<AtomicFile> replay_file;
+        if (!replay_path.empty()) replay_file = std::make_unique<AtomicFile>(replay_path);
+        ReplayRecorder recorder(map.net, o.controller == "alinea" ? "ALINEA" : "no control");
+        ReplayHooks replay_hooks(recorder, meters[e].get());
         run_trips(worlds[e], trips[e], o.duration_s, path_for(o.fcd_out, e, o.episodes), episode_rng_seed(o.seed, e),
-                  meters[e].get());
+                  replay_file ? static_cast<StepHooks*>(&replay_hooks) : meters[e].get());
+        if (replay_file)
+          write_replay_file(*replay_file, map.net,
+                            {replay_title(o.map, o.demand_vph, o.split + " episode " + std::to_string(e), o.av_share),
+                             replay_kind_legend(), {&recorder.run()}});
       } catch (const std::exception& ex) {
         errors[e] = ex.what();
       }
