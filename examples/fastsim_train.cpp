@@ -19,6 +19,9 @@
 using namespace fastsim;
 using namespace fastsim::rl;
 
+// The defaults of --controller cvtsc without a teacher (docs/tuning.md, "PPO alone ... virtual signals").
+constexpr double kCvtscAloneGoPrior = 0.7, kCvtscAlonePersist = 0.9;
+
 namespace {
 
 std::atomic<bool> g_stop{false};
@@ -61,7 +64,8 @@ int main(int argc, char** argv) {
   app.add_option("--controller", controller,
                  "avs: the policy drives the activated AVs (SPEC 5); cvtsc: courteous virtual traffic signals "
                  "(SPEC 8's ITSC at the intersections): the policy, centralised (cvc) with full observability, "
-                 "sets a go / stop signal per movement of the junction that only AVs obey (default --av-share 0.8)")
+                 "sets a go / stop signal per movement of the junction that only AVs obey (default --av-share 0.8; "
+                 "without a teacher also --init-full-speed-prob 0.7 --persist 0.9)")
       ->check(CLI::IsMember({"avs", "cvtsc"}))
       ->capture_default_str();
   app.add_option("--seed", c.seed, "Random seed (paper: 8715736, 21320071, 27631279, 38961730, 88104531)")
@@ -231,6 +235,14 @@ int main(int argc, char** argv) {
         variant = "cvc";
         c.env.virtual_signals = true;
         if (app.count("--av-share") == 0) c.env.av_share = 0.8;  // the paper's ITSC penetration
+        // PPO alone on virtual signals: a prior that stops a movement in 8 % of decisions and stops that
+        // last, so that PPO meets the stops worth taking (docs/tuning.md, issue 40: at NC or above it
+        // greedily on both seeds, +9 to +10 points from 1500 veh/h sampled). With a teacher the prior
+        // stays the full-speed one the imitation recipes were measured with.
+        if (c.teacher.total() == 0) {
+          if (app.count("--init-full-speed-prob") == 0) c.init_full_speed_prob = kCvtscAloneGoPrior;
+          if (app.count("--persist") == 0) c.ppo.persist = kCvtscAlonePersist;
+        }
       }
       c.model.variant = variant == "cvc" ? nn::ActorVariant::CVC : nn::ActorVariant::DVC;
       c.env.reward_form = reward_form == "paper" ? RewardForm::Paper : RewardForm::PerVehicle;
