@@ -9,7 +9,7 @@ bin=$1
 train=$2
 . "$(dirname "$0")/sumo_or_skip.sh"
 fail=0
-"$train" --map three_way --iterations 1 --envs 2 --steps 300 --init-full-speed-prob 0.05 --threads 1 \
+"$train" --map three_way --iterations 1 --envs 2 --steps 300 --episode-duration 300 --checkpoint-every 1 --init-full-speed-prob 0.05 --threads 1 \
   --out "$out/run" >/dev/null || { echo "FAIL: training the policy"; exit 1; }
 "$bin" --checkpoint "$out/run/policy.bin" --demand 1500 --episodes 1 --duration 300 --no-plots --out "$out/v"
 rc=$?
@@ -28,7 +28,7 @@ echo "$row"
 # 1500 veh/h, where fastsim and SUMO agree to FCD precision for the first 25 s (measured: every tensor
 # equal to 1e-4; at 26 s one speed-gain change happens a step apart). Both sides build the tensors
 # from their own vehicles: the masks, slots and every feature must agree over those decisions.
-"$train" --map lane_drop --av-share 0.8 --iterations 1 --envs 2 --steps 300 --threads 1 --out "$out/ld" >/dev/null ||
+"$train" --map lane_drop --av-share 0.8 --iterations 1 --envs 2 --steps 300 --episode-duration 300 --checkpoint-every 1 --threads 1 --out "$out/ld" >/dev/null ||
   { echo "FAIL: training the lane drop policy"; exit 1; }
 "$bin" --checkpoint "$out/ld/policy.bin" --demand 1500 --episodes 1 --duration 30 --sigma 0 --trace-tensors 30 \
   --no-plots --out "$out/t" >/dev/null

@@ -15,4 +15,6 @@ done
 if ! "$py" -c "import fastsim._core" 2>/dev/null; then
   echo "SKIP: the fastsim module is not built in $1 (apt-get install pybind11-dev, then build again)"; exit 77
 fi
-cd "$src" && exec "$py" -m pytest -q -rs -p no:cacheprovider tests/python
+# pytest's temporary directories in a fresh one of ours, removed afterwards (hermetic: nothing left in /tmp).
+scratch=$(mktemp -d); trap 'rm -rf "$scratch"' EXIT
+cd "$src" && "$py" -m pytest -q -rs -p no:cacheprovider --basetemp="$scratch/pytest" tests/python
