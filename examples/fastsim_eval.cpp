@@ -74,7 +74,8 @@ int main(int argc, char** argv) {
                  "--controller cvtsc (virtual signals per movement that only AVs obey; --checkpoint); "
                  "signal-yield: the yield rule as virtual signals (a movement stops its AVs while someone waits "
                  "to cross or join it, --yield-max-hold, --yield-waiting; 80 % AVs unless --av-share); stagger: "
-                 "ALINEA's cycle with each lane's green at its own offset (--stagger-offsets, docs/lane_drop_room.md)")
+                 "each lane's green at its own offset in a fixed 7 s cycle, the pair choice and a guard (its defaults, "
+                 "not the ALINEA and --stagger-* ones shown: docs/lane_drop_room.md)")
       ->check(CLI::IsMember({"policy", "nc", "alinea", "av-hold", "av-yield", "cvtsc", "signal-yield", "stagger"}));
   AvRuleSpec rule;
   add_av_rule_options(app, rule);
@@ -197,6 +198,7 @@ int main(int argc, char** argv) {
       control::AlineaMeter check(map, alinea.params, env.sim.step_length_s, alinea.detector_edge, alinea.detector_pos_m);  // errors now
     }
     if (controller == "stagger") {
+      apply_stagger_defaults(app, alinea.params, stagger);
       stagger.rate = alinea.params;
       meter = {&alinea.params, alinea.detector_edge, alinea.detector_pos_m, &stagger};
       control::StaggerMeter check(map, stagger, env.sim.step_length_s, alinea.detector_edge,

@@ -164,8 +164,9 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"idm", "krauss"}))
       ->capture_default_str();
   app.add_option("--controller", o.controller,
-                 "nc (no control), alinea (ALINEA meters the map's meter light) or stagger (ALINEA's cycle, each "
-                 "lane's green at its own offset)")
+                 "nc (no control), alinea (ALINEA meters the map's meter light) or stagger (each lane's green at its "
+                 "own offset in a fixed 7 s cycle, the pair choice and a guard: its defaults, not the ALINEA and "
+                 "--stagger-* ones shown; docs/lane_drop_room.md)")
       ->check(CLI::IsMember({"nc", "alinea", "stagger"}))
       ->capture_default_str();
   add_alinea_options(app, o.alinea);
@@ -178,6 +179,7 @@ int main(int argc, char** argv) {
 
   return run_cli(app, argc, argv, [&]() {
     check_step_length(o.step_length_s);
+    if (o.controller == "stagger") apply_stagger_defaults(app, o.alinea.params, o.stagger);
     refuse_shared_outputs({{"--fcd-out", o.fcd_out}, {"--export-rou", o.rou_out}, {"--replay", o.replay.path}});
     check_one_file_each("--fcd-out", o.fcd_out, o.episodes, "--episodes");
     check_one_file_each("--export-rou", o.rou_out, o.episodes, "--episodes");

@@ -109,6 +109,7 @@ add_test(NAME cli.alinea_bad_detector COMMAND ${EXPECT_ERROR} "detector edge '9'
 add_test(NAME cli.alinea_run COMMAND ${RUN} --map lane_drop --demand 2500 --duration 300 --controller alinea --json)
 set_tests_properties(cli.alinea_run PROPERTIES PASS_REGULAR_EXPRESSION "\"controller\": \"alinea\"")
 # The staggered meter and the breakdown figures of fastsim-eval (issue 46, docs/lane_drop_room.md).
+add_test(NAME cli.stagger_defaults COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/stagger_defaults.sh ${EVAL})
 add_test(NAME cli.stagger_bad_offsets COMMAND ${EXPECT_ERROR} "2 offsets for a light of 4 links" ${EVAL} --map lane_drop --controller stagger --stagger-offsets 0,0.5)
 add_test(NAME cli.stagger_eval COMMAND ${EVAL} --map lane_drop --controller stagger --stagger-pair-choice --stagger-guard-speed 14 --stagger-guard-release 17 --demand 2500 --episodes 1 --episode-duration 300 --json)
 set_tests_properties(cli.stagger_eval PROPERTIES PASS_REGULAR_EXPRESSION "\"breakdown_free_outflow_vph\"")
