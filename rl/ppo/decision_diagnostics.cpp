@@ -19,6 +19,7 @@ struct Moments {
     sum += x;
     sq += x * x;
   }
+  Moments plus(const Moments& o) const { return {n + o.n, sum + o.sum, sq + o.sq}; }
   double mean() const { return n ? sum / n : 0.0; }
   double se() const {
     if (n < 2) return 0.0;
@@ -70,12 +71,9 @@ std::vector<std::string> diagnostic_rows(int iteration, long long env_steps, con
       if (a == kFullSpeedAction) (rule_stop ? t.drive_rule : t.drive).add(d.adv[i]);
     }
   std::vector<std::string> rows;
-  for (const auto& [e, t0] : by_edge) {
-    EdgeTally t = t0;
+  for (const auto& [e, t] : by_edge) {
     // stop / drive over all states; the rule's split separately.
-    Moments stop_all = t.stop, drive_all = t.drive;
-    stop_all.n += t.stop_rule.n, stop_all.sum += t.stop_rule.sum, stop_all.sq += t.stop_rule.sq;
-    drive_all.n += t.drive_rule.n, drive_all.sum += t.drive_rule.sum, drive_all.sq += t.drive_rule.sq;
+    const Moments stop_all = t.stop.plus(t.stop_rule), drive_all = t.drive.plus(t.drive_rule);
     std::string row = std::to_string(iteration) + "," + std::to_string(env_steps) + "," + net.edges[e].id + "," +
                       std::to_string(t.decisions);
     for (int a = 0; a < kActions; ++a) append(row, ",%.4f", static_cast<double>(t.counts[a]) / t.decisions);
