@@ -66,6 +66,7 @@ StaggerController::StaggerController(const StaggerParams& p, std::vector<int> pa
       stagger_(checked_stagger(p, static_cast<int>(partners.size()))),
       partners_(std::move(partners)),
       pair_choice_(p.pair_choice),
+      spare_slots_(p.spare_slots),
       green_s_(p.rate.green_s),
       yellow_s_(p.rate.yellow_s),
       guard_speed_(p.guard_speed_mps),
@@ -73,6 +74,7 @@ StaggerController::StaggerController(const StaggerParams& p, std::vector<int> pa
       guard_cycle_(p.guard_cycle_s) {
   for (int q : partners_)
     if (q < -1 || q >= links()) throw std::invalid_argument("a stagger partner must be a link of the light or -1");
+  if (p.spare_slots && !p.pair_choice) throw std::invalid_argument("the spare slots need the pair choice");
   if (!(std::isfinite(p.queue_zone_m) && p.queue_zone_m > 0.0))
     throw std::invalid_argument("the pair choice's queue zone must be > 0 m");
   if (!(std::isfinite(guard_speed_) && guard_speed_ >= 0.0 && std::isfinite(guard_release_)))

@@ -55,6 +55,11 @@ struct StaggerParams {
   // empty while its partner's did not (Poisson arrivals and the lane choice leave the lanes unequal).
   bool pair_choice = false;
   double queue_zone_m = 60.0;
+  // With the pair choice: a green that neither the link nor its partner has a vehicle for goes to the
+  // link with the most vehicles queued (lowest index on a tie), so that at a demand near the meter's rate
+  // a slot is not lost while another zipper's lanes queue. That zipper then receives two vehicles a
+  // quarter cycle apart instead of half a cycle.
+  bool spare_slots = false;
   // Guard (0: off): while the mean speed of the vehicles past the detectors on the detector edge (the
   // lane drop: the last 180 m before the 2->1 zipper, where its first breakdowns start) is below
   // `guard_speed_mps`, the cycle is `guard_cycle_s` instead of ALINEA's, until that speed is back
@@ -94,7 +99,7 @@ class StaggerController {
   Alinea alinea_;
   Stagger stagger_;
   std::vector<int> partners_;
-  bool pair_choice_;
+  bool pair_choice_, spare_slots_;
   double green_s_, yellow_s_;
   double guard_speed_, guard_release_, guard_cycle_;
   double step_cycle_s_ = 0.0;
@@ -121,7 +126,13 @@ const std::string& StaggerController::before_step(Queued&& queued) {
     const bool green = stagger_.light(l, step_cycle_s_) == MeterLight::Green;
     if (green && !was_green_[l]) {
       const int p = partners_[l];
-      const int to = p >= 0 && queued(p) > queued(l) ? p : l;
+      const int ql = queued(l), qp = p >= 0 ? queued(p) : 0;
+      int to = p >= 0 && qp > ql ? p : l;
+      if (spare_slots_ && ql == 0 && qp == 0) {
+        int most = 0;
+        for (int k = 0; k < n; ++k)
+          if (k != l && k != p && queued(k) > most) most = queued(k), to = k;
+      }
       since_green_s_[to] = 0.0;
     }
     was_green_[l] = green;

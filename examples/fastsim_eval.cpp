@@ -303,6 +303,7 @@ int main(int argc, char** argv) {
       if (controller == "stagger")
         j["stagger"] = {{"offsets", stagger.offsets},
                         {"pair_choice", stagger.pair_choice},
+                        {"spare_slots", stagger.spare_slots},
                         {"queue_zone_m", stagger.queue_zone_m},
                         {"guard_speed_mps", stagger.guard_speed_mps},
                         {"guard_release_mps", stagger.guard_release_mps},

@@ -27,6 +27,9 @@ inline void add_stagger_options(CLI::App& app, control::StaggerParams& p) {
   app.add_flag("--stagger-pair-choice,!--no-stagger-pair-choice", pair_choice,
                "--controller stagger: a due green goes to the zipper partner lane when it has more vehicles queued "
                "(the default)");
+  app.add_flag("--stagger-spare-slots,!--no-stagger-spare-slots", p.spare_slots,
+               "--controller stagger with the pair choice: a green neither the lane nor its partner has a vehicle for "
+               "goes to the lane with the most vehicles queued (the default)");
   app.add_option("--stagger-queue-zone", queue_zone_m, "The queue counted for --stagger-pair-choice: the last metres before the stop line")
       ->check(number_within(1, 1e4))
       ->capture_default_str();
@@ -37,15 +40,18 @@ inline void add_stagger_options(CLI::App& app, control::StaggerParams& p) {
 }
 
 // --controller stagger's own defaults, its measured recipe (docs/lane_drop_room.md: no breakdown in the lane
-// drop's evaluation episodes, +7.3 / +11.9 / +11.0 points over no control from 2000 veh/h): a fixed 7 s
+// drop's evaluation episodes, +9.7 / +12.3 / +10.5 points over no control from 2000 veh/h): a fixed 7 s
 // cycle (ALINEA's rate law with gain 0 at 2057 veh/h, the shortest cycle 5 s so that 7 s is allowed), the
-// pair choice and the guard (below 14 m/s a 10 s cycle until 17 m/s). Every option the user gives wins.
+// pair choice with spare slots (with the pair choice) and the guard (below 14 m/s a 10 s cycle until
+// 17 m/s). Every option the user gives wins.
 inline void apply_stagger_defaults(const CLI::App& app, control::AlineaParams& rate, control::StaggerParams& p) {
   constexpr double kRecipeRate_vph = 2057.14;  // 4 vehicles per 7 s cycle, as measured in docs/lane_drop_room.md
   if (app.count("--alinea-gain") == 0) rate.gain_vph = 0.0;
   if (app.count("--alinea-initial-rate") == 0) rate.initial_rate_vph = kRecipeRate_vph;
   if (app.count("--alinea-min-cycle") == 0) rate.min_cycle_s = 5.0;
   if (app.count("--stagger-pair-choice") == 0 && app.count("--no-stagger-pair-choice") == 0) p.pair_choice = true;
+  if (app.count("--stagger-spare-slots") == 0 && app.count("--no-stagger-spare-slots") == 0)
+    p.spare_slots = p.pair_choice;
   if (app.count("--stagger-guard-speed") == 0) p.guard_speed_mps = 14.0;
   if (app.count("--stagger-guard-release") == 0) p.guard_release_mps = 17.0;
   if (app.count("--stagger-guard-cycle") == 0) p.guard_cycle_s = 10.0;

@@ -90,6 +90,7 @@ void write_case_spec(const std::string& path, const CaseSpec& c) {
                     {"stagger",
                      {{"offsets", c.stagger.offsets},
                       {"pair_choice", c.stagger.pair_choice},
+                      {"spare_slots", c.stagger.spare_slots},
                       {"queue_zone_m", c.stagger.queue_zone_m},
                       {"guard_speed_mps", c.stagger.guard_speed_mps},
                       {"guard_release_mps", c.stagger.guard_release_mps},
@@ -136,6 +137,7 @@ CaseSpec read_case_spec(const std::string& path) {
     const json& st = j.at("stagger");
     c.stagger.offsets = st.at("offsets").get<std::vector<double>>();
     c.stagger.pair_choice = st.at("pair_choice");
+    c.stagger.spare_slots = st.at("spare_slots");
     c.stagger.queue_zone_m = st.at("queue_zone_m");
     c.stagger.guard_speed_mps = st.at("guard_speed_mps");
     c.stagger.guard_release_mps = st.at("guard_release_mps");

@@ -19,7 +19,7 @@ base="$out/d/cases/lane_drop_stagger_2500_ep0"
 import json, sys
 c = json.load(open(sys.argv[1] + ".case.json"))
 s, a = c["stagger"], c["alinea"]
-want = {"pair_choice": True, "guard_speed_mps": 14.0, "guard_release_mps": 17.0, "guard_cycle_s": 10.0, "queue_zone_m": 60.0}
+want = {"pair_choice": True, "spare_slots": True, "guard_speed_mps": 14.0, "guard_release_mps": 17.0, "guard_cycle_s": 10.0, "queue_zone_m": 60.0}
 assert all(s[k] == v for k, v in want.items()), s
 assert a["gain_vph"] == 0 and a["initial_rate_vph"] == 2057.14 and a["min_cycle_s"] == 5, a
 PY

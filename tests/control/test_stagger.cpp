@@ -177,6 +177,29 @@ TEST_CASE("stagger controller: a due green goes to the partner with the longer q
   CHECK_FALSE(c.guarding());
 }
 
+TEST_CASE("stagger controller: spare slots give a green both lanes of a pair leave empty to the longest queue",
+          "[unit][stagger]") {
+  StaggerParams p = controller_params();
+  p.spare_slots = true;
+  StaggerController c(p, kLaneDropPartners);
+  // t = 0: link 0's green, links 0 and 1 empty, link 3 holds the most: link 3 gets it. t = 2: link 2's
+  // green, its pair holds vehicles: the pair choice alone (partner 3 holds more). t = 4: link 1's green,
+  // every link empty: link 1 keeps it. t = 6: link 3's green, its pair empty, links 0 and 1 tie: link 0.
+  const std::vector<std::vector<int>> queues = {{0, 0, 1, 4}, {}, {0, 0, 1, 2}, {}, {0, 0, 0, 0}, {}, {2, 2, 0, 0}, {}};
+  const std::vector<std::string> expect = {"rrrG", "rrry", "rrrG", "rrry", "rGry", "ryrr", "Gyrr", "yrrr"};
+  std::vector<std::string> states;
+  for (size_t k = 0; k < expect.size(); ++k) {
+    states.push_back(c.before_step([&](int link) {
+      REQUIRE(!queues[k].empty());
+      return queues[k][link];
+    }));
+    c.after_step(0.0, 0.0, 0, 1.0);
+  }
+  CHECK(states == expect);
+  p.pair_choice = false;
+  CHECK_THROWS_AS(StaggerController(p, kLaneDropPartners), std::invalid_argument);
+}
+
 TEST_CASE("stagger controller: the guard's cycle from the first slow step until the speed is back above release",
           "[unit][stagger]") {
   StaggerController c(controller_params(), kLaneDropPartners);
