@@ -44,6 +44,20 @@ std::vector<double> default_stagger_offsets(int links) {
   return o;
 }
 
+StaggerParams stagger_recipe() {
+  constexpr double kRecipeRate_vph = 2057.14;  // 4 vehicles per 7 s cycle
+  StaggerParams p;
+  p.rate.gain_vph = 0.0;
+  p.rate.initial_rate_vph = kRecipeRate_vph;
+  p.rate.min_cycle_s = 5.0;
+  p.pair_choice = true;
+  p.spare_slots = true;
+  p.guard_speed_mps = 14.0;
+  p.guard_release_mps = 17.0;
+  p.guard_cycle_s = 10.0;
+  return p;
+}
+
 namespace {
 
 Alinea checked_rate(const StaggerParams& p) {

@@ -69,6 +69,11 @@ struct StaggerParams {
   double guard_cycle_s = 10.0;
 };
 
+// --controller stagger's measured recipe (docs/lane_drop_room.md): a fixed 7 s cycle (ALINEA's rate law with
+// gain 0 at 2057 veh/h, the shortest cycle 5 s so that 7 s is allowed), the pair choice with spare slots,
+// and the guard (below 14 m/s a 10 s cycle until 17 m/s).
+StaggerParams stagger_recipe();
+
 class StaggerController {
  public:
   // partners: per link of the light, its zipper partner link (-1: none); the offsets (p.offsets, or the

@@ -27,6 +27,10 @@ inline void add_av_rule_options(CLI::App& app, rl::AvRuleSpec& rule) {
                "only if it sees 30 m of it), as a policy must, instead of the whole edge");
   app.add_flag("--hold-follow", hold.follow,
                "av-hold with --hold-seen: an AV that sees an activated AV holding ahead on the hold edge holds too");
+  app.add_option("--av-stagger-rate", rule.stagger.rate_vph,
+                 "av-stagger: the virtual meter's rate in released AVs (each leads the humans behind it), veh/h")
+      ->check(number_within(1, 1e4))
+      ->capture_default_str();
   app.add_option("--yield-within", yield.within_m, "av-yield: only AVs at most this far from their stop line yield, m")
       ->check(number_within(0.1, 1e4))
       ->capture_default_str();

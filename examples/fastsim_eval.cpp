@@ -31,6 +31,13 @@ using namespace fastsim::rl;
 
 namespace {
 
+// --controller's choices: the policies, the signals and every hand-written AV rule.
+std::vector<std::string> controller_names() {
+  std::vector<std::string> n = {"policy", "nc", "alinea", "cvtsc", "stagger"};
+  for (const std::string& r : av_rule_names()) n.push_back(r);
+  return n;
+}
+
 // One FCD file per rate: the path as given for one rate, FILE-<rate>.xml for several.
 std::string fcd_path_for(const std::string& path, double rate, size_t rates) {
   if (path.empty() || rates == 1) return path;
@@ -74,14 +81,15 @@ int main(int argc, char** argv) {
                  "a hand-written AV rule, no learning: av-hold (the activated AVs on --hold-edge stop while "
                  "--hold-density-edge is dense) or av-yield (activated AVs on a priority approach stop for the "
                  "vehicles they see waiting to cross or join their stream) or av-merge (activated AVs request the lane to "
-                 "their left wherever their route continues there: the conservative study's rule); cvtsc: a policy of fastsim-train "
+                 "their left wherever their route continues there: the conservative study's rule) or av-stagger (--controller stagger's "
+                 "schedule as a virtual signal for the activated AVs after the meter light: each stops until its lane's green); "
+                 "cvtsc: a policy of fastsim-train "
                  "--controller cvtsc (virtual signals per movement that only AVs obey; --checkpoint); "
                  "signal-yield: the yield rule as virtual signals (a movement stops its AVs while someone waits "
                  "to cross or join it, --yield-max-hold, --yield-waiting; 80 % AVs unless --av-share); stagger: "
                  "each lane's green at its own offset in a fixed 7 s cycle, the pair choice and a guard (its defaults, "
                  "not the ALINEA and --stagger-* ones shown: docs/lane_drop_room.md)")
-      ->check(CLI::IsMember({"policy", "nc", "alinea", "av-hold", "av-yield", "av-merge", "cvtsc", "signal-yield",
-                             "stagger"}));
+      ->check(CLI::IsMember(controller_names()));
   AvRuleSpec rule;
   add_av_rule_options(app, rule);
   const AvHoldParams& hold = rule.hold;
@@ -137,9 +145,7 @@ int main(int argc, char** argv) {
     if (threads > 0) omp_set_num_threads(threads);
     if (controller.empty()) controller = checkpoint.empty() ? "nc" : "policy";
     if (controller == "policy" && checkpoint.empty()) throw InputError("--controller policy needs --checkpoint FILE");
-    if ((controller == "alinea" || controller == "stagger" || controller == "av-hold" || controller == "av-yield" ||
-         controller == "av-merge" || controller == "signal-yield") &&
-        !checkpoint.empty())
+    if ((controller == "alinea" || controller == "stagger" || is_av_rule(controller)) && !checkpoint.empty())
       throw InputError("--controller " + controller + " runs without a policy; leave out --checkpoint");
     LoadedPolicy loaded;
     if (!checkpoint.empty()) {
@@ -209,8 +215,7 @@ int main(int argc, char** argv) {
       control::StaggerMeter check(map, stagger, env.sim.step_length_s, alinea.detector_edge,
                                   alinea.detector_pos_m);  // errors now
     }
-    const bool rule_drives = controller == "av-hold" || controller == "av-yield" || controller == "av-merge" ||
-                             controller == "signal-yield";
+    const bool rule_drives = is_av_rule(controller);
     if (rule_drives) {
       rule.name = controller;
       make_av_rule(map, rule);  // errors now
@@ -245,6 +250,7 @@ int main(int argc, char** argv) {
                                  hold.density_edge + " is dense)").c_str()
                   : controller == "av-yield" ? "AV yield rule"
                   : controller == "av-merge" ? "AV merge rule"
+                  : controller == "av-stagger" ? "AV staggered meter"
                   : controller == "signal-yield" ? "virtual-signal yield rule"
                                             : checkpoint.c_str(),
                   controller != "policy" ? "" : (sample ? " (sampled actions)" : " (greedy actions)"), map_name.c_str(),

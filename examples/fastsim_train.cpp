@@ -28,6 +28,12 @@ constexpr int kPpoAloneSelectEpisodes = 2;
 
 namespace {
 
+std::vector<std::string> teacher_names() {
+  std::vector<std::string> n = {"none"};
+  for (const std::string& r : av_rule_names()) n.push_back(r);
+  return n;
+}
+
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop = true; }
 
@@ -115,11 +121,11 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   std::string teacher = "none";
   app.add_option("--teacher", teacher,
-                 "none, av-hold, av-yield, av-merge or (with --controller cvtsc) signal-yield: for the first --teacher-iterations the AVs drive by that hand-written "
+                 "none, av-hold, av-yield, av-merge, av-stagger or (with --controller cvtsc) signal-yield: for the first --teacher-iterations the AVs drive by that hand-written "
                  "rule (the --hold-* or --yield-* options) and the actor learns to imitate it, the critic its "
                  "returns; PPO then starts from there. With no teacher iterations the rule only labels the states PPO reaches, "
                  "for diagnostics.csv (the advantage of stopping where the rule would stop)")
-      ->check(CLI::IsMember({"none", "av-hold", "av-yield", "av-merge", "signal-yield"}))
+      ->check(CLI::IsMember(teacher_names()))
       ->capture_default_str();
   app.add_option("--teacher-iterations", c.teacher.iterations,
                  "Iterations of imitating the teacher while it drives, before PPO")

@@ -39,22 +39,20 @@ inline void add_stagger_options(CLI::App& app, control::StaggerParams& p) {
       ->delimiter(',');
 }
 
-// --controller stagger's own defaults, its measured recipe (docs/lane_drop_room.md: no breakdown in the lane
-// drop's evaluation episodes, +9.7 / +12.3 / +10.5 points over no control from 2000 veh/h): a fixed 7 s
-// cycle (ALINEA's rate law with gain 0 at 2057 veh/h, the shortest cycle 5 s so that 7 s is allowed), the
-// pair choice with spare slots (with the pair choice) and the guard (below 14 m/s a 10 s cycle until
-// 17 m/s). Every option the user gives wins.
+// --controller stagger's own defaults, its measured recipe (control::stagger_recipe; docs/lane_drop_room.md:
+// no breakdown in the lane drop's evaluation episodes, +9.7 / +12.3 / +10.5 points over no control from
+// 2000 veh/h). Every option the user gives wins.
 inline void apply_stagger_defaults(const CLI::App& app, control::AlineaParams& rate, control::StaggerParams& p) {
-  constexpr double kRecipeRate_vph = 2057.14;  // 4 vehicles per 7 s cycle, as measured in docs/lane_drop_room.md
-  if (app.count("--alinea-gain") == 0) rate.gain_vph = 0.0;
-  if (app.count("--alinea-initial-rate") == 0) rate.initial_rate_vph = kRecipeRate_vph;
-  if (app.count("--alinea-min-cycle") == 0) rate.min_cycle_s = 5.0;
-  if (app.count("--stagger-pair-choice") == 0 && app.count("--no-stagger-pair-choice") == 0) p.pair_choice = true;
+  const control::StaggerParams r = control::stagger_recipe();
+  if (app.count("--alinea-gain") == 0) rate.gain_vph = r.rate.gain_vph;
+  if (app.count("--alinea-initial-rate") == 0) rate.initial_rate_vph = r.rate.initial_rate_vph;
+  if (app.count("--alinea-min-cycle") == 0) rate.min_cycle_s = r.rate.min_cycle_s;
+  if (app.count("--stagger-pair-choice") == 0 && app.count("--no-stagger-pair-choice") == 0) p.pair_choice = r.pair_choice;
   if (app.count("--stagger-spare-slots") == 0 && app.count("--no-stagger-spare-slots") == 0)
-    p.spare_slots = p.pair_choice;
-  if (app.count("--stagger-guard-speed") == 0) p.guard_speed_mps = 14.0;
-  if (app.count("--stagger-guard-release") == 0) p.guard_release_mps = 17.0;
-  if (app.count("--stagger-guard-cycle") == 0) p.guard_cycle_s = 10.0;
+    p.spare_slots = r.spare_slots && p.pair_choice;
+  if (app.count("--stagger-guard-speed") == 0) p.guard_speed_mps = r.guard_speed_mps;
+  if (app.count("--stagger-guard-release") == 0) p.guard_release_mps = r.guard_release_mps;
+  if (app.count("--stagger-guard-cycle") == 0) p.guard_cycle_s = r.guard_cycle_s;
 }
 
 inline void add_breakdown_options(CLI::App& app, BreakdownParams& p) {

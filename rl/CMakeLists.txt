@@ -5,6 +5,7 @@ add_library(fastsim_rl
   av_hold_rule.cpp
   av_yield_rule.cpp
   av_merge_rule.cpp
+  av_stagger_rule.cpp
   av_rules.cpp
   env.cpp
   movements.cpp
@@ -14,7 +15,7 @@ add_library(fastsim_rl
   rl_scenario.cpp
   vec_env.cpp
 )
-target_link_libraries(fastsim_rl PUBLIC fastsim_sim)
+target_link_libraries(fastsim_rl PUBLIC fastsim_sim fastsim_control)
 
 add_subdirectory(nn)
 

@@ -80,7 +80,7 @@ add_test(NAME cli.run_duration_beyond_int COMMAND ${EXPECT_ERROR} "--duration: m
 add_test(NAME cli.run_episodes_huge COMMAND ${EXPECT_ERROR} "--episodes: must be a finite number in [1, 10000]" ${RUN} --map lane_drop --demand 100 --episodes 1000000000)
 add_test(NAME cli.train_episode_duration COMMAND ${EXPECT_ERROR} "--episode-duration must be" ${TRAIN} --episode-duration 0.5 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 add_test(NAME cli.train_decision_interval COMMAND ${EXPECT_ERROR} "--decision-interval (7.000000 s) must divide" ${TRAIN} --decision-interval 7 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
-add_test(NAME cli.train_teacher_iterations_alone COMMAND ${EXPECT_ERROR} "need --teacher av-hold, av-yield, av-merge or signal-yield" ${TRAIN} --teacher-iterations 3 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
+add_test(NAME cli.train_teacher_iterations_alone COMMAND ${EXPECT_ERROR} "need --teacher av-hold, av-yield, av-merge, av-stagger or signal-yield" ${TRAIN} --teacher-iterations 3 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 add_test(NAME cli.train_teacher_bad_edge COMMAND ${EXPECT_ERROR} "--hold-edge: map lane_drop has no edge 'nowhere'" ${TRAIN} --teacher av-hold --teacher-iterations 2 --hold-edge nowhere --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 add_test(NAME cli.train_clip_nan COMMAND ${EXPECT_ERROR} "--clip must be in (0, 1)" ${TRAIN} --clip nan --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
 add_test(NAME cli.train_grad_norm_negative COMMAND ${EXPECT_ERROR} "--max-grad-norm must be" ${TRAIN} --max-grad-norm -1 --out ${CMAKE_CURRENT_BINARY_DIR}/never_written)
@@ -149,9 +149,13 @@ set_tests_properties(sumo.commanded_change PROPERTIES LABELS sumo SKIP_RETURN_CO
 
 add_test(NAME sumo.stagger COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/stagger_in_sumo.sh $<TARGET_FILE:validate-against-sumo>)
 set_tests_properties(sumo.stagger PROPERTIES LABELS sumo SKIP_RETURN_CODE 77 TIMEOUT 600)
+# The breakdown detector in both simulators, side by side in breakdown.md.
+add_test(NAME sumo.breakdown COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/breakdown_in_sumo.sh $<TARGET_FILE:validate-against-sumo>)
+set_tests_properties(sumo.breakdown PROPERTIES LABELS sumo SKIP_RETURN_CODE 77 TIMEOUT 300)
 if(FASTSIM_SANITIZE)
   # libsumo (not instrumented) keeps process-wide singletons until exit: not leaks of ours.
-  set_tests_properties(sumo.validate_short sumo.policy sumo.stagger PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  set_tests_properties(sumo.validate_short sumo.policy sumo.stagger sumo.breakdown PROPERTIES ENVIRONMENT
+                       "ASAN_OPTIONS=detect_leaks=0")
 endif()
 
 # Tests are hermetic: their files live in a fresh directory of their own that they remove.

@@ -3,7 +3,7 @@
 find_package(SUMO CONFIG QUIET PATHS /usr/share/sumo/cmake)
 
 add_library(fastsim_validation case.cpp capacity.cpp fastsim_side.cpp figures.cpp policy_case.cpp report.cpp
-            child_processes.cpp gain_table.cpp sampling.cpp)
+            child_processes.cpp gain_table.cpp breakdown_table.cpp sampling.cpp)
 target_link_libraries(fastsim_validation PUBLIC fastsim_sim fastsim_control fastsim_ppo)
 
 add_executable(validate-against-sumo validate_against_sumo.cpp validate_options.cpp)

@@ -95,6 +95,10 @@ void write_case_spec(const std::string& path, const CaseSpec& c) {
                       {"guard_speed_mps", c.stagger.guard_speed_mps},
                       {"guard_release_mps", c.stagger.guard_release_mps},
                       {"guard_cycle_s", c.stagger.guard_cycle_s}}},
+                    {"breakdown",
+                     {{"zone_m", c.breakdown.zone_m},
+                      {"speed_mps", c.breakdown.speed_mps},
+                      {"min_duration_s", c.breakdown.min_duration_s}}},
                     {"rou_file", c.rou_file},
                     {"result_file", c.result_file}});
 }
@@ -143,6 +147,10 @@ CaseSpec read_case_spec(const std::string& path) {
     c.stagger.guard_release_mps = st.at("guard_release_mps");
     c.stagger.guard_cycle_s = st.at("guard_cycle_s");
     c.stagger.rate = c.alinea;
+    const json& bd = j.at("breakdown");
+    c.breakdown.zone_m = bd.at("zone_m");
+    c.breakdown.speed_mps = bd.at("speed_mps");
+    c.breakdown.min_duration_s = bd.at("min_duration_s");
     c.rou_file = j.at("rou_file");
     c.result_file = j.at("result_file");
   } catch (const json::exception& e) {
@@ -165,7 +173,11 @@ void write_case_result(const std::string& path, const CaseResult& r) {
                     {"speed_sum_mps", r.stats.speed_sum_mps},
                     {"step_wall_s", r.step_wall_s},
                     {"action_counts", r.action_counts},
-                    {"bottlenecks", bns}});
+                    {"bottlenecks", bns},
+                    {"breakdown",
+                     {{"broke_down", r.breakdown.broke_down()},
+                      {"onset_s", r.breakdown.onset_s},
+                      {"bottleneck", r.breakdown.bottleneck}}}});
 }
 
 CaseResult read_case_result(const std::string& path) {
@@ -185,6 +197,11 @@ CaseResult read_case_result(const std::string& path) {
       r.bottlenecks.push_back({b.at("crossing_time_s").get<std::vector<double>>(),
                                b.at("crossing_speed_mps").get<std::vector<double>>(),
                                b.at("queued").get<std::vector<uint8_t>>()});
+    const json& bd = j.at("breakdown");
+    r.breakdown.bottleneck = bd.at("bottleneck");
+    r.breakdown.onset_s = bd.at("onset_s");
+    if (bd.at("broke_down").get<bool>() != r.breakdown.broke_down())
+      throw InputError(path + ": breakdown: broke_down disagrees with its bottleneck");
   } catch (const json::exception& e) {
     throw InputError(path + ": bad validation result: " + e.what());
   }

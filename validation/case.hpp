@@ -1,6 +1,7 @@
 // One validation case (a map, an input rate, one evaluation episode, one simulator) and what a run of it
-// leaves: the trip records, the step counters, the bottleneck observations and the stepping time. Both
-// simulators fill the same CaseResult, so that every figure is computed by the same code from it.
+// leaves: the trip records, the step counters, the bottleneck observations, the first breakdown and the
+// stepping time. Both simulators fill the same CaseResult, so that every figure is computed by the same
+// code from it.
 #pragma once
 #include <array>
 #include <string>
@@ -8,6 +9,7 @@
 
 #include "control/alinea.hpp"
 #include "control/stagger.hpp"
+#include "sim/metrics/breakdown.hpp"
 #include "sim/step/world.hpp"
 
 namespace fastsim::validation {
@@ -45,6 +47,7 @@ struct CaseSpec {
   std::string alinea_detector_edge;  // empty: the map's
   double alinea_detector_pos_m = -1.0;
   control::StaggerParams stagger;  // "stagger": its cycle's rate law is `alinea` (stagger.rate is ignored)
+  BreakdownParams breakdown;       // the breakdown rule both sides apply to their own vehicles
   std::string rou_file;  // the episode as SUMO routes (written by the parent)
   std::string result_file;
 };
@@ -56,11 +59,19 @@ struct BottleneckTrace {
   std::vector<uint8_t> queued;  // per step: a queue stood on the queue edges at the end of the step
 };
 
+// The first breakdown of a case (sim/metrics/breakdown.hpp's rule, fed after every step).
+struct CaseBreakdown {
+  int bottleneck = -1;    // which broke down first (Scenario::bottlenecks' index), -1: none
+  double onset_s = -1.0;  // when, -1: none
+  bool broke_down() const { return bottleneck >= 0; }
+};
+
 struct CaseResult {
   std::vector<double> inserted_s;  // per trip, -1 = never
   std::vector<double> exit_s;      // per trip, -1 = never
   StepStats stats;                 // collisions, teleports, vehicle-steps, speed sum
   std::vector<BottleneckTrace> bottlenecks;
+  CaseBreakdown breakdown;
   double step_wall_s = 0.0;  // wall time spent stepping the simulator only
   std::array<long long, 6> action_counts{};  // policy: the activated AVs' decisions per action (rl's order)
   std::string simulator;     // "fastsim" | "sumo"

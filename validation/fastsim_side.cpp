@@ -1,5 +1,5 @@
 // The fastsim side of a case: the same trips as the exported .rou.xml, stepped with the timer around
-// the step only, observed after every step like the SUMO side.
+// the step only, observed after every step like the SUMO side (bottlenecks and breakdown detector).
 #include <chrono>
 #include <memory>
 
@@ -10,6 +10,7 @@
 #include "rl/vec_env.hpp"
 #include "sim/traffic/episode.hpp"
 #include "sim/io/fcd_writer.hpp"
+#include "sim/metrics/breakdown.hpp"
 #include "sim/step/step.hpp"
 #include "sim/models/vehicle_type.hpp"
 #include "validation/policy_case.hpp"
@@ -38,13 +39,14 @@ std::string shown_state(const World& w, int tl) {
   return s;
 }
 
-void fill_result(CaseResult& r, const World& w, BottleneckObserver& bn, double wall_s) {
+void fill_result(CaseResult& r, const World& w, BottleneckObserver& bn, const BreakdownDetector& brk, double wall_s) {
   r.simulator = "fastsim";
   r.version = "fastsim 0.1.0";
   r.inserted_s = w.trips.inserted_s;
   r.exit_s = w.trips.exit_s;
   r.stats = w.stats;
   r.bottlenecks = bn.take();
+  r.breakdown = {brk.first_bottleneck(), brk.first_onset_s()};
   r.step_wall_s = wall_s;
 }
 
@@ -59,6 +61,7 @@ CaseResult run_policy_case(const CaseSpec& c, const rl::RlMap& map, const RouteT
   std::vector<int32_t> actions(env.N(), -1);
   nn::SampleCache<float> cache;
   BottleneckObserver bn(map.scenario.bottlenecks, static_cast<int>(trips.size()));
+  BreakdownDetector brk(map.net, map.scenario, c.breakdown);
   TensorTrace trace(c.trace_decisions);
   CaseResult r;
   double wall = 0.0;
@@ -72,8 +75,9 @@ CaseResult run_policy_case(const CaseSpec& c, const rl::RlMap& map, const RouteT
     done = env.step(actions.data()).truncated;
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     observe(bn, map, env.world());
+    brk.observe(env.world(), c.step_length_s);  // the policy decides every step (policy_env_config)
   }
-  fill_result(r, env.world(), bn, wall);  // wall: the env's steps (simulation and actions), not the network
+  fill_result(r, env.world(), bn, brk, wall);  // wall: the env's steps (simulation and actions), not the network
   trace.write(tensor_trace_path(c, "fastsim"));
   return r;
 }
@@ -90,6 +94,7 @@ CaseResult run_fastsim_case(const CaseSpec& c, const rl::RlMap& map, const Route
   World w(map.net, map.scenario, routes, cfg);
   w.reset(trips, episode_rng_seed(c.seed, c.episode));  // as fastsim-run: the same Krauss dawdling
   BottleneckObserver obs(map.scenario.bottlenecks, static_cast<int>(trips.size()));
+  BreakdownDetector brk(map.net, map.scenario, c.breakdown);
   std::unique_ptr<control::AlineaMeter> alinea;
   std::unique_ptr<control::StaggerMeter> stagger;
   StepHooks* meter = nullptr;
@@ -115,9 +120,10 @@ CaseResult run_fastsim_case(const CaseSpec& c, const rl::RlMap& map, const Route
     wall += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (fcd) fcd->write_step(w, t_step);  // outside the timed part: the speed ratio stays the simulator's
     observe(obs, map, w);
+    brk.observe(w, c.step_length_s);
   }
   CaseResult r;
-  fill_result(r, w, obs, wall);
+  fill_result(r, w, obs, brk, wall);
   if (alinea) write_alinea_trace(c, "fastsim", alinea->alinea());
   if (stagger) {
     write_alinea_trace(c, "fastsim", stagger->alinea());

@@ -18,6 +18,7 @@
 #include "rl/observation.hpp"
 #include "rl/ppo/policy.hpp"
 #include "rl/vec_env.hpp"
+#include "sim/metrics/breakdown.hpp"
 #include "sim/models/vehicle_type.hpp"
 #include "validation/policy_case.hpp"
 
@@ -357,6 +358,48 @@ class SumoMeter {
   std::vector<StaggerStep> steps_;
 };
 
+// The breakdown detector on SUMO's vehicles: fastsim's zones (the same lanes by id, the same from_m),
+// each zone's mean speed read from libsumo after every step and fed to the same rule.
+class SumoBreakdown {
+ public:
+  SumoBreakdown(const Map& map, const BreakdownParams& p) {
+    for (const std::vector<BreakdownZone>& zone : breakdown_zones(map.net, map.scenario, p)) {
+      std::vector<ZoneLane> lanes;
+      for (const BreakdownZone& z : zone) lanes.push_back({map.net.lanes[z.lane].id, z.from_m});
+      zones_.push_back(lanes);
+      rules_.emplace_back(p);
+    }
+  }
+
+  // After the step of dt that ended at time t.
+  void after_step(double t, double dt) {
+    for (size_t b = 0; b < zones_.size(); ++b) {
+      double sum = 0.0;
+      int n = 0;
+      for (const ZoneLane& z : zones_[b])
+        for (const std::string& id : libsumo::Lane::getLastStepVehicleIDs(z.id))
+          if (libsumo::Vehicle::getLanePosition(id) >= z.from_m) {
+            sum += libsumo::Vehicle::getSpeed(id);
+            ++n;
+          }
+      rules_[b].observe(n > 0 ? sum / n : 0.0, n, t, dt);
+    }
+  }
+
+  CaseBreakdown result() const {
+    const int b = first_breakdown(rules_);
+    return {b, b < 0 ? -1.0 : rules_[b].onset_s()};
+  }
+
+ private:
+  struct ZoneLane {
+    std::string id;
+    double from_m;
+  };
+  std::vector<std::vector<ZoneLane>> zones_;  // per bottleneck
+  std::vector<BreakdownRule> rules_;
+};
+
 }  // namespace
 
 CaseResult run_sumo_case(const CaseSpec& c, const rl::RlMap& map, const std::vector<TripSpec>& trips) {
@@ -388,6 +431,7 @@ CaseResult run_sumo_case(const CaseSpec& c, const rl::RlMap& map, const std::vec
   r.inserted_s.assign(num_trips, -1.0);
   r.exit_s.assign(num_trips, -1.0);
   BottleneckObserver obs(map.scenario.bottlenecks, num_trips);
+  SumoBreakdown brk(map, c.breakdown);
   std::unique_ptr<SumoPolicyDriver> driver;
   if (c.controller == "policy") driver = std::make_unique<SumoPolicyDriver>(c, map, trips);
   const long long steps = static_cast<long long>(c.duration_s / c.step_length_s + 0.5);
@@ -415,11 +459,13 @@ CaseResult run_sumo_case(const CaseSpec& c, const rl::RlMap& map, const std::vec
                   libsumo::Vehicle::getLanePosition(id), v);
     }
     obs.end_step(t);
+    brk.after_step(t, c.step_length_s);
   }
   libsumo::Simulation::close();
   if (driver) driver->finish();
   if (meter) meter->finish();
   r.bottlenecks = obs.take();
+  r.breakdown = brk.result();
   return r;
 }
 

@@ -21,6 +21,7 @@
 #include "sim/net/route_table.hpp"
 #include "sim/net/scenario.hpp"
 #include "sim/traffic/episodes.hpp"
+#include "validation/breakdown_table.hpp"
 #include "validation/capacity.hpp"
 #include "validation/child_processes.hpp"
 #include "validation/gain_table.hpp"
@@ -166,6 +167,7 @@ Plan plan_cases(const Options& o, const Controlled& ctl_of, const std::vector<st
           j.spec.alinea_detector_edge = o.alinea.detector_edge;
           j.spec.alinea_detector_pos_m = o.alinea.detector_pos_m;
           j.spec.stagger = o.stagger;
+          j.spec.breakdown = o.breakdown;
           j.spec.rou_file = j.base + ".rou.xml";
           j.spec.result_file = j.base + ".sumo.json";
           j.trips = case_trips(sc, j.spec);
@@ -231,7 +233,8 @@ int report_capacity(const Options& o, const Plan& plan, const fs::path& out, con
   return 0;
 }
 
-// The agreement report (report.md, CSVs, plots), the controller's gain table, and the headline on stdout.
+// The agreement report (report.md, CSVs, plots), the controller's gain table, the breakdown table, and the
+// headline on stdout.
 // Returns 3 when a figure fails.
 int report_agreement(const Options& o, Plan& plan, const fs::path& out, const std::string& command, int jobs) {
   const std::vector<rl::RlMap>& maps = plan.maps;
@@ -242,12 +245,15 @@ int report_agreement(const Options& o, Plan& plan, const fs::path& out, const st
   const std::vector<std::string>& condition_controller = plan.condition_controller;
   // Figures per condition, speed per map.
   std::vector<ConditionReport> reports;
+  std::vector<BreakdownCondition> breakdowns;
   std::string sumo_ver;
   size_t k = 0;
   for (size_t c = 0; c < conditions.size(); ++c) {
     Condition& cond = conditions[c];
     const rl::RlMap& map = maps[condition_map[c]];
     ConditionReport rep{cond.map, cond.demand_vph, {}, {}, {}};
+    BreakdownCondition brk{map.scenario.name, condition_controller[c], cond.demand_vph, {}, {}, {}};
+    for (const Bottleneck& b : map.scenario.bottlenecks) brk.bottlenecks.push_back(b.name);
     for (int e = 0; e < o.episodes; ++e, ++k) {
       cond.trips.push_back(work[k].trips);
       cond.fastsim.push_back(work[k].fastsim);
@@ -256,6 +262,8 @@ int report_agreement(const Options& o, Plan& plan, const fs::path& out, const st
         rep.fastsim_actions[a] += work[k].fastsim.action_counts[a];
         rep.sumo_actions[a] += work[k].sumo.action_counts[a];
       }
+      brk.fastsim.push_back(work[k].fastsim.breakdown);
+      brk.sumo.push_back(work[k].sumo.breakdown);
       sumo_ver = work[k].sumo.version;
       for (const DetectorBin& b : detector_bins(map.scenario, work[k].fastsim, o.step_length_s, o.duration_s))
         rep.fastsim_bins.push_back(b);
@@ -264,6 +272,7 @@ int report_agreement(const Options& o, Plan& plan, const fs::path& out, const st
     }
     rep.figures = condition_figures(map, tables[condition_map[c]], cond);
     reports.push_back(std::move(rep));
+    breakdowns.push_back(std::move(brk));
   }
   std::vector<SpeedRow> speed;
   for (size_t m = 0; m < maps.size(); ++m) {
@@ -300,6 +309,7 @@ int report_agreement(const Options& o, Plan& plan, const fs::path& out, const st
     std::printf("  speed %-10s fastsim %.3g vs SUMO %.3g vehicle-steps/s: %.1fx\n", s.map.c_str(), s.fastsim_vps,
                 s.sumo_vps, s.sumo_vps > 0 ? s.fastsim_vps / s.sumo_vps : 0.0);
   if (o.controller != "nc") write_gain_table(out.string(), command, reports, condition_controller, o.controller);
+  write_breakdown_table(out.string(), command, o.breakdown, breakdowns);
   const Tally t = tally(reports);
   std::printf("  %d PASS, %d FAIL, %d n/a; report: %s/report.md%s\n", t.pass, t.fail, t.not_applicable, out.c_str(),
               meta.plots.empty() ? "" : (" (plots " + meta.plots + ")").c_str());
@@ -312,8 +322,9 @@ int main(int argc, char** argv) {
   CLI::App app{
       "Run the same maps and evaluation episodes in fastsim and in SUMO (libsumo, one child process per SUMO\n"
       "case) and write a side-by-side agreement report to DIR: report.md (PASS/FAIL per figure with its\n"
-      "tolerance), figures.csv, detector.csv, speed.csv and plots. Exit status 0 when every figure passes, 3\n"
-      "when the report holds a FAIL, 1 on an error.",
+      "tolerance), figures.csv, detector.csv, speed.csv, plots, and breakdown.md / breakdown.csv (each\n"
+      "condition's breakdowns by the same detector in both). Exit status 0 when every figure passes, 3 when\n"
+      "the report holds a FAIL, 1 on an error.",
       "validate-against-sumo"};
   Options o;
   add_options(app, o);

@@ -67,6 +67,7 @@ void add_options(CLI::App& app, Options& o) {
                "both simulators: the conservative-AV study's no-control cases");
   add_alinea_options(app, o.alinea);
   add_stagger_options(app, o.stagger);
+  add_breakdown_options(app, o.breakdown);
   app.add_option("--trace-tensors", o.trace_decisions,
                  "With --checkpoint: each side writes the state tensors of its first K decisions per case\n"
                  "(cases/*.fastsim.tensors.json and *.sumo.tensors.json), to compare what the policy saw in each")

@@ -29,6 +29,7 @@ struct Options {
   std::string controller = "nc";
   AlineaOptions alinea;
   control::StaggerParams stagger;  // controller "stagger"; its rate: alinea's (apply_stagger_defaults)
+  BreakdownParams breakdown;       // the breakdown detector of both sides (breakdown.md)
   std::string checkpoint;  // controller "policy"
   double av_share = 0.0;   // without a policy: AVs that drive by the driver model (SPEC 5's study)
   bool conservative_avs = false;

@@ -42,6 +42,9 @@ def parse_args(argv=None):
     p.add_argument("--ent-coef", type=float, default=0.001)
     p.add_argument("--vf-coef", type=float, default=0.5)
     p.add_argument("--max-grad-norm", type=float, default=0.5)
+    p.add_argument("--chunks", type=int, default=8,
+                   help="split each minibatch into this many chunks of similar vehicle counts, gradients accumulated "
+                        "(the same loss; the attention pads each chunk to its own largest count, not the minibatch's)")
     p.add_argument("--threads", type=int, default=0, help="OpenMP threads of the environments (0: all)")
     p.add_argument("--init-full-speed-prob", type=float, default=0.95,
                    help="first policy's probability of full speed (fastsim-train's prior: it drives like no control)")
@@ -165,21 +168,30 @@ def main(argv=None):
         if with_av.any():
             a = b_adv[with_av]
             b_adv[with_av] = (a - a.mean()) / (a.std(unbiased=False) + 1e-8)
+        # Vehicles per sample: chunks of similar counts keep the padded T x T attention small.
+        b_counts = (b_obs["state_mask"] > 0).sum(1)
         b_inds = np.arange(args.batch_size)
         for epoch in range(args.update_epochs):
             np.random.default_rng(args.seed + iteration * 100 + epoch).shuffle(b_inds)
             for begin in range(0, args.batch_size, args.minibatch_size):
                 mb = b_inds[begin:begin + args.minibatch_size]
-                mb_obs = {k: v[mb] for k, v in b_obs.items()}
-                adv = b_adv[mb]
-                avs = max(int((mb_obs["av_mask"] > 0).sum()), 1)
-                # Each AV decision weighs the same in the policy term, each sample in the value term.
-                loss, terms = fastsim_torch.ppo_loss(
-                    agent, mb_obs, b_actions[mb], b_logp_av[mb], b_logp_av[mb].sum(1), adv, b_returns[mb],
-                    clip=args.clip_coef, value_coef=args.vf_coef, entropy_coef=args.ent_coef, ratio="per_av",
-                    policy_scale=1.0 / avs, value_scale=1.0 / len(mb))
+                mb = mb[np.argsort(b_counts[mb], kind="stable")]
+                avs = max(int((b_obs["av_mask"][mb] > 0).sum()), 1)
                 optimizer.zero_grad()
-                loss.backward()
+                loss, entropy, value = 0.0, [], []
+                for chunk in np.array_split(mb, min(args.chunks, len(mb))):
+                    c_obs = {k: v[chunk] for k, v in b_obs.items()}
+                    # Each AV decision of the minibatch weighs the same in the policy term, each sample in the
+                    # value term: the scales are the minibatch's, so the chunks' gradients sum to its gradient.
+                    c_loss, terms = fastsim_torch.ppo_loss(
+                        agent, c_obs, b_actions[chunk], b_logp_av[chunk], b_logp_av[chunk].sum(1), b_adv[chunk],
+                        b_returns[chunk], clip=args.clip_coef, value_coef=args.vf_coef, entropy_coef=args.ent_coef,
+                        ratio="per_av", policy_scale=1.0 / avs, value_scale=1.0 / len(mb))
+                    c_loss.backward()
+                    loss += c_loss.item()
+                    entropy.append(terms["entropy"].detach())
+                    value.append(terms["value"].detach())
+                entropy, value = torch.cat(entropy), torch.cat(value)
                 torch.nn.utils.clip_grad_norm_(agent.parameters(), args.max_grad_norm)
                 optimizer.step()
         y_pred, y_true = values.reshape(-1).numpy(), b_returns.numpy()
@@ -188,14 +200,14 @@ def main(argv=None):
         ep = envs.last_episodes()
         done_tp = [t for t, v in zip(ep["throughput_pct"], ep["valid"]) if v]
         print(f"iteration {iteration}/{args.num_iterations} steps {global_step} SPS {int(global_step / (time.time() - start))} "
-              f"loss {loss.item():.4f} value_loss {terms['value'].sub(torch.as_tensor(b_returns[mb])).pow(2).mean().item():.4f} "
-              f"entropy {terms['entropy'].mean().item():.3f} explained_var {explained_var:.3f} mean_reward {rewards.mean().item():.3f} "
+              f"loss {loss:.4f} value_loss {value.sub(torch.as_tensor(b_returns[mb])).pow(2).mean().item():.4f} "
+              f"entropy {entropy.mean().item():.3f} explained_var {explained_var:.3f} mean_reward {rewards.mean().item():.3f} "
               f"throughput {np.mean(done_tp) if done_tp else float('nan'):.1f}", flush=True)
         if curve:
             curve.row(iteration=iteration, env_steps=global_step, wall_s=time.time() - start,
                       mean_reward=rewards.mean().item(), episodes_finished=len(done_tp),
                       episode_throughput_pct=np.mean(done_tp) if done_tp else float("nan"),
-                      explained_variance=explained_var, entropy_per_av=terms["entropy"].mean().item(),
+                      explained_variance=explained_var, entropy_per_av=entropy.mean().item(),
                       lr=optimizer.param_groups[0]["lr"])
     if curve:
         curve.close()

@@ -76,7 +76,8 @@ nlohmann::json to_json(const TrainConfig& c) {
                   {"hold_follow", c.teacher.rule.hold.follow},
                   {"yield_within_m", c.teacher.rule.yield.within_m},
                   {"yield_max_hold_s", c.teacher.rule.yield.max_hold_s},
-                  {"yield_waiting_s", c.teacher.rule.yield.waiting_s}};
+                  {"yield_waiting_s", c.teacher.rule.yield.waiting_s},
+                  {"av_stagger_rate_vph", c.teacher.rule.stagger.rate_vph}};
   auto or_null = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
   j["schedules"] = {{"lr_final", or_null(c.lr_final)}, {"entropy_coef_final", or_null(c.entropy_coef_final)}};
   return j;
@@ -186,6 +187,7 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
       c.teacher.rule.yield.within_m = t.value("yield_within_m", c.teacher.rule.yield.within_m);
       c.teacher.rule.yield.max_hold_s = t.value("yield_max_hold_s", c.teacher.rule.yield.max_hold_s);
       c.teacher.rule.yield.waiting_s = t.value("yield_waiting_s", c.teacher.rule.yield.waiting_s);
+      c.teacher.rule.stagger.rate_vph = t.value("av_stagger_rate_vph", c.teacher.rule.stagger.rate_vph);
     }
     // Runs from before the schedules: constant.
     if (j.contains("schedules")) {
@@ -296,15 +298,14 @@ TrainConfig validated(TrainConfig c) {
          ") must be a multiple of the episode length (" + std::to_string(static_cast<long long>(episode_steps)) +
          " decisions), so that checkpoints fall where every episode has just ended");
   const std::string& rule = c.teacher.rule.name;
-  if (rule != "" && rule != "av-hold" && rule != "av-yield" && rule != "av-merge" && rule != "signal-yield")
-    fail("--teacher must be none, av-hold, av-yield, av-merge or signal-yield");
+  if (rule != "" && !is_av_rule(rule)) fail("--teacher must be none, " + av_rule_list());
   if ((rule == "signal-yield") != (c.env.virtual_signals && !rule.empty()))
     fail(rule == "signal-yield" ? "--teacher signal-yield sets virtual signals: it teaches --controller cvtsc"
                                 : "--teacher " + rule + " is a rule for activated AVs; --controller cvtsc learns from signal-yield");
   if (c.teacher.iterations < 0 || c.teacher.relabel_iterations < 0)
     fail("--teacher-iterations and --teacher-relabel-iterations must be >= 0");
   if (rule.empty() && c.teacher.total() > 0)
-    fail("--teacher-iterations and --teacher-relabel-iterations need --teacher av-hold, av-yield, av-merge or signal-yield");
+    fail("--teacher-iterations and --teacher-relabel-iterations need --teacher " + av_rule_list());
   constexpr int kMaxSelectEpisodes = 100;
   if (c.teacher.select_episodes < 0 || c.teacher.select_episodes > kMaxSelectEpisodes)
     fail("--teacher-select-episodes must be in [0, " + std::to_string(kMaxSelectEpisodes) + "]");

@@ -20,15 +20,31 @@ void BreakdownRule::observe(double mean_speed_mps, int vehicles, double step_end
   if (step_end_s - run_start_s_ >= p_.min_duration_s - kEps) onset_s_ = run_start_s_;
 }
 
-BreakdownDetector::BreakdownDetector(const Network& net, const Scenario& sc, const BreakdownParams& p) {
+std::vector<std::vector<BreakdownZone>> breakdown_zones(const Network& net, const Scenario& sc,
+                                                        const BreakdownParams& p) {
   if (sc.bottlenecks.empty()) throw InputError(sc.source_file + ": map '" + sc.name + "' lists no bottlenecks");
+  std::vector<std::vector<BreakdownZone>> zones;
   for (const Bottleneck& b : sc.bottlenecks) {
     if (b.queue_edges.empty())
       throw InputError(sc.source_file + ": bottleneck '" + b.name + "' has no queue edge");
-    std::vector<Zone> zone;
+    std::vector<BreakdownZone> zone;
     for (int lane : net.edges[b.queue_edges.front()].lanes)
       zone.push_back({lane, std::max(0.0, net.lanes[lane].length_m - p.zone_m)});
-    zones_.push_back(zone);
+    zones.push_back(zone);
+  }
+  return zones;
+}
+
+int first_breakdown(const std::vector<BreakdownRule>& rules) {
+  int best = -1;
+  for (size_t b = 0; b < rules.size(); ++b)
+    if (rules[b].broke_down() && (best < 0 || rules[b].onset_s() < rules[best].onset_s())) best = static_cast<int>(b);
+  return best;
+}
+
+BreakdownDetector::BreakdownDetector(const Network& net, const Scenario& sc, const BreakdownParams& p)
+    : zones_(breakdown_zones(net, sc, p)) {
+  for (const Bottleneck& b : sc.bottlenecks) {
     rules_.emplace_back(p);
     names_.push_back(b.name);
   }
@@ -42,7 +58,7 @@ void BreakdownDetector::observe(const World& w, double dt_s) {
   for (size_t b = 0; b < zones_.size(); ++b) {
     double sum = 0.0;
     int n = 0;
-    for (const Zone& z : zones_[b])
+    for (const BreakdownZone& z : zones_[b])
       for (int i : w.lane_vehicles[z.lane])
         if (w.pos_m[i] >= z.from_m) {
           sum += w.speed_mps[i];
@@ -57,11 +73,6 @@ double BreakdownDetector::first_onset_s() const {
   return b < 0 ? -1.0 : rules_[b].onset_s();
 }
 
-int BreakdownDetector::first_bottleneck() const {
-  int best = -1;
-  for (size_t b = 0; b < rules_.size(); ++b)
-    if (rules_[b].broke_down() && (best < 0 || rules_[b].onset_s() < rules_[best].onset_s())) best = static_cast<int>(b);
-  return best;
-}
+int BreakdownDetector::first_bottleneck() const { return first_breakdown(rules_); }
 
 }  // namespace fastsim

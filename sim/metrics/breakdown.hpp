@@ -43,6 +43,23 @@ class BreakdownRule {
   double onset_s_ = -1.0;
 };
 
+// One lane of a bottleneck's approach zone: its vehicles at positions >= from_m are in the zone.
+struct BreakdownZone {
+  int lane;
+  double from_m;
+};
+
+// The approach zones of a map's bottlenecks (Scenario::bottlenecks' order), each a list of lanes: the
+// last `p.zone_m` of every lane of the first queue edge, all of a shorter lane. Lane indices are the
+// network's, so a reader of another simulator (SUMO, by lane id) reads the very zones the detector below
+// reads. Throws InputError when the scenario has no bottleneck or one has no queue edge.
+std::vector<std::vector<BreakdownZone>> breakdown_zones(const Network& net, const Scenario& sc,
+                                                        const BreakdownParams& p);
+
+// Which of a map's bottleneck rules broke down first: the earliest onset, the lower index on a tie;
+// -1: none did.
+int first_breakdown(const std::vector<BreakdownRule>& rules);
+
 // Every bottleneck of a map (Scenario::bottlenecks), read from a world after each step.
 class BreakdownDetector {
  public:
@@ -56,13 +73,10 @@ class BreakdownDetector {
   const BreakdownRule& rule(int b) const { return rules_[b]; }
   double first_onset_s() const;  // the earliest onset of any bottleneck, -1: none broke down
   int first_bottleneck() const;  // which one that was, -1: none
+  const std::vector<std::vector<BreakdownZone>>& zones() const { return zones_; }
 
  private:
-  struct Zone {
-    int lane;
-    double from_m;  // positions >= from_m are in the zone
-  };
-  std::vector<std::vector<Zone>> zones_;  // per bottleneck
+  std::vector<std::vector<BreakdownZone>> zones_;  // per bottleneck
   std::vector<BreakdownRule> rules_;
   std::vector<std::string> names_;
 };

@@ -6,6 +6,8 @@
 
 #include "rl/av_hold_rule.hpp"
 #include "rl/av_merge_rule.hpp"
+#include "rl/av_rules.hpp"
+#include "rl/av_stagger_rule.hpp"
 #include "rl/av_yield_rule.hpp"
 #include "rl/vec_env.hpp"
 #include "sim/step/step.hpp"
@@ -321,6 +323,40 @@ TEST_CASE("the AV hold rule: AVs on the hold edge stop while the density edge is
   CHECK(a[0] == kFullSpeedAction);
   CHECK_THROWS_WITH(AvHoldRule(m.map, {"9", "4", 0.2, 0.1}), Catch::Contains("--hold-edge"));
   CHECK_THROWS_WITH(AvHoldRule(m.map, {"3", "4", 0.1, 0.2}), Catch::Contains("off <= on"));
+}
+
+TEST_CASE("the AV staggered meter: an AV after the light stops until its lane's virtual green, then drives on",
+          "[unit][env]") {
+  const test::LoadedMap& m = test::loaded_map("lane_drop");
+  Env env(m.map, m.routes, quiet_config());
+  World& w = env.world();
+  auto put = [&](const char* lane, double pos) {
+    const int v = w.spawn_vehicle(0, VehicleKind::Av, test::lane_index(w, lane), pos, 0.0);
+    set_speed_cap(w, v, 0.0);  // standing: queued for the pair choice
+    return v;
+  };
+  const int a = put("3_0", 60.0), b = put("3_2", 60.0), c = put("4_0", 50.0);  // c before the guard's detectors
+  std::vector<int32_t> none(env.N(), -1);
+  env.step(none.data());  // activates the AVs
+  const int sa = slot_of(env, a), sb = slot_of(env, b), sc = slot_of(env, c);
+  REQUIRE((sa >= 0 && sb >= 0 && sc >= 0));
+  // 600 veh/h: a 24 s cycle; link 0 (lane 3_0) green at 0 s, link 2 (lane 3_2) a quarter cycle later.
+  AvStaggerRule rule(m.map, AvStaggerParams{600.0});
+  std::vector<int32_t> act(env.N(), -1);
+  for (int t = 0; t <= 7; ++t) {  // one decision (1 s) per call
+    rule.act(env, act.data());
+    INFO("t = " << t << " s, virtual state " << rule.virtual_state());
+    CHECK(act[sa] == kFullSpeedAction);                                 // released at 0 s, for good
+    CHECK(act[sb] == (t < 6 ? kFirstSpeedAction : kFullSpeedAction));  // its green at 6 s
+    CHECK(act[sc] == kFullSpeedAction);                                 // past the zipper: not metered
+  }
+  rule.reset();
+  rule.act(env, act.data());
+  CHECK(act[sb] == kFirstSpeedAction);  // a new episode forgets the releases (b's lane is red at 0 s)
+  CHECK_THROWS_WITH(AvStaggerRule(m.map, AvStaggerParams{0.0}), Catch::Contains("--av-stagger-rate"));
+  CHECK(is_av_rule("av-stagger"));
+  CHECK_FALSE(is_av_rule("stagger"));
+  CHECK(av_rule_list() == "av-hold, av-yield, av-merge, av-stagger or signal-yield");
 }
 
 TEST_CASE("the AV yield rule: an AV on the main road stops for a minor-road vehicle waiting for its stream, "

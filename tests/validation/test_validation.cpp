@@ -1,5 +1,7 @@
 // validation/ without SUMO: the bottleneck observer, detector intervals, tolerance verdicts, the case
-// files' round trip, and the fastsim side against the simulator's own episode runner.
+// files' round trip, the breakdown table, and the fastsim side against the simulator's own episode runner
+// and breakdown detector.
+#include <algorithm>
 #include <catch2/catch.hpp>
 #include <cstdio>
 #include <filesystem>
@@ -7,8 +9,11 @@
 
 #include "sim/traffic/episode.hpp"
 #include "sim/traffic/episodes.hpp"
+#include "sim/common/error.hpp"
 #include "sim/metrics/metrics.hpp"
+#include "sim/step/step.hpp"
 #include "tests/test_helpers.hpp"
+#include "validation/breakdown_table.hpp"
 #include "validation/figures.hpp"
 #include "validation/simulators.hpp"
 
@@ -77,6 +82,7 @@ TEST_CASE("case result files round-trip, a damaged one names the file", "[unit][
   r.stats.speed_sum_mps = 1234.5;
   r.step_wall_s = 0.25;
   r.bottlenecks = {{{39.0}, {25.0}, {0, 1, 1}}};
+  r.breakdown = {1, 856.0};
   const std::string path = test::scratch_path("case_result.json");
   write_case_result(path, r);
   const CaseResult back = read_case_result(path);
@@ -85,6 +91,9 @@ TEST_CASE("case result files round-trip, a damaged one names the file", "[unit][
   CHECK(back.stats.vehicle_steps == 77);
   CHECK(back.bottlenecks[0].queued == r.bottlenecks[0].queued);
   CHECK(back.version == r.version);
+  CHECK(back.breakdown.broke_down());
+  CHECK(back.breakdown.bottleneck == 1);
+  CHECK(back.breakdown.onset_s == 856.0);
   {
     std::FILE* f = std::fopen(path.c_str(), "w");
     std::fputs("{\"simulator\": \"sumo\"", f);
@@ -101,6 +110,9 @@ TEST_CASE("case specs round-trip, and SUMO's seed travels apart from the episode
   c.episode = 4;
   c.seed = 8715736;
   c.sumo_seed = 2;
+  c.breakdown.zone_m = 150.0;
+  c.breakdown.speed_mps = 6.5;
+  c.breakdown.min_duration_s = 45.0;
   const std::string path = test::scratch_path("case_spec.json");
   write_case_spec(path, c);
   const CaseSpec back = read_case_spec(path);
@@ -109,6 +121,9 @@ TEST_CASE("case specs round-trip, and SUMO's seed travels apart from the episode
   CHECK(back.episode == 4);
   CHECK(back.seed == 8715736u);
   CHECK(back.sumo_seed == 2u);
+  CHECK(back.breakdown.zone_m == 150.0);
+  CHECK(back.breakdown.speed_mps == 6.5);
+  CHECK(back.breakdown.min_duration_s == 45.0);
   std::filesystem::remove(path);
 }
 
@@ -203,6 +218,71 @@ TEST_CASE("the fastsim side runs the episode exactly as fastsim-run does", "[sce
   for (double e : r.exit_s) left += e >= 0;
   CHECK(static_cast<long long>(r.bottlenecks[0].crossing_time_s.size()) >= left);
   CHECK(r.bottlenecks[0].queued.size() == 400u);
+}
+
+TEST_CASE("the fastsim side's breakdown is the detector's, fed after every step",
+          "[scenario][validation][breakdown]") {
+  const auto& lm = test::loaded_map("lane_drop");
+  CaseSpec c;
+  c.map = "lane_drop";
+  c.demand_vph = 3000;  // far above the merges' capacity: a breakdown within the episode
+  c.episode = 1;
+  c.duration_s = 400;
+  EpisodeSetConfig set;
+  set.duration_s = c.duration_s;
+  std::vector<TripSpec> trips;
+  generate_episode(lm.map.scenario, set, eval_episode(set, c.demand_vph, c.episode), trips);
+  const CaseResult r = run_fastsim_case(c, lm.map, lm.routes, trips);
+  World w(lm.map.net, lm.map.scenario, lm.routes);
+  w.reset(trips, episode_rng_seed(c.seed, c.episode));
+  BreakdownDetector d(lm.map.net, lm.map.scenario, c.breakdown);
+  while (w.time_s < c.duration_s - 1e-9) {
+    step(w);
+    d.observe(w, c.step_length_s);
+  }
+  REQUIRE(d.first_bottleneck() >= 0);
+  CHECK(r.breakdown.bottleneck == d.first_bottleneck());
+  CHECK(r.breakdown.onset_s == d.first_onset_s());
+}
+
+TEST_CASE("breakdown table: shares, mean onsets and first bottlenecks of both simulators",
+          "[unit][validation][breakdown]") {
+  BreakdownCondition c{"lane_drop", "nc", 2000, {"node 4", "node 5"}, {}, {}};
+  c.fastsim = {{1, 100.0}, {-1, -1.0}, {1, 300.0}, {0, 500.0}};
+  c.sumo = {{1, 120.0}, {1, 180.0}, {-1, -1.0}, {-1, -1.0}};
+  const BreakdownShare f = breakdown_share(c.fastsim, 2);
+  CHECK(f.episodes == 4);
+  CHECK(f.broke_down == 3);
+  CHECK(f.pct == Approx(75.0));
+  CHECK(f.mean_onset_s == Approx(300.0));  // (100 + 300 + 500) / 3
+  CHECK(f.first == std::vector<int>{1, 2});
+  BreakdownCondition calm{"lane_drop", "stagger", 2000, {"node 4", "node 5"}, {{-1, -1.0}}, {{-1, -1.0}}};
+  const BreakdownShare none = breakdown_share(calm.sumo, 2);
+  CHECK(none.pct == 0.0);
+  CHECK(none.mean_onset_s == -1.0);
+  const std::vector<CaseBreakdown> third = {{2, 10.0}};  // a map of two bottlenecks has no third
+  CHECK_THROWS_AS(breakdown_share(third, 2), InvariantError);
+  const std::string dir = test::scratch_path("breakdown_table");
+  std::filesystem::create_directories(dir);
+  write_breakdown_table(dir, "validate-against-sumo --map lane_drop", BreakdownParams{}, {c, calm});
+  auto lines = [](const std::string& path) {
+    std::ifstream in(path);
+    std::vector<std::string> out;
+    for (std::string l; std::getline(in, l);) out.push_back(l);
+    return out;
+  };
+  const std::vector<std::string> md = lines(dir + "/breakdown.md");
+  const auto has = [&](const std::string& row) { return std::find(md.begin(), md.end(), row) != md.end(); };
+  CHECK(has("| map | controller | veh/h | broke down fastsim | onset s fastsim | broke down SUMO | onset s SUMO | "
+            "first (fastsim / SUMO) |"));
+  CHECK(has("| lane_drop | NC | 2000 | 75 % (3/4) | 300 | 50 % (2/4) | 150 | node 4 1 / 0; node 5 2 / 2 |"));
+  CHECK(has("| lane_drop | stagger | 2000 | 0 % (0/1) | -1 | 0 % (0/1) | -1 | - |"));
+  const std::vector<std::string> csv = lines(dir + "/breakdown.csv");
+  REQUIRE(csv.size() == 5u);
+  CHECK(csv[0] == "map,controller,demand_vph,simulator,episodes,broke_down,breakdown_pct,mean_onset_s");
+  CHECK(csv[1] == "lane_drop,nc,2000,fastsim,4,3,75,300");
+  CHECK(csv[2] == "lane_drop,nc,2000,sumo,4,2,50,150");
+  std::filesystem::remove_all(dir);
 }
 
 TEST_CASE("figures: the same results agree with themselves, a throughput gap beyond 5 points fails",

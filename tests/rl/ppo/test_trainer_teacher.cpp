@@ -230,7 +230,7 @@ TEST_CASE("teacher options are checked: a rule without iterations, iterations wi
   c.teacher.iterations = 2;
   CHECK_THROWS_WITH(validated(c), Catch::Contains("need --teacher"));
   c.teacher.rule.name = "av-stop";
-  CHECK_THROWS_WITH(validated(c), Catch::Contains("--teacher must be none, av-hold, av-yield, av-merge or signal-yield"));
+  CHECK_THROWS_WITH(validated(c), Catch::Contains("--teacher must be none, av-hold, av-yield, av-merge, av-stagger or signal-yield"));
   // The virtual-signal rule teaches CVTSC only, the AV rules everything else.
   c.teacher.rule.name = "signal-yield";
   CHECK_THROWS_WITH(validated(c), Catch::Contains("it teaches --controller cvtsc"));
