@@ -17,6 +17,7 @@ struct BreakdownCondition {
   double demand_vph = 0.0;
   std::vector<std::string> bottlenecks;      // the map's names, by index
   std::vector<CaseBreakdown> fastsim, sumo;  // per episode
+  std::vector<double> fastsim_outflow_vph, sumo_outflow_vph;  // per episode: exits per hour after the warm-up
 };
 
 // One simulator's episodes of a condition.
@@ -26,8 +27,16 @@ struct BreakdownShare {
   double pct = 0.0;            // broke_down / episodes
   double mean_onset_s = -1.0;  // over the episodes that broke down, -1: none did
   std::vector<int> first;      // per bottleneck: the episodes in which it broke down first
+  // The mean outflow of the episodes that never broke down (-1: every one did, or no outflows given):
+  // above the merges' capacity, the breakdown-free capacity under the condition's inflow pattern.
+  double free_outflow_vph = -1.0;
 };
-BreakdownShare breakdown_share(const std::vector<CaseBreakdown>& episodes, int bottlenecks);
+// outflow_vph: per episode, as many as `episodes`, or empty.
+BreakdownShare breakdown_share(const std::vector<CaseBreakdown>& episodes, int bottlenecks,
+                               const std::vector<double>& outflow_vph = {});
+
+// Exits per hour in (outflow_warmup_s(duration), duration] of one case, as sim/metrics' outflow.
+double case_outflow_vph(const CaseResult& r, double duration_s);
 
 void write_breakdown_table(const std::string& dir, const std::string& command, const BreakdownParams& p,
                            const std::vector<BreakdownCondition>& conditions);

@@ -252,7 +252,7 @@ int report_agreement(const Options& o, Plan& plan, const fs::path& out, const st
     Condition& cond = conditions[c];
     const rl::RlMap& map = maps[condition_map[c]];
     ConditionReport rep{cond.map, cond.demand_vph, {}, {}, {}};
-    BreakdownCondition brk{map.scenario.name, condition_controller[c], cond.demand_vph, {}, {}, {}};
+    BreakdownCondition brk{map.scenario.name, condition_controller[c], cond.demand_vph, {}, {}, {}, {}, {}};
     for (const Bottleneck& b : map.scenario.bottlenecks) brk.bottlenecks.push_back(b.name);
     for (int e = 0; e < o.episodes; ++e, ++k) {
       cond.trips.push_back(work[k].trips);
@@ -264,6 +264,8 @@ int report_agreement(const Options& o, Plan& plan, const fs::path& out, const st
       }
       brk.fastsim.push_back(work[k].fastsim.breakdown);
       brk.sumo.push_back(work[k].sumo.breakdown);
+      brk.fastsim_outflow_vph.push_back(case_outflow_vph(work[k].fastsim, o.duration_s));
+      brk.sumo_outflow_vph.push_back(case_outflow_vph(work[k].sumo, o.duration_s));
       sumo_ver = work[k].sumo.version;
       for (const DetectorBin& b : detector_bins(map.scenario, work[k].fastsim, o.step_length_s, o.duration_s))
         rep.fastsim_bins.push_back(b);

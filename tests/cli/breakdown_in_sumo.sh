@@ -16,10 +16,10 @@ run() {  # run DIR [OPTIONS...]
 }
 run "$out/d"
 md="$out/d/breakdown.md"
-grep -q "^| map | controller | veh/h | broke down fastsim | onset s fastsim | broke down SUMO | onset s SUMO |" "$md" ||
+grep -q "^| map | controller | veh/h | broke down fastsim | onset s fastsim | free out fastsim | broke down SUMO | onset s SUMO | free out SUMO |" "$md" ||
   { echo "FAIL: breakdown.md has no fastsim and SUMO columns"; fail=1; }
 # At 3000 veh/h a merge breaks down in both simulators (this episode: at 83 s in fastsim, 79 s in SUMO).
-grep "^| lane_drop | NC | 3000 | 100 % (1/1) | [0-9]* | 100 % (1/1) | [0-9]* |" "$md" ||
+grep "^| lane_drop | NC | 3000 | 100 % (1/1) | [0-9]* | -1 | 100 % (1/1) | [0-9]* | -1 |" "$md" ||
   { echo "FAIL: no breakdown in both at 3000 veh/h: $(grep '^| lane_drop' "$md")"; fail=1; }
 /usr/bin/env python3 - "$out/d" <<'PY' || { echo "FAIL: the case files do not carry the breakdown"; fail=1; }
 import csv, json, sys
@@ -34,8 +34,8 @@ case = json.load(open(d + "/cases/lane_drop_3000_ep0.case.json"))
 assert case["breakdown"] == {"zone_m": 200.0, "speed_mps": 8.0, "min_duration_s": 30.0}, case["breakdown"]
 print("breakdown at 3000 veh/h: fastsim %s s, SUMO %s s" % (rows["fastsim"]["mean_onset_s"], rows["sumo"]["mean_onset_s"]))
 PY
-# A run must last longer than the episode: no breakdown in either.
+# A run must last longer than the episode: no breakdown in either, so each side's outflow is breakdown-free.
 run "$out/long" --breakdown-duration 400
-grep -q "^| lane_drop | NC | 3000 | 0 % (0/1) | -1 | 0 % (0/1) | -1 | - |" "$out/long/breakdown.md" ||
+grep -q "^| lane_drop | NC | 3000 | 0 % (0/1) | -1 | [0-9][0-9]* | 0 % (0/1) | -1 | [0-9][0-9]* | - |" "$out/long/breakdown.md" ||
   { echo "FAIL: --breakdown-duration did not reach both sides: $(grep '^| lane_drop' "$out/long/breakdown.md")"; fail=1; }
 exit $fail

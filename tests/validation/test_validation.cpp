@@ -247,16 +247,22 @@ TEST_CASE("the fastsim side's breakdown is the detector's, fed after every step"
 
 TEST_CASE("breakdown table: shares, mean onsets and first bottlenecks of both simulators",
           "[unit][validation][breakdown]") {
-  BreakdownCondition c{"lane_drop", "nc", 2000, {"node 4", "node 5"}, {}, {}};
+  BreakdownCondition c{"lane_drop", "nc", 2000, {"node 4", "node 5"}, {}, {}, {}, {}};
   c.fastsim = {{1, 100.0}, {-1, -1.0}, {1, 300.0}, {0, 500.0}};
   c.sumo = {{1, 120.0}, {1, 180.0}, {-1, -1.0}, {-1, -1.0}};
-  const BreakdownShare f = breakdown_share(c.fastsim, 2);
+  c.fastsim_outflow_vph = {1500, 1900, 1600, 1700};
+  c.sumo_outflow_vph = {1500, 1550, 1800, 1900};
+  const BreakdownShare f = breakdown_share(c.fastsim, 2, c.fastsim_outflow_vph);
+  CHECK(f.free_outflow_vph == Approx(1900.0));  // the one episode that never broke down
+  CHECK(breakdown_share(c.sumo, 2, c.sumo_outflow_vph).free_outflow_vph == Approx(1850.0));
+  CHECK(breakdown_share(c.fastsim, 2).free_outflow_vph == -1.0);  // no outflows given
+  CHECK_THROWS_AS(breakdown_share(c.fastsim, 2, {1500.0}), InvariantError);
   CHECK(f.episodes == 4);
   CHECK(f.broke_down == 3);
   CHECK(f.pct == Approx(75.0));
   CHECK(f.mean_onset_s == Approx(300.0));  // (100 + 300 + 500) / 3
   CHECK(f.first == std::vector<int>{1, 2});
-  BreakdownCondition calm{"lane_drop", "stagger", 2000, {"node 4", "node 5"}, {{-1, -1.0}}, {{-1, -1.0}}};
+  BreakdownCondition calm{"lane_drop", "stagger", 2000, {"node 4", "node 5"}, {{-1, -1.0}}, {{-1, -1.0}}, {2000}, {1990}};
   const BreakdownShare none = breakdown_share(calm.sumo, 2);
   CHECK(none.pct == 0.0);
   CHECK(none.mean_onset_s == -1.0);
@@ -273,15 +279,19 @@ TEST_CASE("breakdown table: shares, mean onsets and first bottlenecks of both si
   };
   const std::vector<std::string> md = lines(dir + "/breakdown.md");
   const auto has = [&](const std::string& row) { return std::find(md.begin(), md.end(), row) != md.end(); };
-  CHECK(has("| map | controller | veh/h | broke down fastsim | onset s fastsim | broke down SUMO | onset s SUMO | "
-            "first (fastsim / SUMO) |"));
-  CHECK(has("| lane_drop | NC | 2000 | 75 % (3/4) | 300 | 50 % (2/4) | 150 | node 4 1 / 0; node 5 2 / 2 |"));
-  CHECK(has("| lane_drop | stagger | 2000 | 0 % (0/1) | -1 | 0 % (0/1) | -1 | - |"));
+  CHECK(has("| map | controller | veh/h | broke down fastsim | onset s fastsim | free out fastsim | broke down SUMO | "
+            "onset s SUMO | free out SUMO | first (fastsim / SUMO) |"));
+  CHECK(has("| lane_drop | NC | 2000 | 75 % (3/4) | 300 | 1900 | 50 % (2/4) | 150 | 1850 | node 4 1 / 0; node 5 2 / 2 |"));
+  CHECK(has("| lane_drop | stagger | 2000 | 0 % (0/1) | -1 | 2000 | 0 % (0/1) | -1 | 1990 | - |"));
   const std::vector<std::string> csv = lines(dir + "/breakdown.csv");
   REQUIRE(csv.size() == 5u);
-  CHECK(csv[0] == "map,controller,demand_vph,simulator,episodes,broke_down,breakdown_pct,mean_onset_s");
-  CHECK(csv[1] == "lane_drop,nc,2000,fastsim,4,3,75,300");
-  CHECK(csv[2] == "lane_drop,nc,2000,sumo,4,2,50,150");
+  CHECK(csv[0] == "map,controller,demand_vph,simulator,episodes,broke_down,breakdown_pct,mean_onset_s,free_outflow_vph");
+  CHECK(csv[1] == "lane_drop,nc,2000,fastsim,4,3,75,300,1900");
+  CHECK(csv[2] == "lane_drop,nc,2000,sumo,4,2,50,150,1850");
+  // One case's outflow: exits per hour in (300, 1200] s of a 1200 s episode.
+  CaseResult r;
+  r.exit_s = {-1.0, 200.0, 300.0, 301.0, 900.0, 1200.0};
+  CHECK(case_outflow_vph(r, 1200.0) == Approx(3 * 3600.0 / 900.0));
   std::filesystem::remove_all(dir);
 }
 
