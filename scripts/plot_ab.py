@@ -43,21 +43,24 @@ def main() -> int:
             print(f"plot_ab: error: {run}: {e.strerror}", file=sys.stderr)
             return 1
         runs.append((label, train, diag))
-    fig, ax = plt.subplots(1, 3, figsize=(15, 4.2))
+    # The third panel only when some run has diagnostics for the edge (virtual signals have none).
+    with_diag = any(r["edge"] == edge for _, _, diag in runs for r in diag)
+    fig, ax = plt.subplots(1, 3 if with_diag else 2, figsize=(15 if with_diag else 10, 4.2))
     for label, train, diag in runs:
         rounds = [r for r in train if float(r["episode_throughput_pct"]) >= 0 and float(r["nc_throughput_pct"]) >= 0]
         ax[0].plot([int(r["env_steps"]) for r in rounds],
                    [float(r["episode_throughput_pct"]) - float(r["nc_throughput_pct"]) for r in rounds], label=label)
         ax[1].plot([int(r["env_steps"]) for r in train], [100 * float(r["share_speed_1"]) for r in train], label=label)
+        ax[1].set_ylabel("full speed (virtual signals: go), % of decisions")
         d = [r for r in diag if r["edge"] == edge and int(r["stop_n"]) > 0 and int(r["drive_n"]) > 0]
-        if d:
+        if with_diag and d:
             ax[2].plot([int(r["env_steps"]) for r in d], [float(r["stop_adv"]) - float(r["drive_adv"]) for r in d],
                        ".", alpha=0.6, label=label)
     ax[0].axhline(0, color="k", lw=0.8)
     ax[0].set_ylabel("training episodes: policy - no control (points)")
-    ax[1].set_ylabel("full speed, % of AV decisions")
-    ax[2].axhline(0, color="k", lw=0.8)
-    ax[2].set_ylabel(f"edge {edge}: advantage of stop - drive (normalised)")
+    if with_diag:
+        ax[2].axhline(0, color="k", lw=0.8)
+        ax[2].set_ylabel(f"edge {edge}: advantage of stop - drive (normalised)")
     for a in ax:
         a.set_xscale("log")
         a.set_xlabel("env-steps")
