@@ -191,7 +191,9 @@ def main(argv=None):
                     loss += c_loss.item()
                     entropy.append(terms["entropy"].detach())
                     value.append(terms["value"].detach())
-                entropy, value = torch.cat(entropy), torch.cat(value)
+                # Per AV decision, as train.csv's entropy_per_av (terms["entropy"] is per sample, summed over its AVs).
+                entropy_per_av = (torch.cat(entropy).sum() / avs).item()
+                value = torch.cat(value)
                 torch.nn.utils.clip_grad_norm_(agent.parameters(), args.max_grad_norm)
                 optimizer.step()
         y_pred, y_true = values.reshape(-1).numpy(), b_returns.numpy()
@@ -201,13 +203,13 @@ def main(argv=None):
         done_tp = [t for t, v in zip(ep["throughput_pct"], ep["valid"]) if v]
         print(f"iteration {iteration}/{args.num_iterations} steps {global_step} SPS {int(global_step / (time.time() - start))} "
               f"loss {loss:.4f} value_loss {value.sub(torch.as_tensor(b_returns[mb])).pow(2).mean().item():.4f} "
-              f"entropy {entropy.mean().item():.3f} explained_var {explained_var:.3f} mean_reward {rewards.mean().item():.3f} "
+              f"entropy/AV {entropy_per_av:.3f} explained_var {explained_var:.3f} mean_reward {rewards.mean().item():.3f} "
               f"throughput {np.mean(done_tp) if done_tp else float('nan'):.1f}", flush=True)
         if curve:
             curve.row(iteration=iteration, env_steps=global_step, wall_s=time.time() - start,
                       mean_reward=rewards.mean().item(), episodes_finished=len(done_tp),
                       episode_throughput_pct=np.mean(done_tp) if done_tp else float("nan"),
-                      explained_variance=explained_var, entropy_per_av=entropy.mean().item(),
+                      explained_variance=explained_var, entropy_per_av=entropy_per_av,
                       lr=optimizer.param_groups[0]["lr"])
     if curve:
         curve.close()
