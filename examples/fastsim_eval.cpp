@@ -87,7 +87,7 @@ int main(int argc, char** argv) {
                  "--controller cvtsc (virtual signals per movement that only AVs obey; --checkpoint); "
                  "signal-yield: the yield rule as virtual signals (a movement stops its AVs while someone waits "
                  "to cross or join it, --yield-max-hold, --yield-waiting; 80 % AVs unless --av-share); stagger: "
-                 "each lane's green at its own offset in a fixed 7 s cycle, the pair choice and a guard (its defaults, "
+                 "each lane's green at its own offset in a fixed 7 s cycle, the pair choice with spare slots and a guard (its defaults, "
                  "not the ALINEA and --stagger-* ones shown: docs/lane_drop_room.md)")
       ->check(CLI::IsMember(controller_names()));
   AvRuleSpec rule;

@@ -172,7 +172,7 @@ int main(int argc, char** argv) {
       ->capture_default_str();
   app.add_option("--controller", o.controller,
                  "nc (no control), alinea (ALINEA meters the map's meter light) or stagger (each lane's green at its "
-                 "own offset in a fixed 7 s cycle, the pair choice and a guard: its defaults, not the ALINEA and "
+                 "own offset in a fixed 7 s cycle, the pair choice with spare slots and a guard: its defaults, not the ALINEA and "
                  "--stagger-* ones shown; docs/lane_drop_room.md)")
       ->check(CLI::IsMember({"nc", "alinea", "stagger"}))
       ->capture_default_str();
