@@ -57,6 +57,12 @@ def main() -> int:
     if not torch_rows or not cpp_rows:
         print("plot_torch_vs_cpp: error: an empty curve", file=sys.stderr)
         return 1
+    # The example logs the last finished round's throughput at every iteration; keep it where the C++ run
+    # (the same episode schedule) finished a round, so that each round counts once on both sides.
+    rounds = {r["iteration"] for r in cpp_rows if math.isfinite(num(r, "episode_throughput_pct"))}
+    for r in torch_rows:
+        if r["iteration"] not in rounds:
+            r["episode_throughput_pct"] = "nan"
     panels = [("mean_reward", "reward per env-step"), ("episode_throughput_pct", "training episodes' throughput %"),
               ("explained_variance", "critic's explained variance")]
     fig, ax = plt.subplots(1, len(panels), figsize=(18, 4.2))
@@ -68,7 +74,8 @@ def main() -> int:
                    label=name, lw=1)
         if key == "episode_throughput_pct":
             nc = [(int(r["env_steps"]), float(r["nc_throughput_pct"])) for r in cpp_rows if float(r["nc_throughput_pct"]) >= 0]
-            a.plot([x for x, _ in nc], [y for _, y in nc], "k:", lw=1, label="no control (same episodes)")
+            if nc:  # the C++ run measures it only with the collapse guard or a selection on
+                a.plot([x for x, _ in nc], [y for _, y in nc], "k:", lw=1, label="no control (same episodes)")
         a.set_xscale("log")
         a.set_xlabel("env-steps")
         a.set_ylabel(label)
