@@ -83,7 +83,8 @@ class StaggerController {
 
   // The state string ('G', 'y', 'r' per link) for the step about to run. `queued(link)` -> int: the
   // vehicles within queue_zone_m of the link's stop line now; asked only when the pair choice gives a
-  // green (a link's and its partner's, at the step the fixed schedule starts the link's green).
+  // green (a link's and its partner's, at the step the fixed schedule starts the link's green; with the
+  // spare slots, when both are empty, every other link's too).
   template <class Queued>
   const std::string& before_step(Queued&& queued);
   // After a step of `dt_s`: the meter detectors' mean occupancy (%) during it and the guard's reading,
@@ -135,8 +136,10 @@ const std::string& StaggerController::before_step(Queued&& queued) {
       int to = p >= 0 && qp > ql ? p : l;
       if (spare_slots_ && ql == 0 && qp == 0) {
         int most = 0;
-        for (int k = 0; k < n; ++k)
-          if (k != l && k != p && queued(k) > most) most = queued(k), to = k;
+        for (int k = 0; k < n; ++k) {
+          const int qk = k != l && k != p ? queued(k) : 0;
+          if (qk > most) most = qk, to = k;
+        }
       }
       since_green_s_[to] = 0.0;
     }

@@ -34,6 +34,17 @@ StaggerSite stagger_site(const Map& map, double dt, const std::string& detector_
   return site;
 }
 
+GuardReading guard_reading(const World& w, const StaggerSite& site) {
+  GuardReading r;
+  for (int lane : site.guard_lanes)
+    for (int i : w.lane_vehicles[lane])
+      if (w.pos_m[i] >= site.meter.detector_pos_m) {
+        r.speed_sum_mps += w.speed_mps[i];
+        ++r.vehicles;
+      }
+  return r;
+}
+
 StaggerController make_stagger_controller(const StaggerParams& p, const StaggerSite& site) {
   try {
     return StaggerController(p, site.partners);
@@ -66,16 +77,8 @@ void StaggerMeter::before_step(World& w) {
 void StaggerMeter::after_step(const World& w) {
   double occ = 0.0;
   for (const InductionLoop& loop : loops_) occ += read_induction_loop(w, loop).occupancy_pct;
-  double sum = 0.0;
-  int n = 0;
-  if (ctl_.guard_on())
-    for (int lane : site_.guard_lanes)
-      for (int i : w.lane_vehicles[lane])
-        if (w.pos_m[i] >= site_.meter.detector_pos_m) {
-          sum += w.speed_mps[i];
-          ++n;
-        }
-  ctl_.after_step(occ / static_cast<double>(loops_.size()), sum, n, w.cfg.step_length_s);
+  const GuardReading g = ctl_.guard_on() ? guard_reading(w, site_) : GuardReading{};
+  ctl_.after_step(occ / static_cast<double>(loops_.size()), g.speed_sum_mps, g.vehicles, w.cfg.step_length_s);
 }
 
 }  // namespace fastsim::control

@@ -23,6 +23,13 @@ struct StaggerSite {
   std::vector<int> queue_lanes;  // per link: the lane it lets go (the pair choice counts its queue)
   std::vector<int> guard_lanes;  // the detector edge's lanes: the guard reads them past meter.detector_pos_m
 };
+// The guard's reading on a fastsim world: the vehicles past the detectors on the detector edge.
+struct GuardReading {
+  double speed_sum_mps = 0.0;
+  int vehicles = 0;
+};
+GuardReading guard_reading(const World& w, const StaggerSite& site);
+
 // Throws InputError like meter_site.
 StaggerSite stagger_site(const Map& map, double step_length_s, const std::string& detector_edge = "",
                          double detector_pos_m = -1.0);

@@ -43,15 +43,8 @@ void AvStaggerRule::act(const Env& env, int32_t* actions) {
   if (released_.size() != static_cast<size_t>(w.capacity)) released_.assign(w.capacity, 0);
   // The guard's reading over the interval that just ended (the stagger meter reads it after each step).
   if (started_) {
-    double sum = 0.0;
-    int n = 0;
-    for (int lane : site_.guard_lanes)
-      for (int i : w.lane_vehicles[lane])
-        if (w.pos_m[i] >= site_.meter.detector_pos_m) {
-          sum += w.speed_mps[i];
-          ++n;
-        }
-    ctl_.after_step(0.0, sum, n, env.config().decision_interval_s);
+    const control::GuardReading g = control::guard_reading(w, site_);
+    ctl_.after_step(0.0, g.speed_sum_mps, g.vehicles, env.config().decision_interval_s);
   }
   started_ = true;
   // A slot's vehicle that is not on a lane after the light is not (or no longer) one the rule released.
