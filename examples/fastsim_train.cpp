@@ -103,6 +103,20 @@ int main(int argc, char** argv) {
                  "--iterations stretches the schedule)");
   app.add_option("--ent-coef-final", c.entropy_coef_final,
                  "Entropy coefficient at the last of --iterations, linear from --ent-coef (default: constant)");
+  app.add_option("--kl-coef", c.ppo.kl_coef,
+                 "KL penalty: adds this times each activated AV's KL(reference || policy) to PPO's loss (0: none)")
+      ->capture_default_str();
+  app.add_option("--kl-reference", c.kl_reference,
+                 "The KL penalty's reference: rollout (the policy that sampled the batch, as RLlib's PPO) or student "
+                 "(the policy the imitation of a --teacher ended with, fixed: fine-tuning that stays near it)")
+      ->check(CLI::IsMember({"rollout", "student"}))
+      ->capture_default_str();
+  app.add_option("--kl-adapt-target", c.kl_adapt_target,
+                 "Adapt --kl-coef as RLlib does after every iteration: x1.5 when the mean KL per AV exceeded twice "
+                 "this target, x0.5 below half of it (RLlib's default: --kl-coef 0.2 --kl-adapt-target 0.01; 0: fixed)")
+      ->capture_default_str();
+  app.add_option("--kl-coef-final", c.kl_coef_final,
+                 "KL coefficient at the last of --iterations, linear from --kl-coef (default: constant)");
   app.add_option("--max-grad-norm", c.adam.max_grad_norm, "Global gradient-norm clip")->capture_default_str();
   app.add_option("--ratio", ratio,
                  "PPO probability ratio: per_av (each activated AV's own ratio is clipped) or joint (the "

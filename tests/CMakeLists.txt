@@ -37,8 +37,10 @@ add_executable(fastsim_tests
   rl/nn/test_actor_critic_masks.cpp
   rl/nn/test_checkpoint.cpp
   rl/nn/test_persistent_policy.cpp
+  rl/nn/test_kl_penalty.cpp
   rl/ppo/test_trainer.cpp
   rl/ppo/test_trainer_teacher.cpp
+  rl/ppo/test_trainer_kl.cpp
   rl/ppo/test_advantages.cpp
   rl/ppo/test_decision_diagnostics.cpp
   rl/ppo/test_machine_independence.cpp

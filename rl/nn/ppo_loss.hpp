@@ -28,6 +28,10 @@ struct PpoCoefficients {
   // one step. The behaviour policy is the mixture persist [a == prev] + (1 - persist) pi(a), and the
   // surrogate's ratios are of that mixture (persistent_log_prob).
   double persist = 0.0;
+  // A KL penalty kl_coef sum_i KL(q_i || pi_i) over the activated AVs, q_i a reference distribution
+  // given per slot (PpoTarget::ref_logp): the rollout policy's (RLlib's adaptive KL penalty) or an
+  // imitated student's (fine-tuning that keeps what imitation found). 0: none.
+  double kl_coef = 0.0;
 };
 
 // log(persist [a == prev] + (1 - persist) pi(a)) from lp = log pi(a), and its derivative with respect to
@@ -51,6 +55,7 @@ struct PpoTarget {
   double value_target = 0.0;            // in the critic's (normalised) units
   const double* old_logp_av = nullptr;  // [N] each slot's log-probability when sampled (PerAv)
   const int32_t* prev_actions = nullptr;  // [N] each slot's action of the previous step (-1: none); persist
+  const float* ref_logp = nullptr;  // [N x actions] each slot's reference log-probabilities (kl_coef > 0)
 };
 
 struct PpoTerms {
@@ -59,6 +64,7 @@ struct PpoTerms {
   double entropy = 0.0;  // summed over the activated AVs
   double logp = 0.0, ratio = 1.0;  // joint
   double kl_av = 0.0;    // sum over AVs of (r - 1) - log r, the per-AV approximate KL(old || new)
+  double kl_ref = 0.0;   // sum over AVs of the exact KL(q || pi) to the reference (with ref_logp)
   int clipped_avs = 0;   // AVs whose clipped branch was taken (PerAv), or all of them (Joint)
   int num_avs = 0;
   bool clipped = false;
@@ -107,11 +113,34 @@ void policy_dlogits(const SampleCache<T>& c, const SampleView& s, const int32_t*
   }
 }
 
+// sum_i KL(q_i || pi_i) = sum_i sum_a q_ia (log q_ia - log pi_ia) over the allowed actions, q from
+// ref_logp [N x actions] by slot, log pi from lp [nq x actions]; with dlogits, adds
+// scale * dKL/dlogit_ia = scale * (pi_ia - q_ia) (q and pi both sum to 1 over the allowed actions).
+template <class T>
+double reference_kl(const SampleCache<T>& c, const SampleView& s, const float* ref_logp, const Mat<T>& lp,
+                    int num_actions, double scale, Mat<T>* dlogits) {
+  const int nq = static_cast<int>(c.query_slot.size());
+  double kl = 0.0;
+  for (int i = 0; i < nq; ++i) {
+    const int slot = c.query_slot[i];
+    const float* mask = s.action_mask + slot * num_actions;
+    const float* ref = ref_logp + static_cast<size_t>(slot) * num_actions;
+    for (int a = 0; a < num_actions; ++a) {
+      if (!(mask[a] > 0)) continue;
+      const double lq = ref[a], lpi = lp(i, a), q = std::exp(lq);
+      kl += q * (lq - lpi);
+      if (dlogits) (*dlogits)(i, a) += static_cast<T>(scale * (std::exp(lpi) - q));
+    }
+  }
+  return kl;
+}
+
 enum class PolicyObjective : uint8_t { ClippedSurrogate, Imitation };
 
 // The policy term (PPO's clipped surrogate, or the imitation cross-entropy) with the entropy bonus and
 // the value loss of one sample, and their gradient with respect to the logits and V:
-//   loss = policy_scale * (policy - c_e H) + value_scale * c_v (V - R)^2.
+//   loss = policy_scale * (policy - c_e H + c_kl KL(q || pi)) + value_scale * c_v (V - R)^2
+// (the KL penalty in PPO only, with tgt.ref_logp and k.kl_coef > 0).
 template <class T>
 double policy_value_loss(const SampleCache<T>& c, const SampleView& s, const PpoTarget& tgt,
                          const PpoCoefficients& k, PolicyObjective objective, int num_actions, double policy_scale,
@@ -168,14 +197,17 @@ double policy_value_loss(const SampleCache<T>& c, const SampleView& s, const Ppo
   for (int i = 0; i < nq; ++i) dlogp[i] *= weight[i];
   const double verr = static_cast<double>(c.value) - tgt.value_target;
   t.value = verr * verr;
-  const double loss = policy_scale * (t.policy - k.entropy_coef * entropy) + value_scale * k.value_coef * t.value;
-  if (terms) *terms = t;
   if (dlogits) policy_dlogits(c, s, tgt.actions, lp, dlogp, k.entropy_coef, policy_scale, num_actions, dlogits);
+  const bool penalised = !imitation && k.kl_coef > 0 && tgt.ref_logp;
+  if (penalised) t.kl_ref = reference_kl(c, s, tgt.ref_logp, lp, num_actions, policy_scale * k.kl_coef, dlogits);
+  const double loss = policy_scale * (t.policy - k.entropy_coef * entropy + (penalised ? k.kl_coef * t.kl_ref : 0.0)) +
+                      value_scale * k.value_coef * t.value;
+  if (terms) *terms = t;
   if (dvalue) *dvalue = static_cast<T>(value_scale * 2.0 * k.value_coef * verr);
   return loss;
 }
 
-// PPO: policy = the clipped surrogate,
+// PPO: policy = the clipped surrogate (plus kl_coef sum_i KL(q_i || pi_i) with a reference),
 //   PerAv: sum_i -min(r_i A, clip(r_i) A), r_i = pi(a_i) / pi_old(a_i) per activated AV i;
 //   Joint: -min(r A, clip(r) A), r = prod_i r_i.
 template <class T>

@@ -75,6 +75,16 @@ inline double log_prob(const nn::SampleCache<float>& cache, const nn::SampleView
   return logp;
 }
 
+// Each activated slot's log-probabilities of every action under the forward pass in `cache`, into
+// logp[N x kActions] by slot (-inf for actions the slot may not take; other slots are left as they are).
+inline void slot_log_probs(const nn::SampleCache<float>& cache, const nn::SampleView& s, float* logp) {
+  for (size_t i = 0; i < cache.query_slot.size(); ++i) {
+    const int slot = cache.query_slot[i];
+    nn::masked_log_softmax(logp + static_cast<size_t>(slot) * kActions, cache.logits.row(static_cast<long>(i)).data(),
+                           s.action_mask + slot * kActions, kActions);
+  }
+}
+
 inline nn::SampleView sample_view(const ObsView& o, int C, int N) {
   return {o.state_mask, o.features, o.av_mask, o.av_row, o.obs_mask, o.action_mask, C, N};
 }

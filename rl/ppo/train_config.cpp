@@ -62,6 +62,9 @@ nlohmann::json to_json(const TrainConfig& c) {
               {"value_coef", c.ppo.value_coef},
               {"entropy_coef", c.ppo.entropy_coef},
               {"persist", c.ppo.persist},
+              {"kl_coef", c.ppo.kl_coef},
+              {"kl_reference", c.kl_reference},
+              {"kl_adapt_target", c.kl_adapt_target},
               {"ratio", c.ppo.ratio == nn::RatioForm::PerAv ? "per_av" : "joint"}};
   j["teacher"] = {{"rule", c.teacher.rule.name.empty() ? nlohmann::json(nullptr) : nlohmann::json(c.teacher.rule.name)},
                   {"iterations", c.teacher.iterations},
@@ -79,7 +82,9 @@ nlohmann::json to_json(const TrainConfig& c) {
                   {"yield_waiting_s", c.teacher.rule.yield.waiting_s},
                   {"av_stagger_rate_vph", c.teacher.rule.stagger.rate_vph}};
   auto or_null = [](const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); };
-  j["schedules"] = {{"lr_final", or_null(c.lr_final)}, {"entropy_coef_final", or_null(c.entropy_coef_final)}};
+  j["schedules"] = {{"lr_final", or_null(c.lr_final)},
+                    {"entropy_coef_final", or_null(c.entropy_coef_final)},
+                    {"kl_coef_final", or_null(c.kl_coef_final)}};
   return j;
 }
 
@@ -164,6 +169,10 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
     c.ppo.value_coef = num(p, "value_coef");
     c.ppo.entropy_coef = num(p, "entropy_coef");
     c.ppo.persist = p.contains("persist") ? num(p, "persist") : 0.0;  // runs from before persistent exploration: none
+    // Runs from before the KL penalty: none.
+    c.ppo.kl_coef = p.contains("kl_coef") ? num(p, "kl_coef") : 0.0;
+    c.kl_reference = p.contains("kl_reference") ? one_of(p, "kl_reference", {"rollout", "student"}) : "rollout";
+    c.kl_adapt_target = p.contains("kl_adapt_target") ? num(p, "kl_adapt_target") : 0.0;
     c.ppo.ratio = one_of(p, "ratio", {"per_av", "joint"}) == "joint" ? nn::RatioForm::Joint : nn::RatioForm::PerAv;
     // Runs from before the teacher: none.
     if (j.contains("teacher")) {
@@ -198,6 +207,7 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
       };
       c.lr_final = final_of("lr_final");
       c.entropy_coef_final = final_of("entropy_coef_final");
+      if (j.at("schedules").contains("kl_coef_final")) c.kl_coef_final = final_of("kl_coef_final");
     }
   } catch (const nlohmann::json::exception& e) {
     throw InputError(src + ": malformed run description: " + e.what());
@@ -261,6 +271,20 @@ TrainConfig validated(TrainConfig c) {
   if (c.lr_final && !(*c.lr_final > 0 && std::isfinite(*c.lr_final))) fail("--lr-final must be a finite number > 0");
   if (c.entropy_coef_final && !(*c.entropy_coef_final >= 0 && std::isfinite(*c.entropy_coef_final)))
     fail("--ent-coef-final must be a finite number >= 0");
+  if (!(c.ppo.kl_coef >= 0 && std::isfinite(c.ppo.kl_coef))) fail("--kl-coef must be a finite number >= 0");
+  if (c.kl_coef_final && !(*c.kl_coef_final >= 0 && std::isfinite(*c.kl_coef_final)))
+    fail("--kl-coef-final must be a finite number >= 0");
+  if (!(c.kl_adapt_target >= 0 && std::isfinite(c.kl_adapt_target)))
+    fail("--kl-adapt-target must be a finite number >= 0 (0: a fixed or scheduled coefficient)");
+  if (c.kl_reference != "rollout" && c.kl_reference != "student") fail("--kl-reference must be rollout or student");
+  if (c.kl_adapt_target > 0 && (c.ppo.kl_coef <= 0 || c.kl_coef_final))
+    fail("--kl-adapt-target adapts --kl-coef: it needs --kl-coef > 0 and no --kl-coef-final");
+  if ((c.kl_coef_final || c.kl_reference == "student") && c.ppo.kl_coef <= 0)
+    fail("--kl-coef-final and --kl-reference student need a KL penalty: --kl-coef > 0");
+  if (c.ppo.kl_coef > 0 && c.kl_reference == "student" &&
+      (c.teacher.total() == 0 || c.iterations <= c.teacher.total()))
+    fail("--kl-reference student needs a student and PPO after it: --teacher-iterations or "
+         "--teacher-relabel-iterations > 0, and --iterations beyond them");
   if (!(c.env.av_share > 0 && c.env.av_share <= 1)) fail("--av-share must be in (0, 1]: the policy needs AVs");
   constexpr double kMaxObsRangeM = 100000;  // far beyond every map; inf would be written as null
   if (!(c.env.obs_range_m > 0 && c.env.obs_range_m <= kMaxObsRangeM))

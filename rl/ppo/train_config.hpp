@@ -81,7 +81,14 @@ struct TrainConfig {
   // at 1 % of its Xavier scale so that this prior, not random weights, sets the first policy.
   double init_full_speed_prob = 0.95;
   // Linear schedules (rl/ppo/schedule.hpp): the value at the run's last iteration; none = constant.
-  std::optional<double> lr_final, entropy_coef_final;
+  std::optional<double> lr_final, entropy_coef_final, kl_coef_final;
+  // The KL penalty (nn::PpoCoefficients::kl_coef, its first coefficient; 0: none) measures the policy
+  // against "rollout" (the policy that sampled the batch, as RLlib's PPO does) or "student" (the policy
+  // the imitation ended with, kept fixed: fine-tuning that stays near what imitation found).
+  std::string kl_reference = "rollout";
+  // > 0: the coefficient adapts as RLlib's does after every PPO iteration: x1.5 when the iteration's
+  // mean KL per AV exceeded twice this target, x0.5 when it stayed below half of it.
+  double kl_adapt_target = 0.0;
   CollapseGuard collapse;
   TeacherConfig teacher;
   EnvConfig env;             // AV share, observation range, reward, episodes

@@ -38,6 +38,8 @@ struct IterationLog {
   double vehicles_per_decision = 0.0;   // existing vehicles (tokens) per sample
   std::array<double, kActions> action_share{};  // among activated AVs' decisions in the rollout
   double lr = 0.0, entropy_coef = 0.0;          // this iteration's, after the schedules
+  double kl_coef = 0.0;                         // the KL penalty's coefficient this iteration (0: none)
+  double kl_ref_per_av = 0.0;                   // its exact KL to the reference per AV decision, last epoch
   bool teacher = false;                         // the teacher rule drove and the actor imitated it
   IterationTiming timing;                       // not in train.csv (machine-dependent)
 };

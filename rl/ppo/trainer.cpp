@@ -86,6 +86,8 @@ Trainer::Trainer(const RlMap& map, const RouteTable& routes, TrainConfig cfg, st
   s_action_mask_.resize(n * N * kActions);
   s_av_row_.resize(n * N);
   s_logp_av_.assign(n * N, 0.0);
+  if (cfg_.ppo.kl_coef > 0) s_ref_logp_.assign(n * N * kActions, 0.0f);
+  kl_coef_ = cfg_.ppo.kl_coef;
   s_actions_.resize(n * N);
   s_edge_.assign(n * N, -1);
   s_prev_.assign(n * N, -1);
@@ -184,10 +186,16 @@ void Trainer::update(IterationLog& log) {
   nn::PpoCoefficients ppo = cfg_.ppo;
   adam.lr = linear_schedule(cfg_.adam.lr, cfg_.lr_final, iteration_, cfg_.iterations);
   ppo.entropy_coef = linear_schedule(cfg_.ppo.entropy_coef, cfg_.entropy_coef_final, iteration_, cfg_.iterations);
+  ppo.kl_coef = !kl_penalised()           ? 0.0
+                : cfg_.kl_adapt_target > 0 ? kl_coef_
+                                           : linear_schedule(cfg_.ppo.kl_coef, cfg_.kl_coef_final, iteration_, cfg_.iterations);
   log.lr = adam.lr;
   log.entropy_coef = ppo.entropy_coef;
+  log.kl_coef = ppo.kl_coef;
+  double kl_ref_last_epoch = 0.0;
   for (int epoch = 0; epoch < cfg_.epochs && !stop; ++epoch) {
     kl_last_epoch = 0.0;
+    kl_ref_last_epoch = 0.0;
     av_last_epoch = 0;
     for (int i = 0; i < n; ++i) order[i] = i;
     for (int i = n - 1; i > 0; --i) std::swap(order[i], order[static_cast<int>(shuffle_rng_.uniform() * (i + 1))]);
@@ -204,7 +212,8 @@ void Trainer::update(IterationLog& log) {
             const int i = order[begin + k];
             const nn::PpoTarget tgt{&s_actions_[static_cast<size_t>(i) * N], s_logp_[i], s_adv_[i],
                                     (s_ret_[i] - v_shift) / v_scale, &s_logp_av_[static_cast<size_t>(i) * N],
-                                    &s_prev_[static_cast<size_t>(i) * N]};
+                                    &s_prev_[static_cast<size_t>(i) * N],
+                                    ppo.kl_coef > 0 ? &s_ref_logp_[static_cast<size_t>(i) * N * kActions] : nullptr};
             if (teaching)
               return nn::imitation_loss<float>(c, stored(i), tgt, ppo, kActions, policy_scale, 1.0 / size, &dl, &dv,
                                                &terms[i]);
@@ -219,6 +228,7 @@ void Trainer::update(IterationLog& log) {
         val += t.value;
         ++counted;
         kl_mb += t.kl_av;
+        kl_ref_last_epoch += t.kl_ref;
         if (t.num_avs == 0) continue;
         pol += t.policy;
         ent += t.entropy;
@@ -257,11 +267,21 @@ void Trainer::update(IterationLog& log) {
     log.clip_fraction = clipped / av_counted;
   }
   log.kl_per_av = av_last_epoch ? kl_last_epoch / av_last_epoch : 0.0;
+  log.kl_ref_per_av = av_last_epoch ? kl_ref_last_epoch / av_last_epoch : 0.0;
+  if (ppo.kl_coef > 0 && cfg_.kl_adapt_target > 0) adapt_kl_coef(log.kl_ref_per_av);
   log.grad_norm = updates ? gnorm / updates : 0.0;
   log.updates = updates;
   log.timing.update_s = seconds_since(update_t0);
   log.timing.update_forward_thread_s = grad_timing.forward_s;
   log.timing.update_backward_thread_s = grad_timing.backward_s;
+}
+
+void Trainer::adapt_kl_coef(double kl_per_av) {
+  // RLlib's rule (PPO's KLCoeffMixin.update_kl): after the iteration, from its measured KL.
+  if (kl_per_av > 2.0 * cfg_.kl_adapt_target)
+    kl_coef_ *= 1.5;
+  else if (kl_per_av < 0.5 * cfg_.kl_adapt_target)
+    kl_coef_ *= 0.5;
 }
 
 IterationLog Trainer::iterate() {

@@ -55,6 +55,9 @@ class Trainer {
   // Student selection (TeacherConfig::select_episodes): the best relabelled student so far, and the
   // evaluation of each one (student_selection.csv).
   std::string best_student_path() const { return out_dir_ + "/student-best.bin"; }
+  // --kl-reference student: the student the KL penalty measures PPO's policy against, fixed when PPO starts.
+  std::string kl_reference_path() const { return out_dir_ + "/kl-reference.bin"; }
+  double kl_coef() const { return kl_coef_; }  // the KL penalty's coefficient for the next iteration
   int best_student_iteration() const { return best_student_iteration_; }  // -1: none evaluated
   double best_student_gain_pts() const { return best_student_gain_pts_; }
   const ReturnStats& return_stats() const { return returns_; }
@@ -72,6 +75,7 @@ class Trainer {
     std::vector<int32_t> actions;  // [B x N] the actions that drive this step
     std::vector<int32_t> rule_labels;  // [B x N] the reference rule's actions (diagnostics), when it only labels
     std::vector<nn::SampleCache<float>> caches;
+    std::vector<nn::SampleCache<float>> ref_caches;  // the student's forward passes (--kl-reference student)
     std::vector<double> step_flops;
     std::vector<EpisodeId> running, finished;
     double v_shift, v_scale;  // the critic's normalised values to returns' units
@@ -89,6 +93,10 @@ class Trainer {
   void tally_step(int t, RolloutState& r, IterationLog& log);
   void finish_rollout(RolloutState& r, IterationLog& log);
   void update(IterationLog& log);
+  bool kl_penalised() const { return cfg_.ppo.kl_coef > 0 && !teaching(); }
+  void fix_kl_reference();  // --kl-reference student: the student, from params_ or kl-reference.bin
+  void reference_log_probs(int i, int b, RolloutState& r);  // sample i's reference distributions
+  void adapt_kl_coef(double kl_per_av);
   void init_policy_prior();
   void uncontrolled_reference(const std::vector<EpisodeId>& finished, IterationLog& log) const;
   void check_collapse(const IterationLog& log);
@@ -115,6 +123,8 @@ class Trainer {
   std::string out_dir_;
   nn::ActorCritic<float> model_;
   nn::ParamVector<float> params_, grads_;
+  nn::ParamVector<float> kl_ref_params_;  // --kl-reference student (empty until PPO starts)
+  double kl_coef_ = 0.0;                  // the KL penalty's coefficient (adapted with --kl-adapt-target)
   nn::AdamState<float> adam_;
   VecEnv venv_;
   std::vector<Rng> policy_rngs_;  // one per environment
@@ -146,6 +156,7 @@ class Trainer {
   std::vector<int32_t> s_edge_;     // [T x B x N] each activated AV's edge (-1: empty slot)
   std::vector<int8_t> s_rule_stop_;  // [T x B x N] 1 where the teacher rule would stop the AV (-1: no rule)
   std::vector<double> s_logp_av_;  // [T x B x N] each slot's log-probability when sampled
+  std::vector<float> s_ref_logp_;  // [T x B x N x actions] the KL penalty's reference distributions
   std::vector<double> s_logp_, s_value_, s_reward_, s_final_value_, s_adv_, s_ret_;
   std::vector<uint8_t> s_trunc_;
   std::vector<int> s_num_avs_, s_num_tokens_;  // activated AVs and existing vehicles per sample

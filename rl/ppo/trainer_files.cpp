@@ -57,6 +57,7 @@ void Trainer::save_checkpoint(const std::string& path) const {
   state["shuffle_rng"] = rng_json(shuffle_rng_);
   state["return_stats"] = {returns_.mean, returns_.var, returns_.count};
   state["episodes_total"] = episodes_total_;
+  state["kl_coef"] = kl_coef_;
   state["collapse"] = {{"bad_rounds", bad_rounds_}, {"good_iteration", good_iteration_}};
   state["student_selection"] = {
       {"best_iteration", best_student_iteration_}, {"best_gain_pts", best_student_gain_pts_}, {"rows", selection_rows_}};
@@ -91,6 +92,7 @@ void Trainer::load_checkpoint() {
     const auto& rs = state.at("return_stats");
     returns_ = {rs.at(0).get<double>(), rs.at(1).get<double>(), rs.at(2).get<double>()};
     episodes_total_ = json_integer<long long>(state.at("episodes_total"), path + ": episodes_total");
+    if (state.contains("kl_coef")) kl_coef_ = state.at("kl_coef").get<double>();  // runs from before it: none
     bad_rounds_ = json_integer<int>(state.at("collapse").at("bad_rounds"), path + ": bad_rounds");
     good_iteration_ = json_integer<int>(state.at("collapse").at("good_iteration"), path + ": good_iteration");
     if (state.contains("student_selection")) {  // checkpoints from before the selection have none

@@ -2,6 +2,7 @@
 // log-probabilities and value stored; then GAE and the advantages' normalisation.
 #include <algorithm>
 
+#include "rl/nn/checkpoint.hpp"
 #include "rl/ppo/advantages.hpp"
 #include "rl/ppo/decision_diagnostics.hpp"
 #include "rl/ppo/policy.hpp"
@@ -27,6 +28,7 @@ Trainer::RolloutState::RolloutState(int B, int N, double shift, double scale, bo
       actions(static_cast<size_t>(B) * N),
       rule_labels(static_cast<size_t>(B) * N, -1),
       caches(B),
+      ref_caches(B),
       step_flops(B, 0.0),
       running(B),
       v_shift(shift),
@@ -39,6 +41,7 @@ void Trainer::rollout(IterationLog& log) {
   RolloutState r(cfg_.envs, venv_.N(), cfg_.value_norm ? returns_.mean : 0.0, cfg_.value_norm ? returns_.std() : 1.0,
                  teaching(), teacher_drives());
   log.teacher = r.teaching;
+  if (kl_penalised() && cfg_.kl_reference == "student") fix_kl_reference();
   const auto rollout_t0 = WallClock::now();
   for (int t = 0; t < cfg_.steps; ++t) {
     act_step(t, r, log);
@@ -80,6 +83,7 @@ void Trainer::act_step(int t, RolloutState& r, IterationLog& log) {
       d.logp = log_prob(r.caches[b], stored(i), label, &s_logp_av_[static_cast<size_t>(i) * N]);
     }
     record_decisions(i, b, r.teaching ? label : nullptr, r);
+    if (kl_penalised()) reference_log_probs(i, b, r);
     std::copy(actions, actions + N, &prev_action_[static_cast<size_t>(b) * N]);
     s_logp_[i] = d.logp;
     s_value_[i] = r.v_shift + r.v_scale * d.value;
@@ -88,6 +92,32 @@ void Trainer::act_step(int t, RolloutState& r, IterationLog& log) {
     r.step_flops[b] = model_.forward_flops(r.caches[b]);
   }
   log.timing.act_s += seconds_since(t0);
+}
+
+// --kl-reference student: the policy PPO starts from (the imitation's last, or best, student) is the
+// reference; it is written to kl-reference.bin so that a resumed run measures against the same one.
+void Trainer::fix_kl_reference() {
+  if (!kl_ref_params_.empty()) return;
+  if (iteration_ == cfg_.teacher.total()) {
+    kl_ref_params_ = params_;
+    save_params(kl_reference_path(), params_.data(), params_.size(), iteration_);
+    return;
+  }
+  const nn::Checkpoint c = nn::load_checkpoint(kl_reference_path());
+  nn::check_matches(c, kl_reference_path(), cfg_.model, model_.layout());
+  kl_ref_params_.assign(c.params.begin(), c.params.end());
+}
+
+// The KL penalty's reference distributions of sample i: the rollout policy's own (its forward pass is in
+// the env's cache; the persistent mixture is the behaviour, not the policy), or the student's.
+void Trainer::reference_log_probs(int i, int b, RolloutState& r) {
+  float* out = &s_ref_logp_[static_cast<size_t>(i) * venv_.N() * kActions];
+  if (cfg_.kl_reference == "student") {
+    model_.forward(kl_ref_params_.data(), stored(i), r.ref_caches[b]);
+    slot_log_probs(r.ref_caches[b], stored(i), out);
+  } else {
+    slot_log_probs(r.caches[b], stored(i), out);
+  }
 }
 
 // Each slot's action of the previous step where the same AV decided then and may repeat it (persistent
