@@ -195,8 +195,13 @@ int main(int argc, char** argv) {
       ->check(number_within(0.1, 60))
       ->capture_default_str();
   app.add_option("--checkpoint-every", c.checkpoint_every,
-                 "Iterations between checkpoints; x --steps must be a multiple of the episode length")
+                 "Iterations between checkpoints; x --steps must be a multiple of the episode length (any, with "
+                 "--stagger-starts)")
       ->capture_default_str();
+  app.add_flag("--stagger-starts", c.stagger_starts,
+               "Environment b starts its first episode b / --envs of the way in (driven without control until "
+               "there): episodes end at different iterations, so every batch holds every phase of an episode; "
+               "--resume replays the running episodes' actions and continues exactly");
   app.add_option("--d", c.model.d, "Embedding size")->capture_default_str();
   app.add_option("--heads", c.model.heads, "Attention heads")->capture_default_str();
   app.add_option("--critic-d", c.model.critic_d,

@@ -41,6 +41,7 @@ add_executable(fastsim_tests
   rl/ppo/test_trainer.cpp
   rl/ppo/test_trainer_teacher.cpp
   rl/ppo/test_trainer_kl.cpp
+  rl/ppo/test_trainer_stagger.cpp
   rl/ppo/test_advantages.cpp
   rl/ppo/test_decision_diagnostics.cpp
   rl/ppo/test_machine_independence.cpp

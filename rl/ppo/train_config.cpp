@@ -23,6 +23,7 @@ nlohmann::json to_json(const TrainConfig& c) {
   j["gamma"] = c.gamma;
   j["lambda"] = c.lambda;
   j["checkpoint_every"] = c.checkpoint_every;
+  j["stagger_starts"] = c.stagger_starts;
   j["value_norm"] = c.value_norm;
   j["target_kl"] = c.target_kl;
   j["init_full_speed_prob"] = c.init_full_speed_prob;
@@ -112,6 +113,7 @@ TrainConfig train_config_from_json(const nlohmann::json& j, const std::string& s
     c.gamma = num(j, "gamma");
     c.lambda = num(j, "lambda");
     c.checkpoint_every = json_integer<int>(j.at("checkpoint_every"), src + ": checkpoint_every");
+    c.stagger_starts = j.value("stagger_starts", false);  // runs from before it: aligned starts
     c.value_norm = j.at("value_norm").get<bool>();
     c.target_kl = num(j, "target_kl");
     c.init_full_speed_prob = num(j, "init_full_speed_prob");
@@ -317,10 +319,11 @@ TrainConfig validated(TrainConfig c) {
     fail("--decision-interval (" + std::to_string(c.env.decision_interval_s) +
          " s) must divide --episode-duration (" + std::to_string(dur) + " s)");
   const double per_ckpt = static_cast<double>(c.steps) * c.checkpoint_every;
-  if (c.checkpoint_every < 1 || std::fmod(per_ckpt, episode_steps) != 0.0)
+  if (c.checkpoint_every < 1) fail("--checkpoint-every must be positive");
+  if (!c.stagger_starts && std::fmod(per_ckpt, episode_steps) != 0.0)
     fail("--checkpoint-every x --steps (" + std::to_string(static_cast<long long>(per_ckpt)) +
          ") must be a multiple of the episode length (" + std::to_string(static_cast<long long>(episode_steps)) +
-         " decisions), so that checkpoints fall where every episode has just ended");
+         " decisions), so that checkpoints fall where every episode has just ended (or --stagger-starts)");
   const std::string& rule = c.teacher.rule.name;
   if (rule != "" && !is_av_rule(rule)) fail("--teacher must be none, " + av_rule_list());
   if ((rule == "signal-yield") != (c.env.virtual_signals && !rule.empty()))

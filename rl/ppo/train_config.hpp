@@ -74,6 +74,10 @@ struct TrainConfig {
   double gamma = 0.98;
   double lambda = 0.95;
   int checkpoint_every = 4;  // iterations; checkpoints are taken where every episode just ended
+  // Environment b starts its first episode b / envs of the way in (driven without control until there),
+  // so that episodes end at different iterations and every batch holds every phase of an episode; a
+  // checkpoint then falls inside episodes, which a resumed run replays (rl/ppo/episode_replay.hpp).
+  bool stagger_starts = false;
   bool value_norm = true;    // the critic predicts returns normalised by their running mean and std
   double target_kl = 0.02;   // per-AV approx. KL at which an iteration's updates stop (1.5x); <= 0: never
   // Initial probability of the full-speed action (the default driver's speed) for an AV with all six

@@ -93,6 +93,7 @@ Trainer::Trainer(const RlMap& map, const RouteTable& routes, TrainConfig cfg, st
   s_prev_.assign(n * N, -1);
   prev_action_.assign(static_cast<size_t>(cfg_.envs) * N, -1);
   prev_trip_.assign(static_cast<size_t>(cfg_.envs) * N, -1);
+  replay_.assign(cfg_.envs, EpisodeReplay(static_cast<int>(N)));
   s_rule_stop_.assign(n * N, -1);
   for (auto* v : {&s_logp_, &s_value_, &s_reward_, &s_final_value_, &s_adv_, &s_ret_}) v->assign(n, 0.0);
   s_trunc_.assign(n, 0);
@@ -107,11 +108,32 @@ Trainer::Trainer(const RlMap& map, const RouteTable& routes, TrainConfig cfg, st
     AtomicFile f(out_dir_ + "/run.json");
     nlohmann::json run = to_json(cfg_);
     run["version"] = "0.2.0";
-    run["resume_rule"] = "checkpoints are taken where every episode has just ended; --resume continues exactly";
+    run["resume_rule"] = cfg_.stagger_starts
+                             ? "checkpoints keep the running episodes' actions; --resume replays them and continues exactly"
+                             : "checkpoints are taken where every episode has just ended; --resume continues exactly";
     f.stream() << run.dump(2) << "\n";
     f.commit();
+    if (cfg_.stagger_starts) stagger_starts();
   }
   venv_.observe(obs_.view());
+}
+
+void Trainer::stagger_starts() {
+  const int episode_steps = static_cast<int>(std::lround(cfg_.env.episodes.duration_s / cfg_.env.decision_interval_s));
+  std::vector<int32_t> none(venv_.N(), -1);  // no AV is commanded: the first part drives as without control
+  for (int b = 1; b < cfg_.envs; ++b) {
+    const int offset = static_cast<int>(static_cast<long long>(b) * episode_steps / cfg_.envs);
+    for (int t = 0; t < offset; ++t) replay_step(b, none.data());
+  }
+}
+
+// The rollout's order: the env's rule (a teacher, or the labelling rule) sees the state, then it is stepped.
+void Trainer::replay_step(int b, const int32_t* actions) {
+  std::vector<int32_t> scratch(venv_.N(), -1);
+  if (!teachers_.empty()) teachers_[b]->act(venv_.env(b), scratch.data());
+  if (venv_.env(b).step(actions).truncated)
+    throw InvariantError("an episode's action log reaches its end (--stagger-starts offset or checkpoint)");
+  replay_[b].append(actions);
 }
 
 void Trainer::init_policy_prior() {

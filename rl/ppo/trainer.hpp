@@ -14,6 +14,7 @@
 #include "rl/av_rules.hpp"
 #include "rl/nn/actor_critic.hpp"
 #include "rl/nn/adam.hpp"
+#include "rl/ppo/episode_replay.hpp"
 #include "rl/ppo/train_config.hpp"
 #include "rl/ppo/train_log.hpp"
 #include "rl/vec_env.hpp"
@@ -98,6 +99,8 @@ class Trainer {
   void reference_log_probs(int i, int b, RolloutState& r);  // sample i's reference distributions
   void adapt_kl_coef(double kl_per_av);
   void init_policy_prior();
+  void stagger_starts();                 // a new run with --stagger-starts: each env's first episode advanced
+  void replay_step(int b, const int32_t* actions);  // one logged step of env b, as the rollout took it
   void uncontrolled_reference(const std::vector<EpisodeId>& finished, IterationLog& log) const;
   void check_collapse(const IterationLog& log);
   void save_checkpoint(const std::string& path) const;
@@ -153,6 +156,7 @@ class Trainer {
   std::vector<int32_t> s_av_row_, s_actions_;
   std::vector<int32_t> s_prev_;     // [T x B x N] each AV's action of the previous step (-1: none); persist
   std::vector<int32_t> prev_action_, prev_trip_;  // [B x N] the last step's action per slot, and whose it was
+  std::vector<EpisodeReplay> replay_;  // [B] the actions applied since each env's episode began
   std::vector<int32_t> s_edge_;     // [T x B x N] each activated AV's edge (-1: empty slot)
   std::vector<int8_t> s_rule_stop_;  // [T x B x N] 1 where the teacher rule would stop the AV (-1: no rule)
   std::vector<double> s_logp_av_;  // [T x B x N] each slot's log-probability when sampled

@@ -40,7 +40,7 @@ void Trainer::write_csv() const {
 
 void Trainer::save_checkpoint(const std::string& path) const {
   for (int b = 0; b < cfg_.envs; ++b)
-    if (venv_.env(b).world().time_s != 0.0)
+    if (!cfg_.stagger_starts && venv_.env(b).world().time_s != 0.0)
       throw InvariantError("checkpoint taken while an episode is running (steps x checkpoint_every misaligned)");
   nn::Checkpoint c;
   c.model = cfg_.model;
@@ -62,8 +62,16 @@ void Trainer::save_checkpoint(const std::string& path) const {
   state["student_selection"] = {
       {"best_iteration", best_student_iteration_}, {"best_gain_pts", best_student_gain_pts_}, {"rows", selection_rows_}};
   nlohmann::json envs = nlohmann::json::array();
-  for (int b = 0; b < cfg_.envs; ++b)
-    envs.push_back({{"cursor", venv_.env(b).episode_cursor()}, {"rng", rng_json(policy_rngs_[b])}});
+  for (int b = 0; b < cfg_.envs; ++b) {
+    nlohmann::json e = {{"cursor", venv_.env(b).episode_cursor()}, {"rng", rng_json(policy_rngs_[b])}};
+    if (cfg_.stagger_starts) {  // inside an episode: its actions so far, and each slot's last decision
+      const size_t N = venv_.N(), at = static_cast<size_t>(b) * N;
+      e["replay"] = replay_[b].text();
+      e["prev_action"] = std::vector<int32_t>(prev_action_.begin() + at, prev_action_.begin() + at + N);
+      e["prev_trip"] = std::vector<int32_t>(prev_trip_.begin() + at, prev_trip_.begin() + at + N);
+    }
+    envs.push_back(e);
+  }
   state["envs"] = envs;
   const std::string text = state.dump();
   c.extra.assign(text.begin(), text.end());
@@ -108,6 +116,21 @@ void Trainer::load_checkpoint() {
       venv_.env(b).set_episode_cursor(json_integer<int>(envs[b].at("cursor"), path + ": cursor") - 1);
       venv_.env(b).reset_next();
       rng_from_json(policy_rngs_[b], envs[b].at("rng"));
+      if (cfg_.stagger_starts) {  // ... and taken inside it: its actions are applied again
+        EpisodeReplay log(venv_.N());
+        log.set_text(envs[b].at("replay").get<std::string>(), path);
+        std::vector<int32_t> actions(venv_.N());
+        for (int t = 0; t < log.steps(); ++t) {
+          log.actions(t, actions.data());
+          replay_step(b, actions.data());
+        }
+        const auto prev = envs[b].at("prev_action").get<std::vector<int32_t>>();
+        const auto trip = envs[b].at("prev_trip").get<std::vector<int32_t>>();
+        if (prev.size() != static_cast<size_t>(venv_.N()) || trip.size() != prev.size())
+          throw InputError(path + ": an environment's last decisions do not have " + std::to_string(venv_.N()) + " slots");
+        std::copy(prev.begin(), prev.end(), prev_action_.begin() + static_cast<long>(b) * venv_.N());
+        std::copy(trip.begin(), trip.end(), prev_trip_.begin() + static_cast<long>(b) * venv_.N());
+      }
     }
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path + ": malformed trainer state: " + e.what());

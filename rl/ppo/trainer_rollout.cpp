@@ -178,6 +178,10 @@ void Trainer::simulate_step(int t, RolloutState& r, IterationLog& log) {
     if (r.trunc[b] && !teachers_.empty()) teachers_[b]->reset();
     if (r.trunc[b])  // a new episode's trips reuse the old one's numbers: nobody decided before
       std::fill_n(prev_trip_.begin() + static_cast<long>(b) * N, N, -1);
+    if (r.trunc[b])
+      replay_[b].clear();
+    else
+      replay_[b].append(&r.actions[static_cast<size_t>(b) * N]);
     if (r.trunc[b]) {
       model_.forward(params_.data(), sample_view(fin.at(b), C, N), r.caches[b]);
       s_final_value_[i] = r.v_shift + r.v_scale * r.caches[b].value;
