@@ -7,7 +7,6 @@
 
 #include "sim/common/atomic_file.hpp"
 #include "sim/common/error.hpp"
-#include "sim/metrics/metrics.hpp"
 
 namespace fastsim::validation {
 namespace fs = std::filesystem;
@@ -36,13 +35,6 @@ std::string first_cell(const BreakdownCondition& c, const BreakdownShare& f, con
 }
 
 }  // namespace
-
-double case_outflow_vph(const CaseResult& r, double duration_s) {
-  const double from = outflow_warmup_s(duration_s);
-  int n = 0;
-  for (double t : r.exit_s) n += t > from && t <= duration_s;
-  return n * 3600.0 / (duration_s - from);
-}
 
 BreakdownShare breakdown_share(const std::vector<CaseBreakdown>& episodes, int bottlenecks,
                                const std::vector<double>& outflow_vph) {

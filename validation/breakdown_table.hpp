@@ -35,8 +35,6 @@ struct BreakdownShare {
 BreakdownShare breakdown_share(const std::vector<CaseBreakdown>& episodes, int bottlenecks,
                                const std::vector<double>& outflow_vph = {});
 
-// Exits per hour in (outflow_warmup_s(duration), duration] of one case, as sim/metrics' outflow.
-double case_outflow_vph(const CaseResult& r, double duration_s);
 
 void write_breakdown_table(const std::string& dir, const std::string& command, const BreakdownParams& p,
                            const std::vector<BreakdownCondition>& conditions);

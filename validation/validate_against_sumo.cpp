@@ -18,6 +18,7 @@
 #include "rl/ppo/loaded_policy.hpp"
 #include "sim/common/atomic_file.hpp"
 #include "sim/io/rou_writer.hpp"
+#include "sim/metrics/metrics.hpp"
 #include "sim/net/route_table.hpp"
 #include "sim/net/scenario.hpp"
 #include "sim/traffic/episodes.hpp"
@@ -254,6 +255,13 @@ int report_agreement(const Options& o, Plan& plan, const fs::path& out, const st
     ConditionReport rep{cond.map, cond.demand_vph, {}, {}, {}};
     BreakdownCondition brk{map.scenario.name, condition_controller[c], cond.demand_vph, {}, {}, {}, {}, {}};
     for (const Bottleneck& b : map.scenario.bottlenecks) brk.bottlenecks.push_back(b.name);
+    // A case's outflow (exits per hour after the warm-up) as the simulator's metrics compute it.
+    const auto outflow_vph = [&](const CaseResult& r, const std::vector<TripSpec>& trips) {
+      MetricsAccumulator acc;
+      acc.add(map.net, map.scenario, tables[condition_map[c]], TripRecords{trips, r.inserted_s, r.exit_s}, r.stats,
+              o.duration_s);
+      return acc.result().outflow_vph;
+    };
     for (int e = 0; e < o.episodes; ++e, ++k) {
       cond.trips.push_back(work[k].trips);
       cond.fastsim.push_back(work[k].fastsim);
@@ -264,8 +272,8 @@ int report_agreement(const Options& o, Plan& plan, const fs::path& out, const st
       }
       brk.fastsim.push_back(work[k].fastsim.breakdown);
       brk.sumo.push_back(work[k].sumo.breakdown);
-      brk.fastsim_outflow_vph.push_back(case_outflow_vph(work[k].fastsim, o.duration_s));
-      brk.sumo_outflow_vph.push_back(case_outflow_vph(work[k].sumo, o.duration_s));
+      brk.fastsim_outflow_vph.push_back(outflow_vph(work[k].fastsim, work[k].trips));
+      brk.sumo_outflow_vph.push_back(outflow_vph(work[k].sumo, work[k].trips));
       sumo_ver = work[k].sumo.version;
       for (const DetectorBin& b : detector_bins(map.scenario, work[k].fastsim, o.step_length_s, o.duration_s))
         rep.fastsim_bins.push_back(b);

@@ -288,10 +288,6 @@ TEST_CASE("breakdown table: shares, mean onsets and first bottlenecks of both si
   CHECK(csv[0] == "map,controller,demand_vph,simulator,episodes,broke_down,breakdown_pct,mean_onset_s,free_outflow_vph");
   CHECK(csv[1] == "lane_drop,nc,2000,fastsim,4,3,75,300,1900");
   CHECK(csv[2] == "lane_drop,nc,2000,sumo,4,2,50,150,1850");
-  // One case's outflow: exits per hour in (300, 1200] s of a 1200 s episode.
-  CaseResult r;
-  r.exit_s = {-1.0, 200.0, 300.0, 301.0, 900.0, 1200.0};
-  CHECK(case_outflow_vph(r, 1200.0) == Approx(3 * 3600.0 / 900.0));
   std::filesystem::remove_all(dir);
 }
 
