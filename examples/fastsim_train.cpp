@@ -52,7 +52,8 @@ int main(int argc, char** argv) {
   CLI::App app{
       "PPO training of the attention actor-critic (DVC or CVC) that drives the activated AVs of a map.\n"
       "Writes run.json, train.csv, checkpoint.bin (every few iterations, where all episodes have just\n"
-      "ended) and policy.bin into the run directory; --resume continues a run exactly.\n"
+      "ended, or with --stagger-starts with the running episodes' actions) and policy.bin into the run\n"
+      "directory; --resume continues a run exactly.\n"
       "Exit status 3: the collapse guard stopped the run (the policy made the training episodes' traffic\n"
       "much worse than no control); the message names the last good checkpoint.",
       "fastsim-train"};
@@ -199,9 +200,10 @@ int main(int argc, char** argv) {
                  "--stagger-starts)")
       ->capture_default_str();
   app.add_flag("--stagger-starts", c.stagger_starts,
-               "Environment b starts its first episode b / --envs of the way in (driven without control until "
+               "Environment b starts its first episode b / --envs of the way in (its AVs uncommanded until "
                "there): episodes end at different iterations, so every batch holds every phase of an episode; "
-               "--resume replays the running episodes' actions and continues exactly");
+               "the collapse guard judges rounds of --envs episodes; --resume replays the running episodes' "
+               "actions and continues exactly");
   app.add_option("--d", c.model.d, "Embedding size")->capture_default_str();
   app.add_option("--heads", c.model.heads, "Attention heads")->capture_default_str();
   app.add_option("--critic-d", c.model.critic_d,
@@ -298,7 +300,8 @@ int main(int argc, char** argv) {
     const DirLock lock(out, "fastsim-train");
     // Every file a run writes: a new run never overwrites any of them unless told to.
     static const char* const kRunFiles[] = {"/run.json",   "/train.csv", "/checkpoint.bin", "/checkpoint-good.bin",
-                                            "/policy.bin", "/student_selection.csv", "/student-best.bin"};
+                                            "/policy.bin", "/student_selection.csv", "/student-best.bin",
+                                            "/kl-reference.bin", "/diagnostics.csv"};
     if (!resuming && !overwrite)
       for (const char* f : kRunFiles)
         if (std::filesystem::exists(out + f))

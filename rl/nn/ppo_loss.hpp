@@ -64,7 +64,7 @@ struct PpoTerms {
   double entropy = 0.0;  // summed over the activated AVs
   double logp = 0.0, ratio = 1.0;  // joint
   double kl_av = 0.0;    // sum over AVs of (r - 1) - log r, the per-AV approximate KL(old || new)
-  double kl_ref = 0.0;   // sum over AVs of the exact KL(q || pi) to the reference (with ref_logp)
+  double kl_ref = 0.0;   // sum over AVs of the exact KL(q || pi) to the reference (with ref_logp, in PPO)
   int clipped_avs = 0;   // AVs whose clipped branch was taken (PerAv), or all of them (Joint)
   int num_avs = 0;
   bool clipped = false;
@@ -198,8 +198,10 @@ double policy_value_loss(const SampleCache<T>& c, const SampleView& s, const Ppo
   const double verr = static_cast<double>(c.value) - tgt.value_target;
   t.value = verr * verr;
   if (dlogits) policy_dlogits(c, s, tgt.actions, lp, dlogp, k.entropy_coef, policy_scale, num_actions, dlogits);
+  // Measured wherever a reference is given (also at a coefficient of 0), penalised where kl_coef > 0.
   const bool penalised = !imitation && k.kl_coef > 0 && tgt.ref_logp;
-  if (penalised) t.kl_ref = reference_kl(c, s, tgt.ref_logp, lp, num_actions, policy_scale * k.kl_coef, dlogits);
+  if (!imitation && tgt.ref_logp)
+    t.kl_ref = reference_kl(c, s, tgt.ref_logp, lp, num_actions, policy_scale * k.kl_coef, penalised ? dlogits : nullptr);
   const double loss = policy_scale * (t.policy - k.entropy_coef * entropy + (penalised ? k.kl_coef * t.kl_ref : 0.0)) +
                       value_scale * k.value_coef * t.value;
   if (terms) *terms = t;

@@ -73,10 +73,11 @@ struct TrainConfig {
   int minibatches = 4;
   double gamma = 0.98;
   double lambda = 0.95;
-  int checkpoint_every = 4;  // iterations; checkpoints are taken where every episode just ended
-  // Environment b starts its first episode b / envs of the way in (driven without control until there),
-  // so that episodes end at different iterations and every batch holds every phase of an episode; a
-  // checkpoint then falls inside episodes, which a resumed run replays (rl/ppo/episode_replay.hpp).
+  int checkpoint_every = 4;  // iterations; checkpoints are taken where every episode just ended (unless staggered)
+  // Environment b starts its first episode b / envs of the way in (its activated AVs uncommanded until
+  // there), so that episodes end at different iterations and every batch holds every phase of an
+  // episode; a checkpoint then falls inside episodes, which a resumed run replays
+  // (rl/ppo/episode_replay.hpp), and the collapse guard pools finished episodes into rounds of `envs`.
   bool stagger_starts = false;
   bool value_norm = true;    // the critic predicts returns normalised by their running mean and std
   double target_kl = 0.02;   // per-AV approx. KL at which an iteration's updates stop (1.5x); <= 0: never

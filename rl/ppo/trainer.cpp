@@ -120,11 +120,30 @@ Trainer::Trainer(const RlMap& map, const RouteTable& routes, TrainConfig cfg, st
 
 void Trainer::stagger_starts() {
   const int episode_steps = static_cast<int>(std::lround(cfg_.env.episodes.duration_s / cfg_.env.decision_interval_s));
-  std::vector<int32_t> none(venv_.N(), -1);  // no AV is commanded: the first part drives as without control
-  for (int b = 1; b < cfg_.envs; ++b) {
+  const std::vector<int32_t> none(venv_.N(), -1);  // the activated AVs are not commanded before the offset
+  for_each_env([&](int b) {
     const int offset = static_cast<int>(static_cast<long long>(b) * episode_steps / cfg_.envs);
     for (int t = 0; t < offset; ++t) replay_step(b, none.data());
+  });
+}
+
+void Trainer::for_each_env(const std::function<void(int)>& f) {
+  // Exceptions must not leave an OpenMP region: the first error (in env order) is rethrown after it.
+  int failed = cfg_.envs;
+  std::string error;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int b = 0; b < cfg_.envs; ++b) {
+    try {
+      f(b);
+    } catch (const std::exception& e) {
+#pragma omp critical(trainer_env_error)
+      if (b < failed) {
+        failed = b;
+        error = e.what();
+      }
+    }
   }
+  if (failed < cfg_.envs) throw InvariantError("environment " + std::to_string(failed) + ": " + error);
 }
 
 // The rollout's order: the env's rule (a teacher, or the labelling rule) sees the state, then it is stepped.
@@ -178,7 +197,19 @@ void Trainer::check_collapse(const IterationLog& log) {
   // Not armed while imitating: the teacher's rounds say nothing of the policy, and a DAgger student is
   // expected to drive badly before it has learnt to leave the states its own mistakes lead to.
   if (!cfg_.collapse.on || log.episodes_finished == 0 || log.teacher) return;
-  const double gap = log.nc_throughput_pct - log.episode_throughput_pct;
+  double policy = log.episode_throughput_pct, nc = log.nc_throughput_pct;
+  if (cfg_.stagger_starts) {
+    // Staggered episodes end a few per iteration: a round is `envs` of them, as with aligned starts.
+    const double n = log.episodes_finished;
+    guard_pool_.policy_sum += policy * n;
+    guard_pool_.nc_sum += nc * n;
+    guard_pool_.episodes += log.episodes_finished;
+    if (guard_pool_.episodes < cfg_.envs) return;
+    policy = guard_pool_.policy_sum / guard_pool_.episodes;
+    nc = guard_pool_.nc_sum / guard_pool_.episodes;
+    guard_pool_ = {};
+  }
+  const double gap = nc - policy;
   bad_rounds_ = gap > cfg_.collapse.margin_pct ? bad_rounds_ + 1 : 0;
   if (bad_rounds_ < cfg_.collapse.patience) return;
   char buf[512];
@@ -186,8 +217,7 @@ void Trainer::check_collapse(const IterationLog& log) {
                 "stopped at iteration %d by the collapse guard: for %d rounds of training episodes the policy's "
                 "throughput stayed more than %.1f points below no control on the same episodes (last round: "
                 "policy %.1f %%, NC %.1f %%)",
-                iteration_, bad_rounds_, cfg_.collapse.margin_pct, log.episode_throughput_pct,
-                log.nc_throughput_pct);
+                iteration_, bad_rounds_, cfg_.collapse.margin_pct, policy, nc);
   collapse_message_ = buf;  // finish_collapsed() adds which policy is kept
 }
 
@@ -208,9 +238,12 @@ void Trainer::update(IterationLog& log) {
   nn::PpoCoefficients ppo = cfg_.ppo;
   adam.lr = linear_schedule(cfg_.adam.lr, cfg_.lr_final, iteration_, cfg_.iterations);
   ppo.entropy_coef = linear_schedule(cfg_.ppo.entropy_coef, cfg_.entropy_coef_final, iteration_, cfg_.iterations);
+  // The KL coefficient's schedule runs over PPO's iterations (after any imitation).
+  const int imitation = cfg_.teacher.total();
   ppo.kl_coef = !kl_penalised()           ? 0.0
                 : cfg_.kl_adapt_target > 0 ? kl_coef_
-                                           : linear_schedule(cfg_.ppo.kl_coef, cfg_.kl_coef_final, iteration_, cfg_.iterations);
+                                           : linear_schedule(cfg_.ppo.kl_coef, cfg_.kl_coef_final, iteration_ - imitation,
+                                                             cfg_.iterations - imitation);
   log.lr = adam.lr;
   log.entropy_coef = ppo.entropy_coef;
   log.kl_coef = ppo.kl_coef;
@@ -235,7 +268,7 @@ void Trainer::update(IterationLog& log) {
             const nn::PpoTarget tgt{&s_actions_[static_cast<size_t>(i) * N], s_logp_[i], s_adv_[i],
                                     (s_ret_[i] - v_shift) / v_scale, &s_logp_av_[static_cast<size_t>(i) * N],
                                     &s_prev_[static_cast<size_t>(i) * N],
-                                    ppo.kl_coef > 0 ? &s_ref_logp_[static_cast<size_t>(i) * N * kActions] : nullptr};
+                                    kl_penalised() ? &s_ref_logp_[static_cast<size_t>(i) * N * kActions] : nullptr};
             if (teaching)
               return nn::imitation_loss<float>(c, stored(i), tgt, ppo, kActions, policy_scale, 1.0 / size, &dl, &dv,
                                                &terms[i]);

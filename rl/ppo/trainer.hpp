@@ -1,7 +1,8 @@
 // Clipped PPO with GAE (SPEC §7) over the vectorised environments and the actor-critic. Rollouts and
 // gradients are OpenMP-parallel with fixed reduction orders: the same seed gives the same run at any
 // thread count. Outputs in the run directory: run.json, train.csv, checkpoint.bin (taken where every
-// episode has just ended, so that a resumed run continues exactly), policy.bin.
+// episode has just ended, or with staggered starts holding the running episodes' actions, so that a
+// resumed run continues exactly), policy.bin.
 #pragma once
 #include <array>
 #include <atomic>
@@ -101,6 +102,7 @@ class Trainer {
   void init_policy_prior();
   void stagger_starts();                 // a new run with --stagger-starts: each env's first episode advanced
   void replay_step(int b, const int32_t* actions);  // one logged step of env b, as the rollout took it
+  void for_each_env(const std::function<void(int)>& f);  // f(b) for every env in parallel; rethrows the first error
   void uncontrolled_reference(const std::vector<EpisodeId>& finished, IterationLog& log) const;
   void check_collapse(const IterationLog& log);
   void save_checkpoint(const std::string& path) const;
@@ -141,6 +143,10 @@ class Trainer {
   ReturnStats returns_;
   long long episodes_total_ = 0;
   int bad_rounds_ = 0;        // consecutive rounds of episodes below NC by more than the margin
+  struct GuardPool {          // staggered starts: the round of episodes being gathered
+    double policy_sum = 0.0, nc_sum = 0.0;
+    int episodes = 0;
+  } guard_pool_;
   int good_iteration_ = -1;   // iteration of checkpoint-good.bin (-1: none yet)
   std::string collapse_message_;
   std::vector<Metrics> select_nc_;             // per input rate: NC on the selection episodes

@@ -1,5 +1,6 @@
 // The run's files: train.csv, checkpoints that resume the run exactly (parameters, Adam, RNGs, episode
 // cursors, logs, guard and selection state) and policy files.
+#include <algorithm>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -58,7 +59,9 @@ void Trainer::save_checkpoint(const std::string& path) const {
   state["return_stats"] = {returns_.mean, returns_.var, returns_.count};
   state["episodes_total"] = episodes_total_;
   state["kl_coef"] = kl_coef_;
-  state["collapse"] = {{"bad_rounds", bad_rounds_}, {"good_iteration", good_iteration_}};
+  state["collapse"] = {{"bad_rounds", bad_rounds_},
+                       {"good_iteration", good_iteration_},
+                       {"pool", {guard_pool_.policy_sum, guard_pool_.nc_sum, guard_pool_.episodes}}};
   state["student_selection"] = {
       {"best_iteration", best_student_iteration_}, {"best_gain_pts", best_student_gain_pts_}, {"rows", selection_rows_}};
   nlohmann::json envs = nlohmann::json::array();
@@ -94,6 +97,11 @@ void Trainer::load_checkpoint() {
     env_steps_ = json_integer<long long>(state.at("env_steps"), path + ": env_steps");
     wall_before_s_ = state.at("wall_s").get<double>();
     csv_rows_ = state.at("csv_rows").get<std::vector<std::string>>();
+    // Rows of a run from before the KL penalty's columns: none (0, 0), so that train.csv stays rectangular.
+    const auto fields = [](const std::string& row) { return std::count(row.begin(), row.end(), ',') + 1; };
+    const std::string header = kTrainCsvHeader;
+    for (std::string& row : csv_rows_)
+      if (fields(row) + 2 == fields(header)) row += ",0,0";
     if (state.contains("diagnostics_rows"))  // checkpoints from before the diagnostics have none
       diag_rows_ = state.at("diagnostics_rows").get<std::vector<std::string>>();
     rng_from_json(shuffle_rng_, state.at("shuffle_rng"));
@@ -103,6 +111,10 @@ void Trainer::load_checkpoint() {
     if (state.contains("kl_coef")) kl_coef_ = state.at("kl_coef").get<double>();  // runs from before it: none
     bad_rounds_ = json_integer<int>(state.at("collapse").at("bad_rounds"), path + ": bad_rounds");
     good_iteration_ = json_integer<int>(state.at("collapse").at("good_iteration"), path + ": good_iteration");
+    if (state.at("collapse").contains("pool")) {  // checkpoints from before staggered starts: none
+      const auto& pool = state.at("collapse").at("pool");
+      guard_pool_ = {pool.at(0).get<double>(), pool.at(1).get<double>(), json_integer<int>(pool.at(2), path + ": pool")};
+    }
     if (state.contains("student_selection")) {  // checkpoints from before the selection have none
       const auto& sel = state.at("student_selection");
       best_student_iteration_ = json_integer<int>(sel.at("best_iteration"), path + ": best_iteration");
@@ -111,19 +123,14 @@ void Trainer::load_checkpoint() {
     }
     const auto& envs = state.at("envs");
     if (static_cast<int>(envs.size()) != cfg_.envs) throw InputError(path + ": environment count mismatch");
+    std::vector<EpisodeReplay> logs(cfg_.envs, EpisodeReplay(venv_.N()));
     for (int b = 0; b < cfg_.envs; ++b) {
       // The checkpoint was taken right after every env started its next episode: start it again.
       venv_.env(b).set_episode_cursor(json_integer<int>(envs[b].at("cursor"), path + ": cursor") - 1);
       venv_.env(b).reset_next();
       rng_from_json(policy_rngs_[b], envs[b].at("rng"));
-      if (cfg_.stagger_starts) {  // ... and taken inside it: its actions are applied again
-        EpisodeReplay log(venv_.N());
-        log.set_text(envs[b].at("replay").get<std::string>(), path);
-        std::vector<int32_t> actions(venv_.N());
-        for (int t = 0; t < log.steps(); ++t) {
-          log.actions(t, actions.data());
-          replay_step(b, actions.data());
-        }
+      if (cfg_.stagger_starts) {  // ... and taken inside it: its actions are applied again (below)
+        logs[b].set_text(envs[b].at("replay").get<std::string>(), path);
         const auto prev = envs[b].at("prev_action").get<std::vector<int32_t>>();
         const auto trip = envs[b].at("prev_trip").get<std::vector<int32_t>>();
         if (prev.size() != static_cast<size_t>(venv_.N()) || trip.size() != prev.size())
@@ -132,6 +139,13 @@ void Trainer::load_checkpoint() {
         std::copy(trip.begin(), trip.end(), prev_trip_.begin() + static_cast<long>(b) * venv_.N());
       }
     }
+    for_each_env([&](int b) {
+      std::vector<int32_t> actions(venv_.N());
+      for (int t = 0; t < logs[b].steps(); ++t) {
+        logs[b].actions(t, actions.data());
+        replay_step(b, actions.data());
+      }
+    });
   } catch (const nlohmann::json::exception& e) {
     throw InputError(path + ": malformed trainer state: " + e.what());
   }

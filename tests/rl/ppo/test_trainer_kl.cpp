@@ -85,15 +85,30 @@ TEST_CASE("the adaptive KL coefficient follows RLlib's rule, is logged, kept in 
   for (const std::string& d : {a, b, p}) std::filesystem::remove_all(d);
 }
 
-TEST_CASE("a KL penalty towards the student: the reference is the imitation's last policy, fixed, and resumed",
+TEST_CASE("the KL to the rollout policy is measured where the policy sampled: 0 before the first step",
+          "[scenario][ppo]") {
+  const test::LoadedMap& m = test::loaded_map("lane_drop");
+  TrainConfig c = penalised();
+  c.epochs = 1;  // one step per iteration, taken at the rollout's parameters
+  c.minibatches = 1;
+  constexpr double kFloatKl = 1e-6;  // the same float logits in the rollout and the update
+  int with_avs = 0;
+  Trainer t(m.map, m.routes, c, fresh_dir("kl_aligned"), false);
+  t.run([&](const IterationLog& log) {
+    CHECK(std::fabs(log.kl_ref_per_av) < kFloatKl);
+    with_avs += log.avs_per_decision > 0;
+  });
+  CHECK(with_avs > 0);
+  std::filesystem::remove_all(test::scratch_path("kl_aligned"));
+}
+
+TEST_CASE("a KL penalty towards the student: the reference is the best student the imitation ended with, fixed, "
+          "and resumed",
           "[scenario][ppo][determinism]") {
   const test::LoadedMap& m = test::loaded_map("lane_drop");
   TrainConfig c = penalised();
-  c.iterations = 6;
-  c.teacher.rule.name = "av-hold";
-  c.teacher.iterations = 2;
-  c.teacher.rule.hold.hold_edge = "3";
-  c.teacher.rule.hold.density_edge = "3";
+  c.iterations = 8;
+  select_hold_students(c, 2);  // the teacher drives 2 iterations, labels 2; the best student is kept
   c.kl_reference = "student";
   c.ppo.kl_coef = 1.0;
   c.kl_coef_final = 0.0;
@@ -103,23 +118,26 @@ TEST_CASE("a KL penalty towards the student: the reference is the imitation's la
   Trainer straight(m.map, m.routes, c, a, false);
   straight.run([&](const IterationLog& log) {
     logs.push_back(log);
-    if (log.iteration == 2) student.assign(straight.params().begin(), straight.params().end());
+    // After the imitation's last iteration and its selection: the student PPO starts from.
+    if (log.iteration == 4) student.assign(straight.params().begin(), straight.params().end());
   });
-  REQUIRE(logs.size() == 6);
-  // No penalty while imitating; then the decaying coefficient, and a KL that is 0 only at the student.
-  CHECK(logs[1].kl_coef == 0.0);
-  CHECK(logs[2].kl_coef == Approx(1.0 - 2.0 / 5));
-  CHECK(logs[5].kl_coef == 0.0);
-  CHECK(logs[3].kl_ref_per_av > 0.0);
+  REQUIRE(logs.size() == 8);
+  // No penalty while imitating; then the coefficient decays over PPO's 4 iterations, and the KL to the
+  // student is measured at the last one too, where the coefficient is 0.
+  CHECK(logs[3].kl_coef == 0.0);
+  CHECK(logs[4].kl_coef == 1.0);
+  CHECK(logs[5].kl_coef == Approx(2.0 / 3));
+  CHECK(logs[7].kl_coef == 0.0);
+  CHECK(logs[7].kl_ref_per_av > 0.0);
   const nn::Checkpoint ref = nn::load_checkpoint(straight.kl_reference_path());
   CHECK(std::equal(ref.params.begin(), ref.params.end(), student.begin(), student.end()));
   {
-    // Stopped at iteration 4, after the reference was fixed (it is read back from kl-reference.bin), as an
+    // Stopped at iteration 6, after the reference was fixed (it is read back from kl-reference.bin), as an
     // interrupted run: the same --iterations, so that the coefficient's schedule is the same.
     std::atomic<bool> stop{false};
     Trainer first(m.map, m.routes, c, b, false);
-    first.run([&](const IterationLog& log) { stop = log.iteration == 4; }, &stop);
-    REQUIRE(first.iteration() == 4);
+    first.run([&](const IterationLog& log) { stop = log.iteration == 6; }, &stop);
+    REQUIRE(first.iteration() == 6);
   }
   Trainer resumed(m.map, m.routes, c, b, true);
   resumed.run(nullptr);

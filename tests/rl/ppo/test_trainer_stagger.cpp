@@ -48,8 +48,8 @@ TEST_CASE("staggered starts: episodes end at different iterations; a checkpoint 
   c.iterations = 8;
   c.checkpoint_every = 1;  // 10 steps: inside episodes, which only staggered starts allow
   c.ppo.persist = 0.8;     // the last decisions are part of the state a checkpoint keeps
-  c.teacher.rule.name = "av-hold";  // drives for 6 iterations, then labels (the replay steps it too)
-  c.teacher.iterations = 6;
+  c.teacher.rule.name = "av-hold";  // drives for 2 iterations, then labels (the replay steps it too)
+  c.teacher.iterations = 2;
   c.teacher.rule.hold.hold_edge = "3";
   c.teacher.rule.hold.density_edge = "3";
   c.teacher.rule.hold.on = 0.1;  // holding from 10 % cover until edge 3 is empty: its state spans decisions
@@ -69,7 +69,8 @@ TEST_CASE("staggered starts: episodes end at different iterations; a checkpoint 
   {
     std::atomic<bool> stop{false};
     Trainer first(m.map, m.routes, c, b, false);
-    first.run([&](const IterationLog& log) { stop = log.iteration == 5; }, &stop);  // env 0 50 s in, env 1 20 s
+    // Stopped in PPO, env 0 50 s and env 1 20 s into their episodes, with persistent decisions running.
+    first.run([&](const IterationLog& log) { stop = log.iteration == 5; }, &stop);
     REQUIRE(first.iteration() == 5);
   }
   Trainer resumed(m.map, m.routes, c, b, true);
@@ -96,5 +97,5 @@ TEST_CASE("an episode's action log: steps in and out, and a damaged one is named
   back.actions(0, out);
   CHECK((out[0] == -1 && out[1] == 5 && out[2] == 0));
   CHECK_THROWS_WITH(back.set_text(".5", "ckpt"), Catch::Contains("ckpt: the episode's action log is not whole steps"));
-  CHECK_THROWS_WITH(back.set_text("..9", "ckpt"), Catch::Contains("unknown action '9'"));
+  CHECK_THROWS_WITH(back.set_text("..6", "ckpt"), Catch::Contains("unknown action '6'"));  // kActions
 }
