@@ -32,10 +32,16 @@ Safety check_change(const World& w, int i, int target, bool commanded) {
   s.follow = follower_behind(w, target, p, p - w.length_m[i], kNeighbourLookAround_m, i);
   const double safety = 1.0 / std::max(commanded ? kCommandedLcAssertive : t.lc_assertive, 1e-6);
   if (s.lead.slot >= 0) {
+    const int l = s.lead.slot;
     const double net = s.lead.gap_m - t.min_gap_m;
-    const double need =
-        cf_secure_gap(w.cf_of(i), v, w.speed_mps[s.lead.slot], w.type_of(s.lead.slot).decel_mps2, w.cfg.step_length_s) *
-        safety;
+    // A leader approaching a zipper may brake at up to its emergency decel in the next step (zipper_speed,
+    // as SUMO's getZipperSpeed). SUMO judges every change against the leader's comfortable decel, and a
+    // commanded cut-in behind such a leader then collides; SPEC 5 wants a command's gaps secure, so a
+    // command is judged against the emergency decel there. The drivers' own changes stay SUMO's.
+    const int al = w.approach_link[l];
+    const bool zipper_lead = commanded && al >= 0 && w.net.links[al].state == LinkState::Zipper;
+    const double b_lead = zipper_lead ? w.type_of(l).emergency_decel_mps2 : w.type_of(l).decel_mps2;
+    const double need = cf_secure_gap(w.cf_of(i), v, w.speed_mps[l], b_lead, w.cfg.step_length_s) * safety;
     s.blocked_by_lead = net < 0.0 || net < need;
   }
   if (s.follow.slot >= 0) {
