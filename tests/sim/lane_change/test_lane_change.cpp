@@ -1,6 +1,6 @@
 // Lane changing on scripted scenes of the on_ramp map: assertiveness, speed gain, strategic changes
-// before the dead-end acceleration lane, and lane-change commands. IDM: the reference trajectories are
-// SUMO's IDM runs of the same scenes.
+// before the dead-end acceleration lane, and lane-change commands (IDM: the reference trajectories are
+// SUMO's IDM runs of the same scenes); and a commanded cut-in at the lane drop's zipper (Krauss).
 #include <catch2/catch.hpp>
 
 #include "sim/step/step.hpp"
@@ -194,4 +194,30 @@ TEST_CASE("a conservative AV's requested change is judged with the default drive
       CHECK(w->lane[ego] == lane_index(*w, requested ? sc.to : sc.from));
       CHECK(w->stats.collisions == 0);
     }
+}
+
+TEST_CASE("a commanded change is refused behind a leader that a zipper foe makes brake hard", "[scenario][lane_change]") {
+  // The lane drop's 3_2/3_3 zipper as an evaluation episode had it (2500 veh/h, t=976). A driver inside
+  // the junction from 3_2 crawls (capped: the queue ahead on 4_1 in the episode), the foe on 3_3 creeps
+  // 6 m before the zipper, the leader on 3_2 comes at 9 m/s, the AV on 3_1 is commanded to the left.
+  // Step 1: the foe's announced arrival (8.6 s) is outside the leader's window, the leader keeps its
+  // speed and the AV ends the move 0.3 m of net gap behind it. Step 2: the foe is in the window and the
+  // leader, able to brake behind the nearer foe, yields at zipper_speed's decel/emergency-decel blend
+  // (9.3 -> 1.2 m/s). Judged against the leader's comfortable decel the cut-in passes and the AV runs
+  // into it; judged against its emergency decel (a commanded change behind a zipper approach) it waits.
+  const test::LoadedMap& m = test::loaded_map("lane_drop");
+  World w(m.map.net, m.map.scenario, m.routes, SimConfig{});
+  const int inside = w.spawn_vehicle(0, VehicleKind::Human, test::lane_index(w, ":4_0_2"), 2.2, 0.6);
+  set_speed_cap(w, inside, 1.0);
+  w.spawn_vehicle(0, VehicleKind::Human, test::lane_index(w, "3_3"), 134.0, 0.3);
+  const int lead = w.spawn_vehicle(0, VehicleKind::Human, test::lane_index(w, "3_2"), 120.0, 9.0);
+  const int av = w.spawn_vehicle(0, VehicleKind::Av, test::lane_index(w, "3_1"), 117.0, 2.0);
+  w.policy_controlled[av] = 1;
+  request_lane_change(w, av, +1, 5.0);
+  step(w);
+  CHECK(w.lane[av] == test::lane_index(w, "3_1"));
+  step(w);
+  REQUIRE(w.speed_mps[lead] < 2.0);  // the scene holds: the zipper braked the leader hard
+  for (int t = 0; t < 3; ++t) step(w);
+  CHECK(w.stats.collisions == 0);
 }
