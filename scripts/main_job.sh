@@ -8,14 +8,16 @@
 # stops the training (exit 3: the policy made the training episodes much worse than no control), the
 # evaluation below uses the last good policy it kept.
 #
-# The training is PPO alone (docs/tuning.md, "the lane drop by PPO alone"): no hand-written rule drives
-# or teaches. It starts from the PPO-alone defaults (full speed with probability 0.7, persistent
-# exploration 0.9), rewards each released vehicle alike (--eta-a 0: without the equity term, which pays
-# for the long waits no control causes) and runs 400 iterations (960 000 env-steps). PPO's greedy
-# policies swing from checkpoint to checkpoint, so every 4 iterations the policy is evaluated greedily
-# on 2 training episodes per rate next to no control, and the best one is the policy
-# (student_selection.csv). The seen hold rule only labels the states PPO reaches, for diagnostics.csv.
-# The imitation recipe it replaced (DAgger of that hold rule, 60 iterations) gained half as much.
+# The training imitates a hand-written rule before anything else (docs/tuning.md, "The lane drop as
+# Flow runs it"): for 10 iterations the activated AVs on edge 3 stop while the part of the 2-lane
+# section they see ahead is more than 10 % covered (and drive on below 7 %), and the policy learns
+# their actions; for 50 more the policy drives and the rule labels the states it reaches (DAgger).
+# DAgger's students oscillate, so every 4 iterations the student is evaluated greedily on 2 training
+# episodes per rate next to no control, and the best one is the policy (student_selection.csv).
+# PPO alone (docs/tuning.md, issue 40's sections) does find lane-drop policies that gain more, but not on
+# every draw: its recipe (--eta-a 0, 400 iterations) gained +6.3 / +8.4 / +6.8 from 2000 veh/h on this
+# seed before 957be5c's lane-change fix and no control's figure after it, so the imitation stays the
+# main job's recipe.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
@@ -28,8 +30,8 @@ if [ -f "$run/checkpoint.bin" ]; then
   "$bin/fastsim-train" --resume "$run" "$@" || status=$?
 else
   "$bin/fastsim-train" --map lane_drop --av-share 0.2 --obs-range 100 --variant dvc \
-                       --iterations 400 --eta-a 0 --teacher av-hold --hold-seen --hold-on 0.1 --hold-off 0.07 \
-                       --teacher-iterations 0 --teacher-select-episodes 2 \
+                       --iterations 60 --epochs 4 --teacher av-hold --hold-seen --hold-on 0.1 --hold-off 0.07 \
+                       --teacher-iterations 10 --teacher-relabel-iterations 50 --teacher-select-episodes 2 \
                        --out "$run" "$@" || status=$?
 fi
 [ "$status" -eq 0 ] || [ "$status" -eq 3 ] || exit "$status"
