@@ -117,7 +117,8 @@ int main(int argc, char** argv) {
                  "this target, x0.5 below half of it (RLlib's default: --kl-coef 0.2 --kl-adapt-target 0.01; 0: fixed)")
       ->capture_default_str();
   app.add_option("--kl-coef-final", c.kl_coef_final,
-                 "KL coefficient at the last of --iterations, linear from --kl-coef (default: constant)");
+                 "KL coefficient at the last of --iterations, linear from --kl-coef at PPO's first iteration (after any "
+                 "imitation; default: constant)");
   app.add_option("--max-grad-norm", c.adam.max_grad_norm, "Global gradient-norm clip")->capture_default_str();
   app.add_option("--ratio", ratio,
                  "PPO probability ratio: per_av (each activated AV's own ratio is clipped) or joint (the "
