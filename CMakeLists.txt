@@ -53,6 +53,7 @@ if(FASTSIM_SANITIZE)
 endif()
 
 find_package(OpenMP REQUIRED)
+find_package(Threads REQUIRED)
 find_package(pugixml REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)

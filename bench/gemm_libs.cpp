@@ -1,5 +1,6 @@
-// fastsim-gemm-libs: the network's matrix products (issue 41's shapes) in Eigen, as the network computes
-// them (row-major, blocking pinned), against OpenBLAS 0.3.21 (float32; Debian builds it without its
+// fastsim-gemm-libs: the network's matrix products (issue 41's shapes) in the network's own path
+// (rl/nn/gemm.hpp: libxsmm 1.17's JIT kernels for float), in Eigen (row-major, blocking pinned; the
+// network's path until libxsmm), against OpenBLAS 0.3.21 (float32; Debian builds it without its
 // bfloat16 sbgemm) and oneDNN 2.6 (float32, and bfloat16 inputs with float32 accumulation), one thread
 // each, in one run. A measurement program, never a test: it
 // decides whether a library beats the hand-kept Eigen path on exactly the products the trainer runs.
@@ -15,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "rl/nn/gemm.hpp"
 #include "rl/nn/gemm_blocking.hpp"
 #include "rl/nn/tensor.hpp"
 
@@ -86,7 +88,8 @@ struct DnnlMatmul {
 int main(int argc, char** argv) {
   CLI::App app{
       "The network's matrix products (per sample and stacked over a 600-sample minibatch of ~120 tokens, d 64, ff "
-      "128, 4 heads of 16) in Eigen as the network runs them, OpenBLAS (float32) and oneDNN (float32, and "
+      "128, 4 heads of 16; the default critic's d 32, ff 64, one head) in the network's own path (libxsmm), Eigen "
+      "(the network's path before), OpenBLAS (float32) and oneDNN (float32, and "
       "bfloat16 x bfloat16 -> float32), one thread each, in one run: GFLOP/s, the ratio to Eigen and the "
       "largest difference from Eigen's product.",
       "fastsim-gemm-libs"};
@@ -104,20 +107,26 @@ int main(int argc, char** argv) {
       {tokens, 64, 128, "feed-forward in, one sample"},
       {tokens, 128, 64, "feed-forward out, one sample"},
       {tokens, 16, tokens, "a head's scores, one sample"},
+      {tokens, 32, 32, "critic projection, one sample"},
+      {tokens, 32, tokens, "critic scores, one sample"},
+      {tokens, tokens, 32, "critic context P V, one sample"},
       {stacked, 64, 64, "projection, stacked minibatch"},
       {stacked, 64, 128, "feed-forward in, stacked"},
       {stacked, 128, 64, "feed-forward out, stacked"},
       {64, stacked, 64, "weight gradient X^T dY, stacked"},
   };
-  std::printf("%-34s %16s %8s %8s %8s %8s   (GFLOP/s, one thread; x = ratio to Eigen f32)\n", "product",
-              "M x K x N", "Eigen", "OpenBLAS", "oneDNN", "DNN bf16");
+  std::printf("%-34s %16s %8s %8s %8s %8s %8s   (GFLOP/s, one thread; x = ratio to Eigen f32)\n", "product",
+              "M x K x N", "Eigen", "libxsmm", "OpenBLAS", "oneDNN", "DNN bf16");
   for (const Shape& s : shapes) {
     const Mat<float> a = Mat<float>::Random(s.m, s.k), b = Mat<float>::Random(s.k, s.n);
-    Mat<float> ce(s.m, s.n), co(s.m, s.n), cd(s.m, s.n), cdb(s.m, s.n);
+    Mat<float> ce(s.m, s.n), cx(s.m, s.n), co(s.m, s.n), cd(s.m, s.n), cdb(s.m, s.n);
     std::vector<uint16_t> a16(s.m * s.k), b16(s.k * s.n);
     for (long i = 0; i < s.m * s.k; ++i) a16[i] = to_bf16(a.data()[i]);
     for (long i = 0; i < s.k * s.n; ++i) b16[i] = to_bf16(b.data()[i]);
     const double eigen = gflops(s.m, s.k, s.n, budget_s, [&] { ce.noalias() = a * b; });
+    const double xsmm = gflops(s.m, s.k, s.n, budget_s, [&] {
+      fastsim::nn::matmul(cx, a, fastsim::nn::Op::N, b, fastsim::nn::Op::N);
+    });
     const double oblas = gflops(s.m, s.k, s.n, budget_s, [&] {
       cblas_sgemm(CblasRowMajor, CblasNoTrans, CblasNoTrans, s.m, s.n, s.k, 1.0f, a.data(), s.k, b.data(), s.n, 0.0f,
                   co.data(), s.n);
@@ -129,9 +138,11 @@ int main(int argc, char** argv) {
     const double dnnl_bf16 = gflops(s.m, s.k, s.n, budget_s, [&] { mm.run(); });
     char dims[64];
     std::snprintf(dims, sizeof dims, "%ld x %ld x %ld", s.m, s.k, s.n);
-    std::printf("%-34s %16s %8.1f %8.1f %8.1f %8.1f\n", s.where, dims, eigen, oblas, dnnl_f32, dnnl_bf16);
-    std::printf("%-34s %16s %8s %7.2fx %7.2fx %7.2fx   max |diff| / max |C|: %.1e %.1e %.1e\n", "", "", "",
-                oblas / eigen, dnnl_f32 / eigen, dnnl_bf16 / eigen, max_rel_diff(co.data(), ce.data(), s.m * s.n),
+    std::printf("%-34s %16s %8.1f %8.1f %8.1f %8.1f %8.1f\n", s.where, dims, eigen, xsmm, oblas, dnnl_f32,
+                dnnl_bf16);
+    std::printf("%-34s %16s %8s %7.2fx %7.2fx %7.2fx %7.2fx   max |diff| / max |C|: %.1e %.1e %.1e %.1e\n", "", "",
+                "", xsmm / eigen, oblas / eigen, dnnl_f32 / eigen, dnnl_bf16 / eigen,
+                max_rel_diff(cx.data(), ce.data(), s.m * s.n), max_rel_diff(co.data(), ce.data(), s.m * s.n),
                 max_rel_diff(cd.data(), ce.data(), s.m * s.n), max_rel_diff(cdb.data(), ce.data(), s.m * s.n));
   }
   return 0;

@@ -6,7 +6,7 @@
 # WITH_GEMM_LIBS=1 also installs OpenBLAS and oneDNN (bench/fastsim-gemm-libs, a measurement only).
 # chromium (the replay's browser test) is installed where the archive has it; WITH_BROWSER=0 leaves it out.
 set -euo pipefail
-pkgs=(build-essential cmake libeigen3-dev libcli11-dev catch2 libpugixml-dev nlohmann-json3-dev libtomlplusplus-dev
+pkgs=(build-essential cmake libeigen3-dev libxsmm-dev libcli11-dev catch2 libpugixml-dev nlohmann-json3-dev libtomlplusplus-dev
       python3-matplotlib python3-numpy)
 # sumo-tools holds /usr/share/sumo (SUMO_HOME: the CMake config that finds libsumo, data, tools); sumo only
 # recommends it, and without it the build finds no SUMO and the sumo tests are skipped.

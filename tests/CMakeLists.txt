@@ -32,6 +32,7 @@ add_executable(fastsim_tests
   rl/test_rl_scenario.cpp
   rl/test_virtual_signals.cpp
   rl/nn/nn_test_helpers.cpp
+  rl/nn/test_gemm.cpp
   rl/nn/test_layers.cpp
   rl/nn/test_actor_critic.cpp
   rl/nn/test_actor_critic_masks.cpp

@@ -7,6 +7,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "rl/nn/gemm.hpp"
 #include "rl/nn/tensor.hpp"
 
 namespace fastsim::nn {
@@ -15,16 +16,20 @@ namespace fastsim::nn {
 // y = x W + b        x: [n, in], W: [in, out], b: [out], y: [n, out]
 template <class T>
 void linear_forward(Mat<T>& y, const Mat<T>& x, const CMatMap<T>& W, const CRowMap<T>& b) {
-  y.noalias() = x * W;
+  y.resize(x.rows(), W.cols());
+  matmul(y, x, Op::N, W, Op::N);
   y.rowwise() += b;
 }
 
 template <class T>
 void linear_backward(Mat<T>* dx, MatMap<T>& dW, RowMap<T>& db, const Mat<T>& dy, const Mat<T>& x, const CMatMap<T>& W) {
   // y = x W + b
-  dW.noalias() += x.transpose() * dy;
+  matmul(dW, x, Op::T, dy, Op::N, /*accumulate=*/true);
   db += dy.colwise().sum();
-  if (dx) dx->noalias() = dy * W.transpose();
+  if (dx) {
+    dx->resize(dy.rows(), W.rows());
+    matmul(*dx, dy, Op::N, W, Op::T);
+  }
 }
 
 // ---------------------------------------------------------------- relu
@@ -135,9 +140,10 @@ void attention_forward(Mat<T>& out, AttentionCache<T>& c, const Mat<T>& q, const
   c.ctx.resize(nq, d);
   for (int h = 0; h < heads; ++h) {
     Mat<T>& P = c.P[h];
-    P.noalias() = c.Q.middleCols(h * dh, dh) * c.K.middleCols(h * dh, dh).transpose();
+    P.resize(nq, c.K.rows());
+    matmul(P, c.Q.middleCols(h * dh, dh), Op::N, c.K.middleCols(h * dh, dh), Op::T);
     masked_softmax_rows(P, scale, allowed);
-    c.ctx.middleCols(h * dh, dh).noalias() = P * c.V.middleCols(h * dh, dh);
+    matmul(c.ctx.middleCols(h * dh, dh), P, Op::N, c.V.middleCols(h * dh, dh), Op::N);
   }
   linear_forward(out, c.ctx, p.Wo, p.bo);
 }
@@ -155,14 +161,15 @@ void attention_backward(Mat<T>& dq, Mat<T>& dkv, AttentionGrads<T>& g, const Mat
   for (int h = 0; h < heads; ++h) {
     const Mat<T>& P = c.P[h];
     // ctx_h = P V_h
-    const Mat<T> dP = dctx.middleCols(h * dh, dh) * c.V.middleCols(h * dh, dh).transpose();
-    dV.middleCols(h * dh, dh).noalias() = P.transpose() * dctx.middleCols(h * dh, dh);
+    Mat<T> dP(P.rows(), P.cols());
+    matmul(dP, dctx.middleCols(h * dh, dh), Op::N, c.V.middleCols(h * dh, dh), Op::T);
+    matmul(dV.middleCols(h * dh, dh), P, Op::T, dctx.middleCols(h * dh, dh), Op::N);
     // P = softmax(S) row-wise  =>  dS = P (dP - rowsum(dP P)); masked entries have P = 0
     const ColVec<T> rs = (dP.array() * P.array()).rowwise().sum();
     const Mat<T> dS = (P.array() * (dP.array().colwise() - rs.array())).matrix() * scale;
     // S = Q_h K_h^T * scale
-    dQ.middleCols(h * dh, dh).noalias() = dS * c.K.middleCols(h * dh, dh);
-    dK.middleCols(h * dh, dh).noalias() = dS.transpose() * c.Q.middleCols(h * dh, dh);
+    matmul(dQ.middleCols(h * dh, dh), dS, Op::N, c.K.middleCols(h * dh, dh), Op::N);
+    matmul(dK.middleCols(h * dh, dh), dS, Op::T, c.Q.middleCols(h * dh, dh), Op::N);
   }
   // Q = q Wq + bq; K = kv Wk + bk; V = kv Wv + bv
   linear_backward(&dq, g.Wq, g.bq, dQ, q, p.Wq);
