@@ -8,16 +8,13 @@
 # stops the training (exit 3: the policy made the training episodes much worse than no control), the
 # evaluation below uses the last good policy it kept.
 #
-# The training imitates a hand-written rule before anything else (docs/tuning.md, "The lane drop as
-# Flow runs it"): for 10 iterations the activated AVs on edge 3 stop while the part of the 2-lane
-# section they see ahead is more than 10 % covered (and drive on below 7 %), and the policy learns
-# their actions; for 50 more the policy drives and the rule labels the states it reaches (DAgger).
-# DAgger's students oscillate, so every 4 iterations the student is evaluated greedily on 2 training
-# episodes per rate next to no control, and the best one is the policy (student_selection.csv).
-# PPO alone (docs/tuning.md, issue 40's sections) does find lane-drop policies that gain more, but not on
-# every draw: its recipe (--eta-a 0, 400 iterations) gained +6.3 / +8.4 / +6.8 from 2000 veh/h on this
-# seed before 957be5c's lane-change fix and no control's figure after it, so the imitation stays the
-# main job's recipe.
+# The training is PPO alone (no imitation): 800 iterations (1.92 M env-steps) with the equity term off
+# (--eta-a 0). The seen hold rule (--teacher av-hold, --teacher-iterations 0) only labels decisions for
+# diagnostics.csv; it never acts and is never imitated. Every 4 iterations the policy is evaluated
+# greedily on 2 training episodes per rate next to no control, and the best checkpoint is the policy
+# (student_selection.csv). Why 800: at 400 iterations this recipe found a policy in two draws of three;
+# continued to 800, every draw so far did (docs/tuning.md, issue 40's sections). The imitation recipe
+# (DAgger of the hold rule, 60 iterations, +3 to +4 points) is in docs/tuning.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 bash scripts/install_deps.sh
@@ -30,8 +27,8 @@ if [ -f "$run/checkpoint.bin" ]; then
   "$bin/fastsim-train" --resume "$run" "$@" || status=$?
 else
   "$bin/fastsim-train" --map lane_drop --av-share 0.2 --obs-range 100 --variant dvc \
-                       --iterations 60 --epochs 4 --teacher av-hold --hold-seen --hold-on 0.1 --hold-off 0.07 \
-                       --teacher-iterations 10 --teacher-relabel-iterations 50 --teacher-select-episodes 2 \
+                       --iterations 800 --eta-a 0 --teacher av-hold --hold-seen --hold-on 0.1 --hold-off 0.07 \
+                       --teacher-iterations 0 --teacher-select-episodes 2 \
                        --out "$run" "$@" || status=$?
 fi
 [ "$status" -eq 0 ] || [ "$status" -eq 3 ] || exit "$status"
