@@ -117,13 +117,13 @@ Mat<T> ActorCritic<T>::ff_sublayer_forward(const T* p, const BlockIdx& b, BlockC
 }
 
 template <class T>
-Mat<T> ActorCritic<T>::ff_sublayer_backward(const T* p, T* g, const BlockIdx& b, const BlockCache<T>& bc,
+Mat<T> ActorCritic<T>::ff_sublayer_backward(const T* p, const T* pt, T* g, const BlockIdx& b, const BlockCache<T>& bc,
                                             const Mat<T>& dout) const {
   // out = x_mid + FF(LN_ff(x_mid))
   Mat<T> dff_norm, dx_mid_ln;
   MatMap<T> dW1 = dW(g, b.ff1), dW2 = dW(g, b.ff2);
   RowMap<T> db1 = dB(g, b.ff1), db2 = dB(g, b.ff2);
-  feedforward_backward(dff_norm, dW1, db1, dW2, db2, dout, bc.ff, bc.ff_norm, W(p, b.ff1), W(p, b.ff2));
+  feedforward_backward(dff_norm, dW1, db1, dW2, db2, dout, bc.ff, bc.ff_norm, WT(pt, b.ff1), WT(pt, b.ff2));
   RowMap<T> dgff = dG(g, b.ln_ff), dbff = dBn(g, b.ln_ff);
   layernorm_backward(dx_mid_ln, dgff, dbff, dff_norm, bc.ln_ff, G(p, b.ln_ff));
   return dout + dx_mid_ln;
@@ -245,8 +245,27 @@ void ActorCritic<T>::forward(const T* p, const SampleView& s, SampleCache<T>& c)
 }
 
 template <class T>
+void ActorCritic<T>::transpose_weights(const T* p, T* pt) const {
+  for (const TensorSpec& t : layout_.tensors()) {
+    if (t.rows == 1) {
+      std::copy(p + t.offset, p + t.offset + t.size(), pt + t.offset);
+      continue;
+    }
+    MatMap<T>(pt + t.offset, t.cols, t.rows) = CMatMap<T>(p + t.offset, t.rows, t.cols).transpose();
+  }
+}
+
+template <class T>
 void ActorCritic<T>::backward(const T* p, T* g, const SampleView& s, const SampleCache<T>& c, const Mat<T>& dlogits,
                               T dvalue) const {
+  ParamVector<T> pt(num_params());
+  transpose_weights(p, pt.data());
+  backward(p, pt.data(), g, s, c, dlogits, dvalue);
+}
+
+template <class T>
+void ActorCritic<T>::backward(const T* p, const T* pt, T* g, const SampleView& s, const SampleCache<T>& c,
+                              const Mat<T>& dlogits, T dvalue) const {
   const int d = cfg_.d;
   const int nt = static_cast<int>(c.token_row.size()), nq = static_cast<int>(c.query_slot.size());
   Mat<T> dX0 = Mat<T>::Zero(nt, d);
@@ -257,7 +276,7 @@ void ActorCritic<T>::backward(const T* p, T* g, const SampleView& s, const Sampl
     Mat<T> dq_final;
     MatMap<T> dWh = dW(g, head_);
     RowMap<T> dbh = dB(g, head_);
-    linear_backward(&dq_final, dWh, dbh, dlogits, c.q_final, W(p, head_));
+    linear_backward(&dq_final, dWh, dbh, dlogits, c.q_final, WT(pt, head_));
     // q_final = LN(q_out)
     Mat<T> dq;
     RowMap<T> dgf = dG(g, actor_final_), dbf = dBn(g, actor_final_);
@@ -265,11 +284,11 @@ void ActorCritic<T>::backward(const T* p, T* g, const SampleView& s, const Sampl
     for (int l = cfg_.layers - 1; l >= 0; --l) {
       const BlockIdx& b = actor_[l];
       const BlockCache<T>& bc = c.actor[l];
-      const Mat<T> dx_mid = ff_sublayer_backward(p, g, b, bc, dq);
+      const Mat<T> dx_mid = ff_sublayer_backward(p, pt, g, b, bc, dq);
       // x_mid = x_in + Attn(LN_q(x_in), LN_kv(kv_in))
       Mat<T> dq_norm, dkv_norm;
       AttentionGrads<T> ag = attn_grads(g, b.attn);
-      attention_backward(dq_norm, dkv_norm, ag, dx_mid, bc.attn, bc.q_norm, bc.kv_norm, attn_params(p, b.attn),
+      attention_backward(dq_norm, dkv_norm, ag, dx_mid, bc.attn, bc.q_norm, bc.kv_norm, attn_params_t(pt, b.attn),
                          cfg_.heads);
       Mat<T> dx_in_ln, dkv_in;
       RowMap<T> dgq = dG(g, b.ln_q), dbq = dBn(g, b.ln_q), dgkv = dG(g, b.ln_kv), dbkv = dBn(g, b.ln_kv);
@@ -303,11 +322,11 @@ void ActorCritic<T>::backward(const T* p, T* g, const SampleView& s, const Sampl
     for (int l = cfg_.layers - 1; l >= 0; --l) {
       const BlockIdx& b = critic_[l];
       const BlockCache<T>& bc = c.critic[l];
-      const Mat<T> dx_mid = ff_sublayer_backward(p, g, b, bc, dx);
+      const Mat<T> dx_mid = ff_sublayer_backward(p, pt, g, b, bc, dx);
       // x_mid = x_in + Attn(n, n) with n = LN_q(x_in)
       Mat<T> dn_q, dn_kv;
       AttentionGrads<T> ag = attn_grads(g, b.attn);
-      attention_backward(dn_q, dn_kv, ag, dx_mid, bc.attn, bc.q_norm, bc.q_norm, attn_params(p, b.attn),
+      attention_backward(dn_q, dn_kv, ag, dx_mid, bc.attn, bc.q_norm, bc.q_norm, attn_params_t(pt, b.attn),
                          cfg_.critic_head_count());
       const Mat<T> dn = dn_q + dn_kv;
       Mat<T> dx_in_ln;
@@ -320,7 +339,7 @@ void ActorCritic<T>::backward(const T* p, T* g, const SampleView& s, const Sampl
       Mat<T> dX0_critic;
       MatMap<T> dWi = dW(g, critic_in_);
       RowMap<T> dbi = dB(g, critic_in_);
-      linear_backward(&dX0_critic, dWi, dbi, dx, c.X0, W(p, critic_in_));
+      linear_backward(&dX0_critic, dWi, dbi, dx, c.X0, WT(pt, critic_in_));
       dX0 += dX0_critic;
     } else {
       dX0 += dx;
@@ -332,9 +351,9 @@ void ActorCritic<T>::backward(const T* p, T* g, const SampleView& s, const Sampl
     Mat<T> da, dh;
     MatMap<T> dW2 = dW(g, emb2_), dW1 = dW(g, emb1_);
     RowMap<T> db2 = dB(g, emb2_), db1 = dB(g, emb1_);
-    linear_backward(&da, dW2, db2, dX0, c.emb_a, W(p, emb2_));
+    linear_backward(&da, dW2, db2, dX0, c.emb_a, WT(pt, emb2_));
     relu_backward(dh, da, c.emb_h);
-    linear_backward<T>(nullptr, dW1, db1, dh, c.F, W(p, emb1_));
+    linear_backward<T>(nullptr, dW1, db1, dh, c.F, WT(pt, emb1_));
   }
 }
 

@@ -110,9 +110,15 @@ class ActorCritic {
 
   void forward(const T* params, const SampleView& s, SampleCache<T>& c) const;
   // Gradients of (sum over queries of dlogits . logits + dvalue * V) accumulated into grads.
-  // dlogits [nq, actions] must be 0 at masked actions.
+  // dlogits [nq, actions] must be 0 at masked actions. transposed: transpose_weights(params), computed
+  // once per parameter update and shared by every sample's backward (the form without it computes it).
+  void backward(const T* params, const T* transposed, T* grads, const SampleView& s, const SampleCache<T>& c,
+                const Mat<T>& dlogits, T dvalue) const;
   void backward(const T* params, T* grads, const SampleView& s, const SampleCache<T>& c, const Mat<T>& dlogits,
                 T dvalue) const;
+  // transposed (num_params) = params with every weight matrix [in, out] stored as its transpose
+  // [out, in] at the same offset (biases and gains copied).
+  void transpose_weights(const T* params, T* transposed) const;
 
   // FLOPs (2 x multiply-adds) of one forward pass for nt tokens, nq queries and nk actor keys (-1: every
   // token), for GFLOP/s figures; of the pass that filled c.
@@ -128,9 +134,12 @@ class ActorCritic {
   BlockIdx add_block(const std::string& name, bool cross, int width, int ff);
   // The feed-forward half of a block, shared by actor and critic: x_mid -> x_mid + FF(LN_ff(x_mid)).
   Mat<T> ff_sublayer_forward(const T* p, const BlockIdx& b, BlockCache<T>& bc) const;
-  Mat<T> ff_sublayer_backward(const T* p, T* g, const BlockIdx& b, const BlockCache<T>& bc, const Mat<T>& dout) const;
+  Mat<T> ff_sublayer_backward(const T* p, const T* pt, T* g, const BlockIdx& b, const BlockCache<T>& bc,
+                              const Mat<T>& dout) const;
 
   CMatMap<T> W(const T* p, const LinearIdx& l) const { return CMatMap<T>(p + l.W, l.in, l.out); }
+  // W^T in transpose_weights' buffer pt.
+  CMatMap<T> WT(const T* pt, const LinearIdx& l) const { return CMatMap<T>(pt + l.W, l.out, l.in); }
   CRowMap<T> B(const T* p, const LinearIdx& l) const { return CRowMap<T>(p + l.b, l.out); }
   MatMap<T> dW(T* g, const LinearIdx& l) const { return MatMap<T>(g + l.W, l.in, l.out); }
   RowMap<T> dB(T* g, const LinearIdx& l) const { return RowMap<T>(g + l.b, l.out); }
@@ -140,6 +149,9 @@ class ActorCritic {
   RowMap<T> dBn(T* g, const LayerNormIdx& n) const { return RowMap<T>(g + n.b, n.d); }
   AttentionParams<T> attn_params(const T* p, const AttentionIdx& a) const {
     return {W(p, a.q), W(p, a.k), W(p, a.v), W(p, a.o), B(p, a.q), B(p, a.k), B(p, a.v), B(p, a.o)};
+  }
+  AttentionParams<T> attn_params_t(const T* pt, const AttentionIdx& a) const {
+    return {WT(pt, a.q), WT(pt, a.k), WT(pt, a.v), WT(pt, a.o), B(pt, a.q), B(pt, a.k), B(pt, a.v), B(pt, a.o)};
   }
   AttentionGrads<T> attn_grads(T* g, const AttentionIdx& a) const {
     return {dW(g, a.q), dW(g, a.k), dW(g, a.v), dW(g, a.o), dB(g, a.q), dB(g, a.k), dB(g, a.v), dB(g, a.o)};

@@ -31,6 +31,8 @@ double batch_gradient(const ActorCritic<T>& model, const T* params, int num_samp
   const int chunks = std::min(kGradChunks, std::max(1, num_samples));
   std::vector<ParamVector<T>> chunk_grads(chunks, ParamVector<T>(n, T(0)));
   std::vector<double> chunk_loss(chunks, 0.0), chunk_fwd_s(chunks, 0.0), chunk_bwd_s(chunks, 0.0);
+  ParamVector<T> transposed(n);  // the weights transposed once for every sample's backward
+  model.transpose_weights(params, transposed.data());
 #pragma omp parallel for schedule(dynamic, 1)
   for (int ch = 0; ch < chunks; ++ch) {
     SampleCache<T> cache;
@@ -42,7 +44,7 @@ double batch_gradient(const ActorCritic<T>& model, const T* params, int num_samp
       T dvalue = 0;
       chunk_loss[ch] += loss_grad(i, cache, dlogits, dvalue);
       const auto t1 = Clock::now();
-      model.backward(params, chunk_grads[ch].data(), s, cache, dlogits, dvalue);
+      model.backward(params, transposed.data(), chunk_grads[ch].data(), s, cache, dlogits, dvalue);
       chunk_fwd_s[ch] += std::chrono::duration<double>(t1 - t0).count();
       chunk_bwd_s[ch] += std::chrono::duration<double>(Clock::now() - t1).count();
     }

@@ -1,6 +1,8 @@
 // Layers as forward / backward pairs of free functions (llm.c style), templated on the scalar so that
 // tests run in double. Backward functions accumulate (+=) into parameter gradients and write (=) the
-// input gradient; the forward line being differentiated is quoted above its derivative.
+// input gradient; the forward line being differentiated is quoted above its derivative. Backward
+// functions take each weight matrix transposed (Wt = W^T, computed once per parameter update by the
+// caller): dx = dy W^T is then a plain product, where a transposed operand would be copied per call.
 #pragma once
 #include <cmath>
 #include <limits>
@@ -21,14 +23,15 @@ void linear_forward(Mat<T>& y, const Mat<T>& x, const CMatMap<T>& W, const CRowM
   y.rowwise() += b;
 }
 
+// Wt: W^T [out, in].
 template <class T>
-void linear_backward(Mat<T>* dx, MatMap<T>& dW, RowMap<T>& db, const Mat<T>& dy, const Mat<T>& x, const CMatMap<T>& W) {
+void linear_backward(Mat<T>* dx, MatMap<T>& dW, RowMap<T>& db, const Mat<T>& dy, const Mat<T>& x, const CMatMap<T>& Wt) {
   // y = x W + b
   matmul(dW, x, Op::T, dy, Op::N, /*accumulate=*/true);
   db += dy.colwise().sum();
   if (dx) {
-    dx->resize(dy.rows(), W.rows());
-    matmul(*dx, dy, Op::N, W, Op::T);
+    dx->resize(dy.rows(), Wt.cols());
+    matmul(*dx, dy, Op::N, Wt, Op::N);  // dy W^T
   }
 }
 
@@ -148,15 +151,16 @@ void attention_forward(Mat<T>& out, AttentionCache<T>& c, const Mat<T>& q, const
   linear_forward(out, c.ctx, p.Wo, p.bo);
 }
 
-// dq, dkv are written (=). When q and kv are the same tensor the caller adds the two.
+// dq, dkv are written (=). When q and kv are the same tensor the caller adds the two. pt holds the
+// weights transposed (its biases are not read).
 template <class T>
 void attention_backward(Mat<T>& dq, Mat<T>& dkv, AttentionGrads<T>& g, const Mat<T>& dout, const AttentionCache<T>& c,
-                        const Mat<T>& q, const Mat<T>& kv, const AttentionParams<T>& p, int heads) {
+                        const Mat<T>& q, const Mat<T>& kv, const AttentionParams<T>& pt, int heads) {
   const int d = static_cast<int>(q.cols()), dh = d / heads;
   const T scale = T(1) / std::sqrt(T(dh));
   // out = ctx Wo + bo
   Mat<T> dctx;
-  linear_backward(&dctx, g.Wo, g.bo, dout, c.ctx, p.Wo);
+  linear_backward(&dctx, g.Wo, g.bo, dout, c.ctx, pt.Wo);
   Mat<T> dQ(c.Q.rows(), d), dK(c.K.rows(), d), dV(c.V.rows(), d);
   for (int h = 0; h < heads; ++h) {
     const Mat<T>& P = c.P[h];
@@ -172,10 +176,10 @@ void attention_backward(Mat<T>& dq, Mat<T>& dkv, AttentionGrads<T>& g, const Mat
     matmul(dK.middleCols(h * dh, dh), dS, Op::T, c.Q.middleCols(h * dh, dh), Op::N);
   }
   // Q = q Wq + bq; K = kv Wk + bk; V = kv Wv + bv
-  linear_backward(&dq, g.Wq, g.bq, dQ, q, p.Wq);
+  linear_backward(&dq, g.Wq, g.bq, dQ, q, pt.Wq);
   Mat<T> dkv_k, dkv_v;
-  linear_backward(&dkv_k, g.Wk, g.bk, dK, kv, p.Wk);
-  linear_backward(&dkv_v, g.Wv, g.bv, dV, kv, p.Wv);
+  linear_backward(&dkv_k, g.Wk, g.bk, dK, kv, pt.Wk);
+  linear_backward(&dkv_v, g.Wv, g.bv, dV, kv, pt.Wv);
   dkv = dkv_k + dkv_v;
 }
 
@@ -194,17 +198,18 @@ void feedforward_forward(Mat<T>& y, FeedForwardCache<T>& c, const Mat<T>& x, con
   linear_forward(y, c.a, W2, b2);
 }
 
+// W1t, W2t: W1^T, W2^T.
 template <class T>
 void feedforward_backward(Mat<T>& dx, MatMap<T>& dW1, RowMap<T>& db1, MatMap<T>& dW2, RowMap<T>& db2, const Mat<T>& dy,
-                          const FeedForwardCache<T>& c, const Mat<T>& x, const CMatMap<T>& W1, const CMatMap<T>& W2) {
+                          const FeedForwardCache<T>& c, const Mat<T>& x, const CMatMap<T>& W1t, const CMatMap<T>& W2t) {
   // y = a W2 + b2
   Mat<T> da;
-  linear_backward(&da, dW2, db2, dy, c.a, W2);
+  linear_backward(&da, dW2, db2, dy, c.a, W2t);
   // a = relu(h)
   Mat<T> dh;
   relu_backward(dh, da, c.h);
   // h = x W1 + b1
-  linear_backward(&dx, dW1, db1, dh, x, W1);
+  linear_backward(&dx, dW1, db1, dh, x, W1t);
 }
 
 }  // namespace fastsim::nn

@@ -65,7 +65,8 @@ TEST_CASE("linear backward", "[gradcheck][nn]") {
   Mat<double> dx;
   MatMap<double> dWm(dW.data(), 4, 5);
   RowMap<double> dbm(db.data(), 5);
-  linear_backward(&dx, dWm, dbm, R, x, CMatMap<double>(W.data(), 4, 5));
+  const Mat<double> Wt = CMatMap<double>(W.data(), 4, 5).transpose();
+  linear_backward(&dx, dWm, dbm, R, x, CMatMap<double>(Wt.data(), 5, 4));
   std::vector<double*> v;
   std::vector<double> g;
   push(v, g, x, dx);
@@ -118,7 +119,8 @@ TEST_CASE("feed-forward backward", "[gradcheck][nn]") {
   fwd(y, c);
   MatMap<double> m1(dW1.data(), 4, 6), m2(dW2.data(), 6, 4);
   RowMap<double> v1(db1.data(), 6), v2(db2.data(), 4);
-  feedforward_backward(dx, m1, v1, m2, v2, R, c, x, CMatMap<double>(W1.data(), 4, 6), CMatMap<double>(W2.data(), 6, 4));
+  const Mat<double> W1t = CMatMap<double>(W1.data(), 4, 6).transpose(), W2t = CMatMap<double>(W2.data(), 6, 4).transpose();
+  feedforward_backward(dx, m1, v1, m2, v2, R, c, x, CMatMap<double>(W1t.data(), 6, 4), CMatMap<double>(W2t.data(), 4, 6));
   std::vector<double*> v;
   std::vector<double> g;
   push(v, g, x, dx);
@@ -161,7 +163,13 @@ TEST_CASE("masked multi-head attention backward", "[gradcheck][nn]") {
                            MatMap<double>(dP[2].data(), d, d), MatMap<double>(dP[3].data(), d, d),
                            RowMap<double>(dP[4].data(), d),    RowMap<double>(dP[5].data(), d),
                            RowMap<double>(dP[6].data(), d),    RowMap<double>(dP[7].data(), d)};
-  attention_backward(dq, dkv, g, R, c, q, kv, params(), heads);
+  std::vector<Mat<double>> Wt(4);  // the backward takes the weights transposed
+  for (int k = 0; k < 4; ++k) Wt[k] = CMatMap<double>(P[k].data(), d, d).transpose();
+  const AttentionParams<double> pt{CMatMap<double>(Wt[0].data(), d, d), CMatMap<double>(Wt[1].data(), d, d),
+                                   CMatMap<double>(Wt[2].data(), d, d), CMatMap<double>(Wt[3].data(), d, d),
+                                   CRowMap<double>(P[4].data(), d),     CRowMap<double>(P[5].data(), d),
+                                   CRowMap<double>(P[6].data(), d),     CRowMap<double>(P[7].data(), d)};
+  attention_backward(dq, dkv, g, R, c, q, kv, pt, heads);
   // Masked keys get exactly zero attention weight.
   for (int h = 0; h < heads; ++h)
     for (int i = 0; i < nq; ++i)
