@@ -3,6 +3,7 @@
 #include <libxsmm.h>
 #include <libxsmm_cpuid.h>
 
+#include <algorithm>
 #include <string>
 #include <vector>
 

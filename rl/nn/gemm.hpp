@@ -12,6 +12,7 @@
 #include <Eigen/Core>
 #include <string>
 #include <type_traits>
+#include <utility>
 
 #include "rl/nn/tensor.hpp"
 
