@@ -24,11 +24,16 @@ constexpr const char* kTarget = "";
 constexpr int kTargetId = 0;
 #endif
 
-void check_shapes(int m, int n, int k_a, int k_b, int c_rows, int c_cols) {
-  if (k_a != k_b || c_rows != m || c_cols != n)
+// op(A)'s and op(B)'s shared inner size, after checking that C = op(A) op(B) fits.
+template <class T>
+int checked_inner(MatView<T> C, MatView<const T> A, Op op_a, MatView<const T> B, Op op_b) {
+  const int m = op_a == Op::N ? A.rows : A.cols, k_a = op_a == Op::N ? A.cols : A.rows;
+  const int k_b = op_b == Op::N ? B.rows : B.cols, n = op_b == Op::N ? B.cols : B.rows;
+  if (k_a != k_b || C.rows != m || C.cols != n)
     throw InvariantError("gemm: op(A) is " + std::to_string(m) + " x " + std::to_string(k_a) + ", op(B) " +
-                         std::to_string(k_b) + " x " + std::to_string(n) + ", C " + std::to_string(c_rows) + " x " +
-                         std::to_string(c_cols));
+                         std::to_string(k_b) + " x " + std::to_string(n) + ", C " + std::to_string(C.rows) + " x " +
+                         std::to_string(C.cols));
+  return k_a;
 }
 
 template <class T>
@@ -79,38 +84,34 @@ std::string gemm_kernel_arch() { return libxsmm_get_target_arch(); }
 void set_gemm_kernel_arch_as_detected(const std::string& arch) { libxsmm_set_target_arch(arch.c_str()); }
 
 void gemm(MatView<double> C, MatView<const double> A, Op op_a, MatView<const double> B, Op op_b, bool accumulate) {
-  check_shapes(op_a == Op::N ? A.rows : A.cols, op_b == Op::N ? B.cols : B.rows, op_a == Op::N ? A.cols : A.rows,
-               op_b == Op::N ? B.rows : B.cols, C.rows, C.cols);
+  checked_inner(C, A, op_a, B, op_b);
   eigen_gemm(C, A, op_a, B, op_b, accumulate);
 }
 
 void gemm(MatView<float> C, MatView<const float> A, Op op_a, MatView<const float> B, Op op_b, bool accumulate) {
-  const int k = op_a == Op::N ? A.cols : A.rows;
-  check_shapes(op_a == Op::N ? A.rows : A.cols, op_b == Op::N ? B.cols : B.rows, k, op_b == Op::N ? B.rows : B.cols,
-               C.rows, C.cols);
+  const int k = checked_inner(C, A, op_a, B, op_b);
   if (C.rows == 0 || C.cols == 0) return;
   if (k == 0) {
     if (!accumulate)
-      for (int r = 0; r < C.rows; ++r) std::fill(C.data + r * static_cast<size_t>(C.ld), C.data + r * static_cast<size_t>(C.ld) + C.cols, 0.0f);
+      for (int r = 0; r < C.rows; ++r) std::fill_n(C.data + r * static_cast<size_t>(C.ld), C.cols, 0.0f);
     return;
   }
   if (*kTarget == '\0') return eigen_gemm(C, A, op_a, B, op_b, accumulate);
   pin_gemm_kernels();
-  if (op_b == Op::N) {
-    if (xsmm_gemm_b_plain(C, A, op_a, B, accumulate)) return;
+  MatView<const float> b = B;
+  if (op_b == Op::T) {
+    // libxsmm 1.17's JIT has no kernel for a transposed B of ours (its TRANS_A): B^T is copied into a
+    // per-thread buffer first. Only one head's keys or values come here (the backward gets the weights
+    // already transposed), small next to their product.
+    thread_local std::vector<float> bt;
+    bt.resize(static_cast<size_t>(B.rows) * B.cols);
+    for (int r = 0; r < B.rows; ++r)
+      for (int c = 0; c < B.cols; ++c) bt[static_cast<size_t>(c) * B.rows + r] = B.data[static_cast<size_t>(r) * B.ld + c];
+    b = {bt.data(), B.cols, B.rows, B.rows};
+  }
+  if (!xsmm_gemm_b_plain(C, A, op_a, b, accumulate))
     throw InvariantError("gemm: libxsmm has no kernel for " + std::to_string(C.rows) + " x " + std::to_string(k) +
                          " x " + std::to_string(C.cols));
-  }
-  // libxsmm 1.17's JIT has no kernel for a transposed B of ours (its TRANS_A): B^T is copied into a
-  // per-thread buffer first (B is a weight matrix or one head's keys, small next to the product).
-  thread_local std::vector<float> bt;
-  bt.resize(static_cast<size_t>(B.rows) * B.cols);
-  for (int r = 0; r < B.rows; ++r)
-    for (int c = 0; c < B.cols; ++c) bt[static_cast<size_t>(c) * B.rows + r] = B.data[static_cast<size_t>(r) * B.ld + c];
-  const MatView<const float> b_t{bt.data(), B.cols, B.rows, B.rows};
-  if (xsmm_gemm_b_plain(C, A, op_a, b_t, accumulate)) return;
-  throw InvariantError("gemm: libxsmm has no kernel for " + std::to_string(C.rows) + " x " + std::to_string(k) +
-                       " x " + std::to_string(C.cols));
 }
 
 }  // namespace fastsim::nn
