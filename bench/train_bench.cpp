@@ -5,6 +5,7 @@
 
 #include <filesystem>
 
+#include "rl/ppo/ppo_alone_defaults.hpp"
 #include "rl/ppo/trainer.hpp"
 #include "sim/common/error.hpp"
 
@@ -13,8 +14,9 @@ namespace fastsim::bench {
 TrainRow bench_training(const rl::RlMap& map, const RouteTable& routes, int threads, int iterations,
                         const CriticShape& critic) {
   omp_set_num_threads(threads);
-  rl::TrainConfig cfg;  // the defaults of fastsim-train
+  rl::TrainConfig cfg;  // the defaults of fastsim-train on this map, PPO alone (its selection included)
   cfg.map = map.scenario.name;
+  rl::apply_ppo_alone_defaults(cfg, [](const std::string& name) { return name == "--iterations"; });
   cfg.iterations = iterations;
   cfg.model = model_with_critic(critic);
   std::string tmpl = (std::filesystem::temp_directory_path() / "fastsim-bench-train-XXXXXX").string();

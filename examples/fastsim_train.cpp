@@ -12,19 +12,13 @@
 #include "examples/av_rule_options.hpp"
 #include "examples/cli_common.hpp"
 #include "rl/nn/checkpoint.hpp"
+#include "rl/ppo/ppo_alone_defaults.hpp"
 #include "rl/ppo/trainer.hpp"
 #include "sim/common/dir_lock.hpp"
 #include "sim/net/scenario.hpp"
 
 using namespace fastsim;
 using namespace fastsim::rl;
-
-// The defaults of PPO alone (no teacher drives or is imitated), for AVs and virtual signals alike
-// (docs/tuning.md, issue 40): a first policy that leaves full speed (go) in 30 % of its decisions,
-// actions that persist (a stop lasts 10 s on average), and as policy.bin the best greedy checkpoint on 2
-// training episodes per rate, since PPO's greedy policies swing from checkpoint to checkpoint.
-constexpr double kPpoAloneFullSpeedPrior = 0.7, kPpoAlonePersist = 0.9;
-constexpr int kPpoAloneSelectEpisodes = 2;
 
 namespace {
 
@@ -82,8 +76,9 @@ int main(int argc, char** argv) {
   app.add_option("--seed", c.seed, "Random seed (paper: 8715736, 21320071, 27631279, 38961730, 88104531)")
       ->check(seed_number())
       ->capture_default_str();
-  app.add_option("--iterations", c.iterations, "PPO iterations (each: rollout of envs x steps, then updates)")
-      ->capture_default_str();
+  app.add_option("--iterations", c.iterations,
+                 "PPO iterations (each: rollout of envs x steps, then updates); default with a teacher 40, PPO alone: " +
+                     ppo_alone_defaults_help());
   app.add_option("--envs", c.envs, "Environments stepped in parallel")->capture_default_str();
   app.add_option("--steps", c.steps, "Decisions (1 s each) per environment and iteration")->capture_default_str();
   app.add_option("--epochs", c.epochs, "Passes over each batch")->capture_default_str();
@@ -176,7 +171,8 @@ int main(int argc, char** argv) {
   app.add_option("--collapse-patience", c.collapse.patience, "Collapse guard patience, rounds of episodes")
       ->capture_default_str();
   app.add_option("--eta-b", c.env.eta_b, "Reward per released vehicle")->capture_default_str();
-  app.add_option("--eta-a", c.env.eta_a, "Reward per second of a released vehicle's travel time")
+  app.add_option("--eta-a", c.env.eta_a,
+                 "Reward per second of a released vehicle's travel time (PPO alone on the lane drop: 0)")
       ->capture_default_str();
   app.add_option("--reward-form", reward_form,
                  "per_vehicle: sum_i (eta_b + eta_a tau_i); paper: eta_b + eta_a sum_i tau_i")
@@ -270,16 +266,9 @@ int main(int argc, char** argv) {
         c.env.virtual_signals = true;
         if (app.count("--av-share") == 0) c.env.av_share = 0.8;  // the paper's ITSC penetration
       }
-      // PPO alone: a prior that stops (a virtual signal: a movement) in some decisions, stops that last,
-      // so that PPO meets the stops worth taking, and the best greedy checkpoint kept (docs/tuning.md,
-      // issue 40: DVC at three_way +4.1 to +8.1 points from 1500 veh/h on both seeds within 3.84 M
-      // env-steps, CVTSC at or above no control; the lane drop, four_way and the on-ramp at no control).
-      // With a teacher everything stays as the imitation recipes were measured.
-      if (c.teacher.total() == 0) {
-        if (app.count("--init-full-speed-prob") == 0) c.init_full_speed_prob = kPpoAloneFullSpeedPrior;
-        if (app.count("--persist") == 0) c.ppo.persist = kPpoAlonePersist;
-        if (app.count("--teacher-select-episodes") == 0) c.teacher.select_episodes = kPpoAloneSelectEpisodes;
-      }
+      // PPO alone: the map's measured defaults (rl/ppo/ppo_alone_defaults.hpp) for what was not given;
+      // with a teacher everything stays as the imitation recipes were measured.
+      apply_ppo_alone_defaults(c, [&](const std::string& name) { return app.count(name) > 0; });
       c.model.variant = variant == "cvc" ? nn::ActorVariant::CVC : nn::ActorVariant::DVC;
       c.env.reward_form = reward_form == "paper" ? RewardForm::Paper : RewardForm::PerVehicle;
       c.env.speed_reference = speed_actions == "driver" ? SpeedReference::Driver : SpeedReference::Limit;

@@ -29,6 +29,7 @@ add_library(fastsim_ppo
   ppo/trainer_files.cpp
   ppo/trainer_rollout.cpp
   ppo/trainer_selection.cpp
+  ppo/ppo_alone_defaults.cpp
   ppo/episode_replay.cpp
   ppo/evaluate.cpp
   ppo/loaded_policy.cpp

@@ -46,6 +46,7 @@ add_executable(fastsim_tests
   rl/ppo/test_advantages.cpp
   rl/ppo/test_decision_diagnostics.cpp
   rl/ppo/test_machine_independence.cpp
+  rl/ppo/test_ppo_alone_defaults.cpp
   validation/test_validation.cpp
   validation/test_sampling.cpp
 )
