@@ -11,6 +11,10 @@ namespace fastsim {
 // its braking distance (and 100 m) while a foe's approach window there conflicts with its own.
 bool zipper_unsafe_after_change(const World& w, int self, int target);
 
+// Whether zipper_speed may slow vehicle `self` if it were on `lane`: the lane's link on its route is a
+// zipper, and it is within the link's visibility or would reach it within the adaptation time.
+bool zipper_may_brake_on(const World& w, int self, int lane);
+
 // Junction decision for a vehicle `dist` before zipper `link`: the speed that keeps the merge order with
 // the foes approaching the other link whose announced time windows conflict with its own (SUMO's
 // blockedByFoe with the 4 s zipper look-ahead; only foes whose planned speed is > 0 request to pass).

@@ -47,7 +47,10 @@ Safety check_change(const World& w, int i, int target, bool commanded) {
   if (s.follow.slot >= 0) {
     const int f = s.follow.slot;
     const double net = s.follow.gap_m - w.type_of(f).min_gap_m;
-    const double secure = cf_secure_gap(w.cf_of(f), w.speed_mps[f], v, t.decel_mps2, w.cfg.step_length_s);
+    // The same on the other side: a commanded changer that lands in front of its zipper may itself
+    // brake at up to its emergency decel next step, so its new follower's gap must hold for that.
+    const double b_self = commanded && zipper_may_brake_on(w, i, target) ? t.emergency_decel_mps2 : t.decel_mps2;
+    const double secure = cf_secure_gap(w.cf_of(f), w.speed_mps[f], v, b_self, w.cfg.step_length_s);
     s.blocked_by_follow = net < 0.0 || net < secure * safety;
   }
   // SUMO's unsafeLinkAhead: no change onto a lane whose zipper we would reach alongside a foe.

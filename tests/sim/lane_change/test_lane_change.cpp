@@ -3,6 +3,7 @@
 // SUMO's IDM runs of the same scenes); and a commanded cut-in at the lane drop's zipper (Krauss).
 #include <catch2/catch.hpp>
 
+#include "sim/models/car_following.hpp"
 #include "sim/step/step.hpp"
 #include "tests/test_helpers.hpp"
 
@@ -220,4 +221,45 @@ TEST_CASE("a commanded change is refused behind a leader that a zipper foe makes
   REQUIRE(w.speed_mps[lead] < 2.0);  // the scene holds: the zipper braked the leader hard
   for (int t = 0; t < 3; ++t) step(w);
   CHECK(w.stats.collisions == 0);
+}
+
+TEST_CASE("a commanded change in front of a zipper leaves its follower room for the changer's emergency brake",
+          "[scenario][lane_change]") {
+  // zipper_speed may brake a vehicle before its zipper at up to its emergency decel; a commanded change
+  // that lands there must leave its new follower the secure gap for that (SUMO 1.15 judges the comfortable
+  // decel, and a policy that cuts in before the lane drop's zipper collided with its follower). The
+  // follower's net gap is placed between its secure gap against the changer's comfortable decel and
+  // against its emergency decel: refused 80 m before the 3_2 / 3_3 zipper, taken 250 m before edge 3.
+  struct Scene {
+    const char* from;
+    const char* to;
+    double pos_m;
+    bool taken;
+  };
+  for (const Scene sc : {Scene{"3_1", "3_2", 60.0, false}, Scene{"2_1", "2_2", 60.0, true}}) {
+    INFO(sc.from << " -> " << sc.to);
+    SimConfig krauss;  // Krauss: its secure gap grows with the leader's decel (IDM's does not)
+    krauss.sigma = 0.0;  // no dawdling: the gaps stay as placed
+    auto w = test::empty_world("lane_drop", krauss);
+    const double v = 10.0;
+    const int av = w->spawn_vehicle(0, VehicleKind::Av, lane_index(*w, sc.from), sc.pos_m, v);
+    const VehicleType& t = w->type_of(av);
+    const double dt = w->cfg.step_length_s;
+    const double comfortable = cf_secure_gap(w->cf_of(av), v, v, t.decel_mps2, dt);
+    const double emergency = cf_secure_gap(w->cf_of(av), v, v, t.emergency_decel_mps2, dt);
+    REQUIRE(emergency > comfortable + 2.0);  // room for a gap between the two
+    const double net = 0.5 * (comfortable + emergency);
+    const int follower = w->spawn_vehicle(0, VehicleKind::Human, lane_index(*w, sc.to),
+                                          sc.pos_m - w->length_m[av] - w->type_of(av).min_gap_m - net, v);
+    // The follower's own model gives the same secure gaps (the check uses the follower's parameters).
+    REQUIRE(w->type_of(follower).min_gap_m == w->type_of(av).min_gap_m);
+    REQUIRE(cf_secure_gap(w->cf_of(follower), v, v, t.decel_mps2, dt) == Approx(comfortable));
+    REQUIRE(cf_secure_gap(w->cf_of(follower), v, v, t.emergency_decel_mps2, dt) == Approx(emergency));
+    w->policy_controlled[av] = 1;
+    request_lane_change(*w, av, +1, 5.0);
+    step(*w);
+    CHECK(w->lane[av] == lane_index(*w, sc.taken ? sc.to : sc.from));
+    for (int k = 0; k < 10; ++k) step(*w);
+    CHECK(w->stats.collisions == 0);
+  }
 }
