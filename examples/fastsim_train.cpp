@@ -81,8 +81,9 @@ int main(int argc, char** argv) {
                      ppo_alone_defaults_help());
   app.add_option("--envs", c.envs, "Environments stepped in parallel")->capture_default_str();
   app.add_option("--steps", c.steps, "Decisions (1 s each) per environment and iteration")->capture_default_str();
-  app.add_option("--epochs", c.epochs, "Passes over each batch")->capture_default_str();
-  app.add_option("--minibatches", c.minibatches, "Minibatches per epoch")->capture_default_str();
+  app.add_option("--epochs", c.epochs, "Passes over each batch (PPO alone on the lane drop: 1)")->capture_default_str();
+  app.add_option("--minibatches", c.minibatches, "Minibatches per epoch (PPO alone on the lane drop: 12)")
+      ->capture_default_str();
   app.add_option("--lr", c.adam.lr, "Adam learning rate")->capture_default_str();
   app.add_option("--gamma", c.gamma, "Discount")->capture_default_str();
   app.add_option("--lambda", c.lambda, "GAE lambda")->capture_default_str();

@@ -8,12 +8,15 @@
 # stops the training (exit 3: the policy made the training episodes much worse than no control), the
 # evaluation below uses the last good policy it kept.
 #
-# The training is PPO alone (no imitation): 800 iterations (1.92 M env-steps) with the equity term off
-# (--eta-a 0). The seen hold rule (--teacher av-hold, --teacher-iterations 0) only labels decisions for
+# The training is PPO alone (no imitation) with fastsim-train's defaults for the lane drop
+# (rl/ppo/ppo_alone_defaults.cpp): 1600 iterations (3.84 M env-steps) of one pass of 12 minibatches over
+# each batch, with the equity term off (eta_a 0).
+# The seen hold rule (--teacher av-hold, --teacher-iterations 0) only labels decisions for
 # diagnostics.csv; it never acts and is never imitated. Every 4 iterations the policy is evaluated
 # greedily on 2 training episodes per rate next to no control, and the best checkpoint is the policy
-# (student_selection.csv). Why 800: at 400 iterations this recipe found a policy in two draws of three;
-# continued to 800, every draw so far did (docs/tuning.md, issue 40's sections). The imitation recipe
+# (student_selection.csv). Why: with 3 epochs of 4 minibatches, at 400 iterations this recipe found a
+# policy in two draws of three, and at 800 every draw did; one pass of 12 minibatches runs 2.2x the
+# env-steps per second, so 1600 iterations take about the same time (docs/tuning.md). The imitation recipe
 # (DAgger of the hold rule, 60 iterations, +3 to +4 points) is in docs/tuning.md.
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -27,7 +30,7 @@ if [ -f "$run/checkpoint.bin" ]; then
   "$bin/fastsim-train" --resume "$run" "$@" || status=$?
 else
   "$bin/fastsim-train" --map lane_drop --av-share 0.2 --obs-range 100 --variant dvc \
-                       --iterations 800 --eta-a 0 --teacher av-hold --hold-seen --hold-on 0.1 --hold-off 0.07 \
+                       --teacher av-hold --hold-seen --hold-on 0.1 --hold-off 0.07 \
                        --teacher-iterations 0 --teacher-select-episodes 2 \
                        --out "$run" "$@" || status=$?
 fi

@@ -17,7 +17,7 @@ struct PpoAloneDefaults {
   double init_full_speed_prob = 0.7;
   double persist = 0.9;
   int select_episodes = 2;
-  int iterations = 800;          // 1.92 M env-steps with the default batch
+  int iterations = 800;          // 1.92 M env-steps with the default batch (2400 per iteration)
   std::optional<double> eta_a;   // none: SPEC 5's 1/300 per second
   int epochs = 3, minibatches = 4;
 };

@@ -17,13 +17,15 @@ TrainConfig on_map(const std::string& map, bool virtual_signals = false) {
 auto given_none = [](const std::string&) { return false; };
 }  // namespace
 
-TEST_CASE("PPO alone on the lane drop: eta_a 0 and 800 iterations unless given", "[unit]") {
+TEST_CASE("PPO alone on the lane drop: eta_a 0, one pass of 12 minibatches, 1600 iterations unless given", "[unit]") {
   TrainConfig c = on_map("lane_drop");
   const double spec_eta_a = c.env.eta_a;
   REQUIRE(spec_eta_a == Approx(1.0 / 300.0));  // SPEC 5's default, which the lane drop's PPO alone replaces
   apply_ppo_alone_defaults(c, given_none);
   CHECK(c.env.eta_a == 0.0);
-  CHECK(c.iterations == 800);
+  CHECK(c.iterations == 1600);
+  CHECK(c.epochs == 1);
+  CHECK(c.minibatches == 12);
   CHECK(c.ppo.persist == 0.9);
   CHECK(c.init_full_speed_prob == 0.7);
   CHECK(c.teacher.select_episodes == 2);
@@ -39,6 +41,7 @@ TEST_CASE("PPO alone on the lane drop: eta_a 0 and 800 iterations unless given",
   CHECK(told.iterations == 7);
   CHECK(told.ppo.persist == 0.0);
   CHECK(told.epochs == 5);
+  CHECK(told.minibatches == 12);  // not given: the default
   CHECK(told.init_full_speed_prob == 0.7);  // not given: the default
 }
 
@@ -53,6 +56,8 @@ TEST_CASE("PPO alone at the intersections: the measured budgets, SPEC 5's reward
   TrainConfig other = on_map("four_way");
   apply_ppo_alone_defaults(other, given_none);
   CHECK(other.iterations == 800);
+  CHECK(other.epochs == TrainConfig{}.epochs);  // the general PPO settings elsewhere
+  CHECK(other.minibatches == TrainConfig{}.minibatches);
 }
 
 TEST_CASE("A run with a teacher keeps every setting", "[unit]") {
