@@ -14,7 +14,9 @@ namespace fastsim::bench {
 TrainRow bench_training(const rl::RlMap& map, const RouteTable& routes, int threads, int iterations,
                         const CriticShape& critic) {
   omp_set_num_threads(threads);
-  rl::TrainConfig cfg;  // the defaults of fastsim-train on this map, PPO alone (its selection included)
+  // The defaults of fastsim-train on this map, PPO alone; the trainer times rollout and update only (its
+  // greedy selection every few iterations runs outside the timed iteration, as in train.csv's wall_s).
+  rl::TrainConfig cfg;
   cfg.map = map.scenario.name;
   rl::apply_ppo_alone_defaults(cfg, [](const std::string& name) { return name == "--iterations"; });
   cfg.iterations = iterations;

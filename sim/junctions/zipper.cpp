@@ -50,8 +50,8 @@ bool zipper_unsafe_after_change(const World& w, int self, int target) {
 bool zipper_may_brake_on(const World& w, int self, int lane) {
   const int link = w.routes.step(w.route[self], lane).link;
   if (link < 0 || w.net.links[link].state != LinkState::Zipper) return false;
-  const double dist = w.net.lanes[lane].length_m - w.pos_m[self];
-  return dist <= w.cfg.zipper_visibility_m || dist <= w.speed_mps[self] * kZipperAdaptTime_s;
+  // plan_speeds announces a zipper (the only way to reach zipper_speed) within the visibility only.
+  return w.net.lanes[lane].length_m - w.pos_m[self] <= w.cfg.zipper_visibility_m;
 }
 
 double zipper_speed(const World& w, int self, int link, double dist, double v_safe) {

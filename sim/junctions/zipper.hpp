@@ -12,7 +12,7 @@ namespace fastsim {
 bool zipper_unsafe_after_change(const World& w, int self, int target);
 
 // Whether zipper_speed may slow vehicle `self` if it were on `lane`: the lane's link on its route is a
-// zipper, and it is within the link's visibility or would reach it within the adaptation time.
+// zipper and `self` within the link's visibility (where its approach is announced).
 bool zipper_may_brake_on(const World& w, int self, int lane);
 
 // Junction decision for a vehicle `dist` before zipper `link`: the speed that keeps the merge order with

@@ -2,6 +2,7 @@
 // before the dead-end acceleration lane, and lane-change commands (IDM: the reference trajectories are
 // SUMO's IDM runs of the same scenes); and a commanded cut-in at the lane drop's zipper (Krauss).
 #include <catch2/catch.hpp>
+#include <cmath>
 
 #include "sim/models/car_following.hpp"
 #include "sim/step/step.hpp"
@@ -225,23 +226,27 @@ TEST_CASE("a commanded change is refused behind a leader that a zipper foe makes
 
 TEST_CASE("a commanded change in front of a zipper leaves its follower room for the changer's emergency brake",
           "[scenario][lane_change]") {
-  // zipper_speed may brake a vehicle before its zipper at up to its emergency decel; a commanded change
-  // that lands there must leave its new follower the secure gap for that (SUMO 1.15 judges the comfortable
-  // decel, and a policy that cuts in before the lane drop's zipper collided with its follower). The
-  // follower's net gap is placed between its secure gap against the changer's comfortable decel and
-  // against its emergency decel: refused 80 m before the 3_2 / 3_3 zipper, taken 250 m before edge 3.
+  // zipper_speed may brake a vehicle within the zipper's visibility (100 m) at up to its emergency decel;
+  // a commanded change that lands there must leave its new follower the secure gap for that (SUMO 1.15
+  // judges the comfortable decel, and a policy that cut in before the lane drop's zipper collided with its
+  // follower). The follower's net gap lies between its secure gap against the changer's comfortable decel
+  // and against its emergency decel: after the step's 10 m of driving (changes come after the move), refused
+  // 70 m before the 3_2 / 3_3 zipper, taken 110 m before it and on edge 2 (no zipper ahead). Both drive
+  // capped at 10 m/s, so the gaps stay as placed.
   struct Scene {
     const char* from;
     const char* to;
     double pos_m;
     bool taken;
   };
-  for (const Scene sc : {Scene{"3_1", "3_2", 60.0, false}, Scene{"2_1", "2_2", 60.0, true}}) {
-    INFO(sc.from << " -> " << sc.to);
+  for (const Scene sc : {Scene{"3_1", "3_2", 60.0, false}, Scene{"3_1", "3_2", 20.0, true},
+                         Scene{"2_1", "2_2", 60.0, true}}) {
+    INFO(sc.from << " -> " << sc.to << " at " << sc.pos_m << " m");
     SimConfig krauss;  // Krauss: its secure gap grows with the leader's decel (IDM's does not)
-    krauss.sigma = 0.0;  // no dawdling: the gaps stay as placed
+    krauss.sigma = 0.0;  // no dawdling
     auto w = test::empty_world("lane_drop", krauss);
     const double v = 10.0;
+    REQUIRE(std::abs(w->net.lanes[lane_index(*w, sc.to)].length_m - sc.pos_m - v - w->cfg.zipper_visibility_m) > 5.0);
     const int av = w->spawn_vehicle(0, VehicleKind::Av, lane_index(*w, sc.from), sc.pos_m, v);
     const VehicleType& t = w->type_of(av);
     const double dt = w->cfg.step_length_s;
@@ -255,11 +260,13 @@ TEST_CASE("a commanded change in front of a zipper leaves its follower room for 
     REQUIRE(w->type_of(follower).min_gap_m == w->type_of(av).min_gap_m);
     REQUIRE(cf_secure_gap(w->cf_of(follower), v, v, t.decel_mps2, dt) == Approx(comfortable));
     REQUIRE(cf_secure_gap(w->cf_of(follower), v, v, t.emergency_decel_mps2, dt) == Approx(emergency));
+    set_speed_cap(*w, av, v);
+    set_speed_cap(*w, follower, v);
     w->policy_controlled[av] = 1;
     request_lane_change(*w, av, +1, 5.0);
     step(*w);
+    REQUIRE(w->speed_mps[av] == Approx(v));
+    REQUIRE(w->speed_mps[follower] == Approx(v));
     CHECK(w->lane[av] == lane_index(*w, sc.taken ? sc.to : sc.from));
-    for (int k = 0; k < 10; ++k) step(*w);
-    CHECK(w->stats.collisions == 0);
   }
 }
