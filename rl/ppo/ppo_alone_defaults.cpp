@@ -1,5 +1,7 @@
 #include "rl/ppo/ppo_alone_defaults.hpp"
 
+#include <algorithm>
+
 namespace fastsim::rl {
 
 PpoAloneDefaults ppo_alone_defaults(const std::string& map, bool virtual_signals) {
@@ -36,7 +38,8 @@ void apply_ppo_alone_defaults(TrainConfig& c, const std::function<bool(const std
   if (!given("--iterations")) c.iterations = d.iterations;
   if (d.eta_a && !given("--eta-a")) c.env.eta_a = *d.eta_a;
   if (!given("--epochs")) c.epochs = d.epochs;
-  if (!given("--minibatches")) c.minibatches = d.minibatches;
+  // A batch smaller than the default's minibatches (a tiny test run) takes one sample per minibatch.
+  if (!given("--minibatches")) c.minibatches = std::min(d.minibatches, c.envs * c.steps);
 }
 
 }  // namespace fastsim::rl

@@ -45,6 +45,17 @@ TEST_CASE("PPO alone on the lane drop: eta_a 0, one pass of 12 minibatches, 1600
   CHECK(told.init_full_speed_prob == 0.7);  // not given: the default
 }
 
+TEST_CASE("PPO alone's minibatches never exceed a tiny batch's samples", "[unit]") {
+  TrainConfig c = on_map("lane_drop");
+  c.envs = 1;
+  c.steps = 5;
+  c.env.episodes.duration_s = 5;  // checkpoints where every episode ends
+  c.checkpoint_every = 1;
+  apply_ppo_alone_defaults(c, given_none);
+  CHECK(c.minibatches == 5);
+  CHECK_NOTHROW(validated(c));
+}
+
 TEST_CASE("PPO alone at the intersections: the measured budgets, SPEC 5's reward", "[unit]") {
   TrainConfig dvc = on_map("three_way");
   apply_ppo_alone_defaults(dvc, given_none);
