@@ -20,7 +20,9 @@ test "$(wc -l < "$dir/list")" -eq 340 || fail "paper.toml: 340 jobs expected (RE
 test "$(grep -c '/CVTSC-80/' "$dir/list")" -eq 10 || fail "paper.toml: CVTSC-80 on both intersections, 5 seeds"
 test "$(grep -c '	lane_drop/ALINEA	' "$dir/list")" -eq 1 || fail "paper.toml: ALINEA at the lane drop"
 count ppo_search.toml
-test "$(wc -l < "$dir/list")" -eq 20 || fail "ppo_search.toml: 20 jobs expected, $(wc -l < "$dir/list")"
+test "$(wc -l < "$dir/list")" -eq 16 || fail "ppo_search.toml: 16 jobs expected, $(wc -l < "$dir/list")"
+test "$(grep -c '	four_way/DVC-20-100-.*--teacher av-yield --teacher-iterations 0' "$dir/list")" -eq 14 ||
+  fail "ppo_search.toml: 14 DVC points at four_way, the yield rule labelling only"
 grep -q "DVC-20-100-rllib/.*--kl-coef 0.2 --kl-adapt-target 0.01 --target-kl 0" "$dir/list" ||
   fail "ppo_search.toml: the RLlib-like point with RLlib's adaptive KL penalty"
 grep -q "DVC-20-100-stagger/.*--stagger-starts" "$dir/list" || fail "ppo_search.toml: staggered starts"
