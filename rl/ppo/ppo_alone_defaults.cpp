@@ -1,32 +1,74 @@
 #include "rl/ppo/ppo_alone_defaults.hpp"
 
 #include <algorithm>
+#include <sstream>
+#include <vector>
 
 namespace fastsim::rl {
 
-PpoAloneDefaults ppo_alone_defaults(const std::string& map, bool virtual_signals) {
+namespace {
+
+// The maps (and kinds of policy) whose measured PPO alone departs from the general defaults; every other
+// map takes PpoAloneDefaults as declared. --help is written from this table.
+struct MapDefaults {
+  std::string map;
+  bool virtual_signals;
   PpoAloneDefaults d;
-  if (map == "lane_drop" && !virtual_signals) {
+};
+
+const std::vector<MapDefaults>& measured_maps() {
+  static const std::vector<MapDefaults> rows = [] {
+    std::vector<MapDefaults> r;
     // Without the equity term: eta_a 1/300 pays for the long waits no control causes and hides half of
     // a hold's value (issue 40). With 3 epochs of 4 minibatches, 800 iterations: at 400 one draw of three
     // was still at no control; at 800 every draw gained 9-12 points from 2000 veh/h (docs/tuning.md,
     // 2026-12-24 / 25). One pass of 12 minibatches (as many Adam steps, each sample seen once) trains
     // 2.2x the env-steps per second; 1600 of its iterations take about the wall time of those 800.
-    d.eta_a = 0.0;
-    d.iterations = 1600;
-    d.epochs = 1;
-    d.minibatches = 12;
-  } else if (map == "three_way" && virtual_signals) {
-    d.iterations = 400;  // CVTSC-80: +10 to +13 points at 1500 / 2000 veh/h on both seeds by 960 000 env-steps
-  } else if (map == "three_way") {
-    d.iterations = 1600;  // DVC: seed 21320071 reached +4.5 / +6.3 at 3.84 M env-steps (+2.0 / +3.8 at 1.92 M)
-  }
-  return d;
+    PpoAloneDefaults lane_drop;
+    lane_drop.eta_a = 0.0;
+    lane_drop.iterations = 1600;
+    lane_drop.epochs = 1;
+    lane_drop.minibatches = 12;
+    r.push_back({"lane_drop", false, lane_drop});
+    // DVC: seed 21320071 reached +4.5 / +6.3 at 3.84 M env-steps (+2.0 / +3.8 at 1.92 M).
+    PpoAloneDefaults three_way;
+    three_way.iterations = 1600;
+    r.push_back({"three_way", false, three_way});
+    // CVTSC-80: +10 to +13 points at 1500 / 2000 veh/h on both seeds by 960 000 env-steps.
+    PpoAloneDefaults three_way_signals;
+    three_way_signals.iterations = 400;
+    r.push_back({"three_way", true, three_way_signals});
+    return r;
+  }();
+  return rows;
+}
+
+}  // namespace
+
+PpoAloneDefaults ppo_alone_defaults(const std::string& map, bool virtual_signals) {
+  for (const MapDefaults& row : measured_maps())
+    if (row.map == map && row.virtual_signals == virtual_signals) return row.d;
+  return PpoAloneDefaults{};
 }
 
 std::string ppo_alone_defaults_help() {
-  return "lane_drop 1600 with --eta-a 0 --epochs 1 --minibatches 12; three_way 1600 (with --controller cvtsc "
-         "400); any other map 800";
+  const PpoAloneDefaults general;
+  std::ostringstream out;
+  for (const MapDefaults& row : measured_maps()) {
+    out << row.map << (row.virtual_signals ? " with --controller cvtsc " : " ") << row.d.iterations;
+    std::string with;
+    if (row.d.eta_a) {
+      std::ostringstream eta_a;
+      eta_a << *row.d.eta_a;
+      with += " --eta-a " + eta_a.str();
+    }
+    if (row.d.epochs != general.epochs) with += " --epochs " + std::to_string(row.d.epochs);
+    if (row.d.minibatches != general.minibatches) with += " --minibatches " + std::to_string(row.d.minibatches);
+    if (!with.empty()) out << " with" << with;
+    out << "; ";
+  }
+  out << "any other map " << general.iterations;
+  return out.str();
 }
 
 void apply_ppo_alone_defaults(TrainConfig& c, const std::function<bool(const std::string&)>& given) {

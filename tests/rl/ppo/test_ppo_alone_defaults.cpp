@@ -79,3 +79,11 @@ TEST_CASE("A run with a teacher keeps every setting", "[unit]") {
   CHECK(run_difference(before, c).empty());
   CHECK(c.iterations == before.iterations);
 }
+
+TEST_CASE("--help names every map's PPO-alone defaults as the table sets them", "[unit]") {
+  const std::string help = ppo_alone_defaults_help();
+  CHECK(help.find("lane_drop 1600 with --eta-a 0 --epochs 1 --minibatches 12") != std::string::npos);
+  CHECK(help.find("three_way 1600;") != std::string::npos);
+  CHECK(help.find("three_way with --controller cvtsc 400") != std::string::npos);
+  CHECK(help.find("any other map 800") != std::string::npos);
+}
