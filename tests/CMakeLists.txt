@@ -137,6 +137,7 @@ add_test(NAME cli.experiments COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/experiment
 add_test(NAME cli.shipped_grids COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/shipped_grids.sh $<TARGET_FILE:fastsim-experiments>
          ${PROJECT_SOURCE_DIR}/experiments ${FASTSIM_MAPS_DIR})
 add_test(NAME cli.sumo_noise_floor COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/sumo_noise_floor.sh ${PROJECT_SOURCE_DIR}/scripts/sumo_noise_floor.py)
+add_test(NAME cli.plot_ab COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli/plot_ab.sh ${PROJECT_SOURCE_DIR}/scripts/plot_ab.py)
 set_tests_properties(cli.help PROPERTIES PASS_REGULAR_EXPRESSION "--demand")
 
 # SUMO (label "sumo"): a short validation against SUMO through libsumo; skipped (77) without SUMO.
