@@ -38,6 +38,10 @@ const std::vector<MapDefaults>& measured_maps() {
     PpoAloneDefaults three_way_signals;
     three_way_signals.iterations = 400;
     r.push_back({"three_way", true, three_way_signals});
+    // DVC: seed 8715736 gained +1.4 / +2.2 at 1500 / 2000 veh/h by 1.92 M env-steps, +4.2 / +4.3 by 3.84 M.
+    PpoAloneDefaults four_way;
+    four_way.iterations = 1600;
+    r.push_back({"four_way", false, four_way});
     return r;
   }();
   return rows;

@@ -64,7 +64,10 @@ TEST_CASE("PPO alone at the intersections: the measured budgets, SPEC 5's reward
   TrainConfig cvtsc = on_map("three_way", true);
   apply_ppo_alone_defaults(cvtsc, given_none);
   CHECK(cvtsc.iterations == 400);
-  TrainConfig other = on_map("four_way");
+  TrainConfig four_way = on_map("four_way");
+  apply_ppo_alone_defaults(four_way, given_none);
+  CHECK(four_way.iterations == 1600);
+  TrainConfig other = on_map("on_ramp");
   apply_ppo_alone_defaults(other, given_none);
   CHECK(other.iterations == 800);
   CHECK(other.epochs == TrainConfig{}.epochs);  // the general PPO settings elsewhere
@@ -85,5 +88,6 @@ TEST_CASE("--help names every map's PPO-alone defaults as the table sets them", 
   CHECK(help.find("lane_drop 1600 with --eta-a 0 --epochs 1 --minibatches 12") != std::string::npos);
   CHECK(help.find("three_way 1600;") != std::string::npos);
   CHECK(help.find("three_way with --controller cvtsc 400") != std::string::npos);
+  CHECK(help.find("four_way 1600;") != std::string::npos);
   CHECK(help.find("any other map 800") != std::string::npos);
 }
