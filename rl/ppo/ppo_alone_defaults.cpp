@@ -16,6 +16,13 @@ struct MapDefaults {
   PpoAloneDefaults d;
 };
 
+// The general defaults but for the number of iterations.
+PpoAloneDefaults for_iterations(int iterations) {
+  PpoAloneDefaults d;
+  d.iterations = iterations;
+  return d;
+}
+
 const std::vector<MapDefaults>& measured_maps() {
   static const std::vector<MapDefaults> rows = [] {
     std::vector<MapDefaults> r;
@@ -24,24 +31,17 @@ const std::vector<MapDefaults>& measured_maps() {
     // was still at no control; at 800 every draw gained 9-12 points from 2000 veh/h (docs/tuning.md,
     // 2026-12-24 / 25). One pass of 12 minibatches (as many Adam steps, each sample seen once) trains
     // 2.2x the env-steps per second; 1600 of its iterations take about the wall time of those 800.
-    PpoAloneDefaults lane_drop;
+    PpoAloneDefaults lane_drop = for_iterations(1600);
     lane_drop.eta_a = 0.0;
-    lane_drop.iterations = 1600;
     lane_drop.epochs = 1;
     lane_drop.minibatches = 12;
     r.push_back({"lane_drop", false, lane_drop});
     // DVC: seed 21320071 reached +4.5 / +6.3 at 3.84 M env-steps (+2.0 / +3.8 at 1.92 M).
-    PpoAloneDefaults three_way;
-    three_way.iterations = 1600;
-    r.push_back({"three_way", false, three_way});
+    r.push_back({"three_way", false, for_iterations(1600)});
     // CVTSC-80: +10 to +13 points at 1500 / 2000 veh/h on both seeds by 960 000 env-steps.
-    PpoAloneDefaults three_way_signals;
-    three_way_signals.iterations = 400;
-    r.push_back({"three_way", true, three_way_signals});
+    r.push_back({"three_way", true, for_iterations(400)});
     // DVC: seed 8715736 gained +1.4 / +2.2 at 1500 / 2000 veh/h by 1.92 M env-steps, +4.2 / +4.3 by 3.84 M.
-    PpoAloneDefaults four_way;
-    four_way.iterations = 1600;
-    r.push_back({"four_way", false, four_way});
+    r.push_back({"four_way", false, for_iterations(1600)});
     return r;
   }();
   return rows;
