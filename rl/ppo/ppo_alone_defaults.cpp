@@ -36,11 +36,11 @@ const std::vector<MapDefaults>& measured_maps() {
     lane_drop.epochs = 1;
     lane_drop.minibatches = 12;
     r.push_back({"lane_drop", false, lane_drop});
-    // DVC: seed 21320071 reached +4.5 / +6.3 at 3.84 M env-steps (+2.0 / +3.8 at 1.92 M).
+    // DVC: +5.2 to +9.7 points at 1500 / 2000 veh/h on both seeds at 3.84 M env-steps (docs/tuning.md, 2026-12-25).
     r.push_back({"three_way", false, for_iterations(1600)});
-    // CVTSC-80: +10 to +13 points at 1500 / 2000 veh/h on both seeds by 960 000 env-steps.
+    // CVTSC-80: +8.9 to +11.0 points at 1500 / 2000 veh/h on both seeds by 960 000 env-steps.
     r.push_back({"three_way", true, for_iterations(400)});
-    // DVC: seed 8715736 gained +1.4 / +2.2 at 1500 / 2000 veh/h by 1.92 M env-steps, +4.2 / +4.3 by 3.84 M.
+    // DVC: +3.5 to +4.5 points at 1500 / 2000 veh/h on both seeds by 3.84 M env-steps (+1.0 to +2.2 by 1.92 M).
     r.push_back({"four_way", false, for_iterations(1600)});
     return r;
   }();
